@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.18)
+project(SimplifiedFluidEngine VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# YADE's own interpreter, whatever python3 comes first on PATH: the module must load into YADE.
+set(YADE_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python that YADE runs")
+set(Python3_EXECUTABLE ${YADE_PYTHON})
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+find_package(Boost 1.74 REQUIRED COMPONENTS python${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR} numpy${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR})
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+
+option(SFE_BUILD_TESTS "Build the GoogleTest unit tests" ON)
+
+# Core: no YADE and no Python headers.
+add_library(sfcore STATIC
+  pkg/core/GridGeometry.cpp
+  pkg/core/CellStatistics.cpp
+  pkg/core/LevelFlowSolver.cpp
+  pkg/core/DragAssembly.cpp
+  pkg/core/FluidModel.cpp
+  pkg/core/draglaws/DragLaw.cpp)
+target_include_directories(sfcore PUBLIC pkg/core)
+target_link_libraries(sfcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_compile_options(sfcore PRIVATE -Wall -Wextra)
+
+# Bindings: the Boost.Python module, placed inside the package folder of the build tree.
+set(SFE_PACKAGE_DIR ${CMAKE_BINARY_DIR}/py/simplifiedfluid)
+Python3_add_library(_simplifiedfluid MODULE pkg/python/module.cpp pkg/python/YadeNativeBridge.cpp)
+target_link_libraries(_simplifiedfluid PRIVATE sfcore
+  Boost::python${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR}
+  Boost::numpy${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR}
+  Python3::NumPy ${CMAKE_DL_LIBS})
+target_compile_options(_simplifiedfluid PRIVATE -Wall -Wextra)
+set_target_properties(_simplifiedfluid PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SFE_PACKAGE_DIR})
+
+# The Python package is copied next to the module at every build, so build/py is importable.
+file(GLOB SFE_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/py/simplifiedfluid/*.py)
+add_custom_target(simplifiedfluid_package ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${SFE_PACKAGE_DIR}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${SFE_PY_SOURCES} ${SFE_PACKAGE_DIR}
+  DEPENDS ${SFE_PY_SOURCES}
+  COMMENT "Copying the simplifiedfluid Python package")
+add_dependencies(_simplifiedfluid simplifiedfluid_package)
+
+# Installed into YADE's interpreter's dist-packages, so `import simplifiedfluid` works in yade.
+execute_process(COMMAND ${YADE_PYTHON} -c "import sysconfig; print(sysconfig.get_path('purelib', 'deb_system'))"
+  OUTPUT_VARIABLE SFE_PY_INSTALL_DEFAULT OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(SFE_PY_INSTALL_DIR ${SFE_PY_INSTALL_DEFAULT} CACHE PATH "Where the simplifiedfluid package is installed")
+install(TARGETS _simplifiedfluid LIBRARY DESTINATION ${SFE_PY_INSTALL_DIR}/simplifiedfluid)
+install(FILES ${SFE_PY_SOURCES} DESTINATION ${SFE_PY_INSTALL_DIR}/simplifiedfluid)
+
+if(SFE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB SFE_CPP_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cpp/*.cpp)
+  add_executable(sfcore_tests ${SFE_CPP_TESTS})
+  target_link_libraries(sfcore_tests PRIVATE sfcore GTest::gtest_main)
+  include(GoogleTest)
+  gtest_discover_tests(sfcore_tests)
+endif()

@@ -1,0 +1,58 @@
+#include "DragAssembly.hpp"
+#include "VoidFractionInterpolation.hpp"
+
+namespace sfe {
+
+namespace {
+	template <class Law>
+	DragReport assemble(const Law& law, const DragSettings& s, const GridGeometry& grid, const FluidField& field,
+	                    const ParticleSet& particles, std::vector<Eigen::Vector3d>& force)
+	{
+		const auto n = std::int64_t(particles.size());
+		force.assign(n, Eigen::Vector3d::Zero());
+		std::int64_t outOfRange = 0, nonFinite = 0, inside = 0;
+#pragma omp parallel for reduction(+ : outOfRange, nonFinite, inside) schedule(static)
+		for (std::int64_t p = 0; p < n; ++p) {
+			const std::int64_t c = particles.cell[p];
+			if (c < 0) continue;
+			++inside;
+			Eigen::Vector3d w = -particles.velocity[p];
+			w[grid.axis] += field.fluidVelocity[c];
+			SlipInput in;
+			in.diameter = 2 * particles.radius[p];
+			in.slipSpeed = w.norm();
+			if constexpr (Law::usesVoidFraction) {
+				in.voidFraction = s.voidfractionCorrection ? interpolateVoidFraction(grid, field.volumeFraction, particles.position[p])
+				                                           : 1.0 - field.volumeFraction[c];
+			}
+			if constexpr (Law::usesOrientation) {
+				if (s.symmetryAxis && in.slipSpeed > 0) {
+					const Eigen::Vector3d axis = particles.orientation[p] * *s.symmetryAxis;
+					in.sinAngle = std::min(1.0, axis.cross(w).norm() / (axis.norm() * in.slipSpeed));
+				}
+			}
+			LawDiagnostics diag;
+			const double beta = law.coefficient(in, s.fluid, diag);
+			outOfRange += diag.outOfRange;
+			Eigen::Vector3d f = s.attenuate * beta * w + s.buoyancyPerVolume * ParticleSet::volumeOf(particles.radius[p]);
+			if (!f.allFinite()) {
+				++nonFinite;
+				f.setZero();
+			}
+			force[p] = f;
+		}
+		DragReport report;
+		report.law.outOfRange = outOfRange;
+		report.nonFinite = nonFinite;
+		report.inside = inside;
+		return report;
+	}
+}
+
+DragReport assembleDrag(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
+                        const ParticleSet& particles, std::vector<Eigen::Vector3d>& force)
+{
+	return std::visit([&](const auto& l) { return assemble(l, settings, grid, field, particles, force); }, law);
+}
+
+} // namespace sfe

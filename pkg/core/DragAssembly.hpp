@@ -1,0 +1,33 @@
+// The one particle loop (MODEL.md sections 5 and 6): fluid state at the particle, slip, the law's
+// coefficient, attenuation and buoyancy. The loop is compiled once per law, so each law pays only
+// for what it uses (no Re for constCd, no void-fraction interpolation without DiFelice, no
+// orientation without Zastawny).
+#pragma once
+
+#include "FluidField.hpp"
+#include "ParticleSet.hpp"
+#include "draglaws/DragLaw.hpp"
+
+#include <optional>
+
+namespace sfe {
+
+struct DragSettings {
+	FluidProperties fluid;
+	double attenuate {1};
+	bool voidfractionCorrection {true};
+	Eigen::Vector3d buoyancyPerVolume {Eigen::Vector3d::Zero()}; // -rho_f g for hydrostatic buoyancy
+	std::optional<Eigen::Vector3d> symmetryAxis;                  // in the particle frame; none: phi = 0
+};
+
+struct DragReport {
+	LawDiagnostics law;
+	std::int64_t nonFinite {0}; // particles whose force came out NaN/inf and was set to zero
+	std::int64_t inside {0};
+};
+
+// Writes force[p] for every particle (zero outside the region or when gone).
+DragReport assembleDrag(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
+                        const ParticleSet& particles, std::vector<Eigen::Vector3d>& force);
+
+} // namespace sfe

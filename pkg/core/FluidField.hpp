@@ -1,0 +1,39 @@
+// Per-cell fields of the simplified fluid model, all of length grid.cellCount() (C order).
+#pragma once
+
+#include "GridGeometry.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace sfe {
+
+struct FluidField {
+	std::vector<double> particleVolume;            // sum of V_p of the centres in the cell [m^3]
+	std::vector<double> effectiveVolume;           // V_c^eff [m^3]
+	std::vector<double> volumeFraction;            // lambda_c, clipped to [0, volumeFractionMax]
+	std::vector<Eigen::Vector3d> particleVelocity; // vbar_c, volume-weighted [m/s]
+	std::vector<double> fluidVelocity;             // u_c along the flow direction [m/s]
+	std::vector<std::uint8_t> closed;              // 1: lambda_c >= volumeFractionThreshold
+	// Mesh source term (sigma_c, W_c); empty means no source mesh, and the solver skips it.
+	std::vector<double> meshFraction, meshVelocity;
+	std::int64_t clippedCells {0};
+
+	void resize(const GridGeometry& grid)
+	{
+		const auto n = std::size_t(grid.cellCount());
+		particleVolume.assign(n, 0.0);
+		effectiveVolume.assign(n, grid.cellVolume());
+		volumeFraction.assign(n, 0.0);
+		particleVelocity.assign(n, Eigen::Vector3d::Zero());
+		fluidVelocity.assign(n, 0.0);
+		closed.assign(n, 0);
+		clippedCells = 0;
+	}
+	bool hasMesh() const { return !meshFraction.empty(); }
+	double sigma(std::int64_t c) const { return hasMesh() ? meshFraction[c] : 0.0; }
+	double meshFlux(std::int64_t c) const { return hasMesh() ? meshFraction[c] * meshVelocity[c] : 0.0; }
+	double fluidFraction(std::int64_t c) const { return std::max(0.0, 1.0 - volumeFraction[c] - sigma(c)); }
+};
+
+} // namespace sfe

@@ -1,0 +1,74 @@
+#include "GridGeometry.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace sfe {
+
+std::int64_t GridGeometry::cellOf(const Vector3& x) const
+{
+	std::array<int, 3> ijk;
+	for (int a = 0; a < 3; ++a) {
+		const double s = (x[a] - origin[a]) / cellSize[a];
+		// The negated comparison also rejects NaN.
+		if (!(s >= 0.0 && s <= double(shape[a]))) return -1;
+		ijk[a] = std::min(int(s), shape[a] - 1); // the upper face belongs to the last cell
+	}
+	return index(ijk);
+}
+
+std::int64_t GridGeometry::levelCell(int level, int n) const
+{
+	const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+	std::array<int, 3> ijk;
+	ijk[axis] = level;
+	ijk[a] = n / shape[b];
+	ijk[b] = n % shape[b];
+	return index(ijk);
+}
+
+GridSizing sizeGrid(const GridRequest& request)
+{
+	const Vector3 length = request.upper - request.lower;
+	if (!length.allFinite() || !(length.minCoeff() > 0.0)) {
+		std::ostringstream msg;
+		msg << "region: the box must have upper > lower on every axis; got lower=(" << request.lower.transpose()
+		    << "), upper=(" << request.upper.transpose() << ")";
+		throw std::invalid_argument(msg.str());
+	}
+	if (!(request.maxDiameter > 0.0) || !std::isfinite(request.maxDiameter))
+		throw std::invalid_argument("grid: the largest particle diameter must be positive and finite");
+	if (!(request.cellSizeRelative > 0.0) || !std::isfinite(request.cellSizeRelative))
+		throw std::invalid_argument("cellSizeRelative: must be a positive number");
+	if (request.axis < 0 || request.axis > 2) throw std::invalid_argument("direction: must be 0, 1 or 2 (x, y or z)");
+
+	GridSizing sizing;
+	sizing.requestedSize = request.cellSizeRelative * request.maxDiameter;
+	double h0 = sizing.requestedSize;
+	if (h0 < request.maxDiameter) {
+		h0 = request.maxDiameter;
+		sizing.raisedToDiameter = true;
+	}
+	GridGeometry& g = sizing.geometry;
+	g.axis = request.axis;
+	g.origin = request.lower;
+	double cells = 1.0;
+	for (int a = 0; a < 3; ++a) {
+		// Counted in double first: a huge box must not overflow int before the limit check.
+		const double n = std::max(1.0, std::floor(length[a] / h0));
+		cells *= n;
+		g.shape[a] = n > 2e9 ? 0 : int(n);
+	}
+	if (cells > double(request.maxCells)) {
+		std::ostringstream msg;
+		msg << "grid: " << std::floor(length[0] / h0) << " x " << std::floor(length[1] / h0) << " x "
+		    << std::floor(length[2] / h0) << " = " << cells << " cells exceeds the limit of " << request.maxCells
+		    << "; raise cellSizeRelative (now " << request.cellSizeRelative << ") or shrink the region";
+		throw std::length_error(msg.str());
+	}
+	for (int a = 0; a < 3; ++a) g.cellSize[a] = length[a] / g.shape[a];
+	return sizing;
+}
+
+} // namespace sfe

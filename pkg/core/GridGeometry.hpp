@@ -1,0 +1,56 @@
+// Regular Eulerian grid over the bounding box of the region (MODEL.md section 1).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace sfe {
+
+using Vector3 = Eigen::Vector3d;
+
+// Cells are stored in C order, (i, j, k) -> (i * ny + j) * nz + k, so a numpy array of shape
+// (nx, ny, nz) views the same memory without copying.
+struct GridGeometry {
+	Vector3 origin {Vector3::Zero()};
+	Vector3 cellSize {Vector3::Ones()};
+	std::array<int, 3> shape {{1, 1, 1}};
+	int axis {2}; // flow direction d: 0, 1 or 2
+
+	std::int64_t cellCount() const { return std::int64_t(shape[0]) * shape[1] * shape[2]; }
+	std::int64_t index(int i, int j, int k) const { return (std::int64_t(i) * shape[1] + j) * shape[2] + k; }
+	std::int64_t index(const std::array<int, 3>& ijk) const { return index(ijk[0], ijk[1], ijk[2]); }
+	int levelCount() const { return shape[axis]; }
+	int cellsPerLevel() const { return int(cellCount() / shape[axis]); }
+	double cellVolume() const { return cellSize.prod(); }
+	// Area A = h_a h_b of one cell seen along the flow direction.
+	double cellArea() const { return cellVolume() / cellSize[axis]; }
+	Vector3 upper() const { return origin + cellSize.cwiseProduct(Vector3(shape[0], shape[1], shape[2])); }
+
+	// Cell holding x, or -1 when x is outside the closed box [origin, upper()] or not finite.
+	std::int64_t cellOf(const Vector3& x) const;
+	// The n-th cell (0 <= n < cellsPerLevel()) of level k, walking the two other axes.
+	std::int64_t levelCell(int level, int n) const;
+};
+
+struct GridRequest {
+	Vector3 lower, upper;
+	double maxDiameter {0};      // D, the largest particle diameter in the group
+	double cellSizeRelative {5}; // h0 = cellSizeRelative * D
+	int axis {2};
+	std::int64_t maxCells {8000000};
+};
+
+struct GridSizing {
+	GridGeometry geometry;
+	double requestedSize {0};    // h0
+	bool raisedToDiameter {false};
+};
+
+// Applies the sizing rules: h0 raised to D if smaller, n_i = max(1, floor(L_i / h0)), h_i = L_i / n_i.
+// Throws std::invalid_argument for an empty or inverted box or a non-positive D, and
+// std::length_error, naming the counts and the fix, when the grid has more than maxCells cells.
+GridSizing sizeGrid(const GridRequest& request);
+
+} // namespace sfe

@@ -1,0 +1,37 @@
+// The one-dimensional fluid model (MODEL.md section 4). Each level (cells with the same index
+// along the flow direction d) carries the mixture flux Q_k = inflowVelocity * level area:
+//   sum_c A [ eps_c u_c + lambda_c vbar_c.d + sigma_c W_c ] = Q_k.
+// Closed cells (lambda_c >= volumeFractionThreshold, when the threshold is below 1) move with the
+// particles, u_c = vbar_c.d. Open cells share the rest in inverse proportion to their resistance
+// R_c = 1 + lambda_c * resistanceRatio: u_c = G_k / R_c.
+#pragma once
+
+#include "FluidField.hpp"
+
+#include <vector>
+
+namespace sfe {
+
+struct FlowParameters {
+	double resistanceRatio {10};
+	double volumeFractionThreshold {1}; // >= 1: no cell is ever closed
+	double volumeFractionMax {0.9};     // lambda_max, clip applied before any formula
+	double inflowVelocity {0};          // U [m/s], superficial, along d
+};
+
+struct LevelReport {
+	std::int64_t closedCells {0};
+	std::int64_t levelsWithoutOpenCell {0}; // levels where no open cell carries fluid
+	std::int64_t unbalancedLevels {0};      // of those, the ones whose flux balance fails
+	int firstUnbalancedLevel {-1};
+	double worstRelativeResidual {0};
+};
+
+// Writes fluidVelocity and closed for every cell.
+LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, FluidField& field);
+
+// Per level: (sum_c A [eps u + lambda vbar.d + sigma W] - Q_k) / (sum_c A |each term| + |Q_k|),
+// the relative mass-balance residual; 0 for an empty level with no inflow.
+std::vector<double> levelFluxResidual(const GridGeometry& grid, const FlowParameters& flow, const FluidField& field);
+
+} // namespace sfe

@@ -1,0 +1,43 @@
+// The group's particles as contiguous arrays. Membership (ids, radii) is set when the group is
+// refreshed; the state arrays are filled by a bridge at every step.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+namespace sfe {
+
+struct ParticleSet {
+	std::vector<int> ids;
+	std::vector<double> radius;
+
+	std::vector<Eigen::Vector3d> position, velocity;
+	std::vector<Eigen::Quaterniond> orientation; // filled only when the law needs it
+	std::vector<std::uint8_t> present;           // 0: the body is gone from the scene
+	std::vector<std::int64_t> cell;              // cell holding the centre, -1 outside the region
+
+	std::size_t size() const { return ids.size(); }
+
+	void setMembers(std::vector<int> newIds, std::vector<double> newRadius)
+	{
+		ids = std::move(newIds);
+		radius = std::move(newRadius);
+		const std::size_t n = ids.size();
+		position.assign(n, Eigen::Vector3d::Zero());
+		velocity.assign(n, Eigen::Vector3d::Zero());
+		orientation.assign(n, Eigen::Quaterniond::Identity());
+		present.assign(n, 1);
+		cell.assign(n, -1);
+	}
+	double maxDiameter() const
+	{
+		double d = 0;
+		for (double r : radius) d = std::max(d, 2 * r);
+		return d;
+	}
+	static double volumeOf(double r) { return 4.0 / 3.0 * M_PI * r * r * r; }
+};
+
+} // namespace sfe

@@ -1,0 +1,35 @@
+// SchillerNaumann: L. Schiller, A. Naumann, Z. Ver. Dtsch. Ing. 77 (1933) 318.
+//   C_d = max(0.44, 24/Re (1 + 0.15 Re^0.687)),  Re = d |w| / nu  (interstitial slip, no voidage term)
+// The max() form is continuous and switches to 0.44 at Re = 988.95 (as CFDEMcoupling; OpenFOAM
+// switches at Re = 1000 instead). It is evaluated as C_d Re, which is finite at Re = 0:
+//   beta = (pi/8) rho d * max(0.44 d |w|, 24 nu (1 + 0.15 Re^0.687)),
+// so w = 0 gives F = 0, small Re gives Stokes drag 3 pi mu d w, and nu = 0 gives the 0.44 branch.
+#pragma once
+
+#include "DragInput.hpp"
+
+namespace sfe {
+
+struct SchillerNaumann {
+	static constexpr const char* name = "SchillerNaumann";
+	static constexpr bool usesVoidFraction = false;
+	static constexpr bool usesOrientation = false;
+	static constexpr double newtonCd = 0.44;
+
+	// C_d Re of the viscous branch, 24 (1 + 0.15 Re^0.687).
+	static double viscousCdRe(double Re) { return 24.0 * (1.0 + 0.15 * std::pow(Re, 0.687)); }
+	// C_d Re of the whole law; finite for every Re >= 0.
+	static double CdRe(double Re) { return std::max(newtonCd * Re, viscousCdRe(Re)); }
+	static double Cd(double Re) { return CdRe(Re) / Re; }
+
+	double coefficient(const SlipInput& in, const FluidProperties& fluid, LawDiagnostics&) const
+	{
+		const double prefactor = quarterAreaDensity(in, fluid) / in.diameter; // (pi/8) rho d
+		const double newton = newtonCd * in.diameter * in.slipSpeed;
+		if (fluid.kinematicViscosity == 0.0) return prefactor * newton;
+		const double Re = reynoldsNumber(in, fluid);
+		return prefactor * std::max(newton, fluid.kinematicViscosity * viscousCdRe(Re));
+	}
+};
+
+} // namespace sfe

@@ -1,0 +1,47 @@
+// Native path to a running YADE (Debian yade-double 2023.02a ships no headers). The functions
+// are looked up by their mangled names in the already loaded wrapper.so and libyade.so, and the
+// objects they act on are found through Boost.Python's converter registry by type name:
+//   Subdomain::getStateValuesFromIds(ids)  -> pos, vel, angVel, ori (13 doubles per body),
+//                                            reads the current scene, needs no GIL
+//   pyBodyContainer::length / pyGetitem    -> existence check (an erased id is a null pointer;
+//                                            getStateValuesFromIds would abort on it)
+//   pyForceContainer::force_add            -> adds the drag (serially: it is slower from 2 threads)
+#pragma once
+
+#include "../core/FluidModel.hpp"
+
+#include <boost/python.hpp>
+#include <string>
+#include <vector>
+
+namespace sfe::py {
+
+struct YadeSymbols; // resolved function pointers and type names
+
+class YadeNativeBridge {
+public:
+	// Loads the symbols from the given shared objects (already loaded in this process). Throws
+	// std::runtime_error naming every missing symbol.
+	YadeNativeBridge(const std::string& wrapperPath, const std::string& libyadePath);
+	~YadeNativeBridge();
+	// The missing symbols (empty: all there), without throwing.
+	static std::vector<std::string> missingSymbols(const std::string& wrapperPath, const std::string& libyadePath);
+
+	// Binds to O.bodies, O.forces and a Subdomain instance; call again whenever the scene changes.
+	void bind(boost::python::object bodies, boost::python::object forces, boost::python::object subdomain);
+	// Fills present, position, velocity and orientation of every group particle.
+	// Returns the number of bodies that are gone.
+	std::int64_t gather(FluidModel& model) const;
+	// force_add for every particle inside the region.
+	void apply(const FluidModel& model) const;
+	// The bridge floor: a state read and a zero force on every group particle.
+	void floorStep(FluidModel& model) const;
+
+private:
+	std::unique_ptr<YadeSymbols> symbols;
+	boost::python::object bodiesObject, forcesObject, subdomainObject; // keep the C++ objects alive
+	void *bodies {nullptr}, *forces {nullptr};
+	const void* subdomain {nullptr};
+};
+
+} // namespace sfe::py

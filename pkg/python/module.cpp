@@ -1,0 +1,247 @@
+// Boost.Python bindings of the core (_simplifiedfluid). Thin by design: argument and array checks
+// here, physics in pkg/core, user-facing attributes and docs in py/simplifiedfluid.
+#include "NumpyArrays.hpp"
+#include "YadeNativeBridge.hpp"
+
+#include "../core/FluidModel.hpp"
+
+#include <stdexcept>
+
+namespace sfe::py {
+
+namespace {
+	Eigen::Vector3d toVector3(const bp::object& o)
+	{
+		if (bp::len(o) != 3) throw std::invalid_argument("expected 3 numbers");
+		return Eigen::Vector3d(bp::extract<double>(o[0]), bp::extract<double>(o[1]), bp::extract<double>(o[2]));
+	}
+	bp::tuple fromVector3(const Eigen::Vector3d& v) { return bp::make_tuple(v[0], v[1], v[2]); }
+
+	std::vector<Py_intptr_t> fieldShape(const FluidModel& m)
+	{
+		if (!m.hasGrid()) throw std::runtime_error("the grid is not built yet: it is sized at the engine's first step");
+		const auto& s = m.grid().shape;
+		return {s[0], s[1], s[2]};
+	}
+
+	void setDragLaw(FluidModel& m, const std::string& name) { m.law = makeDragLaw(name); }
+	std::string getDragLaw(const FluidModel& m) { return dragLawName(m.law); }
+	void setCd(FluidModel& m, double cd)
+	{
+		if (auto* law = std::get_if<ConstantCd>(&m.law)) law->Cd = cd;
+	}
+	void setZastawnyCoefficients(FluidModel& m, const bp::object& coefficients)
+	{
+		auto* law = std::get_if<Zastawny>(&m.law);
+		if (!law) return;
+		if (bp::len(coefficients) != 9) throw std::invalid_argument("zastawnyCoefficients: expected 9 numbers a0..a8");
+		for (int i = 0; i < 9; ++i) law->a[i] = bp::extract<double>(coefficients[i]);
+	}
+	void setFluid(FluidModel& m, double density, double viscosity, double attenuate)
+	{
+		m.drag.fluid.density = density;
+		m.drag.fluid.kinematicViscosity = viscosity;
+		m.drag.attenuate = attenuate;
+	}
+	void setVoidfractionCorrection(FluidModel& m, bool on) { m.drag.voidfractionCorrection = on; }
+	void setBuoyancyPerVolume(FluidModel& m, const bp::object& v) { m.drag.buoyancyPerVolume = toVector3(v); }
+	void setSymmetryAxis(FluidModel& m, const bp::object& v)
+	{
+		if (v.is_none())
+			m.drag.symmetryAxis.reset();
+		else
+			m.drag.symmetryAxis = toVector3(v);
+	}
+	void setFlow(FluidModel& m, double resistanceRatio, double threshold, double lambdaMax, double inflow)
+	{
+		m.flow.resistanceRatio = resistanceRatio;
+		m.flow.volumeFractionThreshold = threshold;
+		m.flow.volumeFractionMax = lambdaMax;
+		m.flow.inflowVelocity = inflow;
+	}
+	void setGridRequest(FluidModel& m, const bp::object& lower, const bp::object& upper, int axis, double cellSizeRelative, long maxCells)
+	{
+		m.gridRequest.lower = toVector3(lower);
+		m.gridRequest.upper = toVector3(upper);
+		m.gridRequest.axis = axis;
+		m.gridRequest.cellSizeRelative = cellSizeRelative;
+		m.gridRequest.maxCells = maxCells;
+	}
+	void setMembers(FluidModel& m, const np::ndarray& ids, const np::ndarray& radius)
+	{
+		const std::size_t n = ids.shape(0);
+		const int* id = checkedData<int>(ids, n, 0, "ids");
+		const double* r = checkedData<double>(radius, n, 0, "radius");
+		m.setMembers(std::vector<int>(id, id + n), std::vector<double>(r, r + n));
+	}
+	bp::dict buildGrid(FluidModel& m)
+	{
+		const GridSizing s = m.buildGrid();
+		bp::dict d;
+		d["requestedSize"] = s.requestedSize;
+		d["raisedToDiameter"] = s.raisedToDiameter;
+		return d;
+	}
+	// State from the Python bridge: pos, vel (n x 3), ori (n x 4, x y z w), present (n, uint8).
+	void setState(FluidModel& m, const np::ndarray& pos, const np::ndarray& vel, const np::ndarray& ori, const np::ndarray& present)
+	{
+		ParticleSet& ps = m.particles;
+		const std::size_t n = ps.size();
+		const double* x = checkedData<double>(pos, n, 3, "pos");
+		const double* v = checkedData<double>(vel, n, 3, "vel");
+		const double* q = checkedData<double>(ori, n, 4, "ori");
+		const auto* ok = checkedData<std::uint8_t>(present, n, 0, "present");
+		for (std::size_t p = 0; p < n; ++p) {
+			ps.present[p] = ok[p];
+			ps.position[p] = Eigen::Vector3d(x[3 * p], x[3 * p + 1], x[3 * p + 2]);
+			ps.velocity[p] = Eigen::Vector3d(v[3 * p], v[3 * p + 1], v[3 * p + 2]);
+			ps.orientation[p] = Eigen::Quaterniond(q[4 * p + 3], q[4 * p], q[4 * p + 1], q[4 * p + 2]);
+		}
+	}
+	bp::dict locate(FluidModel& m)
+	{
+		const LocateReport r = m.locate();
+		bp::dict d;
+		d["missing"] = r.missing;
+		d["nonFinite"] = r.nonFinite;
+		d["inside"] = r.inside;
+		return d;
+	}
+	void restrictTo(FluidModel& m, const np::ndarray& keep)
+	{
+		const auto* k = checkedData<std::uint8_t>(keep, m.particles.size(), 0, "keep");
+		m.restrictTo(std::vector<std::uint8_t>(k, k + m.particles.size()));
+	}
+	bp::dict updateField(FluidModel& m)
+	{
+		const LevelReport r = m.updateField();
+		bp::dict d;
+		d["clippedCells"] = m.field.clippedCells;
+		d["closedCells"] = r.closedCells;
+		d["levelsWithoutOpenCell"] = r.levelsWithoutOpenCell;
+		d["unbalancedLevels"] = r.unbalancedLevels;
+		d["firstUnbalancedLevel"] = r.firstUnbalancedLevel;
+		d["worstRelativeResidual"] = r.worstRelativeResidual;
+		return d;
+	}
+	bp::dict computeForces(FluidModel& m)
+	{
+		const DragReport r = m.computeForces();
+		bp::dict d;
+		d["outOfRange"] = r.law.outOfRange;
+		d["nonFinite"] = r.nonFinite;
+		d["inside"] = r.inside;
+		return d;
+	}
+	np::ndarray forces(const FluidModel& m)
+	{
+		if (m.forces().size() != m.particles.size()) return toNumpy(std::vector<Eigen::Vector3d>(m.particles.size(), Eigen::Vector3d::Zero()), {Py_intptr_t(m.particles.size())});
+		return toNumpy(m.forces(), {Py_intptr_t(m.particles.size())});
+	}
+	np::ndarray positions(const FluidModel& m) { return toNumpy(m.particles.position, {Py_intptr_t(m.particles.size())}); }
+	np::ndarray cells(const FluidModel& m) { return toNumpy(m.particles.cell, {Py_intptr_t(m.particles.size())}); }
+	np::ndarray ids(const FluidModel& m) { return toNumpy(m.particles.ids, {Py_intptr_t(m.particles.size())}); }
+	np::ndarray volumeFraction(const FluidModel& m) { return toNumpy(m.field.volumeFraction, fieldShape(m)); }
+	np::ndarray particleVelocity(const FluidModel& m) { return toNumpy(m.field.particleVelocity, fieldShape(m)); }
+	np::ndarray fluidVelocity(const FluidModel& m) { return toNumpy(m.field.fluidVelocity, fieldShape(m)); }
+	np::ndarray closedCells(const FluidModel& m) { return toNumpy(m.field.closed, fieldShape(m)); }
+	np::ndarray particleVolume(const FluidModel& m) { return toNumpy(m.field.particleVolume, fieldShape(m)); }
+	np::ndarray levelResiduals(const FluidModel& m)
+	{
+		fieldShape(m);
+		const auto r = levelFluxResidual(m.grid(), m.flow, m.field);
+		return toNumpy(r, {Py_intptr_t(r.size())});
+	}
+	bp::tuple gridShape(const FluidModel& m)
+	{
+		const auto s = fieldShape(m);
+		return bp::make_tuple(s[0], s[1], s[2]);
+	}
+	bp::tuple gridOrigin(const FluidModel& m)
+	{
+		fieldShape(m);
+		return fromVector3(m.grid().origin);
+	}
+	bp::tuple cellSize(const FluidModel& m)
+	{
+		fieldShape(m);
+		return fromVector3(m.grid().cellSize);
+	}
+	std::size_t memberCount(const FluidModel& m) { return m.particles.size(); }
+	double maxDiameter(const FluidModel& m) { return m.particles.maxDiameter(); }
+
+	bp::list dragLawList()
+	{
+		bp::list l;
+		for (const auto& n : dragLawNames()) l.append(n);
+		return l;
+	}
+	bp::list missingSymbols(const std::string& wrapperPath, const std::string& libyadePath)
+	{
+		bp::list l;
+		for (const auto& n : YadeNativeBridge::missingSymbols(wrapperPath, libyadePath)) l.append(n);
+		return l;
+	}
+
+	void translateInvalidArgument(const std::invalid_argument& e) { PyErr_SetString(PyExc_ValueError, e.what()); }
+	void translateLengthError(const std::length_error& e) { PyErr_SetString(PyExc_ValueError, e.what()); }
+	void translateLogicError(const std::logic_error& e) { PyErr_SetString(PyExc_RuntimeError, e.what()); }
+}
+
+} // namespace sfe::py
+
+BOOST_PYTHON_MODULE(_simplifiedfluid)
+{
+	using namespace sfe::py;
+	using sfe::FluidModel;
+	Py_Initialize();
+	np::initialize();
+	bp::register_exception_translator<std::logic_error>(&translateLogicError);
+	bp::register_exception_translator<std::invalid_argument>(&translateInvalidArgument);
+	bp::register_exception_translator<std::length_error>(&translateLengthError);
+
+	bp::def("dragLawNames", &dragLawList, "Names of the registered drag laws.");
+	bp::def("missingYadeSymbols", &missingSymbols, (bp::arg("wrapperPath"), bp::arg("libyadePath")),
+	        "Symbols the native bridge needs that the loaded YADE libraries do not export.");
+
+	bp::class_<FluidModel, boost::noncopyable>("FluidModel", "Core of the simplified fluid model (no YADE inside).")
+	        .add_property("dragLaw", &getDragLaw, &setDragLaw)
+	        .def("setCd", &setCd)
+	        .def("setZastawnyCoefficients", &setZastawnyCoefficients)
+	        .def("setFluid", &setFluid, (bp::arg("density"), bp::arg("viscosity"), bp::arg("attenuate")))
+	        .def("setVoidfractionCorrection", &setVoidfractionCorrection)
+	        .def("setBuoyancyPerVolume", &setBuoyancyPerVolume)
+	        .def("setSymmetryAxis", &setSymmetryAxis)
+	        .def("setFlow", &setFlow, (bp::arg("resistanceRatio"), bp::arg("threshold"), bp::arg("volumeFractionMax"), bp::arg("inflowVelocity")))
+	        .def("setGridRequest", &setGridRequest, (bp::arg("lower"), bp::arg("upper"), bp::arg("axis"), bp::arg("cellSizeRelative"), bp::arg("maxCells")))
+	        .def("setMembers", &setMembers)
+	        .def("buildGrid", &buildGrid)
+	        .add_property("hasGrid", &FluidModel::hasGrid)
+	        .def("setState", &setState)
+	        .def("locate", &locate)
+	        .def("restrictTo", &restrictTo)
+	        .def("updateField", &updateField)
+	        .def("computeForces", &computeForces)
+	        .def("forces", &forces)
+	        .def("positions", &positions)
+	        .def("cells", &cells)
+	        .def("ids", &ids)
+	        .def("volumeFraction", &volumeFraction)
+	        .def("particleVelocity", &particleVelocity)
+	        .def("fluidVelocity", &fluidVelocity)
+	        .def("closedCells", &closedCells)
+	        .def("particleVolume", &particleVolume)
+	        .def("levelResiduals", &levelResiduals)
+	        .def("gridShape", &gridShape)
+	        .def("gridOrigin", &gridOrigin)
+	        .def("cellSize", &cellSize)
+	        .def("memberCount", &memberCount)
+	        .def("maxDiameter", &maxDiameter);
+
+	bp::class_<YadeNativeBridge, boost::noncopyable>("YadeNativeBridge", "Direct calls into the loaded YADE libraries.",
+	                                                 bp::init<std::string, std::string>((bp::arg("wrapperPath"), bp::arg("libyadePath"))))
+	        .def("bind", &YadeNativeBridge::bind, (bp::arg("bodies"), bp::arg("forces"), bp::arg("subdomain")))
+	        .def("gather", &YadeNativeBridge::gather)
+	        .def("apply", &YadeNativeBridge::apply)
+	        .def("floorStep", &YadeNativeBridge::floorStep);
+}

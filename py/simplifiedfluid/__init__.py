@@ -1,0 +1,14 @@
+"""SimplifiedFluidEngine for YADE: drag on particles from a simplified one-dimensional fluid field.
+
+    from simplifiedfluid import SimplifiedFluidEngine
+    O.engines = [..., SimplifiedFluidEngine(region=box, fluidDensity=1000, fluidViscosity=1e-6), NewtonIntegrator(...)]
+"""
+import yade  # noqa: F401  (YADE's converters must be registered before the extension module loads)
+
+from ._simplifiedfluid import dragLawNames
+from .attributes import ATTRIBUTES, ZASTAWNY_SHAPES
+from .engine import SimplifiedFluidEngine, SimplifiedFluidError, SimplifiedFluidWarning
+from .bridges import nativeMissingSymbols
+
+__all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning', 'dragLawNames', 'ATTRIBUTES',
+           'ZASTAWNY_SHAPES', 'nativeMissingSymbols']

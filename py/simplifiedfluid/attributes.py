@@ -1,0 +1,147 @@
+"""The engine's attributes: name, default, unit and doc, with the check applied when one is set.
+
+This table is the single source of the engine's defaults (MODEL.md section 9), of the errors for
+bad values and of the attribute docs that ``help(SimplifiedFluidEngine)`` shows.
+"""
+import math
+from numbers import Integral, Real
+
+from . import _simplifiedfluid
+from .region import normaliseRegion
+
+__all__ = ['Attribute', 'ATTRIBUTES', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'ZASTAWNY_SHAPES']
+
+DIRECTIONS = ('x', 'y', 'z')
+BUOYANCY_MODES = ('none', 'hydrostatic')
+BRIDGE_MODES = ('auto', 'native', 'python')
+# Published coefficient sets a0..a8 (MODEL.md section 6).
+ZASTAWNY_SHAPES = {
+    'ellipsoid5:4': (1.95, 18.12, 1.023, 4.26, 0.384, 21.52, 0.990, 2.86, 0.260),
+    'ellipsoid5:2': (2.0, 5.1, 0.48, 15.52, 1.05, 24.68, 0.98, 3.19, 0.21),
+}
+
+
+class Attribute:
+    def __init__(self, name, default, doc, check):
+        self.name, self.default, self.doc, self.check = name, default, doc, check
+
+
+def _choice(values):
+    def check(name, v):
+        if v not in values:
+            raise ValueError(f"{name}: unknown {v!r}; valid: {', '.join(map(str, values))}")
+        return v
+    return check
+
+
+def _number(low=None, lowInclusive=True, allowNone=False):
+    def check(name, v):
+        if v is None and allowNone:
+            return None
+        if isinstance(v, bool) or not isinstance(v, Real) or not math.isfinite(v):
+            raise ValueError(f"{name}: expected a finite number, got {v!r}")
+        if low is not None and (v < low or (v == low and not lowInclusive)):
+            raise ValueError(f"{name}: must be {'>=' if lowInclusive else '>'} {low}, got {v!r}")
+        return float(v)
+    return check
+
+
+def _integer(low, allowed=None):
+    def check(name, v):
+        if isinstance(v, bool) or not isinstance(v, Integral):
+            raise ValueError(f"{name}: expected an integer, got {v!r}")
+        if v < low or (allowed is not None and v not in allowed):
+            accepted = ', '.join(map(str, allowed)) if allowed is not None else f'>= {low}'
+            raise ValueError(f"{name}: accepted values are {accepted}, got {v!r}")
+        return int(v)
+    return check
+
+
+def _boolean(name, v):
+    if not isinstance(v, (bool, Integral)) or v not in (0, 1):
+        raise ValueError(f"{name}: expected True or False, got {v!r}")
+    return bool(v)
+
+
+def _dragLaw(name, v):
+    return _choice(tuple(_simplifiedfluid.dragLawNames()))(name, v)
+
+
+def _ids(name, v):
+    if v is None:
+        return None
+    try:
+        ids = [int(i) for i in v]
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a list of body ids or None, got {v!r}")
+    if any(i < 0 for i in ids) or any(float(i) != float(j) for i, j in zip(ids, v)):
+        raise ValueError(f"{name}: body ids must be non-negative integers, got {v!r}")
+    return tuple(ids)
+
+
+def _region(name, v):
+    return None if v is None else normaliseRegion(v)
+
+
+def _zastawnyCoefficients(name, v):
+    if isinstance(v, str):
+        return _choice(tuple(ZASTAWNY_SHAPES))(name, v)
+    try:
+        a = tuple(float(x) for x in v)
+    except (TypeError, ValueError):
+        a = ()
+    if len(a) != 9 or not all(math.isfinite(x) for x in a):
+        raise ValueError(f"{name}: expected one of {', '.join(ZASTAWNY_SHAPES)} or 9 finite numbers a0..a8, got {v!r}")
+    return a
+
+
+def _axis(name, v):
+    if v is None:
+        return None
+    try:
+        a = tuple(float(x) for x in v)
+    except (TypeError, ValueError):
+        a = ()
+    if len(a) != 3 or not all(math.isfinite(x) for x in a) or not any(a):
+        raise ValueError(f"{name}: expected None or a non-zero vector of 3 numbers, got {v!r}")
+    return a
+
+
+ATTRIBUTES = [
+    Attribute('dragLaw', 'SchillerNaumann',
+              "Drag law [-]: 'SchillerNaumann', 'DiFelice', 'Zastawny' or 'constCd'. Input.", _dragLaw),
+    Attribute('Cd', None, "Drag coefficient for 'constCd' [-]; required by that law. Input.",
+              _number(0, lowInclusive=False, allowNone=True)),
+    Attribute('fluidDensity', 0.0, "Fluid density rho_f [kg/m^3]. 0 gives zero drag (warned once). Input.", _number(0)),
+    Attribute('fluidViscosity', 0.0, "Kinematic fluid viscosity nu [m^2/s]. Input.", _number(0)),
+    Attribute('attenuate', 1.0, "Factor applied to the drag force [-]. Input.", _number(0)),
+    Attribute('mask', 0, "Group by body groupMask [-]: spheres with groupMask & mask != 0; 0 means every sphere. "
+              "Ignored when ids is set. Input.", _integer(0)),
+    Attribute('ids', None, "Explicit list of sphere ids forming the group, or None to use mask. Input.", _ids),
+    Attribute('region', None, "Where the fluid is [m]: a box ((xmin,ymin,zmin),(xmax,ymax,zmax)) or a yade.pack "
+              "predicate. The grid fills its bounding box; only particles whose centre is inside get drag. Required. Input.",
+              _region),
+    Attribute('cellSizeRelative', 5.0, "Requested cell size in largest particle diameters [-]; raised to 1 if smaller. Input.",
+              _number(0, lowInclusive=False)),
+    Attribute('direction', 'z', "Direction d of the fluid velocity: 'x', 'y' or 'z'. Input.", _choice(DIRECTIONS)),
+    Attribute('resistanceRatio', 10.0, "Resistance gain of a cell per unit volume fraction, R = R0 (1 + lambda ratio) [-]. Input.",
+              _number(0)),
+    Attribute('volumeFractionThreshold', 1.0, "Volume fraction at or above which a cell moves with its particles [-]; "
+              "1 or more: never. Input.", _number(0, lowInclusive=False)),
+    Attribute('volumeFractionMax', 0.9, "Upper clip of the volume fraction before it enters any formula [-]; "
+              "clipped cells are counted in clippedCells. Input.", _number(0, lowInclusive=False)),
+    Attribute('voidfractionCorrection', True, "Interpolate the void fraction trilinearly at the particle (DiFelice only). Input.",
+              _boolean),
+    Attribute('fieldUpdateInterval', 1, "Steps between two updates of the fluid field [-]. Input.", _integer(1)),
+    Attribute('inflowVelocity', 0.0, "Superficial inflow velocity U along direction [m/s]; 0 for a closed vessel. Input.",
+              _number()),
+    Attribute('buoyancy', 'none', "'none', or 'hydrostatic' (-rho_f V_p g, g from NewtonIntegrator). Input.",
+              _choice(BUOYANCY_MODES)),
+    Attribute('zastawnyCoefficients', 'ellipsoid5:4', "Zastawny a0..a8: 'ellipsoid5:4', 'ellipsoid5:2' or 9 numbers [-]. Input.",
+              _zastawnyCoefficients),
+    Attribute('symmetryAxis', None, "Zastawny: the particle's symmetry axis in its own frame, rotated by its orientation; "
+              "None gives phi = 0 (spheres). Input.", _axis),
+    Attribute('verbosity', 2, "Model assertions: 2 raises an error, 1 warns, 0 is silent. Input.", _integer(0, (0, 1, 2))),
+    Attribute('bridge', 'auto', "How the engine reaches YADE: 'native' (exported YADE functions), 'python' (public "
+              "Python API) or 'auto' (native if available, else python with a warning). Input.", _choice(BRIDGE_MODES)),
+]

@@ -1,0 +1,85 @@
+"""The two paths between the engine and the running YADE. Both fill the same core arrays and add
+the same forces, so they give identical drag; the native one skips Python per particle."""
+import numpy as np
+
+from yade import wrapper
+from yade.minieigenHP import Vector3
+
+from . import _simplifiedfluid
+
+__all__ = ['NativeBridge', 'PythonBridge', 'nativeMissingSymbols', 'libyadePath']
+
+
+def libyadePath():
+    """Path of the libyade.so loaded in this process (empty if none)."""
+    with open('/proc/self/maps') as maps:
+        for line in maps:
+            path = line.split()[-1]
+            if path.endswith('/libyade.so'):
+                return path
+    return ''
+
+
+def _checkSymbols():
+    return list(_simplifiedfluid.missingYadeSymbols(wrapper.__file__, libyadePath()))
+
+
+# Checked once at import: the exported YADE functions the native bridge calls.
+nativeMissingSymbols = _checkSymbols()
+
+
+class NativeBridge:
+    name = 'native'
+
+    def __init__(self):
+        self._impl = _simplifiedfluid.YadeNativeBridge(wrapper.__file__, libyadePath())
+        self._subdomain = wrapper.Subdomain()  # only its exported member function is used
+
+    def gather(self, model, O):
+        """Reads the group's state; returns the number of bodies that are gone."""
+        self._impl.bind(O.bodies, O.forces, self._subdomain)  # fresh handles: the scene may have changed
+        return self._impl.gather(model)
+
+    def apply(self, model, O):
+        self._impl.apply(model)
+
+    def floorStep(self, model, O):
+        self._impl.bind(O.bodies, O.forces, self._subdomain)
+        self._impl.floorStep(model)
+
+
+class PythonBridge:
+    name = 'python'
+
+    def gather(self, model, O):
+        ids = model.ids()
+        n = len(ids)
+        pos, vel = np.zeros((n, 3)), np.zeros((n, 3))
+        ori = np.zeros((n, 4))
+        ori[:, 3] = 1.0
+        present = np.zeros(n, dtype=np.uint8)
+        bodies = O.bodies
+        count = len(bodies)
+        for k, i in enumerate(ids.tolist()):
+            b = bodies[i] if 0 <= i < count else None
+            if b is None:
+                continue
+            s = b.state
+            pos[k], vel[k] = s.pos, s.vel
+            q = s.ori
+            ori[k] = (q[0], q[1], q[2], q[3])
+            present[k] = 1
+        model.setState(pos, vel, ori, present)
+        return int(n - present.sum())
+
+    def apply(self, model, O):
+        forces, cells, ids = model.forces(), model.cells(), model.ids()
+        container = O.forces
+        for k in np.flatnonzero(cells >= 0).tolist():
+            container.addF(int(ids[k]), Vector3(*forces[k]))
+
+    def floorStep(self, model, O):
+        self.gather(model, O)
+        container, zero = O.forces, Vector3(0, 0, 0)
+        for i in model.ids().tolist():
+            container.addF(i, zero)

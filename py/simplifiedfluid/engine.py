@@ -1,0 +1,314 @@
+"""SimplifiedFluidEngine: the YADE engine that applies drag from the simplified fluid model."""
+import math
+import warnings
+
+import numpy as np
+
+from yade import wrapper
+from yade.minieigenHP import Vector3
+
+from . import _simplifiedfluid
+from .attributes import ATTRIBUTES, DIRECTIONS, ZASTAWNY_SHAPES
+from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
+
+__all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning']
+
+MAX_CELLS = 8_000_000
+
+
+class SimplifiedFluidError(RuntimeError):
+    """A model assertion failed with verbosity=2, or the scene is inconsistent with the settings."""
+
+
+class SimplifiedFluidWarning(UserWarning):
+    """Something the engine recovered from (reported once per kind)."""
+
+
+def _runEngine(token):
+    """The PyRunner command: find this engine in O.engines by identity and run its step."""
+    for engine in wrapper.Omega().engines:
+        if id(engine) == token:
+            engine._step()
+            return
+    raise SimplifiedFluidError('SimplifiedFluidEngine: the engine that owns this command is no longer in O.engines '
+                               '(a reloaded scene keeps only a plain PyRunner); create a new SimplifiedFluidEngine')
+
+
+_NAMES = tuple(a.name for a in ATTRIBUTES)
+_YADE_KEYWORDS = ('label', 'dead')
+# What a change of each attribute invalidates.
+_GROUP_ATTRIBUTES = {'mask', 'ids'}
+_GRID_ATTRIBUTES = {'region', 'cellSizeRelative', 'direction'}
+
+
+def _attributeProperty(attribute):
+    def get(self):
+        return self._values[attribute.name]
+
+    def set(self, value):
+        self._values[attribute.name] = attribute.check(attribute.name, value)
+        self._configured = False
+        if attribute.name in _GROUP_ATTRIBUTES:
+            self._groupValid = False
+        if attribute.name in _GRID_ATTRIBUTES | _GROUP_ATTRIBUTES:
+            self._gridValid = False
+        if attribute.name == 'bridge':
+            self._bridge = None
+    return property(get, set, doc=attribute.doc)
+
+
+def _classDoc():
+    lines = [
+        "Drag on particles from a simplified, one-dimensional fluid field (see doc/ and MODEL.md).",
+        "",
+        "Put it in O.engines before NewtonIntegrator, e.g.",
+        "    SimplifiedFluidEngine(region=((0,0,0),(1,1,1)), fluidDensity=1000, fluidViscosity=1e-6, label='fluid')",
+        "",
+        "Every step it bins the group's spheres on a regular grid over the region (every fieldUpdateInterval",
+        "steps), solves the mass balance of each level along `direction` for the fluid velocity, and adds",
+        "F = attenuate * 1/2 rho_f C_d (pi r^2) |w| w, w = u_f - v_p, to every group sphere inside the region.",
+        "",
+        "Attributes (set in the constructor or later; checked when set):",
+    ]
+    for a in ATTRIBUTES:
+        lines.append(f"  {a.name} (default {a.default!r}): {a.doc}")
+    lines += [
+        "",
+        "Outputs (read-only): gridShape, gridOrigin, cellSize, volumeFraction, particleVelocity, fluidVelocity,",
+        "clippedCells, assertionCounts, bridgeInUse, groupSize; dragForce(id); levelResiduals().",
+    ]
+    return "\n".join(lines)
+
+
+class SimplifiedFluidEngine(wrapper.PyRunner):
+    __doc__ = _classDoc()
+
+    def __init__(self, **kw):
+        unknown = [k for k in kw if k not in _NAMES + _YADE_KEYWORDS]
+        if unknown:
+            raise TypeError(f"SimplifiedFluidEngine: unknown attribute {unknown[0]!r}; valid: {', '.join(_NAMES + _YADE_KEYWORDS)}")
+        wrapper.PyRunner.__init__(self, **{k: kw.pop(k) for k in _YADE_KEYWORDS if k in kw})
+        self.iterPeriod, self.initRun = 1, True
+        self.command = f"__import__('simplifiedfluid.engine').engine._runEngine({id(self)})"
+        self._values = {a.name: a.default for a in ATTRIBUTES}
+        self._model = _simplifiedfluid.FluidModel()
+        self._bridge = None
+        self._configured = self._groupValid = self._gridValid = False
+        self._bodyCount = self._lastIter = self._lastFieldIter = None
+        self._sortedIds = np.zeros(0, dtype=np.int32)
+        self._warned = set()
+        self._assertions = {}
+        self._clippedCells = 0
+        for name, value in kw.items():
+            setattr(self, name, value)
+        self._checkConsistency(requireRegion=False)
+
+    # ---- configuration -----------------------------------------------------------------------
+    def _checkConsistency(self, requireRegion):
+        v = self._values
+        if requireRegion and v['region'] is None:
+            raise ValueError("region: required; give a box ((xmin,ymin,zmin),(xmax,ymax,zmax)) or a yade.pack predicate")
+        if v['dragLaw'] == 'constCd' and v['Cd'] is None:
+            raise ValueError("Cd: required when dragLaw='constCd' (a positive drag coefficient)")
+        if v['volumeFractionMax'] >= 1:
+            raise ValueError(f"volumeFractionMax: must be below 1, got {v['volumeFractionMax']}")
+        if v['volumeFractionMax'] < v['volumeFractionThreshold'] < 1:
+            raise ValueError(f"volumeFractionThreshold: {v['volumeFractionThreshold']} can never be reached because volume "
+                             f"fractions are clipped to volumeFractionMax={v['volumeFractionMax']}; lower it or use 1 (never)")
+        if v['ids'] is not None and v['mask'] != 0:
+            raise ValueError("ids, mask: give one of them; ids selects the group explicitly, mask by groupMask")
+
+    def _configure(self):
+        self._checkConsistency(requireRegion=True)
+        v, m = self._values, self._model
+        if m.dragLaw != v['dragLaw']:
+            m.dragLaw = v['dragLaw']
+        if v['dragLaw'] == 'constCd':
+            m.setCd(v['Cd'])
+        if v['dragLaw'] == 'Zastawny':
+            a = v['zastawnyCoefficients']
+            m.setZastawnyCoefficients(ZASTAWNY_SHAPES[a] if isinstance(a, str) else a)
+        m.setFluid(density=v['fluidDensity'], viscosity=v['fluidViscosity'], attenuate=v['attenuate'])
+        m.setVoidfractionCorrection(v['voidfractionCorrection'])
+        m.setSymmetryAxis(v['symmetryAxis'])
+        m.setFlow(resistanceRatio=v['resistanceRatio'], threshold=v['volumeFractionThreshold'],
+                  volumeFractionMax=v['volumeFractionMax'], inflowVelocity=v['inflowVelocity'])
+        region = v['region']
+        m.setGridRequest(lower=region.lower, upper=region.upper, axis=DIRECTIONS.index(v['direction']),
+                         cellSizeRelative=v['cellSizeRelative'], maxCells=MAX_CELLS)
+        if v['fluidDensity'] == 0:
+            self._warnOnce('zeroDensity', 'fluidDensity is 0, so the drag is zero; set fluidDensity [kg/m^3]')
+        self._configured = True
+
+    def _makeBridge(self):
+        mode = self._values['bridge']
+        if mode == 'python':
+            return PythonBridge()
+        if not nativeMissingSymbols:
+            return NativeBridge()
+        if mode == 'native':
+            raise SimplifiedFluidError("bridge: 'native' requested, but YADE does not export: " + ', '.join(nativeMissingSymbols))
+        self._warnOnce('fallback', 'SimplifiedFluidEngine: native bridge unavailable (missing: ' + ', '.join(nativeMissingSymbols)
+                       + '); using the slower Python path (bridgeInUse = "python")')
+        return PythonBridge()
+
+    # ---- reporting ---------------------------------------------------------------------------
+    def _warnOnce(self, kind, message):
+        if self._values['verbosity'] >= 1 and kind not in self._warned:
+            self._warned.add(kind)
+            warnings.warn(message, SimplifiedFluidWarning, stacklevel=3)
+
+    def _assert(self, kind, count, message):
+        """The verbosity rule for model assertions: 2 raises, 1 warns once, 0 counts silently."""
+        if not count:
+            return
+        self._assertions[kind] = self._assertions.get(kind, 0) + int(count)
+        if self._values['verbosity'] == 2:
+            raise SimplifiedFluidError(message + ' (set verbosity=1 to warn instead, 0 to ignore)')
+        self._warnOnce(kind, message)
+
+    # ---- the step ----------------------------------------------------------------------------
+    def _refreshGroup(self, O):
+        v = self._values
+        bodies = O.bodies
+        count = len(bodies)
+        if v['ids'] is None:
+            candidates = bodies
+        else:
+            candidates = (bodies[i] for i in v['ids'] if i < count)
+        ids, radii = [], []
+        mask = v['mask']
+        for b in candidates:
+            if b is None or not isinstance(b.shape, wrapper.Sphere):
+                continue
+            if mask and not (b.groupMask & mask):
+                continue
+            ids.append(b.id)
+            radii.append(b.shape.radius)
+        order = np.argsort(ids, kind='stable')
+        self._sortedIds = np.asarray(ids, dtype=np.int32)[order]
+        self._model.setMembers(self._sortedIds, np.asarray(radii, dtype=np.float64)[order])
+        self._bodyCount = count
+        self._groupValid = True
+        self._lastFieldIter = None  # the field belongs to the old group
+
+    def _buildGrid(self):
+        sizing = self._model.buildGrid()
+        if sizing['raisedToDiameter']:
+            self._warnOnce('cellRaised', f"cellSizeRelative={self._values['cellSizeRelative']} gives cells smaller than the "
+                           f"largest diameter; raised to one diameter ({self._model.maxDiameter():g} m)")
+        self._gridValid = True
+        self._lastFieldIter = None
+
+    def _setBuoyancy(self, O):
+        v = self._values
+        if v['buoyancy'] == 'none':
+            self._model.setBuoyancyPerVolume((0.0, 0.0, 0.0))
+            return
+        gravity = next((e.gravity for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), None)
+        if gravity is None:
+            raise SimplifiedFluidError("buoyancy: 'hydrostatic' needs the gravity of a NewtonIntegrator in O.engines")
+        self._model.setBuoyancyPerVolume(tuple(-v['fluidDensity'] * g for g in gravity))
+
+    def _step(self):
+        O = wrapper.Omega()
+        if not self._configured:
+            self._configure()
+        if self._bridge is None:
+            self._bridge = self._makeBridge()
+        model, bridge, iteration = self._model, self._bridge, O.iter
+        continuous = self._lastIter is not None and iteration == self._lastIter + 1
+        if not self._groupValid or not continuous or len(O.bodies) != self._bodyCount:
+            self._refreshGroup(O)
+        self._lastIter = iteration
+        if model.memberCount() == 0:
+            return
+        if bridge.gather(model, O):
+            self._refreshGroup(O)  # bodies were erased: drop them before anything reads them
+            if model.memberCount() == 0:
+                return
+            bridge.gather(model, O)
+        if not self._gridValid:
+            self._buildGrid()
+        located = model.locate()
+        if located['nonFinite']:
+            self._warnOnce('nonFiniteState', f"{located['nonFinite']} group particles have a NaN or infinite position or "
+                           "velocity; they get no drag and are not binned")
+        predicate = self._values['region'].predicate
+        if predicate is not None:
+            self._restrictToPredicate(predicate)
+        if self._lastFieldIter is None or iteration - self._lastFieldIter >= self._values['fieldUpdateInterval']:
+            self._updateField()
+            self._lastFieldIter = iteration
+        self._setBuoyancy(O)
+        report = model.computeForces()
+        if report['nonFinite']:
+            self._warnOnce('nonFiniteForce', f"{report['nonFinite']} drag forces came out NaN or infinite and were set to zero")
+        self._assert('zastawnyRange', report['outOfRange'], f"Zastawny: {report['outOfRange']} particles outside the law's "
+                     "validity 0.1 <= Re <= 300 (extended: C_d Re held below, C_d held above)")
+        bridge.apply(model, O)
+
+    def _restrictToPredicate(self, predicate):
+        cells, positions = self._model.cells(), self._model.positions()
+        keep = np.ones(len(cells), dtype=np.uint8)
+        for k in np.flatnonzero(cells >= 0).tolist():
+            keep[k] = bool(predicate(Vector3(*positions[k]), 0.0))
+        self._model.restrictTo(keep)
+
+    def _updateField(self):
+        report = self._model.updateField()
+        self._clippedCells = report['clippedCells']
+        if report['clippedCells']:
+            self._warnOnce('clipped', f"{report['clippedCells']} cells had a volume fraction above volumeFractionMax="
+                           f"{self._values['volumeFractionMax']} and were clipped (see clippedCells)")
+        self._assert('unbalancedLevel', report['unbalancedLevels'],
+                     f"{report['unbalancedLevels']} levels have no open cell carrying fluid and cannot conserve mass "
+                     f"(first: level {report['firstUnbalancedLevel']}, relative residual {report['worstRelativeResidual']:.3g})")
+
+    # ---- inspection --------------------------------------------------------------------------
+    def _grid(self, what):
+        if not self._model.hasGrid:
+            raise RuntimeError(f"{what}: the grid is built at the engine's first step; run O.step() first")
+        return self._model
+
+    gridShape = property(lambda self: self._grid('gridShape').gridShape(), doc="Cells per axis (nx, ny, nz). Output.")
+    gridOrigin = property(lambda self: Vector3(*self._grid('gridOrigin').gridOrigin()), doc="Lower corner of the grid [m]. Output.")
+    cellSize = property(lambda self: Vector3(*self._grid('cellSize').cellSize()), doc="Cell size (hx, hy, hz) [m]. Output.")
+    volumeFraction = property(lambda self: self._grid('volumeFraction').volumeFraction(),
+                              doc="Particle volume fraction lambda per cell, clipped, numpy (nx, ny, nz) [-]. Output.")
+    particleVelocity = property(lambda self: self._grid('particleVelocity').particleVelocity(),
+                                doc="Volume-weighted mean particle velocity per cell, numpy (nx, ny, nz, 3) [m/s]. Output.")
+    fluidVelocity = property(lambda self: self._grid('fluidVelocity').fluidVelocity(),
+                             doc="Fluid velocity along direction per cell, numpy (nx, ny, nz) [m/s]. Output.")
+    clippedCells = property(lambda self: self._clippedCells, doc="Cells clipped to volumeFractionMax at the last field update. Output.")
+    assertionCounts = property(lambda self: dict(self._assertions), doc="Model assertions counted so far, by kind. Output.")
+    groupSize = property(lambda self: self._model.memberCount(), doc="Number of spheres in the group. Output.")
+
+    @property
+    def bridgeInUse(self):
+        """'native' or 'python': the path to YADE this engine uses. Output."""
+        if self._bridge is None:
+            self._bridge = self._makeBridge()
+        return self._bridge.name
+
+    def dragForce(self, id):
+        """Force [N] added to body `id` at the last step (drag and buoyancy); zero when it got none."""
+        k = int(np.searchsorted(self._sortedIds, id))
+        if k < len(self._sortedIds) and self._sortedIds[k] == id:
+            forces = self._model.forces()
+            if len(forces) == len(self._sortedIds):
+                return Vector3(*forces[k])
+        return Vector3(0, 0, 0)
+
+    def levelResiduals(self):
+        """Relative mass-balance residual of every level at the last field update, numpy (levels,). Output."""
+        return self._grid('levelResiduals').levelResiduals()
+
+    def __repr__(self):
+        label = f" label={self.label!r}" if self.label else ''
+        return f"<SimplifiedFluidEngine{label} dragLaw={self._values['dragLaw']!r} region={self._values['region']!r}>"
+
+
+for _attribute in ATTRIBUTES:
+    setattr(SimplifiedFluidEngine, _attribute.name, _attributeProperty(_attribute))
+del _attribute

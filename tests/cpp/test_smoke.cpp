@@ -1,0 +1,3 @@
+#include "FluidModel.hpp"
+#include <gtest/gtest.h>
+TEST(Smoke, Builds) { sfe::FluidModel m; EXPECT_FALSE(m.hasGrid()); }
