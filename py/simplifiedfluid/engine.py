@@ -211,6 +211,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._model.setBuoyancyPerVolume(tuple(-v['fluidDensity'] * g for g in gravity))
 
     def _step(self):
+        # PeriodicEngine skips a step when O.iter did not grow since its last run (a new scene,
+        # O.load of an earlier state); this engine must run at every step.
+        self.iterLast = -1
         O = wrapper.Omega()
         if not self._configured:
             self._configure()

@@ -1,0 +1,111 @@
+"""The native and Python bridges give the same forces; scene changes never crash or misplace a force."""
+import math
+import warnings
+
+import numpy as np
+import pytest
+from yade import utils, wrapper
+
+import simplifiedfluid as sf
+import simplifiedfluid.engine as engineModule
+from simplifiedfluid import analytic
+
+from scenes import cloudEngine, randomCloud, standardEngines
+
+BOX = ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39))
+
+
+def runCloud(O, bridge, steps=5, **kw):
+    """Drag on every body after each step: {step: {id: force}}."""
+    O.reset()
+    ids = randomCloud(O, 400, BOX, seed=7)
+    fluid = cloudEngine(bridge=bridge, **kw)
+    O.engines = standardEngines(fluid)
+    O.dt = 1e-4
+    history = []
+    for _ in range(steps):
+        O.step()
+        history.append({i: tuple(fluid.dragForce(i)) for i in ids})
+    return history, fluid
+
+
+@pytest.mark.parametrize('law', ['SchillerNaumann', 'DiFelice', 'constCd'])
+def test_native_and_python_paths_give_identical_forces(O, law):
+    native, nf = runCloud(O, 'native', dragLaw=law, Cd=0.5 if law == 'constCd' else None, buoyancy='hydrostatic')
+    python, pf = runCloud(O, 'python', dragLaw=law, Cd=0.5 if law == 'constCd' else None, buoyancy='hydrostatic')
+    assert (nf.bridgeInUse, pf.bridgeInUse) == ('native', 'python')
+    nonzero = 0
+    for a, b in zip(native, python):
+        for i in a:
+            fa, fb = np.array(a[i]), np.array(b[i])
+            assert np.allclose(fa, fb, rtol=1e-12, atol=0), (i, fa, fb)
+            nonzero += np.any(fa != 0)
+    assert nonzero > 0.9 * len(native) * len(native[0])
+
+
+def test_auto_falls_back_to_python_with_one_warning(O, monkeypatch):
+    monkeypatch.setattr(engineModule, 'nativeMissingSymbols', ['_ZN4yade16pyForceContainer9force_addE_fake'])
+    fluid = cloudEngine(bridge='auto')
+    with pytest.warns(sf.SimplifiedFluidWarning, match='native bridge unavailable.*force_add'):
+        assert fluid.bridgeInUse == 'python'
+    with pytest.raises(sf.SimplifiedFluidError, match="bridge: 'native' requested.*force_add"):
+        cloudEngine(bridge='native').bridgeInUse
+    randomCloud(O, 20, BOX)
+    O.engines = standardEngines(fluid)
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')  # warned once only
+        O.step()
+    assert fluid.dragForce(0).norm() > 0
+
+
+def test_native_symbols_are_all_exported():
+    assert sf.nativeMissingSymbols == []
+
+
+def expectedForce(fluid, O, i):
+    """Schiller-Naumann drag recomputed from the body's own state and the engine's field."""
+    b = O.bodies[i]
+    origin, h = np.array(fluid.gridOrigin), np.array(fluid.cellSize)
+    cell = tuple(np.minimum(((np.array(b.state.pos) - origin) / h).astype(int), np.array(fluid.gridShape) - 1))
+    w = -np.array(b.state.vel)
+    w[2] += fluid.fluidVelocity[cell]
+    speed = np.linalg.norm(w)
+    d = 2 * b.shape.radius
+    return analytic.dragForce('SchillerNaumann', speed, d, fluid.fluidDensity, fluid.fluidViscosity) * w / speed
+
+
+@pytest.mark.parametrize('bridge', ['native', 'python'])
+def test_erased_and_added_bodies_are_picked_up(O, bridge):
+    ids = randomCloud(O, 200, BOX, seed=3)
+    fluid = cloudEngine(bridge=bridge)
+    O.engines = standardEngines(fluid, integrate=False)
+    O.step()
+    erased = ids[::7]
+    for i in erased:
+        O.bodies.erase(i)  # len(O.bodies) is unchanged: found by the existence check
+    O.step()
+    assert fluid.groupSize == len(ids) - len(erased)
+    for i in erased:
+        assert fluid.dragForce(i).norm() == 0
+    for i in set(ids) - set(erased):
+        assert np.allclose(fluid.dragForce(i), expectedForce(fluid, O, i), rtol=1e-10, atol=0)
+    mat = O.materials[0]
+    new = O.bodies.append(utils.sphere((0.1, 0.1, 0.2), 0.005, material=mat))
+    O.bodies[new].state.vel = (0, 0, 0.3)
+    O.step()
+    assert fluid.groupSize == len(ids) - len(erased) + 1
+    assert np.allclose(fluid.dragForce(new), expectedForce(fluid, O, new), rtol=1e-10, atol=0)
+    assert fluid.dragForce(new)[2] < 0  # it rises through still fluid: drag points down
+
+
+def test_engine_follows_the_scene_after_reset(O):
+    fluid = cloudEngine()
+    for seed in (1, 2):
+        O.reset()
+        ids = randomCloud(O, 50, BOX, seed=seed)
+        O.engines = standardEngines(fluid, integrate=False)
+        O.step()
+        assert fluid.groupSize == 50
+        for i in ids:
+            assert O.forces.f(i, True) == fluid.dragForce(i)
+            assert np.allclose(fluid.dragForce(i), expectedForce(fluid, O, i), rtol=1e-10, atol=0)
