@@ -34,7 +34,7 @@ def _choice(values):
     return check
 
 
-def _number(low=None, lowInclusive=True, allowNone=False):
+def _number(low=None, lowInclusive=True, allowNone=False, below=None):
     def check(name, v):
         if v is None and allowNone:
             return None
@@ -42,6 +42,8 @@ def _number(low=None, lowInclusive=True, allowNone=False):
             raise ValueError(f"{name}: expected a finite number, got {v!r}")
         if low is not None and (v < low or (v == low and not lowInclusive)):
             raise ValueError(f"{name}: must be {'>=' if lowInclusive else '>'} {low}, got {v!r}")
+        if below is not None and v >= below:
+            raise ValueError(f"{name}: must be below {below}, got {v!r}")
         return float(v)
     return check
 
@@ -129,7 +131,7 @@ ATTRIBUTES = [
     Attribute('volumeFractionThreshold', 1.0, "Volume fraction at or above which a cell moves with its particles [-]; "
               "1 or more: never. Input.", _number(0, lowInclusive=False)),
     Attribute('volumeFractionMax', 0.9, "Upper clip of the volume fraction before it enters any formula [-]; "
-              "clipped cells are counted in clippedCells. Input.", _number(0, lowInclusive=False)),
+              "clipped cells are counted in clippedCells. Input.", _number(0, lowInclusive=False, below=1)),
     Attribute('voidfractionCorrection', True, "Interpolate the void fraction trilinearly at the particle (DiFelice only). Input.",
               _boolean),
     Attribute('fieldUpdateInterval', 1, "Steps between two updates of the fluid field [-]. Input.", _integer(1)),

@@ -110,8 +110,6 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             raise ValueError("region: required; give a box ((xmin,ymin,zmin),(xmax,ymax,zmax)) or a yade.pack predicate")
         if v['dragLaw'] == 'constCd' and v['Cd'] is None:
             raise ValueError("Cd: required when dragLaw='constCd' (a positive drag coefficient)")
-        if v['volumeFractionMax'] >= 1:
-            raise ValueError(f"volumeFractionMax: must be below 1, got {v['volumeFractionMax']}")
         if v['volumeFractionMax'] < v['volumeFractionThreshold'] < 1:
             raise ValueError(f"volumeFractionThreshold: {v['volumeFractionThreshold']} can never be reached because volume "
                              f"fractions are clipped to volumeFractionMax={v['volumeFractionMax']}; lower it or use 1 (never)")

@@ -7,7 +7,9 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 BUILD_PY = os.environ.get('SFE_PYTHONPATH', os.path.join(HERE, '..', '..', 'build', 'py'))
 YADE_PY = sorted(glob.glob('/usr/lib/*-linux-gnu/yade-double/py'))
-sys.path[:0] = [os.path.abspath(BUILD_PY)] + YADE_PY
+BUILD_PY = os.path.abspath(BUILD_PY)
+os.environ['SFE_PYTHONPATH'] = BUILD_PY  # for subprocesses such as `yade -x`
+sys.path[:0] = [BUILD_PY] + YADE_PY
 
 import yade  # noqa: E402
 import pytest  # noqa: E402

@@ -1,0 +1,95 @@
+# Cost per particle-step of SimplifiedFluidEngine next to the bare DEM step and YADE's own
+# HydroForceEngine, on the same loose cloud of spheres, all measured in this one run.
+# Run with:  yade -n -x scripts/bench_step.py [N ...]      (default N = 1000 10000 100000)
+# Per-engine times come from YADE's timing (O.timingEnabled, Engine.execTime). Steps are driven by
+# O.step() from this thread; the last column repeats the native engine under O.run(n, True), where
+# a Python engine also pays for taking the GIL from the waiting main thread at every step.
+import random
+import sys
+import time
+
+from yade import O, utils
+from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, HydroForceEngine, InsertionSortCollider,
+                          InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
+                          Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator)
+
+from simplifiedfluid import SimplifiedFluidEngine
+
+RADIUS, SOLID_FRACTION, STEPS = 0.001, 0.05, 20
+
+
+def buildCloud(n, seed=1):
+    O.reset()
+    rng = random.Random(seed)
+    side = (n * 4.0 / 3.0 * 3.14159 * RADIUS ** 3 / SOLID_FRACTION / 4.0) ** (1.0 / 3.0)  # a 1 x 1 x 4 column
+    mat = O.materials.append(FrictMat(density=2500, young=1e7))
+    for _ in range(n):
+        b = utils.sphere((rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, 4 * side)), RADIUS, material=mat)
+        b.state.vel = (rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01))
+        O.bodies.append(b)
+    O.dt = 1e-5
+    O.saveTmp('cloud')
+    return ((0, 0, 0), (side, side, 4 * side))
+
+
+def demEngines(extra):
+    return [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()]),
+            InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()])] \
+        + extra + [NewtonIntegrator(gravity=(0, 0, -9.81), damping=0)]
+
+
+def hydroEngine(n, region):
+    nCell = 50
+    return HydroForceEngine(densFluid=1000, viscoDyn=1e-3, zRef=0, gravity=(0, 0, -9.81), deltaZ=region[1][2] / nCell,
+                            nCell=nCell, vxFluid=[0.0] * (nCell + 1), phiPart=[0.0] * nCell, vxPart=[0.0] * nCell,
+                            ids=list(range(n)), vFluctX=[0.0] * n, vFluctY=[0.0] * n, vFluctZ=[0.0] * n)
+
+
+def measure(n, extra, background=False):
+    """ns per particle-step: (whole step, the extra engine alone)."""
+    O.loadTmp('cloud')
+    O.engines = demEngines(extra)
+    O.run(2, True)  # warm-up: grid build, group, collider
+    O.timingEnabled = True
+    for e in O.engines:
+        e.execTime, e.execCount = 0, 0
+    start = time.perf_counter()
+    if background:
+        O.run(STEPS, True)
+    else:
+        for _ in range(STEPS):
+            O.step()
+    wall = (time.perf_counter() - start) / STEPS / n * 1e9
+    O.timingEnabled = False
+    return wall, (extra[0].execTime / STEPS / n if extra else 0.0)
+
+
+def floor(engine, n):
+    """The native bridge alone: read the state and add a zero force, ns per particle."""
+    start = time.perf_counter()
+    for _ in range(STEPS):
+        engine._bridge.floorStep(engine._model, O)
+    return (time.perf_counter() - start) / STEPS / n * 1e9
+
+
+sizes = [int(float(a)) for a in sys.argv[1:]] or [1000, 10000, 100000]
+rows = []
+for n in sizes:
+    region = buildCloud(n)
+    bare, _ = measure(n, [])
+    _, hydro = measure(n, [hydroEngine(n, region)])
+    fluid = lambda bridge: SimplifiedFluidEngine(region=region, fluidDensity=1000, fluidViscosity=1e-6, bridge=bridge)
+    native = fluid('native')
+    _, sfeNative = measure(n, [native])
+    floorNative = floor(native, n)
+    _, sfePython = measure(n, [fluid('python')]) if n <= 10000 else (0.0, float('nan'))
+    _, sfeRun = measure(n, [fluid('native')], background=True)
+    rows.append((n, bare, hydro, sfeNative, sfePython, floorNative, sfeRun))
+
+print('\nns per particle-step (engine alone, from Engine.execTime; bare = whole DEM step without a fluid engine)')
+header = ('N', 'bare DEM', 'HydroForce', 'SFE native', 'SFE python', 'native floor', 'native/Hydro', 'native/bare',
+          'python/native', 'native O.run')
+print(' | '.join(f'{h:>12}' for h in header))
+for n, bare, hydro, sn, sp, fl, sr in rows:
+    cells = (n, bare, hydro, sn, sp, fl, sn / hydro, sn / bare, sp / sn, sr)
+    print(' | '.join(f'{c:>12.0f}' if i < 6 or i == 9 else f'{c:>12.2f}' for i, c in enumerate(cells)))

@@ -1,0 +1,158 @@
+"""The engine's Python API: defaults, bad input, labels and docs, the verbosity rule."""
+import builtins
+import os
+import subprocess
+import sys
+import warnings
+
+import numpy as np
+import pytest
+from yade import wrapper
+
+import simplifiedfluid as sf
+
+from scenes import cloudEngine, randomCloud, standardEngines
+
+BOX = ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39))
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
+
+
+def test_defaults_are_those_of_the_model():
+    e = sf.SimplifiedFluidEngine()
+    assert (e.fluidDensity, e.fluidViscosity, e.cellSizeRelative, e.direction, e.resistanceRatio) == (0, 0, 5, 'z', 10)
+    assert (e.volumeFractionThreshold, e.attenuate, e.voidfractionCorrection, e.fieldUpdateInterval, e.verbosity) == (1, 1, True, 1, 2)
+    assert (e.dragLaw, e.buoyancy, e.bridge, e.mask, e.ids, e.region, e.Cd) == ('SchillerNaumann', 'none', 'auto', 0, None, None, None)
+    assert set(sf.dragLawNames()) == {'SchillerNaumann', 'DiFelice', 'Zastawny', 'constCd'}
+
+
+BAD_INPUT = [
+    (dict(dragLaw='Stokes'), "dragLaw: unknown 'Stokes'; valid: SchillerNaumann, DiFelice, Zastawny, constCd"),
+    (dict(fluidViscosity=-1e-6), 'fluidViscosity: must be >= 0'),
+    (dict(fluidDensity=-1), 'fluidDensity: must be >= 0'),
+    (dict(fluidDensity=float('nan')), 'fluidDensity: expected a finite number'),
+    (dict(region=((0, 0, 0), (1, 0, 1))), 'region: empty or inverted box'),
+    (dict(region=((0, 0, 0), (-1, 1, 1))), 'region: empty or inverted box'),
+    (dict(region='water'), 'region: expected a box'),
+    (dict(direction='w'), "direction: unknown 'w'; valid: x, y, z"),
+    (dict(dragLaw='constCd'), "Cd: required when dragLaw='constCd'"),
+    (dict(Cd=-0.4), 'Cd: must be > 0'),
+    (dict(cellSizeRelative=0), 'cellSizeRelative: must be > 0'),
+    (dict(verbosity=3), 'verbosity: accepted values are 0, 1, 2'),
+    (dict(fieldUpdateInterval=0), 'fieldUpdateInterval: accepted values are >= 1'),
+    (dict(fieldUpdateInterval=1.5), 'fieldUpdateInterval: expected an integer'),
+    (dict(buoyancy='archimedes'), "buoyancy: unknown 'archimedes'; valid: none, hydrostatic"),
+    (dict(bridge='fast'), "bridge: unknown 'fast'; valid: auto, native, python"),
+    (dict(ids=[1, -2]), 'ids: body ids must be non-negative'),
+    (dict(ids=[1], mask=2), 'ids, mask: give one of them'),
+    (dict(volumeFractionMax=1.2), 'volumeFractionMax: must be below 1'),
+    (dict(volumeFractionThreshold=0.95), 'volumeFractionThreshold: 0.95 can never be reached'),
+    (dict(zastawnyCoefficients=(1, 2)), 'zastawnyCoefficients: expected one of ellipsoid5:4, ellipsoid5:2 or 9 finite numbers'),
+    (dict(symmetryAxis=(0, 0, 0)), 'symmetryAxis: expected None or a non-zero vector'),
+]
+
+
+@pytest.mark.parametrize('kw, message', BAD_INPUT, ids=[m.split(':')[0] for _, m in BAD_INPUT])
+def test_bad_input_raises_a_clear_error(O, kw, message):
+    with pytest.raises(ValueError) as error:
+        sf.SimplifiedFluidEngine(**kw)
+    assert message in str(error.value)
+    # the same value set later on a valid engine is refused too, and leaves the engine as it was
+    e = cloudEngine()
+    before = {k: getattr(e, k) for k in kw}
+    if len(kw) == 1 and 'Cd' not in message and 'can never' not in message:
+        with pytest.raises(ValueError, match=message.split(':')[0]):
+            setattr(e, *next(iter(kw.items())))
+        assert {k: getattr(e, k) for k in kw} == before
+
+
+def test_unknown_attribute_is_refused():
+    with pytest.raises(TypeError, match="unknown attribute 'fluidDensty'; valid: dragLaw, Cd"):
+        sf.SimplifiedFluidEngine(fluidDensty=1000)
+
+
+def test_errors_at_the_first_step_leave_yade_usable(O):
+    randomCloud(O, 20, BOX)
+    for bad, message in [(dict(region=None), 'region: required'),
+                         (dict(cellSizeRelative=1e-4, region=((0, 0, 0), (10, 10, 10))), 'exceeds the limit of 8000000')]:
+        fluid = cloudEngine(**bad)
+        O.engines = standardEngines(fluid)
+        with pytest.raises(RuntimeError, match=message):
+            O.step()
+    fluid = cloudEngine()
+    O.engines = standardEngines(fluid)
+    O.run(3, True)
+    assert fluid.dragForce(0).norm() > 0 and np.all(np.isfinite(fluid.fluidVelocity))
+
+
+def test_grid_limit_message_names_the_counts_and_the_fix(O):
+    randomCloud(O, 5, BOX, radius=(0.001, 0.001))
+    O.engines = standardEngines(cloudEngine(cellSizeRelative=1, region=((0, 0, 0), (1, 1, 1))))
+    with pytest.raises(RuntimeError, match=r'grid: 500 x 500 x 500 = 1\.25e\+08 cells exceeds the limit of 8000000; raise cellSizeRelative'):
+        O.step()
+
+
+def test_label_and_help(O):
+    fluid = cloudEngine(label='water')
+    O.engines = standardEngines(fluid)
+    assert builtins.water is fluid
+    assert O.engines[1] is fluid and isinstance(fluid, wrapper.PyRunner)
+    doc = sf.SimplifiedFluidEngine.__doc__
+    for a in sf.ATTRIBUTES:
+        assert f'{a.name} (default {a.default!r})' in doc
+    assert 'Kinematic fluid viscosity nu [m^2/s]' in sf.SimplifiedFluidEngine.fluidViscosity.__doc__
+
+
+def test_zero_density_warns_once(O):
+    randomCloud(O, 20, BOX)
+    fluid = cloudEngine(fluidDensity=0)
+    O.engines = standardEngines(fluid)
+    with pytest.warns(sf.SimplifiedFluidWarning, match='fluidDensity is 0'):
+        O.step()
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')
+        O.step()
+    assert fluid.dragForce(0).norm() == 0
+
+
+@pytest.mark.parametrize('verbosity', [0, 1, 2])
+def test_zastawny_outside_its_range_follows_the_verbosity_rule(O, verbosity):
+    randomCloud(O, 20, BOX, speed=1.0)  # Re up to ~1e4, above the validity range 300
+    fluid = cloudEngine(dragLaw='Zastawny', verbosity=verbosity)
+    O.engines = standardEngines(fluid)
+    if verbosity == 2:
+        with pytest.raises(RuntimeError, match=r'Zastawny: \d+ particles outside the law'):
+            O.step()
+        return
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter('always')
+        O.step()
+    assert len([w for w in caught if 'Zastawny' in str(w.message)]) == (1 if verbosity == 1 else 0)
+    assert fluid.assertionCounts['zastawnyRange'] > 0
+    assert all(np.isfinite(fluid.dragForce(i)).all() for i in range(20))
+
+
+def test_zastawny_orientation_changes_the_drag(O):
+    ids = randomCloud(O, 1, BOX, speed=0.0)
+    O.bodies[ids[0]].state.vel = (0, 0, -0.01)
+    O.bodies[ids[0]].shape.radius = 0.001  # Re = 20, inside the validity range
+    forces = {}
+    for axis in [None, (0, 0, 1), (1, 0, 0)]:
+        fluid = cloudEngine(dragLaw='Zastawny', symmetryAxis=axis)
+        O.engines = standardEngines(fluid, integrate=False)
+        O.step()
+        forces[axis] = fluid.dragForce(ids[0])[2]
+    assert forces[None] == forces[(0, 0, 1)]  # phi = 0 either way
+    assert forces[(1, 0, 0)] > 1.05 * forces[(0, 0, 1)]  # broadside drag is larger
+
+
+def test_import_inside_a_yade_script(tmp_path):
+    script = tmp_path / 'check.py'
+    script.write_text("import simplifiedfluid as sf\n"
+                      "O.bodies.append(sphere((0.5, 0.5, 0.5), 0.01))\n"
+                      "fluid = sf.SimplifiedFluidEngine(region=((0,0,0),(1,1,1)), fluidDensity=1000, fluidViscosity=1e-6)\n"
+                      "O.engines = [ForceResetter(), fluid, NewtonIntegrator(gravity=(0,0,-9.81))]\n"
+                      "O.dt = 1e-3; O.run(5, True)\n"
+                      "print('DRAG', fluid.bridgeInUse, fluid.dragForce(0)[2] > 0)\n")
+    env = dict(os.environ, PYTHONPATH=os.environ['SFE_PYTHONPATH'])
+    out = subprocess.run(['yade', '-n', '-x', str(script)], capture_output=True, text=True, env=env, timeout=120)
+    assert 'DRAG native True' in out.stdout, out.stdout + out.stderr
