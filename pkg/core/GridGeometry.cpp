@@ -1,6 +1,7 @@
 #include "GridGeometry.hpp"
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -53,20 +54,20 @@ GridSizing sizeGrid(const GridRequest& request)
 	GridGeometry& g = sizing.geometry;
 	g.axis = request.axis;
 	g.origin = request.lower;
-	double cells = 1.0;
+	// Counted in double first: a huge box must not overflow int before the limit check.
+	double count[3], cells = 1.0;
 	for (int a = 0; a < 3; ++a) {
-		// Counted in double first: a huge box must not overflow int before the limit check.
-		const double n = std::max(1.0, std::floor(length[a] / h0));
-		cells *= n;
-		g.shape[a] = n > 2e9 ? 0 : int(n);
+		count[a] = std::max(1.0, std::floor(length[a] / h0));
+		cells *= count[a];
 	}
 	if (cells > double(request.maxCells)) {
 		std::ostringstream msg;
-		msg << "grid: " << std::floor(length[0] / h0) << " x " << std::floor(length[1] / h0) << " x "
-		    << std::floor(length[2] / h0) << " = " << cells << " cells exceeds the limit of " << request.maxCells
-		    << "; raise cellSizeRelative (now " << request.cellSizeRelative << ") or shrink the region";
+		msg << std::fixed << std::setprecision(0) << "grid: " << count[0] << " x " << count[1] << " x " << count[2] << " = "
+		    << cells << " cells exceeds the limit of " << request.maxCells << "; raise cellSizeRelative (now "
+		    << std::defaultfloat << std::setprecision(6) << request.cellSizeRelative << ") or shrink the region";
 		throw std::length_error(msg.str());
 	}
+	for (int a = 0; a < 3; ++a) g.shape[a] = int(count[a]);
 	for (int a = 0; a < 3; ++a) g.cellSize[a] = length[a] / g.shape[a];
 	return sizing;
 }

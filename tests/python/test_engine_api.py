@@ -87,7 +87,7 @@ def test_errors_at_the_first_step_leave_yade_usable(O):
 def test_grid_limit_message_names_the_counts_and_the_fix(O):
     randomCloud(O, 5, BOX, radius=(0.001, 0.001))
     O.engines = standardEngines(cloudEngine(cellSizeRelative=1, region=((0, 0, 0), (1, 1, 1))))
-    with pytest.raises(RuntimeError, match=r'grid: 500 x 500 x 500 = 1\.25e\+08 cells exceeds the limit of 8000000; raise cellSizeRelative'):
+    with pytest.raises(RuntimeError, match=r'grid: 500 x 500 x 500 = 125000000 cells exceeds the limit of 8000000; raise cellSizeRelative'):
         O.step()
 
 
