@@ -82,7 +82,7 @@ for n in sizes:
     native = fluid('native')
     _, sfeNative = measure(n, [native])
     floorNative = floor(native, n)
-    _, sfePython = measure(n, [fluid('python')]) if n <= 10000 else (0.0, float('nan'))
+    _, sfePython = measure(n, [fluid('python')])
     _, sfeRun = measure(n, [fluid('native')], background=True)
     rows.append((n, bare, hydro, sfeNative, sfePython, floorNative, sfeRun))
 
