@@ -1,7 +1,9 @@
 #include "GridGeometry.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -60,10 +62,12 @@ GridSizing sizeGrid(const GridRequest& request)
 		count[a] = std::max(1.0, std::floor(length[a] / h0));
 		cells *= count[a];
 	}
-	if (cells > double(request.maxCells)) {
+	const bool axisTooLong = *std::max_element(count, count + 3) > double(std::numeric_limits<int>::max());
+	if (cells > double(request.maxCells) || axisTooLong) {
 		std::ostringstream msg;
 		msg << std::fixed << std::setprecision(0) << "grid: " << count[0] << " x " << count[1] << " x " << count[2] << " = "
-		    << cells << " cells exceeds the limit of " << request.maxCells << "; raise cellSizeRelative (now "
+		    << cells << " cells exceeds the limit of " << (axisTooLong ? std::numeric_limits<int>::max() : request.maxCells)
+		    << (axisTooLong ? " cells per axis" : "") << "; raise cellSizeRelative (now "
 		    << std::defaultfloat << std::setprecision(6) << request.cellSizeRelative << ") or shrink the region";
 		throw std::length_error(msg.str());
 	}

@@ -167,7 +167,7 @@ TEST(DragLawTables, EveryRegisteredLawHasATableAndNoOther)
 	const auto tables = lawTables();
 	for (const auto& name : sfe::dragLawNames()) {
 		EXPECT_EQ(tables.count(name), 1u) << "no reference table for registered law '" << name << "'";
-		if (tables.count(name)) EXPECT_FALSE(tables.at(name).empty());
+		if (tables.count(name)) { EXPECT_FALSE(tables.at(name).empty()); }
 	}
 	for (const auto& entry : tables) {
 		bool registered = false;
@@ -252,7 +252,7 @@ TEST(SchillerNaumann, StokesLimit)
 		const double F = betaOf(law, slip(d, w), water) * w;
 		const double stokes = 6 * M_PI * mu * r * w;
 		EXPECT_NEAR(F / stokes - 1, 0.15 * std::pow(Re, 0.687), 1e-12) << "Re=" << Re;
-		if (Re <= 1e-8) EXPECT_LT(relErr(F, stokes), 1e-6);
+		if (Re <= 1e-8) { EXPECT_LT(relErr(F, stokes), 1e-6); }
 		EXPECT_LT(relErr(F, stokes), 1.2e-5) << "Re=" << Re;
 	}
 }

@@ -362,9 +362,9 @@ TEST(VoidFraction, CentresMidpointsAndClamping)
 			for (int k = 0; k < 5; ++k) {
 				EXPECT_NEAR(sfe::interpolateVoidFraction(g, lambda, centre(g, i, j, k)), 1 - L(i, j, k), 1e-14);
 				// Halfway to the next centre along each axis: the plain average.
-				if (i + 1 < 4) EXPECT_NEAR(sfe::interpolateVoidFraction(g, lambda, centre(g, i + 0.5, j, k)), 1 - 0.5 * (L(i, j, k) + L(i + 1, j, k)), 1e-14);
-				if (j + 1 < 3) EXPECT_NEAR(sfe::interpolateVoidFraction(g, lambda, centre(g, i, j + 0.5, k)), 1 - 0.5 * (L(i, j, k) + L(i, j + 1, k)), 1e-14);
-				if (k + 1 < 5) EXPECT_NEAR(sfe::interpolateVoidFraction(g, lambda, centre(g, i, j, k + 0.5)), 1 - 0.5 * (L(i, j, k) + L(i, j, k + 1)), 1e-14);
+				if (i + 1 < 4) { EXPECT_NEAR(sfe::interpolateVoidFraction(g, lambda, centre(g, i + 0.5, j, k)), 1 - 0.5 * (L(i, j, k) + L(i + 1, j, k)), 1e-14); }
+				if (j + 1 < 3) { EXPECT_NEAR(sfe::interpolateVoidFraction(g, lambda, centre(g, i, j + 0.5, k)), 1 - 0.5 * (L(i, j, k) + L(i, j + 1, k)), 1e-14); }
+				if (k + 1 < 5) { EXPECT_NEAR(sfe::interpolateVoidFraction(g, lambda, centre(g, i, j, k + 0.5)), 1 - 0.5 * (L(i, j, k) + L(i, j, k + 1)), 1e-14); }
 			}
 	// Centre of a cube of 8 centres: the mean of the 8.
 	double mean = 0;

@@ -188,6 +188,21 @@ TEST(GridSizing, HugeBoxThrowsLengthError)
 	EXPECT_THROW(sfe::sizeGrid(request(Vector3(0, 0, 0), Vector3(1e12, 1e12, 1e12), 1e-3, 5)), std::length_error);
 }
 
+// With a raised maxCells, one axis may need more cells than an int holds (3e9 x 1 x 1 passes a
+// 1e10 limit). The grid must then be refused, never returned with a wrapped, negative shape.
+TEST(GridSizing, AxisCountBeyondIntRangeIsNotWrapped)
+{
+	GridRequest r = request(Vector3(0, 0, 0), Vector3(3e9, 1, 1), 0.2, 5); // h0 = 1
+	r.maxCells = 10000000000LL;
+	try {
+		const auto s = sfe::sizeGrid(r);
+		for (int a = 0; a < 3; ++a) EXPECT_GT(s.geometry.shape[a], 0) << "axis " << a;
+		EXPECT_EQ(s.geometry.cellCount(), 3000000000LL);
+	} catch (const std::length_error&) {
+		SUCCEED(); // refusing is fine
+	}
+}
+
 // ---- invalid requests ---------------------------------------------------------------------------
 
 TEST(GridSizing, InvalidBoxOrDiameterThrows)

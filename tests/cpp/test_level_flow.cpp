@@ -234,7 +234,7 @@ TEST(LevelFlow, ThresholdClosesDenseCells)
 		const bool dense = f.volumeFraction[c] >= 0.375;
 		closed += dense;
 		EXPECT_EQ(bool(f.closed[c]), dense) << "cell " << c;
-		if (dense) EXPECT_EQ(f.fluidVelocity[c], f.particleVelocity[c][2]) << "cell " << c;
+		if (dense) { EXPECT_EQ(f.fluidVelocity[c], f.particleVelocity[c][2]) << "cell " << c; }
 	}
 	EXPECT_TRUE(f.closed[0]);
 	EXPECT_GT(closed, 50);
