@@ -22,7 +22,9 @@ option(SFE_BUILD_TESTS "Build the GoogleTest unit tests" ON)
 add_library(sfcore STATIC
   pkg/core/GridGeometry.cpp
   pkg/core/CellStatistics.cpp
+  pkg/core/SphereCellOverlap.cpp
   pkg/core/LevelFlowSolver.cpp
+  pkg/core/PressureGradient.cpp
   pkg/core/DragAssembly.cpp
   pkg/core/FluidModel.cpp
   pkg/core/draglaws/DragLaw.cpp)

@@ -1,18 +1,63 @@
 #include "CellStatistics.hpp"
+#include "SphereCellOverlap.hpp"
+
+#include <cmath>
 
 namespace sfe {
 
-void binParticles(const GridGeometry& grid, const ParticleSet& particles, double lambdaMax, FluidField& field)
+namespace {
+	// Cells overlapped by the sphere of particle p, with their share of its volume (summing to 1).
+	void overlapShares(const GridGeometry& grid, const ParticleSet& particles, std::size_t p, std::vector<std::int64_t>& cells,
+	                   std::vector<double>& shares)
+	{
+		cells.clear();
+		shares.clear();
+		const Eigen::Vector3d& x = particles.position[p];
+		const double r = particles.radius[p];
+		int lo[3], hi[3];
+		for (int a = 0; a < 3; ++a) {
+			lo[a] = std::max(0, int(std::floor((x[a] - r - grid.origin[a]) / grid.cellSize[a])));
+			hi[a] = std::min(grid.shape[a] - 1, int(std::floor((x[a] + r - grid.origin[a]) / grid.cellSize[a])));
+		}
+		double total = 0;
+		for (int i = lo[0]; i <= hi[0]; ++i)
+			for (int j = lo[1]; j <= hi[1]; ++j)
+				for (int k = lo[2]; k <= hi[2]; ++k) {
+					const Eigen::Vector3d cellLo = grid.origin + grid.cellSize.cwiseProduct(Eigen::Vector3d(i, j, k));
+					const double v = sphereBoxOverlap(x, r, cellLo, cellLo + grid.cellSize);
+					if (v <= 0) continue;
+					cells.push_back(grid.index(i, j, k));
+					shares.push_back(v);
+					total += v;
+				}
+		if (total > 0) {
+			for (double& s : shares) s /= total;
+		} else { // the sphere lies on a cell face too thinly for the quadrature: keep it whole
+			cells.assign(1, particles.cell[p]);
+			shares.assign(1, 1.0);
+		}
+	}
+}
+
+void binParticles(const GridGeometry& grid, const ParticleSet& particles, double lambdaMax, FluidField& field, BinningMethod method)
 {
 	const std::int64_t nCells = grid.cellCount();
 	std::vector<Eigen::Vector3d> momentum(nCells, Eigen::Vector3d::Zero());
 	std::fill(field.particleVolume.begin(), field.particleVolume.end(), 0.0);
+	std::vector<std::int64_t> cells;
+	std::vector<double> shares;
 	for (std::size_t p = 0; p < particles.size(); ++p) {
-		const std::int64_t c = particles.cell[p];
-		if (c < 0) continue;
+		if (particles.cell[p] < 0) continue;
 		const double V = ParticleSet::volumeOf(particles.radius[p]);
-		field.particleVolume[c] += V;
-		momentum[c] += V * particles.velocity[p];
+		if (method == BinningMethod::centroid) {
+			cells.assign(1, particles.cell[p]);
+			shares.assign(1, 1.0);
+		} else
+			overlapShares(grid, particles, p, cells, shares);
+		for (std::size_t n = 0; n < cells.size(); ++n) {
+			field.particleVolume[cells[n]] += shares[n] * V;
+			momentum[cells[n]] += shares[n] * V * particles.velocity[p];
+		}
 	}
 	std::int64_t clipped = 0;
 #pragma omp parallel for reduction(+ : clipped) schedule(static)

@@ -1,5 +1,7 @@
-// Particle statistics per cell (MODEL.md section 2), centroid binning: a particle counts with
-// weight 1 in the cell that holds its centre.
+// Particle statistics per cell (MODEL.md section 2). Centroid binning: a particle counts with
+// weight 1 in the cell that holds its centre. Overlap binning: it is spread over the cells its
+// sphere overlaps, in proportion to the overlap volume (SphereCellOverlap), normalised so that the
+// whole particle volume is binned. Only particles whose centre is in the region count.
 #pragma once
 
 #include "FluidField.hpp"
@@ -10,6 +12,9 @@ namespace sfe {
 // Fills particleVolume, volumeFraction (clipped to lambdaMax, clippedCells counted) and
 // particleVelocity from the particles whose cell is set. The accumulation is serial, in particle
 // order, so the sums are bitwise the same for any thread count.
-void binParticles(const GridGeometry& grid, const ParticleSet& particles, double lambdaMax, FluidField& field);
+enum class BinningMethod { centroid, overlap };
+
+void binParticles(const GridGeometry& grid, const ParticleSet& particles, double lambdaMax, FluidField& field,
+                  BinningMethod method = BinningMethod::centroid);
 
 } // namespace sfe

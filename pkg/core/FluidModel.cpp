@@ -11,9 +11,16 @@ GridSizing FluidModel::buildGrid()
 	if (!(request.maxDiameter > 0)) throw std::invalid_argument("grid: the group has no particle with a positive radius, so the cell size is undefined");
 	const GridSizing sizing = sizeGrid(request);
 	geometry = sizing.geometry;
+	geometry.origin += offset;
 	field.resize(geometry);
 	gridBuilt = true;
 	return sizing;
+}
+
+void FluidModel::setRegionOffset(const Eigen::Vector3d& newOffset)
+{
+	offset = newOffset;
+	if (gridBuilt) geometry.origin = gridRequest.lower + offset;
 }
 
 LocateReport FluidModel::locate()
@@ -49,10 +56,20 @@ void FluidModel::restrictTo(const std::vector<std::uint8_t>& keep)
 
 LevelReport FluidModel::updateField()
 {
-	binParticles(geometry, particles, flow.volumeFractionMax, field);
+	binParticles(geometry, particles, flow.volumeFractionMax, field, binning);
 	return solveLevels(geometry, flow, field);
 }
 
-DragReport FluidModel::computeForces() { return assembleDrag(law, drag, geometry, field, particles, lastForce); }
+DragReport FluidModel::computeForces()
+{
+	const DragReport report = assembleDrag(law, drag, geometry, field, particles, lastForce);
+	if (pressureGradientGravity) {
+		lastPressureGradient = levelPressureGradient(geometry, field, particles, lastForce, drag.fluid.density,
+		                                             (*pressureGradientGravity)[geometry.axis]);
+		addPressureForce(geometry, particles, lastPressureGradient, lastForce);
+	} else
+		lastPressureGradient.clear();
+	return report;
+}
 
 } // namespace sfe

@@ -6,6 +6,9 @@
 #include "CellStatistics.hpp"
 #include "DragAssembly.hpp"
 #include "LevelFlowSolver.hpp"
+#include "PressureGradient.hpp"
+
+#include <optional>
 
 namespace sfe {
 
@@ -20,7 +23,10 @@ public:
 	DragLaw law {SchillerNaumann {}};
 	DragSettings drag;
 	FlowParameters flow;
+	BinningMethod binning {BinningMethod::centroid};
 	GridRequest gridRequest; // region box, axis and cellSizeRelative; maxDiameter from the group
+	// Gravity for buoyancy='pressureGradient'; none: no pressure-gradient force.
+	std::optional<Eigen::Vector3d> pressureGradientGravity;
 	ParticleSet particles;
 	FluidField field;
 
@@ -30,6 +36,9 @@ public:
 	GridSizing buildGrid();
 	bool hasGrid() const { return gridBuilt; }
 	const GridGeometry& grid() const { return geometry; }
+	// Moves the grid rigidly with its region: origin = region lower corner + offset.
+	void setRegionOffset(const Eigen::Vector3d& offset);
+	const Eigen::Vector3d& regionOffset() const { return offset; }
 
 	// Cell of each particle from its state (-1 outside the region box, gone, or not finite).
 	LocateReport locate();
@@ -39,11 +48,15 @@ public:
 	LevelReport updateField();
 	DragReport computeForces();
 	const std::vector<Eigen::Vector3d>& forces() const { return lastForce; }
+	// dp/dd per level at the last computeForces (empty without buoyancy='pressureGradient').
+	const std::vector<double>& pressureGradient() const { return lastPressureGradient; }
 
 private:
 	GridGeometry geometry;
 	bool gridBuilt {false};
+	Eigen::Vector3d offset {Eigen::Vector3d::Zero()};
 	std::vector<Eigen::Vector3d> lastForce;
+	std::vector<double> lastPressureGradient;
 };
 
 } // namespace sfe

@@ -44,6 +44,23 @@ namespace {
 		m.drag.attenuate = attenuate;
 	}
 	void setVoidfractionCorrection(FluidModel& m, bool on) { m.drag.voidfractionCorrection = on; }
+	void setBinning(FluidModel& m, const std::string& method)
+	{
+		if (method == "centroid")
+			m.binning = BinningMethod::centroid;
+		else if (method == "overlap")
+			m.binning = BinningMethod::overlap;
+		else
+			throw std::invalid_argument("volumeFractionMethod: unknown '" + method + "'; valid: centroid, overlap");
+	}
+	void setRegionOffset(FluidModel& m, const bp::object& v) { m.setRegionOffset(toVector3(v)); }
+	void setPressureGradientGravity(FluidModel& m, const bp::object& g)
+	{
+		if (g.is_none())
+			m.pressureGradientGravity.reset();
+		else
+			m.pressureGradientGravity = toVector3(g);
+	}
 	void setBuoyancyPerVolume(FluidModel& m, const bp::object& v) { m.drag.buoyancyPerVolume = toVector3(v); }
 	void setSymmetryAxis(FluidModel& m, const bp::object& v)
 	{
@@ -146,6 +163,11 @@ namespace {
 	np::ndarray fluidVelocity(const FluidModel& m) { return toNumpy(m.field.fluidVelocity, fieldShape(m)); }
 	np::ndarray closedCells(const FluidModel& m) { return toNumpy(m.field.closed, fieldShape(m)); }
 	np::ndarray particleVolume(const FluidModel& m) { return toNumpy(m.field.particleVolume, fieldShape(m)); }
+	np::ndarray effectiveVolume(const FluidModel& m) { return toNumpy(m.field.effectiveVolume, fieldShape(m)); }
+	np::ndarray pressureGradient(const FluidModel& m)
+	{
+		return toNumpy(m.pressureGradient(), {Py_intptr_t(m.pressureGradient().size())});
+	}
 	np::ndarray levelResiduals(const FluidModel& m)
 	{
 		fieldShape(m);
@@ -210,6 +232,11 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	        .def("setZastawnyCoefficients", &setZastawnyCoefficients)
 	        .def("setFluid", &setFluid, (bp::arg("density"), bp::arg("viscosity"), bp::arg("attenuate")))
 	        .def("setVoidfractionCorrection", &setVoidfractionCorrection)
+	        .def("setBinning", &setBinning)
+	        .def("setRegionOffset", &setRegionOffset)
+	        .def("setPressureGradientGravity", &setPressureGradientGravity)
+	        .def("effectiveVolume", &effectiveVolume)
+	        .def("pressureGradient", &pressureGradient)
 	        .def("setBuoyancyPerVolume", &setBuoyancyPerVolume)
 	        .def("setSymmetryAxis", &setSymmetryAxis)
 	        .def("setFlow", &setFlow, (bp::arg("resistanceRatio"), bp::arg("threshold"), bp::arg("volumeFractionMax"), bp::arg("inflowVelocity")))

@@ -9,10 +9,11 @@ from numbers import Integral, Real
 from . import _simplifiedfluid
 from .region import normaliseRegion
 
-__all__ = ['Attribute', 'ATTRIBUTES', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'ZASTAWNY_SHAPES']
+__all__ = ['Attribute', 'ATTRIBUTES', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS']
 
 DIRECTIONS = ('x', 'y', 'z')
-BUOYANCY_MODES = ('none', 'hydrostatic')
+BUOYANCY_MODES = ('none', 'hydrostatic', 'pressureGradient')
+VOLUME_FRACTION_METHODS = ('centroid', 'overlap')
 BRIDGE_MODES = ('auto', 'native', 'python')
 # Published coefficient sets a0..a8 (MODEL.md section 6).
 ZASTAWNY_SHAPES = {
@@ -65,6 +66,12 @@ def _boolean(name, v):
     return bool(v)
 
 
+def _string(name, v):
+    if not isinstance(v, str) or not v:
+        raise ValueError(f"{name}: expected a non-empty string, got {v!r}")
+    return v
+
+
 def _dragLaw(name, v):
     return _choice(tuple(_simplifiedfluid.dragLawNames()))(name, v)
 
@@ -83,6 +90,18 @@ def _ids(name, v):
 
 def _region(name, v):
     return None if v is None else normaliseRegion(v)
+
+
+def _regionMotion(name, v):
+    if v is None or callable(v):
+        return v
+    try:
+        velocity = tuple(float(x) for x in v)
+    except (TypeError, ValueError):
+        velocity = ()
+    if len(velocity) != 3 or not all(map(math.isfinite, velocity)):
+        raise ValueError(f"{name}: expected None, a velocity (vx, vy, vz) [m/s] or a callable of time returning the offset, got {v!r}")
+    return velocity
 
 
 def _zastawnyCoefficients(name, v):
@@ -123,6 +142,8 @@ ATTRIBUTES = [
     Attribute('region', None, "Where the fluid is [m]: a box ((xmin,ymin,zmin),(xmax,ymax,zmax)) or a yade.pack "
               "predicate. The grid fills its bounding box; only particles whose centre is inside get drag. Required. Input.",
               _region),
+    Attribute('regionMotion', None, "How the region (and its grid, rigidly) moves: None, a constant velocity (vx, vy, vz) "
+              "[m/s] from O.time = 0, or a callable f(t) returning the offset [m] at time t. Input.", _regionMotion),
     Attribute('cellSizeRelative', 5.0, "Requested cell size in largest particle diameters [-]; raised to 1 if smaller. Input.",
               _number(0, lowInclusive=False)),
     Attribute('direction', 'z', "Direction d of the fluid velocity: 'x', 'y' or 'z'. Input.", _choice(DIRECTIONS)),
@@ -132,17 +153,24 @@ ATTRIBUTES = [
               "1 or more: never. Input.", _number(0, lowInclusive=False)),
     Attribute('volumeFractionMax', 0.9, "Upper clip of the volume fraction before it enters any formula [-]; "
               "clipped cells are counted in clippedCells. Input.", _number(0, lowInclusive=False, below=1)),
+    Attribute('volumeFractionMethod', 'centroid', "'centroid': a particle counts in the cell of its centre; 'overlap': "
+              "spread over the cells its sphere overlaps (volume conserved to round-off, slower). Input.",
+              _choice(VOLUME_FRACTION_METHODS)),
     Attribute('voidfractionCorrection', True, "Interpolate the void fraction trilinearly at the particle (DiFelice only). Input.",
               _boolean),
     Attribute('fieldUpdateInterval', 1, "Steps between two updates of the fluid field [-]. Input.", _integer(1)),
     Attribute('inflowVelocity', 0.0, "Superficial inflow velocity U along direction [m/s]; 0 for a closed vessel. Input.",
               _number()),
-    Attribute('buoyancy', 'none', "'none', or 'hydrostatic' (-rho_f V_p g, g from NewtonIntegrator). Input.",
+    Attribute('buoyancy', 'none', "'none'; 'hydrostatic' (-rho_f V_p g, g from NewtonIntegrator); or 'pressureGradient' "
+              "(-V_p dp/dd from each level's momentum balance, needed for hindered settling and fluidisation). Input.",
               _choice(BUOYANCY_MODES)),
     Attribute('zastawnyCoefficients', 'ellipsoid5:4', "Zastawny a0..a8: 'ellipsoid5:4', 'ellipsoid5:2' or 9 numbers [-]. Input.",
               _zastawnyCoefficients),
     Attribute('symmetryAxis', None, "Zastawny: the particle's symmetry axis in its own frame, rotated by its orientation; "
               "None gives phi = 0 (spheres). Input.", _axis),
+    Attribute('vtkPeriod', 0, "Write the fields every vtkPeriod steps to vtkPrefix<iter>.vti and vtkPrefix.pvd; 0: never. Input.",
+              _integer(0)),
+    Attribute('vtkPrefix', 'simplifiedFluid', "Path prefix of the VTK files written every vtkPeriod steps. Input.", _string),
     Attribute('verbosity', 2, "Model assertions: 2 raises an error, 1 warns, 0 is silent. Input.", _integer(0, (0, 1, 2))),
     Attribute('bridge', 'auto', "How the engine reaches YADE: 'native' (exported YADE functions), 'python' (public "
               "Python API) or 'auto' (native if available, else python with a warning). Input.", _choice(BRIDGE_MODES)),

@@ -10,6 +10,7 @@ from yade.minieigenHP import Vector3
 from . import _simplifiedfluid
 from .attributes import ATTRIBUTES, DIRECTIONS, ZASTAWNY_SHAPES
 from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
+from .vtkoutput import PvdCollection, writeImageData
 
 __all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning']
 
@@ -75,6 +76,7 @@ def _classDoc():
     lines += [
         "",
         "Outputs (read-only): gridShape, gridOrigin, cellSize, volumeFraction, particleVelocity, fluidVelocity,",
+        "effectiveVolume, pressureGradient,",
         "clippedCells, assertionCounts, bridgeInUse, groupSize; dragForce(id); levelResiduals().",
     ]
     return "\n".join(lines)
@@ -99,6 +101,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._warned = set()
         self._assertions = {}
         self._clippedCells = 0
+        self._pvd = None
         for name, value in kw.items():
             setattr(self, name, value)
         self._checkConsistency(requireRegion=False)
@@ -128,6 +131,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             m.setZastawnyCoefficients(ZASTAWNY_SHAPES[a] if isinstance(a, str) else a)
         m.setFluid(density=v['fluidDensity'], viscosity=v['fluidViscosity'], attenuate=v['attenuate'])
         m.setVoidfractionCorrection(v['voidfractionCorrection'])
+        m.setBinning(v['volumeFractionMethod'])
         m.setSymmetryAxis(v['symmetryAxis'])
         m.setFlow(resistanceRatio=v['resistanceRatio'], threshold=v['volumeFractionThreshold'],
                   volumeFractionMax=v['volumeFractionMax'], inflowVelocity=v['inflowVelocity'])
@@ -199,14 +203,27 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._lastFieldIter = None
 
     def _setBuoyancy(self, O):
-        v = self._values
+        v, m = self._values, self._model
+        m.setBuoyancyPerVolume((0.0, 0.0, 0.0))
+        m.setPressureGradientGravity(None)
         if v['buoyancy'] == 'none':
-            self._model.setBuoyancyPerVolume((0.0, 0.0, 0.0))
             return
         gravity = next((e.gravity for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), None)
         if gravity is None:
-            raise SimplifiedFluidError("buoyancy: 'hydrostatic' needs the gravity of a NewtonIntegrator in O.engines")
-        self._model.setBuoyancyPerVolume(tuple(-v['fluidDensity'] * g for g in gravity))
+            raise SimplifiedFluidError(f"buoyancy: {v['buoyancy']!r} needs the gravity of a NewtonIntegrator in O.engines")
+        if v['buoyancy'] == 'hydrostatic':
+            m.setBuoyancyPerVolume(tuple(-v['fluidDensity'] * g for g in gravity))
+        else:
+            m.setPressureGradientGravity(tuple(gravity))
+
+    def _regionOffset(self, time):
+        motion = self._values['regionMotion']
+        if motion is None:
+            return (0.0, 0.0, 0.0)
+        offset = tuple(time * c for c in motion) if isinstance(motion, tuple) else tuple(float(c) for c in motion(time))
+        if len(offset) != 3 or not all(map(math.isfinite, offset)):
+            raise SimplifiedFluidError(f"regionMotion: the callable returned {offset!r} at t={time}; expected 3 finite numbers")
+        return offset
 
     def _step(self):
         # PeriodicEngine skips a step when O.iter did not grow since its last run (a new scene,
@@ -229,6 +246,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             if model.memberCount() == 0:
                 return
             bridge.gather(model, O)
+        offset = self._regionOffset(O.time)
+        model.setRegionOffset(offset)
         if not self._gridValid:
             self._buildGrid()
         located = model.locate()
@@ -237,7 +256,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                            "velocity; they get no drag and are not binned")
         predicate = self._values['region'].predicate
         if predicate is not None:
-            self._restrictToPredicate(predicate)
+            self._restrictToPredicate(predicate, offset)
         if self._lastFieldIter is None or iteration - self._lastFieldIter >= self._values['fieldUpdateInterval']:
             self._updateField()
             self._lastFieldIter = iteration
@@ -248,9 +267,27 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._assert('zastawnyRange', report['outOfRange'], f"Zastawny: {report['outOfRange']} particles outside the law's "
                      "validity 0.1 <= Re <= 300 (extended: C_d Re held below, C_d held above)")
         bridge.apply(model, O)
+        period = self._values['vtkPeriod']
+        if period and iteration % period == 0:
+            self._writeSeriesStep(O)
 
-    def _restrictToPredicate(self, predicate):
-        cells, positions = self._model.cells(), self._model.positions()
+    def _writeSeriesStep(self, O):
+        prefix = self._values['vtkPrefix']
+        if self._pvd is None or self._pvd.path != prefix + '.pvd':
+            self._pvd = PvdCollection(prefix + '.pvd')
+        path = f"{prefix}{O.iter:08d}.vti"
+        self.writeVTK(path)
+        self._pvd.add(O.time, path)
+
+    def writeVTK(self, path):
+        """Writes the current fields to an ImageData file `path` (.vti) with VTK; ParaView reads it."""
+        m = self._grid('writeVTK')
+        writeImageData(path, tuple(m.gridOrigin()), tuple(m.cellSize()), m.gridShape(), {
+            'volumeFraction': m.volumeFraction(), 'particleVelocity': m.particleVelocity(),
+            'fluidVelocity': m.fluidVelocity(), 'effectiveVolume': m.effectiveVolume()})
+
+    def _restrictToPredicate(self, predicate, offset):
+        cells, positions = self._model.cells(), self._model.positions() - np.asarray(offset)
         keep = np.ones(len(cells), dtype=np.uint8)
         for k in np.flatnonzero(cells >= 0).tolist():
             keep[k] = bool(predicate(Vector3(*positions[k]), 0.0))
@@ -281,6 +318,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                                 doc="Volume-weighted mean particle velocity per cell, numpy (nx, ny, nz, 3) [m/s]. Output.")
     fluidVelocity = property(lambda self: self._grid('fluidVelocity').fluidVelocity(),
                              doc="Fluid velocity along direction per cell, numpy (nx, ny, nz) [m/s]. Output.")
+    effectiveVolume = property(lambda self: self._grid('effectiveVolume').effectiveVolume(),
+                               doc="Effective volume V_c^eff of each cell, numpy (nx, ny, nz) [m^3]. Output.")
+    pressureGradient = property(lambda self: self._grid('pressureGradient').pressureGradient(),
+                                doc="dp/dd of each level at the last step with buoyancy='pressureGradient', numpy (levels,) [Pa/m]. Output.")
     clippedCells = property(lambda self: self._clippedCells, doc="Cells clipped to volumeFractionMax at the last field update. Output.")
     assertionCounts = property(lambda self: dict(self._assertions), doc="Model assertions counted so far, by kind. Output.")
     groupSize = property(lambda self: self._model.memberCount(), doc="Number of spheres in the group. Output.")

@@ -1,0 +1,24 @@
+// Per-level fluid pressure gradient along d (MODEL.md section 7, buoyancy='pressureGradient'):
+//   eps_k dp/dd = eps_k rho_f g.e_d - (sum of the drag on the level's particles).e_d / V_k,
+// with eps_k the level's mean fluid fraction and V_k its volume, applied to each particle as
+// -V_p dp/dd e_d. It carries the hydrostatic buoyancy and the weight the drag hands to the fluid;
+// hindered settling follows Richardson-Zaki only with it.
+#pragma once
+
+#include "FluidField.hpp"
+#include "ParticleSet.hpp"
+
+#include <vector>
+
+namespace sfe {
+
+// dp/dd per level [Pa/m] from the drag in `force` (drag only, no buoyancy yet). A level with no
+// fluid keeps the hydrostatic value rho_f g.e_d.
+std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidField& field, const ParticleSet& particles,
+                                          const std::vector<Eigen::Vector3d>& force, double fluidDensity, double gravityAlongAxis);
+
+// force[p] += -V_p dp/dd e_d for every particle inside the region.
+void addPressureForce(const GridGeometry& grid, const ParticleSet& particles, const std::vector<double>& gradient,
+                      std::vector<Eigen::Vector3d>& force);
+
+} // namespace sfe

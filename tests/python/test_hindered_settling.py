@@ -1,0 +1,73 @@
+"""Hindered settling of a homogeneous suspension: DiFelice with the level pressure gradient
+settles at the velocity of its own force balance (1%) and of Richardson-Zaki with Rowe's
+exponent (10%)."""
+import math
+
+import numpy as np
+import pytest
+from yade import utils, wrapper
+
+import simplifiedfluid as sf
+from simplifiedfluid import analytic
+
+from scenes import standardEngines
+
+RHO_P, RHO_F, NU, G = 2500.0, 1000.0, 1e-6, 9.81
+
+
+def suspensionVelocity(O, d, phi, cellsPerAxis=(2, 2, 9), sitesPerCell=4, buoyancy='pressureGradient'):
+    """Mean settling velocity of spheres on a cubic lattice at solid fraction phi (no contacts),
+    measured in the middle levels, which the top (thinning as the lattice sinks) has not yet reached."""
+    spacing = d * (math.pi / (6 * phi)) ** (1 / 3)
+    h = sitesPerCell * spacing
+    upper = tuple(n * h for n in cellsPerAxis)
+    mat = O.materials.append(wrapper.FrictMat(density=RHO_P))
+    sites = [np.arange(n * sitesPerCell) for n in cellsPerAxis]
+    for i in sites[0]:
+        for j in sites[1]:
+            for k in sites[2]:
+                O.bodies.append(utils.sphere(((i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing), d / 2, material=mat))
+    fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), upper), dragLaw='DiFelice', fluidDensity=RHO_F, fluidViscosity=NU,
+                                     cellSizeRelative=h / d * (1 - 1e-9), buoyancy=buoyancy)  # rounds to h exactly
+    O.engines = standardEngines(fluid, gravity=(0, 0, -G))
+    vSingle = analytic.terminalSlip('DiFelice', d, RHO_P, RHO_F, NU, G, True)
+    relaxation = vSingle / G
+    O.dt = relaxation / 50
+    O.run(400, True)
+    bulk = fluid.volumeFraction[:, :, 3:-3]
+    assert np.ptp(bulk) < 1e-12 and bulk.mean() == pytest.approx(phi, rel=1e-9)
+    levels = [int(b.state.pos[2] // fluid.cellSize[2]) for b in O.bodies]
+    v = np.array([b.state.vel[2] for b, k in zip(O.bodies, levels) if 3 <= k < cellsPerAxis[2] - 3])
+    assert len(v) > 0 and np.ptp(v) < 1e-3 * abs(v.mean())  # the bulk is still homogeneous to 0.1%
+    return -v.mean(), vSingle
+
+
+def balanceVelocity(d, phi):
+    """Drag = eps (rho_p - rho_f) g V_p with slip s = v / eps in a closed vessel."""
+    eps = 1 - phi
+    target = eps * (RHO_P - RHO_F) * G * math.pi * d ** 3 / 6
+    lo, hi = 0.0, 1.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if analytic.dragForce('DiFelice', mid, d, RHO_F, NU, eps=eps) < target else (lo, mid)
+    return lo * eps
+
+
+@pytest.mark.parametrize('phi', [0.05, 0.1, 0.2, 0.3])
+@pytest.mark.parametrize('d', [1e-4, 4e-4], ids=['ReLow', 'ReModerate'])
+def test_hindered_settling_follows_richardson_zaki(O, d, phi):
+    v, vSingle = suspensionVelocity(O, d, phi)
+    Ret = vSingle * d / NU
+    n = (4.7 + 0.41 * Ret ** 0.75) / (1 + 0.175 * Ret ** 0.75)
+    assert v == pytest.approx(balanceVelocity(d, phi), rel=1e-2)
+    assert v == pytest.approx(vSingle * (1 - phi) ** n, rel=0.10)
+
+
+def test_without_pressure_gradient_the_suspension_settles_too_fast(O):
+    # hydrostatic buoyancy alone balances the whole buoyant weight by drag, not eps of it: in the
+    # Stokes regime the suspension settles 1/eps too fast (exponent chi instead of about 4.7)
+    d, phi = 1e-4, 0.3
+    withGradient, _ = suspensionVelocity(O, d, phi)
+    O.reset()
+    hydrostatic, _ = suspensionVelocity(O, d, phi, buoyancy='hydrostatic')
+    assert hydrostatic / withGradient == pytest.approx(1 / (1 - phi), rel=0.03)
