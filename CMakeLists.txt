@@ -15,6 +15,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 find_package(Boost 1.74 REQUIRED COMPONENTS python${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR} numpy${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR})
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
+find_package(CGAL 5.0 REQUIRED)
 
 option(SFE_BUILD_TESTS "Build the GoogleTest unit tests" ON)
 
@@ -27,9 +28,10 @@ add_library(sfcore STATIC
   pkg/core/PressureGradient.cpp
   pkg/core/DragAssembly.cpp
   pkg/core/FluidModel.cpp
+  pkg/core/MeshSource.cpp
   pkg/core/draglaws/DragLaw.cpp)
 target_include_directories(sfcore PUBLIC pkg/core)
-target_link_libraries(sfcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(sfcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE CGAL::CGAL)
 target_compile_options(sfcore PRIVATE -Wall -Wextra)
 
 # Bindings: the Boost.Python module, placed inside the package folder of the build tree.

@@ -7,8 +7,9 @@ namespace sfe {
 GridSizing FluidModel::buildGrid()
 {
 	GridRequest request = gridRequest;
-	request.maxDiameter = particles.maxDiameter();
-	if (!(request.maxDiameter > 0)) throw std::invalid_argument("grid: the group has no particle with a positive radius, so the cell size is undefined");
+	request.maxDiameter = referenceDiameter > 0 ? referenceDiameter : particles.maxDiameter();
+	if (!(request.maxDiameter > 0))
+		throw std::invalid_argument("grid: the group has no particle with a positive radius and no referenceDiameter is set, so the cell size is undefined");
 	const GridSizing sizing = sizeGrid(request);
 	geometry = sizing.geometry;
 	geometry.origin += offset;
@@ -57,6 +58,12 @@ void FluidModel::restrictTo(const std::vector<std::uint8_t>& keep)
 LevelReport FluidModel::updateField()
 {
 	binParticles(geometry, particles, flow.volumeFractionMax, field, binning);
+	if (sourceMesh)
+		meshReport = computeMeshSource(geometry, *sourceMesh, meshSamples, field);
+	else {
+		field.meshFraction.clear();
+		field.meshVelocity.clear();
+	}
 	return solveLevels(geometry, flow, field);
 }
 

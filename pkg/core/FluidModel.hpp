@@ -6,6 +6,7 @@
 #include "CellStatistics.hpp"
 #include "DragAssembly.hpp"
 #include "LevelFlowSolver.hpp"
+#include "MeshSource.hpp"
 #include "PressureGradient.hpp"
 
 #include <optional>
@@ -25,6 +26,12 @@ public:
 	FlowParameters flow;
 	BinningMethod binning {BinningMethod::centroid};
 	GridRequest gridRequest; // region box, axis and cellSizeRelative; maxDiameter from the group
+	// The moving mesh that drives the flow; none: the mesh step is skipped.
+	std::optional<SourceMesh> sourceMesh;
+	int meshSamples {4};
+	MeshSourceReport meshReport;
+	// D when the group is empty or to override it (0: the group's largest diameter).
+	double referenceDiameter {0};
 	// Gravity for buoyancy='pressureGradient'; none: no pressure-gradient force.
 	std::optional<Eigen::Vector3d> pressureGradientGravity;
 	ParticleSet particles;

@@ -54,6 +54,39 @@ namespace {
 			throw std::invalid_argument("volumeFractionMethod: unknown '" + method + "'; valid: centroid, overlap");
 	}
 	void setRegionOffset(FluidModel& m, const bp::object& v) { m.setRegionOffset(toVector3(v)); }
+	void setReferenceDiameter(FluidModel& m, double d) { m.referenceDiameter = d; }
+	// Triangle soup: vertices (3n x 3), velocity along d (n).
+	void setSourceMesh(FluidModel& m, const np::ndarray& vertices, const np::ndarray& velocity, int samples)
+	{
+		const std::size_t n = velocity.shape(0);
+		const double* x = checkedData<double>(vertices, 3 * n, 3, "vertices");
+		const double* w = checkedData<double>(velocity, n, 0, "velocity");
+		SourceMesh mesh;
+		mesh.velocity.assign(w, w + n);
+		for (std::size_t i = 0; i < 3 * n; ++i) mesh.vertices.emplace_back(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+		m.sourceMesh = std::move(mesh);
+		m.meshSamples = samples;
+	}
+	void clearSourceMesh(FluidModel& m) { m.sourceMesh.reset(); }
+	bp::dict meshReport(const FluidModel& m)
+	{
+		bp::dict d;
+		d["closed"] = m.meshReport.closed;
+		d["volume"] = m.meshReport.volume;
+		d["area"] = m.meshReport.area;
+		d["sampledCells"] = m.meshReport.sampledCells;
+		return d;
+	}
+	np::ndarray meshFraction(const FluidModel& m)
+	{
+		const auto shape = fieldShape(m);
+		return m.field.hasMesh() ? toNumpy(m.field.meshFraction, shape) : toNumpy(std::vector<double>(m.grid().cellCount(), 0.0), shape);
+	}
+	np::ndarray meshVelocity(const FluidModel& m)
+	{
+		const auto shape = fieldShape(m);
+		return m.field.hasMesh() ? toNumpy(m.field.meshVelocity, shape) : toNumpy(std::vector<double>(m.grid().cellCount(), 0.0), shape);
+	}
 	void setPressureGradientGravity(FluidModel& m, const bp::object& g)
 	{
 		if (g.is_none())
@@ -234,6 +267,12 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	        .def("setVoidfractionCorrection", &setVoidfractionCorrection)
 	        .def("setBinning", &setBinning)
 	        .def("setRegionOffset", &setRegionOffset)
+	        .def("setReferenceDiameter", &setReferenceDiameter)
+	        .def("setSourceMesh", &setSourceMesh)
+	        .def("clearSourceMesh", &clearSourceMesh)
+	        .def("meshReport", &meshReport)
+	        .def("meshFraction", &meshFraction)
+	        .def("meshVelocity", &meshVelocity)
 	        .def("setPressureGradientGravity", &setPressureGradientGravity)
 	        .def("effectiveVolume", &effectiveVolume)
 	        .def("pressureGradient", &pressureGradient)

@@ -88,6 +88,16 @@ def _ids(name, v):
     return tuple(ids)
 
 
+def _sourceMesh(name, v):
+    if v is None:
+        return None
+    if isinstance(v, Integral) and not isinstance(v, bool):
+        if v < 1:
+            raise ValueError(f"{name}: a groupMask must be >= 1, got {v!r}")
+        return int(v)
+    return _ids(name, v)
+
+
 def _region(name, v):
     return None if v is None else normaliseRegion(v)
 
@@ -142,6 +152,14 @@ ATTRIBUTES = [
     Attribute('region', None, "Where the fluid is [m]: a box ((xmin,ymin,zmin),(xmax,ymax,zmax)) or a yade.pack "
               "predicate. The grid fills its bounding box; only particles whose centre is inside get drag. Required. Input.",
               _region),
+    Attribute('sourceMesh', None, "Facet bodies whose motion along direction drives the flow: a list of ids, or an integer "
+              "groupMask; None: no mesh source (and no mesh work). Closed meshes act by their interior, open ones "
+              "by their projected area. Input.", _sourceMesh),
+    Attribute('meshSamples', 4, "Sub-samples per axis of each cell a closed sourceMesh cuts (error ~ cell size / meshSamples) [-]. Input.",
+              _integer(1)),
+    Attribute('referenceDiameter', None, "Diameter D that sizes the cells [m]; None: the group's largest diameter (needed "
+              "when the group is empty, e.g. a mesh moving through fluid alone). Input.",
+              _number(0, lowInclusive=False, allowNone=True)),
     Attribute('regionMotion', None, "How the region (and its grid, rigidly) moves: None, a constant velocity (vx, vy, vz) "
               "[m/s] from O.time = 0, or a callable f(t) returning the offset [m] at time t. Input.", _regionMotion),
     Attribute('cellSizeRelative', 5.0, "Requested cell size in largest particle diameters [-]; raised to 1 if smaller. Input.",

@@ -39,7 +39,8 @@ _NAMES = tuple(a.name for a in ATTRIBUTES)
 _YADE_KEYWORDS = ('label', 'dead')
 # What a change of each attribute invalidates.
 _GROUP_ATTRIBUTES = {'mask', 'ids'}
-_GRID_ATTRIBUTES = {'region', 'cellSizeRelative', 'direction'}
+_GRID_ATTRIBUTES = {'region', 'cellSizeRelative', 'direction', 'referenceDiameter'}
+_MESH_ATTRIBUTES = {'sourceMesh'}
 
 
 def _attributeProperty(attribute):
@@ -53,6 +54,8 @@ def _attributeProperty(attribute):
             self._groupValid = False
         if attribute.name in _GRID_ATTRIBUTES | _GROUP_ATTRIBUTES:
             self._gridValid = False
+        if attribute.name in _MESH_ATTRIBUTES:
+            self._groupValid = False
         if attribute.name == 'bridge':
             self._bridge = None
     return property(get, set, doc=attribute.doc)
@@ -76,7 +79,7 @@ def _classDoc():
     lines += [
         "",
         "Outputs (read-only): gridShape, gridOrigin, cellSize, volumeFraction, particleVelocity, fluidVelocity,",
-        "effectiveVolume, pressureGradient,",
+        "effectiveVolume, meshFraction, meshVelocity, meshReport, pressureGradient,",
         "clippedCells, assertionCounts, bridgeInUse, groupSize; dragForce(id); levelResiduals().",
     ]
     return "\n".join(lines)
@@ -98,6 +101,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._configured = self._groupValid = self._gridValid = False
         self._bodyCount = self._lastIter = self._lastFieldIter = None
         self._sortedIds = np.zeros(0, dtype=np.int32)
+        self._meshIds = []
         self._warned = set()
         self._assertions = {}
         self._clippedCells = 0
@@ -133,6 +137,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         m.setVoidfractionCorrection(v['voidfractionCorrection'])
         m.setBinning(v['volumeFractionMethod'])
         m.setSymmetryAxis(v['symmetryAxis'])
+        m.setReferenceDiameter(v['referenceDiameter'] or 0.0)
         m.setFlow(resistanceRatio=v['resistanceRatio'], threshold=v['volumeFractionThreshold'],
                   volumeFractionMax=v['volumeFractionMax'], inflowVelocity=v['inflowVelocity'])
         region = v['region']
@@ -187,12 +192,38 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                 continue
             ids.append(b.id)
             radii.append(b.shape.radius)
+        self._meshIds = self._collectMesh(bodies, count)
         order = np.argsort(ids, kind='stable')
         self._sortedIds = np.asarray(ids, dtype=np.int32)[order]
         self._model.setMembers(self._sortedIds, np.asarray(radii, dtype=np.float64)[order])
         self._bodyCount = count
         self._groupValid = True
         self._lastFieldIter = None  # the field belongs to the old group
+
+    def _collectMesh(self, bodies, count):
+        spec = self._values['sourceMesh']
+        if spec is None:
+            return []
+        if isinstance(spec, int):
+            candidates = (b for b in bodies if b.groupMask & spec)
+        else:
+            candidates = (bodies[i] for i in spec if i < count)
+        return [b.id for b in candidates if b is not None and isinstance(b.shape, wrapper.Facet)]
+
+    def _updateSourceMesh(self, O):
+        """The facets' world triangles and their centroid velocity along direction."""
+        axis = DIRECTIONS.index(self._values['direction'])
+        bodies = O.bodies
+        facets = [bodies[i] for i in self._meshIds]
+        facets = [b for b in facets if b is not None]  # facets erased since the last refresh drop out
+        vertices, velocity = np.empty((3 * len(facets), 3)), np.empty(len(facets))
+        for n, b in enumerate(facets):
+            s = b.state
+            world = [s.pos + s.ori * p for p in b.shape.vertices]
+            centroid = (world[0] + world[1] + world[2]) / 3
+            velocity[n] = (s.vel + s.angVel.cross(centroid - s.pos))[axis]
+            vertices[3 * n:3 * n + 3] = world
+        self._model.setSourceMesh(vertices, velocity, self._values['meshSamples'])
 
     def _buildGrid(self):
         sizing = self._model.buildGrid()
@@ -239,11 +270,12 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if not self._groupValid or not continuous or len(O.bodies) != self._bodyCount:
             self._refreshGroup(O)
         self._lastIter = iteration
-        if model.memberCount() == 0:
+        hasMesh = self._values['sourceMesh'] is not None
+        if model.memberCount() == 0 and not hasMesh:
             return
         if bridge.gather(model, O):
             self._refreshGroup(O)  # bodies were erased: drop them before anything reads them
-            if model.memberCount() == 0:
+            if model.memberCount() == 0 and not hasMesh:
                 return
             bridge.gather(model, O)
         offset = self._regionOffset(O.time)
@@ -284,7 +316,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         m = self._grid('writeVTK')
         writeImageData(path, tuple(m.gridOrigin()), tuple(m.cellSize()), m.gridShape(), {
             'volumeFraction': m.volumeFraction(), 'particleVelocity': m.particleVelocity(),
-            'fluidVelocity': m.fluidVelocity(), 'effectiveVolume': m.effectiveVolume()})
+            'fluidVelocity': m.fluidVelocity(), 'effectiveVolume': m.effectiveVolume(), 'meshFraction': m.meshFraction()})
 
     def _restrictToPredicate(self, predicate, offset):
         cells, positions = self._model.cells(), self._model.positions() - np.asarray(offset)
@@ -294,6 +326,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._model.restrictTo(keep)
 
     def _updateField(self):
+        if self._meshIds:
+            self._updateSourceMesh(wrapper.Omega())
+        else:
+            self._model.clearSourceMesh()
         report = self._model.updateField()
         self._clippedCells = report['clippedCells']
         if report['clippedCells']:
@@ -320,6 +356,12 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                              doc="Fluid velocity along direction per cell, numpy (nx, ny, nz) [m/s]. Output.")
     effectiveVolume = property(lambda self: self._grid('effectiveVolume').effectiveVolume(),
                                doc="Effective volume V_c^eff of each cell, numpy (nx, ny, nz) [m^3]. Output.")
+    meshFraction = property(lambda self: self._grid('meshFraction').meshFraction(),
+                            doc="Fraction sigma of each cell the sourceMesh occupies (sweeps, if open), numpy (nx, ny, nz) [-]. Output.")
+    meshVelocity = property(lambda self: self._grid('meshVelocity').meshVelocity(),
+                            doc="Mesh velocity W along direction in each cell, numpy (nx, ny, nz) [m/s]. Output.")
+    meshReport = property(lambda self: self._model.meshReport(),
+                          doc="Of the last mesh update: closed (bool), volume [m^3], area [m^2], sampledCells. Output.")
     pressureGradient = property(lambda self: self._grid('pressureGradient').pressureGradient(),
                                 doc="dp/dd of each level at the last step with buoyancy='pressureGradient', numpy (levels,) [Pa/m]. Output.")
     clippedCells = property(lambda self: self._clippedCells, doc="Cells clipped to volumeFractionMax at the last field update. Output.")
@@ -347,8 +389,12 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         return self._grid('levelResiduals').levelResiduals()
 
     def __repr__(self):
-        label = f" label={self.label!r}" if self.label else ''
-        return f"<SimplifiedFluidEngine{label} dragLaw={self._values['dragLaw']!r} region={self._values['region']!r}>"
+        try:
+            label = f" label={self.label!r}" if self.label else ''
+            return f"<SimplifiedFluidEngine{label} dragLaw={self._values['dragLaw']!r} region={self._values['region']!r}>"
+        except (AttributeError, TypeError, RuntimeError):  # a constructor that raised before YADE's part existed
+            return '<SimplifiedFluidEngine (not constructed)>'
+
 
 
 for _attribute in ATTRIBUTES:

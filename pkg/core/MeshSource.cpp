@@ -1,0 +1,191 @@
+#include "MeshSource.hpp"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/intersections.h>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+namespace sfe {
+
+namespace {
+	using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+	// Clipping a triangle to a cell builds new points; with cell faces through triangle vertices or
+	// edges (a plate on cell boundaries) inexact constructions drop whole pieces, so exact ones are used.
+	using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
+	using Point = Kernel::Point_3;
+	using Mesh = CGAL::Surface_mesh<Point>;
+	using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, CGAL::AABB_face_graph_triangle_primitive<Mesh>>>;
+	namespace PMP = CGAL::Polygon_mesh_processing;
+
+	Point toPoint(const Eigen::Vector3d& v) { return Point(v[0], v[1], v[2]); }
+
+	// Facet bodies carry their own copies of shared vertices, equal only to round-off: merge them
+	// on a grid of tolerance 1e-9 of the mesh size so that a closed mesh is recognised.
+	struct Soup {
+		std::vector<Point> points;
+		std::vector<std::array<std::size_t, 3>> triangles;
+		std::vector<std::size_t> sourceTriangle; // which input triangle each soup triangle is
+	};
+	Soup mergeVertices(const SourceMesh& mesh)
+	{
+		Eigen::AlignedBox3d box;
+		for (const auto& v : mesh.vertices) box.extend(v);
+		const double tolerance = 1e-9 * std::max(box.diagonal().norm(), 1e-300);
+		std::map<std::array<long long, 3>, std::size_t> index;
+		Soup soup;
+		for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+			std::array<std::size_t, 3> tri;
+			for (int k = 0; k < 3; ++k) {
+				const Eigen::Vector3d& v = mesh.vertices[3 * t + k];
+				const std::array<long long, 3> key {std::llround(v[0] / tolerance), std::llround(v[1] / tolerance), std::llround(v[2] / tolerance)};
+				auto [it, added] = index.emplace(key, soup.points.size());
+				if (added) soup.points.push_back(toPoint(v));
+				tri[k] = it->second;
+			}
+			if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) continue; // degenerate
+			soup.triangles.push_back(tri);
+			soup.sourceTriangle.push_back(t);
+		}
+		return soup;
+	}
+
+	CGAL::Iso_cuboid_3<Kernel> cellBox(const GridGeometry& g, int i, int j, int k)
+	{
+		const Eigen::Vector3d lo = g.origin + g.cellSize.cwiseProduct(Eigen::Vector3d(i, j, k));
+		return CGAL::Iso_cuboid_3<Kernel>(toPoint(lo), toPoint(lo + g.cellSize));
+	}
+
+	ExactKernel::Point_3 toExact(const Point& p) { return ExactKernel::Point_3(p.x(), p.y(), p.z()); }
+	Eigen::Vector3d toVector(const ExactKernel::Point_3& p) { return Eigen::Vector3d(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())); }
+
+	// Area of the part of a triangle inside a box, and that area projected along `axis`.
+	std::pair<double, double> clippedArea(const Kernel::Triangle_3& triangle, const CGAL::Iso_cuboid_3<Kernel>& box, int axis)
+	{
+		const ExactKernel::Triangle_3 exactTriangle(toExact(triangle.vertex(0)), toExact(triangle.vertex(1)), toExact(triangle.vertex(2)));
+		const CGAL::Iso_cuboid_3<ExactKernel> exactBox(toExact(box.min()), toExact(box.max()));
+		const auto result = CGAL::intersection(exactTriangle, exactBox);
+		if (!result) return {0, 0};
+		std::vector<Eigen::Vector3d> polygon;
+		if (const auto* tri = boost::get<ExactKernel::Triangle_3>(&*result))
+			for (int k = 0; k < 3; ++k) polygon.push_back(toVector(tri->vertex(k)));
+		else if (const auto* points = boost::get<std::vector<ExactKernel::Point_3>>(&*result))
+			for (const auto& p : *points) polygon.push_back(toVector(p));
+		if (polygon.size() < 3) return {0, 0};
+		Eigen::Vector3d twiceArea = Eigen::Vector3d::Zero(); // the polygon is convex and planar
+		for (std::size_t n = 1; n + 1 < polygon.size(); ++n) twiceArea += (polygon[n] - polygon[0]).cross(polygon[n + 1] - polygon[0]);
+		return {0.5 * twiceArea.norm(), 0.5 * std::abs(twiceArea[axis])};
+	}
+
+	// Range of cells overlapping [lo, hi], clamped to the grid; false if none.
+	bool cellRange(const GridGeometry& g, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::array<int, 3>& first, std::array<int, 3>& last)
+	{
+		for (int a = 0; a < 3; ++a) {
+			first[a] = std::max(0, int(std::floor((lo[a] - g.origin[a]) / g.cellSize[a])));
+			last[a] = std::min(g.shape[a] - 1, int(std::floor((hi[a] - g.origin[a]) / g.cellSize[a])));
+			if (first[a] > last[a]) return false;
+		}
+		return true;
+	}
+}
+
+MeshSourceReport computeMeshSource(const GridGeometry& grid, const SourceMesh& mesh, int samplesPerAxis, FluidField& field)
+{
+	if (samplesPerAxis < 1) throw std::invalid_argument("meshSamples: must be >= 1");
+	const auto nCells = std::size_t(grid.cellCount());
+	field.meshFraction.assign(nCells, 0.0);
+	field.meshVelocity.assign(nCells, 0.0);
+	MeshSourceReport report;
+	const Soup soup = mergeVertices(mesh);
+	if (soup.triangles.empty()) return report;
+
+	// Per cell: facet area, area x velocity, and projected area along d.
+	std::vector<double> area(nCells, 0.0), areaVelocity(nCells, 0.0), projected(nCells, 0.0);
+	double totalArea = 0, totalAreaVelocity = 0;
+	for (std::size_t n = 0; n < soup.triangles.size(); ++n) {
+		const auto& tri = soup.triangles[n];
+		const Kernel::Triangle_3 triangle(soup.points[tri[0]], soup.points[tri[1]], soup.points[tri[2]]);
+		const double velocity = mesh.velocity[soup.sourceTriangle[n]];
+		const auto bbox = triangle.bbox();
+		std::array<int, 3> first, last;
+		totalArea += std::sqrt(triangle.squared_area());
+		totalAreaVelocity += std::sqrt(triangle.squared_area()) * velocity;
+		if (!cellRange(grid, Eigen::Vector3d(bbox.xmin(), bbox.ymin(), bbox.zmin()), Eigen::Vector3d(bbox.xmax(), bbox.ymax(), bbox.zmax()), first, last))
+			continue;
+		for (int i = first[0]; i <= last[0]; ++i)
+			for (int j = first[1]; j <= last[1]; ++j)
+				for (int k = first[2]; k <= last[2]; ++k) {
+					const auto [a, p] = clippedArea(triangle, cellBox(grid, i, j, k), grid.axis);
+					if (a <= 0) continue;
+					const std::int64_t c = grid.index(i, j, k);
+					area[c] += a;
+					areaVelocity[c] += a * velocity;
+					projected[c] += p;
+				}
+	}
+	report.area = totalArea;
+	const double meanVelocity = totalArea > 0 ? totalAreaVelocity / totalArea : 0.0;
+	for (std::size_t c = 0; c < nCells; ++c)
+		if (area[c] > 0) field.meshVelocity[c] = areaVelocity[c] / area[c];
+
+	std::vector<Point> points = soup.points;
+	std::vector<std::array<std::size_t, 3>> triangles = soup.triangles;
+	Mesh surface;
+	const bool oriented = PMP::orient_polygon_soup(points, triangles);
+	if (oriented) PMP::polygon_soup_to_polygon_mesh(points, triangles, surface);
+	report.closed = oriented && !surface.is_empty() && CGAL::is_closed(surface);
+
+	if (!report.closed) { // open surface: the projected area it sweeps
+		const double A = grid.cellArea();
+		for (std::size_t c = 0; c < nCells; ++c) field.meshFraction[c] = std::min(1.0, projected[c] / A);
+		return report;
+	}
+	PMP::orient_to_bound_a_volume(surface);
+	report.volume = PMP::volume(surface);
+	Tree tree(faces(surface).first, faces(surface).second, surface);
+	tree.accelerate_distance_queries();
+	const CGAL::Side_of_triangle_mesh<Mesh, Kernel> inside(tree);
+	const auto box = CGAL::Polygon_mesh_processing::bbox(surface);
+	std::array<int, 3> first, last;
+	if (!cellRange(grid, Eigen::Vector3d(box.xmin(), box.ymin(), box.zmin()), Eigen::Vector3d(box.xmax(), box.ymax(), box.zmax()), first, last))
+		return report;
+	const int s = samplesPerAxis;
+	for (int i = first[0]; i <= last[0]; ++i)
+		for (int j = first[1]; j <= last[1]; ++j)
+			for (int k = first[2]; k <= last[2]; ++k) {
+				const std::int64_t c = grid.index(i, j, k);
+				const Eigen::Vector3d lo = grid.origin + grid.cellSize.cwiseProduct(Eigen::Vector3d(i, j, k));
+				double fraction;
+				if (!tree.do_intersect(cellBox(grid, i, j, k))) {
+					fraction = inside(toPoint(lo + 0.5 * grid.cellSize)) == CGAL::ON_BOUNDED_SIDE ? 1.0 : 0.0;
+				} else {
+					++report.sampledCells;
+					int count = 0;
+					for (int a = 0; a < s; ++a)
+						for (int b = 0; b < s; ++b)
+							for (int d = 0; d < s; ++d) {
+								const Eigen::Vector3d x = lo + grid.cellSize.cwiseProduct(Eigen::Vector3d(a + 0.5, b + 0.5, d + 0.5) / s);
+								count += inside(toPoint(x)) == CGAL::ON_BOUNDED_SIDE;
+							}
+					fraction = double(count) / (s * s * s);
+				}
+				field.meshFraction[c] = fraction;
+				if (fraction > 0 && area[c] == 0) field.meshVelocity[c] = meanVelocity;
+			}
+	return report;
+}
+
+} // namespace sfe

@@ -1,0 +1,37 @@
+// Mesh source term (MODEL.md section 3): the fraction sigma_c of each cell that a moving facet
+// mesh occupies, and the mesh velocity W_c along d there. The geometry is CGAL's, kept behind
+// this interface (MeshSource.cpp is the only file that includes CGAL).
+//   closed (watertight) mesh: sigma_c = interior volume inside the cell / V_c, estimated on an
+//     s x s x s grid of sub-cell centres in the cells the surface cuts (Side_of_triangle_mesh);
+//     cells the surface does not cut are wholly inside or outside (one test at the centre).
+//     Exact when every mesh face lies on sub-cell faces (a box aligned with the cells); otherwise
+//     the error of a cut cell is bounded by the sub-cells the surface crosses.
+//   open surface: sigma_c = min(1, area of the facet parts inside the cell, projected on the
+//     plane normal to d, / A): the fluid the surface sweeps at that level per unit speed.
+//   W_c: the area-weighted mean facet velocity along d of the facet parts in the cell; inside a
+//     closed mesh, in cells with no facet, the area-weighted mean over the whole mesh.
+#pragma once
+
+#include "FluidField.hpp"
+
+#include <vector>
+
+namespace sfe {
+
+struct SourceMesh {
+	std::vector<Eigen::Vector3d> vertices; // a triangle soup: 3 consecutive vertices per triangle
+	std::vector<double> velocity;          // velocity along d of each triangle [m/s]
+	std::size_t triangleCount() const { return velocity.size(); }
+};
+
+struct MeshSourceReport {
+	bool closed {false};
+	double volume {0};           // enclosed volume of a closed mesh [m^3]
+	double area {0};             // total facet area [m^2]
+	std::int64_t sampledCells {0};
+};
+
+// Fills field.meshFraction and field.meshVelocity (resized to the grid). samplesPerAxis >= 1.
+MeshSourceReport computeMeshSource(const GridGeometry& grid, const SourceMesh& mesh, int samplesPerAxis, FluidField& field);
+
+} // namespace sfe
