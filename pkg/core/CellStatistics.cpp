@@ -63,7 +63,8 @@ void binParticles(const GridGeometry& grid, const ParticleSet& particles, double
 #pragma omp parallel for reduction(+ : clipped) schedule(static)
 	for (std::int64_t c = 0; c < nCells; ++c) {
 		const double V = field.particleVolume[c];
-		const double lambda = V / field.effectiveVolume[c];
+		// A cell (almost) wholly outside the region or inside a mesh has no room: clip what it holds.
+		const double lambda = V > 0 ? (field.effectiveVolume[c] > 0 ? V / field.effectiveVolume[c] : INFINITY) : 0.0;
 		if (lambda > lambdaMax) ++clipped;
 		field.volumeFraction[c] = std::min(lambda, lambdaMax);
 		field.particleVelocity[c] = V > 0 ? Eigen::Vector3d(momentum[c] / V) : Eigen::Vector3d::Zero();

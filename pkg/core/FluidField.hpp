@@ -17,6 +17,10 @@ struct FluidField {
 	std::vector<std::uint8_t> closed;              // 1: lambda_c >= volumeFractionThreshold
 	// Mesh source term (sigma_c, W_c); empty means no source mesh, and the solver skips it.
 	std::vector<double> meshFraction, meshVelocity;
+	// volumeCorrection: the part of each cell inside the region (empty: 1), and whether the closed
+	// mesh's interior is taken out of the effective volume (then not subtracted again from eps).
+	std::vector<double> regionFraction;
+	bool meshInEffectiveVolume {false};
 	std::int64_t clippedCells {0};
 
 	void resize(const GridGeometry& grid)
@@ -33,7 +37,16 @@ struct FluidField {
 	bool hasMesh() const { return !meshFraction.empty(); }
 	double sigma(std::int64_t c) const { return hasMesh() ? meshFraction[c] : 0.0; }
 	double meshFlux(std::int64_t c) const { return hasMesh() ? meshFraction[c] * meshVelocity[c] : 0.0; }
-	double fluidFraction(std::int64_t c) const { return std::max(0.0, 1.0 - volumeFraction[c] - sigma(c)); }
+	double inRegion(std::int64_t c) const { return regionFraction.empty() ? 1.0 : regionFraction[c]; }
+	// f_c = V_c^eff / V_c. The flux terms below are all fractions of the whole cell volume, so a
+	// level balance weighs every cell by its area A; without volumeCorrection f_c = 1 and they
+	// reduce to eps = 1 - lambda - sigma and lambda vbar.
+	double openFraction(std::int64_t c) const { return std::max(0.0, inRegion(c) - (meshInEffectiveVolume ? sigma(c) : 0.0)); }
+	double fluidFraction(std::int64_t c) const
+	{
+		return std::max(0.0, openFraction(c) * (1.0 - volumeFraction[c]) - (meshInEffectiveVolume ? 0.0 : sigma(c)));
+	}
+	double particleFraction(std::int64_t c) const { return openFraction(c) * volumeFraction[c]; }
 };
 
 } // namespace sfe

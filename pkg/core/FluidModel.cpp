@@ -57,14 +57,34 @@ void FluidModel::restrictTo(const std::vector<std::uint8_t>& keep)
 
 LevelReport FluidModel::updateField()
 {
-	binParticles(geometry, particles, flow.volumeFractionMax, field, binning);
-	if (sourceMesh)
-		meshReport = computeMeshSource(geometry, *sourceMesh, meshSamples, field);
-	else {
+	if (!sourceMesh) {
 		field.meshFraction.clear();
 		field.meshVelocity.clear();
+		meshGeometry = MeshGeometry();
+		lastMeshVertices.clear();
+	} else {
+		if (sourceMesh->vertices != lastMeshVertices || geometry.origin != lastMeshOrigin || meshSamples != lastMeshSamples
+		    || meshGeometry.fraction.size() != std::size_t(geometry.cellCount())) {
+			meshGeometry = measureMesh(geometry, *sourceMesh, meshSamples);
+			lastMeshVertices = sourceMesh->vertices;
+			lastMeshOrigin = geometry.origin;
+			lastMeshSamples = meshSamples;
+		}
+		applyMeshVelocity(meshGeometry, *sourceMesh, field); // velocities change while a mesh stands still
 	}
+	updateEffectiveVolume();
+	binParticles(geometry, particles, flow.volumeFractionMax, field, binning);
 	return solveLevels(geometry, flow, field);
+}
+
+void FluidModel::updateEffectiveVolume()
+{
+	const std::int64_t n = geometry.cellCount();
+	if (volumeCorrection && !regionFraction.empty() && std::int64_t(regionFraction.size()) != n)
+		throw std::invalid_argument("volumeCorrection: the region fractions do not match the grid");
+	field.regionFraction = volumeCorrection ? regionFraction : std::vector<double>();
+	field.meshInEffectiveVolume = volumeCorrection && field.hasMesh() && meshGeometry.report.closed;
+	for (std::int64_t c = 0; c < n; ++c) field.effectiveVolume[c] = geometry.cellVolume() * field.openFraction(c);
 }
 
 DragReport FluidModel::computeForces()

@@ -29,7 +29,11 @@ public:
 	// The moving mesh that drives the flow; none: the mesh step is skipped.
 	std::optional<SourceMesh> sourceMesh;
 	int meshSamples {4};
-	MeshSourceReport meshReport;
+	const MeshSourceReport& meshReport() const { return meshGeometry.report; }
+	// volumeCorrection: V_c^eff = the part of the cell inside the region (regionFraction, set by the
+	// caller) and outside a closed source mesh.
+	bool volumeCorrection {false};
+	std::vector<double> regionFraction;
 	// D when the group is empty or to override it (0: the group's largest diameter).
 	double referenceDiameter {0};
 	// Gravity for buoyancy='pressureGradient'; none: no pressure-gradient force.
@@ -62,6 +66,12 @@ private:
 	GridGeometry geometry;
 	bool gridBuilt {false};
 	Eigen::Vector3d offset {Eigen::Vector3d::Zero()};
+	// The mesh and grid origin of the last mesh update: an unmoved mesh is not recomputed.
+	MeshGeometry meshGeometry;
+	std::vector<Eigen::Vector3d> lastMeshVertices;
+	Eigen::Vector3d lastMeshOrigin {Eigen::Vector3d::Constant(NAN)};
+	int lastMeshSamples {0};
+	void updateEffectiveVolume();
 	std::vector<Eigen::Vector3d> lastForce;
 	std::vector<double> lastPressureGradient;
 };

@@ -19,11 +19,13 @@ namespace {
 	{
 		const int axis = grid.axis;
 		const double A = grid.cellArea();
-		const double Q = flow.inflowVelocity * A * grid.cellsPerLevel();
+		double regionCells = 0;
+		for (int n = 0; n < grid.cellsPerLevel(); ++n) regionCells += f.inRegion(grid.levelCell(level, n));
+		const double Q = flow.inflowVelocity * A * regionCells;
 		LevelFlux sum;
 		for (int n = 0; n < grid.cellsPerLevel(); ++n) {
 			const std::int64_t c = grid.levelCell(level, n);
-			const double terms[3] = {f.fluidFraction(c) * f.fluidVelocity[c], f.volumeFraction[c] * f.particleVelocity[c][axis], f.meshFlux(c)};
+			const double terms[3] = {f.fluidFraction(c) * f.fluidVelocity[c], f.particleFraction(c) * f.particleVelocity[c][axis], f.meshFlux(c)};
 			for (double t : terms) {
 				sum.net += A * t;
 				sum.scale += A * std::abs(t);
@@ -38,19 +40,19 @@ namespace {
 LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, FluidField& f)
 {
 	const int axis = grid.axis, nLevels = grid.levelCount(), perLevel = grid.cellsPerLevel();
-	// The cell area A is common to every cell of a level and cancels from G_k; Q_k / A = U * cells.
-	const double inflowPerCell = flow.inflowVelocity * perLevel;
 	LevelReport report;
 	std::int64_t closedCells = 0, withoutOpen = 0, unbalanced = 0;
 	int firstUnbalanced = std::numeric_limits<int>::max();
 	double worst = 0;
 #pragma omp parallel for reduction(+ : closedCells, withoutOpen, unbalanced) reduction(min : firstUnbalanced) reduction(max : worst) schedule(static)
 	for (int k = 0; k < nLevels; ++k) {
-		double prescribed = 0, openConductance = 0;
+		// The cell area A is common to every cell of a level and cancels from G_k; Q_k / A = U * cells in the region.
+		double prescribed = 0, openConductance = 0, regionCells = 0;
 		for (int n = 0; n < perLevel; ++n) {
 			const std::int64_t c = grid.levelCell(k, n);
 			const double lambda = f.volumeFraction[c], vd = f.particleVelocity[c][axis];
-			prescribed += lambda * vd + f.meshFlux(c);
+			regionCells += f.inRegion(c);
+			prescribed += f.particleFraction(c) * vd + f.meshFlux(c);
 			f.closed[c] = isClosed(lambda, flow);
 			if (f.closed[c]) {
 				prescribed += f.fluidFraction(c) * vd;
@@ -59,7 +61,7 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 				openConductance += f.fluidFraction(c) / (1.0 + lambda * flow.resistanceRatio);
 		}
 		if (openConductance > 0) {
-			const double G = (inflowPerCell - prescribed) / openConductance;
+			const double G = (flow.inflowVelocity * regionCells - prescribed) / openConductance;
 			for (int n = 0; n < perLevel; ++n) {
 				const std::int64_t c = grid.levelCell(k, n);
 				f.fluidVelocity[c] = f.closed[c] ? f.particleVelocity[c][axis] : G / (1.0 + f.volumeFraction[c] * flow.resistanceRatio);

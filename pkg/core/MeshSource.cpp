@@ -102,27 +102,26 @@ namespace {
 	}
 }
 
-MeshSourceReport computeMeshSource(const GridGeometry& grid, const SourceMesh& mesh, int samplesPerAxis, FluidField& field)
+MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int samplesPerAxis)
 {
 	if (samplesPerAxis < 1) throw std::invalid_argument("meshSamples: must be >= 1");
 	const auto nCells = std::size_t(grid.cellCount());
-	field.meshFraction.assign(nCells, 0.0);
-	field.meshVelocity.assign(nCells, 0.0);
-	MeshSourceReport report;
+	MeshGeometry result;
+	result.fraction.assign(nCells, 0.0);
+	result.triangleArea.assign(mesh.triangleCount(), 0.0);
 	const Soup soup = mergeVertices(mesh);
-	if (soup.triangles.empty()) return report;
+	if (soup.triangles.empty()) return result;
 
-	// Per cell: facet area, area x velocity, and projected area along d.
-	std::vector<double> area(nCells, 0.0), areaVelocity(nCells, 0.0), projected(nCells, 0.0);
-	double totalArea = 0, totalAreaVelocity = 0;
+	std::vector<double> projected(nCells, 0.0);
+	std::vector<std::uint8_t> hasFacet(nCells, 0);
 	for (std::size_t n = 0; n < soup.triangles.size(); ++n) {
 		const auto& tri = soup.triangles[n];
 		const Kernel::Triangle_3 triangle(soup.points[tri[0]], soup.points[tri[1]], soup.points[tri[2]]);
-		const double velocity = mesh.velocity[soup.sourceTriangle[n]];
+		const std::size_t source = soup.sourceTriangle[n];
+		result.triangleArea[source] = std::sqrt(triangle.squared_area());
+		result.report.area += result.triangleArea[source];
 		const auto bbox = triangle.bbox();
 		std::array<int, 3> first, last;
-		totalArea += std::sqrt(triangle.squared_area());
-		totalAreaVelocity += std::sqrt(triangle.squared_area()) * velocity;
 		if (!cellRange(grid, Eigen::Vector3d(bbox.xmin(), bbox.ymin(), bbox.zmin()), Eigen::Vector3d(bbox.xmax(), bbox.ymax(), bbox.zmax()), first, last))
 			continue;
 		for (int i = first[0]; i <= last[0]; ++i)
@@ -131,37 +130,33 @@ MeshSourceReport computeMeshSource(const GridGeometry& grid, const SourceMesh& m
 					const auto [a, p] = clippedArea(triangle, cellBox(grid, i, j, k), grid.axis);
 					if (a <= 0) continue;
 					const std::int64_t c = grid.index(i, j, k);
-					area[c] += a;
-					areaVelocity[c] += a * velocity;
+					result.pieces.push_back({c, source, a});
 					projected[c] += p;
+					hasFacet[c] = 1;
 				}
 	}
-	report.area = totalArea;
-	const double meanVelocity = totalArea > 0 ? totalAreaVelocity / totalArea : 0.0;
-	for (std::size_t c = 0; c < nCells; ++c)
-		if (area[c] > 0) field.meshVelocity[c] = areaVelocity[c] / area[c];
 
 	std::vector<Point> points = soup.points;
 	std::vector<std::array<std::size_t, 3>> triangles = soup.triangles;
 	Mesh surface;
 	const bool oriented = PMP::orient_polygon_soup(points, triangles);
 	if (oriented) PMP::polygon_soup_to_polygon_mesh(points, triangles, surface);
-	report.closed = oriented && !surface.is_empty() && CGAL::is_closed(surface);
+	result.report.closed = oriented && !surface.is_empty() && CGAL::is_closed(surface);
 
-	if (!report.closed) { // open surface: the projected area it sweeps
+	if (!result.report.closed) { // open surface: the projected area it sweeps
 		const double A = grid.cellArea();
-		for (std::size_t c = 0; c < nCells; ++c) field.meshFraction[c] = std::min(1.0, projected[c] / A);
-		return report;
+		for (std::size_t c = 0; c < nCells; ++c) result.fraction[c] = std::min(1.0, projected[c] / A);
+		return result;
 	}
 	PMP::orient_to_bound_a_volume(surface);
-	report.volume = PMP::volume(surface);
+	result.report.volume = PMP::volume(surface);
 	Tree tree(faces(surface).first, faces(surface).second, surface);
 	tree.accelerate_distance_queries();
 	const CGAL::Side_of_triangle_mesh<Mesh, Kernel> inside(tree);
-	const auto box = CGAL::Polygon_mesh_processing::bbox(surface);
+	const auto box = PMP::bbox(surface);
 	std::array<int, 3> first, last;
 	if (!cellRange(grid, Eigen::Vector3d(box.xmin(), box.ymin(), box.zmin()), Eigen::Vector3d(box.xmax(), box.ymax(), box.zmax()), first, last))
-		return report;
+		return result;
 	const int s = samplesPerAxis;
 	for (int i = first[0]; i <= last[0]; ++i)
 		for (int j = first[1]; j <= last[1]; ++j)
@@ -172,7 +167,7 @@ MeshSourceReport computeMeshSource(const GridGeometry& grid, const SourceMesh& m
 				if (!tree.do_intersect(cellBox(grid, i, j, k))) {
 					fraction = inside(toPoint(lo + 0.5 * grid.cellSize)) == CGAL::ON_BOUNDED_SIDE ? 1.0 : 0.0;
 				} else {
-					++report.sampledCells;
+					++result.report.sampledCells;
 					int count = 0;
 					for (int a = 0; a < s; ++a)
 						for (int b = 0; b < s; ++b)
@@ -182,10 +177,31 @@ MeshSourceReport computeMeshSource(const GridGeometry& grid, const SourceMesh& m
 							}
 					fraction = double(count) / (s * s * s);
 				}
-				field.meshFraction[c] = fraction;
-				if (fraction > 0 && area[c] == 0) field.meshVelocity[c] = meanVelocity;
+				result.fraction[c] = fraction;
+				if (fraction > 0 && !hasFacet[c]) result.interiorCells.push_back(c);
 			}
-	return report;
+	return result;
+}
+
+void applyMeshVelocity(const MeshGeometry& geometry, const SourceMesh& mesh, FluidField& field)
+{
+	const std::size_t nCells = geometry.fraction.size();
+	field.meshFraction = geometry.fraction;
+	field.meshVelocity.assign(nCells, 0.0);
+	std::vector<double> area(nCells, 0.0);
+	for (const auto& piece : geometry.pieces) {
+		area[piece.cell] += piece.area;
+		field.meshVelocity[piece.cell] += piece.area * mesh.velocity[piece.triangle];
+	}
+	for (std::size_t c = 0; c < nCells; ++c)
+		if (area[c] > 0) field.meshVelocity[c] /= area[c];
+	double totalArea = 0, totalAreaVelocity = 0;
+	for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+		totalArea += geometry.triangleArea[t];
+		totalAreaVelocity += geometry.triangleArea[t] * mesh.velocity[t];
+	}
+	const double meanVelocity = totalArea > 0 ? totalAreaVelocity / totalArea : 0.0;
+	for (std::int64_t c : geometry.interiorCells) field.meshVelocity[c] = meanVelocity;
 }
 
 } // namespace sfe

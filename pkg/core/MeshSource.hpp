@@ -31,7 +31,24 @@ struct MeshSourceReport {
 	std::int64_t sampledCells {0};
 };
 
-// Fills field.meshFraction and field.meshVelocity (resized to the grid). samplesPerAxis >= 1.
-MeshSourceReport computeMeshSource(const GridGeometry& grid, const SourceMesh& mesh, int samplesPerAxis, FluidField& field);
+// The geometric part, which depends on the mesh's position only: it is kept while the mesh and
+// the grid stand still, and the velocities are applied to it at every field update.
+struct MeshGeometry {
+	struct Piece {
+		std::int64_t cell;
+		std::size_t triangle;
+		double area;
+	};
+	MeshSourceReport report;
+	std::vector<double> fraction;             // sigma_c
+	std::vector<Piece> pieces;                // facet area of each triangle in each cell
+	std::vector<std::int64_t> interiorCells;  // covered by a closed mesh, but with no facet in them
+	std::vector<double> triangleArea;
+};
+
+// samplesPerAxis >= 1.
+MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int samplesPerAxis);
+// Fills field.meshFraction and field.meshVelocity (W_c) from the geometry and mesh.velocity.
+void applyMeshVelocity(const MeshGeometry& geometry, const SourceMesh& mesh, FluidField& field);
 
 } // namespace sfe

@@ -21,7 +21,7 @@ std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidF
 	for (int k = 0; k < nLevels; ++k)
 		for (int n = 0; n < grid.cellsPerLevel(); ++n) {
 			const std::int64_t c = grid.levelCell(k, n);
-			fluidVolume[k] += field.effectiveVolume[c] * field.fluidFraction(c);
+			fluidVolume[k] += grid.cellVolume() * field.fluidFraction(c); // fluidFraction is of the whole cell
 		}
 	std::vector<double> gradient(nLevels);
 	for (int k = 0; k < nLevels; ++k)

@@ -68,13 +68,26 @@ namespace {
 		m.meshSamples = samples;
 	}
 	void clearSourceMesh(FluidModel& m) { m.sourceMesh.reset(); }
+	void setVolumeCorrection(FluidModel& m, bool on, const bp::object& regionFraction)
+	{
+		m.volumeCorrection = on;
+		m.regionFraction.clear();
+		if (regionFraction.is_none()) return;
+		const np::ndarray a = bp::extract<np::ndarray>(regionFraction);
+		const std::size_t n = m.hasGrid() ? m.grid().cellCount() : 0;
+		if (a.get_nd() != 3 || std::size_t(a.shape(0) * a.shape(1) * a.shape(2)) != n)
+			throw std::invalid_argument("volumeCorrection: region fractions must have the grid's shape");
+		const double* f = checkedData<double>(a.reshape(bp::make_tuple(Py_intptr_t(n))), n, 0, "regionFraction");
+		m.regionFraction.assign(f, f + n);
+	}
 	bp::dict meshReport(const FluidModel& m)
 	{
 		bp::dict d;
-		d["closed"] = m.meshReport.closed;
-		d["volume"] = m.meshReport.volume;
-		d["area"] = m.meshReport.area;
-		d["sampledCells"] = m.meshReport.sampledCells;
+		const MeshSourceReport& r = m.meshReport();
+		d["closed"] = r.closed;
+		d["volume"] = r.volume;
+		d["area"] = r.area;
+		d["sampledCells"] = r.sampledCells;
 		return d;
 	}
 	np::ndarray meshFraction(const FluidModel& m)
@@ -270,6 +283,7 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	        .def("setReferenceDiameter", &setReferenceDiameter)
 	        .def("setSourceMesh", &setSourceMesh)
 	        .def("clearSourceMesh", &clearSourceMesh)
+	        .def("setVolumeCorrection", &setVolumeCorrection)
 	        .def("meshReport", &meshReport)
 	        .def("meshFraction", &meshFraction)
 	        .def("meshVelocity", &meshVelocity)

@@ -171,6 +171,10 @@ ATTRIBUTES = [
               "1 or more: never. Input.", _number(0, lowInclusive=False)),
     Attribute('volumeFractionMax', 0.9, "Upper clip of the volume fraction before it enters any formula [-]; "
               "clipped cells are counted in clippedCells. Input.", _number(0, lowInclusive=False, below=1)),
+    Attribute('volumeCorrection', False, "Use the effective cell volume: the part of each cell inside the region and outside "
+              "a closed sourceMesh (computed when the grid is built and when the mesh moves). Input.", _boolean),
+    Attribute('volumeSamples', 4, "Sub-samples per axis of each cell the region's surface cuts, for volumeCorrection [-]. Input.",
+              _integer(1)),
     Attribute('volumeFractionMethod', 'centroid', "'centroid': a particle counts in the cell of its centre; 'overlap': "
               "spread over the cells its sphere overlaps (volume conserved to round-off, slower). Input.",
               _choice(VOLUME_FRACTION_METHODS)),

@@ -10,6 +10,7 @@ from yade.minieigenHP import Vector3
 from . import _simplifiedfluid
 from .attributes import ATTRIBUTES, DIRECTIONS, ZASTAWNY_SHAPES
 from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
+from .volumecorrection import regionFractions
 from .vtkoutput import PvdCollection, writeImageData
 
 __all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning']
@@ -39,7 +40,7 @@ _NAMES = tuple(a.name for a in ATTRIBUTES)
 _YADE_KEYWORDS = ('label', 'dead')
 # What a change of each attribute invalidates.
 _GROUP_ATTRIBUTES = {'mask', 'ids'}
-_GRID_ATTRIBUTES = {'region', 'cellSizeRelative', 'direction', 'referenceDiameter'}
+_GRID_ATTRIBUTES = {'region', 'cellSizeRelative', 'direction', 'referenceDiameter', 'volumeCorrection', 'volumeSamples'}
 _MESH_ATTRIBUTES = {'sourceMesh'}
 
 
@@ -226,7 +227,12 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._model.setSourceMesh(vertices, velocity, self._values['meshSamples'])
 
     def _buildGrid(self):
-        sizing = self._model.buildGrid()
+        v, m = self._values, self._model
+        sizing = m.buildGrid()
+        fractions = None
+        if v['volumeCorrection'] and v['region'].predicate is not None:
+            fractions = regionFractions(v['region'].predicate, v['region'].lower, m.cellSize(), m.gridShape(), v['volumeSamples'])
+        m.setVolumeCorrection(v['volumeCorrection'], fractions)
         if sizing['raisedToDiameter']:
             self._warnOnce('cellRaised', f"cellSizeRelative={self._values['cellSizeRelative']} gives cells smaller than the "
                            f"largest diameter; raised to one diameter ({self._model.maxDiameter():g} m)")
