@@ -1,0 +1,108 @@
+# A horizontal plate oscillating up and down in a closed water tank drives the fluid: in the level
+# that holds the plate, the water flows past the plate's edges with the flux the plate sweeps.
+# The tank (facets) has a bed of glass beads on its floor; the plate, two facets moved by a
+# HarmonicMotionEngine, is the engine's sourceMesh (an open surface acts by its projected area).
+# The fields go to VTK (open <out>/piston.pvd in ParaView) and the level profiles of fluid
+# velocity and volume fraction to <out>/profiles.png.
+# Run with:  yade -n -x scripts/examples/piston_tank.py [--layers 8] [--steps 2500] [--out DIR]
+#   DIR defaults to a new temporary folder.
+# Prints the output paths and, for the plate's level at the last step, the fluid, bead and plate
+# fluxes and the mass balance residual (fluid + beads + plate) / plate. Up to 10 layers, no bead
+# reaches the levels the plate sweeps, so the fluid flux there is exactly minus the plate's.
+import argparse
+import math
+import os
+import sys
+import tempfile
+
+import numpy as np
+from yade import O, geom, pack, utils
+from yade.wrapper import (Bo1_Facet_Aabb, Bo1_Sphere_Aabb, ForceResetter, FrictMat, HarmonicMotionEngine,
+                          Ig2_Facet_Sphere_ScGeom, Ig2_Sphere_Sphere_ScGeom, InsertionSortCollider, InteractionLoop,
+                          Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator)
+
+from simplifiedfluid import SimplifiedFluidEngine
+
+import matplotlib
+matplotlib.use('Agg')  # draws to files, no display needed
+import matplotlib.pyplot as plt  # noqa: E402
+
+parser = argparse.ArgumentParser(prog='piston_tank.py')
+parser.add_argument('--layers', type=int, default=8, help='layers of beads in the bed')
+parser.add_argument('--steps', type=int, default=2500)
+parser.add_argument('--out', default=None, help='output folder (default: a new temporary folder)')
+args = parser.parse_args(sys.argv[1:])
+out = args.out or tempfile.mkdtemp(prefix='piston_tank_')
+os.makedirs(out, exist_ok=True)
+
+d, rhoP, rhoF, nu, g = 2e-3, 2500.0, 1000.0, 1e-6, 9.81  # [m], [kg/m^3], [kg/m^3], [m^2/s], [m/s^2]
+width, height = 12 * d, 30 * d       # tank: square floor, side width [m]; height [m]
+plateSide, amplitude, frequency = 6 * d, 3 * d, 5.0  # the plate oscillates about mid-height [m], [m], [Hz]
+
+O.reset()
+glass = O.materials.append(FrictMat(density=rhoP, young=1e5, poisson=0.3, frictionAngle=math.atan(0.5)))
+O.bodies.append(geom.facetBox((width / 2, width / 2, height / 2), (width / 2, width / 2, height / 2), material=glass))
+bedHeight = d + (args.layers - 0.5) * math.sqrt(2 / 3) * d  # hexagonal close packing: layers sqrt(2/3) d apart
+beads = O.bodies.append(pack.regularHexa(pack.inAlignedBox((0, 0, 0), (width, width, bedHeight)), radius=d / 2, gap=0,
+                                         material=glass))
+lo, hi, z = (width - plateSide) / 2, (width + plateSide) / 2, height / 2
+plate = O.bodies.append([utils.facet(((lo, lo, z), (hi, lo, z), (hi, hi, z)), material=glass),
+                         utils.facet(((lo, lo, z), (hi, hi, z), (lo, hi, z)), material=glass)])
+
+fluid = SimplifiedFluidEngine(region=((0, 0, 0), (width, width, height)), dragLaw='DiFelice', fluidDensity=rhoF,
+                              fluidViscosity=nu, buoyancy='pressureGradient', cellSizeRelative=4, sourceMesh=plate,
+                              vtkPeriod=max(1, args.steps // 10), vtkPrefix=os.path.join(out, 'piston'), label='water')
+O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Facet_Aabb()]),
+             InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom()],
+                             [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()]),
+             HarmonicMotionEngine(ids=plate, A=(0, 0, amplitude), f=(0, 0, frequency)),  # plate velocity -A w cos(w t)
+             fluid, NewtonIntegrator(gravity=(0, 0, -g), damping=0.2)]
+O.dt = 0.5 * utils.PWaveTimeStep()
+
+
+def fluidFraction():
+    return np.maximum(0, 1 - fluid.volumeFraction - fluid.meshFraction)  # the plate's swept cells carry no fluid
+
+
+def levelProfiles():
+    """Per level: the mean volume fraction, and the mean fluid velocity weighted by fluid fraction."""
+    eps = fluidFraction()
+    fluidArea = eps.sum(axis=(0, 1))
+    velocity = np.divide((eps * fluid.fluidVelocity).sum(axis=(0, 1)), fluidArea, out=np.zeros_like(fluidArea),
+                         where=fluidArea > 0)
+    return fluid.volumeFraction.mean(axis=(0, 1)), velocity
+
+
+snapshots = []
+for n in range(1, args.steps + 1):
+    O.step()
+    if n % max(1, args.steps // 4) == 0 or n == args.steps:
+        snapshots.append((O.time, *levelProfiles()))
+
+# The plate's level at the last step, and the fluxes through it [m^3/s].
+A = fluid.cellSize[0] * fluid.cellSize[1]
+k = int(np.argmax(fluid.meshFraction.sum(axis=(0, 1))))
+fluidFlux = A * np.sum((fluidFraction() * fluid.fluidVelocity)[:, :, k])
+beadFlux = A * np.sum(fluid.volumeFraction[:, :, k] * fluid.particleVelocity[:, :, k, 2])
+plateFlux = plateSide ** 2 * O.bodies[plate[0]].state.vel[2]  # the swept area times the plate's velocity
+
+zLevels = fluid.gridOrigin[2] + (np.arange(fluid.gridShape[2]) + 0.5) * fluid.cellSize[2]
+fig, (axPhi, axU) = plt.subplots(1, 2, sharey=True, figsize=(8, 5))
+for t, phi, u in snapshots:
+    axPhi.plot(phi, zLevels, marker='o', label=f"t = {t:.3f} s")
+    axU.plot(u, zLevels, marker='o')
+axPhi.set(xlabel='volume fraction (level mean)', ylabel='z [m]')
+axU.set(xlabel='fluid velocity [m/s] (level mean, fluid-weighted)')
+axPhi.legend()
+fig.tight_layout()
+png = os.path.join(out, 'profiles.png')
+fig.savefig(png, dpi=100)
+
+print(f"{len(beads)} beads, grid {fluid.gridShape}, dt {O.dt:.3g} s, plate in level {k}")
+print(f"RESULT pvd {fluid.vtkPrefix}.pvd")
+print(f"RESULT png {png}")
+print(f"RESULT plateLevel {k}")
+print(f"RESULT plateFlux {plateFlux:.9e}")
+print(f"RESULT fluidFlux {fluidFlux:.9e}")
+print(f"RESULT beadFlux {beadFlux:.9e}")
+print(f"RESULT fluxResidual {(fluidFlux + beadFlux + plateFlux) / abs(plateFlux):.3e}")

@@ -1,0 +1,108 @@
+"""The example scripts in scripts/examples/, run small under `yade -n -x` as a user would run them,
+with their RESULT lines checked against the physics they demonstrate."""
+import math
+import os
+import subprocess
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from simplifiedfluid.analytic import terminalSlip
+from simplifiedfluid.vtkoutput import readImageData
+
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
+PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'
+
+
+def runExample(name, *args):
+    """Runs scripts/examples/<name> and returns its RESULT lines: {key: [list of the fields after
+    the key, numbers as float] per line}, in order."""
+    env = dict(os.environ, PYTHONPATH=os.environ['SFE_PYTHONPATH'])
+    command = ['yade', '-n', '-x', os.path.join('scripts', 'examples', name)] + [str(a) for a in args]
+    out = subprocess.run(command, cwd=REPO, capture_output=True, text=True, env=env, timeout=300)
+    assert out.returncode == 0, out.stdout + out.stderr
+    results = {}
+    for line in out.stdout.splitlines():
+        if line.startswith('RESULT '):
+            key, *fields = line.split('(')[0].split()[1:]  # the text in parentheses only names the units
+            results.setdefault(key, []).append([_number(f) for f in fields])
+    assert results, out.stdout + out.stderr
+    return results
+
+
+def _number(text):
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+# Richardson-Zaki is a correlation (the engine's own hindered-settling test allows the bulk 10%),
+# and the front, read from the level volume fractions, moves in steps of one lattice spacing: 15%
+# in all (the measured errors are 1-3%). At phi = 0.3 this still fails a wrong hindrance: with
+# hydrostatic instead of pressure-gradient buoyancy the front sinks 24% too fast.
+@pytest.mark.parametrize('phi, steps', [(0.1, 300), (0.3, 400)])
+def test_settling_column_front_sinks_at_the_richardson_zaki_speed(phi, steps):
+    r = runExample('settling_column.py', '--particles', 1024, '--steps', steps, '--phi', phi)
+    fronts = [height for _, height in r['front']]
+    assert len(fronts) == 5 and all(a > b for a, b in zip(fronts, fronts[1:])), fronts  # the front sinks
+    speed, predicted = r['frontSpeed'][0][0], r['richardsonZaki'][0][0]
+    d = 4e-4  # the script's glass bead in water
+    uT = terminalSlip('DiFelice', d, 2500.0, 1000.0, 1e-6, 9.81, buoyancy=True)
+    Ret = uT * d / 1e-6
+    n = (4.7 + 0.41 * Ret ** 0.75) / (1 + 0.175 * Ret ** 0.75)
+    assert predicted == pytest.approx(uT * (1 - phi) ** n, rel=1e-5)
+    assert speed == pytest.approx(predicted, rel=0.15)
+    (t0, h0), (t1, h1) = r['front'][0], r['front'][-1]
+    assert (h0 - h1) / (t1 - t0) == pytest.approx(speed, rel=0.15)  # the printed heights agree with the fit
+
+
+def test_fluidised_bed_carries_its_weight_above_minimum_fluidisation():
+    particles = 400
+    r = runExample('fluidised_bed.py', '--particles', particles, '--steps', 3000, '--ratios', 0.5, 4)
+    d, rhoP, rhoF, nu, g, width = 1e-3, 2500.0, 1000.0, 1e-6, 9.81, 8e-3
+    Ar = g * d ** 3 * (rhoP / rhoF - 1) / nu ** 2
+    assert r['Umf'][0][0] == pytest.approx((math.sqrt(33.7 ** 2 + 0.0408 * Ar) - 33.7) * nu / d, rel=1e-5)
+    weight = particles * math.pi * d ** 3 / 6 * (rhoP - rhoF) * g / width ** 2
+    assert r['weightPerArea'][0][0] == pytest.approx(weight, rel=1e-5)
+    settledHeight, voidage, modelUmf = r['settled'][0]
+    assert 0.35 < voidage < 0.6
+    (Ufixed, hFixed, dropFixed, _), (Ufluid, hFluid, dropFluid, _) = r['stage']
+    # DiFelice drag at the settled voidage fluidises the bed between the two stages
+    assert Ufixed < modelUmf < Ufluid
+    # fixed bed: the floor carries most of the weight (the drag carries about U / U_mf of it)
+    assert 0 < dropFixed < 0.5 * weight
+    # fluidised: the time-averaged fluid force is the buoyant weight, up to the bed's momentum change
+    # over the averaging window and what the floor still carries (together 2% when written)
+    assert dropFluid == pytest.approx(weight, rel=0.05)
+    assert hFluid > 1.1 * hFixed  # the bed expands
+
+
+def test_piston_tank_plate_drives_the_flux_and_writes_vtk_and_png(tmp_path):
+    steps = 300
+    r = runExample('piston_tank.py', '--layers', 2, '--steps', steps, '--out', tmp_path)
+    plate, fluid, beads = r['plateFlux'][0][0], r['fluidFlux'][0][0], r['beadFlux'][0][0]
+    d = 2e-3
+    plateArea, amplitude, omega = (6 * d) ** 2, 3 * d, 2 * math.pi * 5.0
+    assert 0.1 * plateArea * amplitude * omega < abs(plate) <= plateArea * amplitude * omega * (1 + 1e-9)
+    assert beads == 0  # the plate stays above the bed
+    assert fluid == pytest.approx(-plate, rel=1e-6)
+    assert abs(r['fluxResidual'][0][0]) < 1e-6
+
+    pvd = r['pvd'][0][0]
+    assert pvd == str(tmp_path / 'piston.pvd')
+    sets = ET.parse(pvd).getroot().find('Collection').findall('DataSet')
+    assert len(sets) == 10  # vtkPeriod = steps / 10
+    for dataset in sets:
+        origin, spacing, shape, arrays = readImageData(str(tmp_path / dataset.get('file')))
+        assert shape == (3, 3, 7) and spacing[2] == pytest.approx(60 * 1e-3 / 7, rel=1e-12)
+        phi = arrays['volumeFraction']
+        assert phi[:, :, 0].mean() > 0.1 and not phi[:, :, 2:].any()  # the bed on the floor, clear water above
+        assert arrays['meshFraction'].sum() == pytest.approx(plateArea / (spacing[0] * spacing[1]), rel=1e-9)
+    png = r['png'][0][0]
+    assert png == str(tmp_path / 'profiles.png')
+    with open(png, 'rb') as f:
+        head = f.read(24)
+    assert head[:8] == PNG_SIGNATURE and head[12:16] == b'IHDR'
+    width, height = int.from_bytes(head[16:20], 'big'), int.from_bytes(head[20:24], 'big')
+    assert width > 100 and height > 100
