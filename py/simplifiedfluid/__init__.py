@@ -9,6 +9,7 @@ from ._simplifiedfluid import dragLawNames
 from .attributes import ATTRIBUTES, ZASTAWNY_SHAPES
 from .engine import SimplifiedFluidEngine, SimplifiedFluidError, SimplifiedFluidWarning
 from .bridges import nativeMissingSymbols
+from .command import SimplifiedFluidCommandError, enable_simplified_fluid_model
 
 __all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning', 'dragLawNames', 'ATTRIBUTES',
-           'ZASTAWNY_SHAPES', 'nativeMissingSymbols']
+           'ZASTAWNY_SHAPES', 'nativeMissingSymbols', 'enable_simplified_fluid_model', 'SimplifiedFluidCommandError']

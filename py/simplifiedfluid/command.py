@@ -1,0 +1,217 @@
+"""The reference DEM code's command in YADE:
+
+    enable_simplified_fluid_model [id ID] [particle_group GROUP] STYLE style_values [region REGION] [field keywords]
+
+parsed word by word with the page's syntax and defaults into a configured SimplifiedFluidEngine.
+Every keyword maps onto one engine attribute (COMMAND_KEYWORDS, doc/command-reference.md).
+"""
+import math
+
+__all__ = ['enable_simplified_fluid_model', 'SimplifiedFluidCommandError', 'COMMAND_KEYWORDS', 'STYLES']
+
+COMMAND_NAME = 'enable_simplified_fluid_model'
+
+
+class SimplifiedFluidCommandError(ValueError):
+    """A malformed command; the message names the word, its position and what was expected."""
+
+
+# style -> (dragLaw, obligatory words in order); every obligatory word takes a number.
+STYLES = {
+    'Schiller_Naumann': ('SchillerNaumann', ('fluid_viscosity', 'fluid_density')),
+    'DiFelice': ('DiFelice', ('fluid_viscosity', 'fluid_density')),
+    'Zastawny': ('Zastawny', ('fluid_viscosity', 'fluid_density')),
+    'const_Cd': ('constCd', ('Cd', 'fluid_viscosity', 'fluid_density')),
+}
+STYLE_ATTRIBUTES = {'fluid_viscosity': 'fluidViscosity', 'fluid_density': 'fluidDensity', 'Cd': 'Cd'}
+
+# keyword -> (engine attribute, kind of value). Kinds: 'number', 'integer', 'direction', 'yesno',
+# 'label', 'group', 'region', 'mesh'.
+COMMAND_KEYWORDS = {
+    'id': ('label', 'label'),
+    'particle_group': ('mask', 'group'),
+    'region': ('region', 'region'),
+    'cell_size_relative': ('cellSizeRelative', 'number'),
+    'direction': ('direction', 'direction'),
+    'resistance_ratio': ('resistanceRatio', 'number'),
+    'volumefraction_threshold': ('volumeFractionThreshold', 'number'),
+    'enable_voidfraction_correction': ('voidfractionCorrection', 'yesno'),
+    'enable_volume_correction': ('volumeCorrection', 'yesno'),
+    'attenuate': ('attenuate', 'number'),
+    'nbins_comm': ('ghostBins', 'integer'),
+    'verbosity_level': ('verbosity', 'integer'),
+    'field_update_timestep': ('fieldUpdateInterval', 'integer'),
+    'source_mesh': ('sourceMesh', 'mesh'),
+}
+_BEFORE_STYLE = ('id', 'particle_group')
+_KIND_EXPECTED = {'number': 'a number', 'integer': 'an integer', 'direction': 'x, y or z', 'yesno': 'yes or no',
+                  'label': 'a command-ID', 'group': 'a group-ID', 'region': 'a region-ID', 'mesh': 'a mesh-ID'}
+
+
+class _Words:
+    def __init__(self, command):
+        self.words = command.split()
+        if self.words and self.words[0] == COMMAND_NAME:
+            self.words = self.words[1:]
+        self.position = 0
+
+    def fail(self, position, found, expected):
+        word = f"word {position + 1} {found!r}" if found is not None else f"after word {position} (end of command)"
+        raise SimplifiedFluidCommandError(f"{COMMAND_NAME}: {word}: expected {expected}")
+
+    def peek(self):
+        return self.words[self.position] if self.position < len(self.words) else None
+
+    def take(self, expected):
+        word = self.peek()
+        if word is None:
+            self.fail(self.position, None, expected)
+        self.position += 1
+        return word
+
+
+def _value(words, keyword, kind, regions, meshes, groups):
+    at = words.position
+    word = words.take(f"{_KIND_EXPECTED[kind]} after '{keyword}'")
+    if kind in ('number', 'integer'):
+        try:
+            value = float(word) if kind == 'number' else int(word)
+        except ValueError:
+            words.fail(at, word, f"{_KIND_EXPECTED[kind]} after '{keyword}'")
+        if kind == 'number' and not math.isfinite(value):
+            words.fail(at, word, f"a finite number after '{keyword}'")
+        if keyword == 'nbins_comm' and value < 2:
+            words.fail(at, word, "an integer >= 2 after 'nbins_comm' (the minimum, and default, is 2)")
+        if keyword == 'verbosity_level' and value not in (0, 1, 2):
+            words.fail(at, word, "0, 1 or 2 after 'verbosity_level'")
+        if keyword == 'field_update_timestep' and value < 1:
+            words.fail(at, word, "an integer >= 1 after 'field_update_timestep'")
+        return value
+    if kind == 'direction':
+        if word not in ('x', 'y', 'z'):
+            words.fail(at, word, "x, y or z after 'direction'")
+        return word
+    if kind == 'yesno':
+        if word not in ('yes', 'no'):
+            words.fail(at, word, f"yes or no after '{keyword}'")
+        return word == 'yes'
+    if kind == 'label':
+        return word
+    table, what = {'group': (groups, 'group'), 'region': (regions, 'region'), 'mesh': (meshes, 'mesh')}[kind]
+    if kind == 'group' and word == 'all':
+        return 0  # every sphere
+    if word not in table:
+        known = ', '.join(sorted(table)) or 'none given'
+        words.fail(at, word, f"a known {what}-ID (known: {known}{', all' if kind == 'group' else ''})")
+    return table[word]
+
+
+def parseCommand(command, regions=None, meshes=None, groups=None):
+    """The engine attributes a command sets, as a dict (no engine is built)."""
+    regions, meshes, groups = regions or {}, meshes or {}, groups or {}
+    words = _Words(command)
+    attributes, seen = {}, {}
+
+    def keyword(name):
+        if name in seen:
+            words.fail(words.position - 1, name, f"each keyword once ('{name}' is already word {seen[name] + 1})")
+        seen[name] = words.position - 1
+        attribute, kind = COMMAND_KEYWORDS[name]
+        value = _value(words, name, kind, regions, meshes, groups)
+        if attribute == 'mask' and not isinstance(value, int):  # a group given as ids
+            attribute = 'ids'
+        attributes[attribute] = value
+
+    while words.peek() in _BEFORE_STYLE:
+        keyword(words.take(''))
+    at = words.position
+    style = words.take(f"a style: {', '.join(STYLES)}")
+    if style not in STYLES:
+        words.fail(at, style, f"a style ({', '.join(STYLES)})" + (" or a command keyword (id, particle_group)" if at == 0 else ''))
+    dragLaw, obligatory = STYLES[style]
+    attributes['dragLaw'] = dragLaw
+    for word in obligatory:
+        at = words.position
+        if words.take(f"the obligatory word '{word}' of style {style}") != word:
+            words.fail(at, words.words[at], f"the obligatory word '{word}' of style {style}")
+        attributes[STYLE_ATTRIBUTES[word]] = _value(words, word, 'number', regions, meshes, groups)
+    while words.peek() is not None:
+        at = words.position
+        name = words.take('')
+        if name in _BEFORE_STYLE or name in STYLES or name not in COMMAND_KEYWORDS:
+            valid = ', '.join(k for k in COMMAND_KEYWORDS if k not in _BEFORE_STYLE)
+            place = ' (it goes before the style)' if name in _BEFORE_STYLE else ''
+            words.fail(at, name, f"a field keyword{place}: {valid}")
+        keyword(name)
+    if 'region' not in attributes:
+        words.fail(len(words.words), None, "the mandatory keyword 'region' and a region-ID")
+    return attributes
+
+
+def enable_simplified_fluid_model(command, regions=None, meshes=None, groups=None, insert=False):
+    """Builds a SimplifiedFluidEngine from a command line of the reference DEM code.
+
+    regions, meshes, groups: dicts from the names used in the command to a region (box or
+    yade.pack predicate), a source mesh (facet ids or a groupMask) and a particle group (a
+    groupMask or a list of ids); the group name 'all' means every sphere. With insert=True the
+    engine is also put into O.engines just before NewtonIntegrator. A malformed command raises
+    SimplifiedFluidCommandError and leaves O.engines as it was."""
+    from yade import wrapper
+
+    from .engine import SimplifiedFluidEngine
+
+    attributes = parseCommand(command, regions, meshes, groups)
+    try:
+        engine = SimplifiedFluidEngine(**attributes)
+    except ValueError as error:
+        raise SimplifiedFluidCommandError(f"{COMMAND_NAME}: {error}") from None
+    if insert:
+        O = wrapper.Omega()
+        engines = list(O.engines)
+        newton = [k for k, e in enumerate(engines) if isinstance(e, wrapper.NewtonIntegrator)]
+        if not newton:
+            raise SimplifiedFluidCommandError(f"{COMMAND_NAME}: insert=True needs a NewtonIntegrator in O.engines to go before")
+        O.engines = engines[:newton[0]] + [engine] + engines[newton[0]:]
+    return engine
+
+
+_TYPES = {'number': 'float', 'integer': 'int', 'direction': "'x', 'y' or 'z'", 'yesno': 'bool (yes/no)', 'label': 'str',
+          'group': 'groupMask or ids', 'region': 'box or predicate', 'mesh': 'facet ids or groupMask'}
+BEYOND_THE_PAGE = [
+    ('buoyancy', "'none' (the page), 'hydrostatic' or 'pressureGradient' (needed for hindered settling and fluidisation)"),
+    ('inflowVelocity', 'superficial inflow through every level, for fluidised beds'),
+    ('volumeFractionMethod', "'overlap' binning, volume-conserving to round-off"),
+    ('regionMotion', 'a moving region as a velocity or a callable of time (the page: dynamic regions)'),
+    ('volumeFractionMax', 'the clip of the volume fraction, counted in clippedCells'),
+    ('zastawnyCoefficients, symmetryAxis', "Zastawny's coefficient set and the particle axis"),
+    ('referenceDiameter, meshSamples, volumeSamples', 'grid sizing without particles; sampling of meshes and regions'),
+    ('vtkPeriod, vtkPrefix, writeVTK', 'VTK ImageData and a .pvd series (the page writes its own .pvd)'),
+    ('bridge', "'native' or 'python' path to YADE"),
+]
+
+
+def referenceTable():
+    """doc/command-reference.md: every keyword, its engine attribute, type, default and meaning."""
+    from .attributes import ATTRIBUTES
+    byName = {a.name: a for a in ATTRIBUTES}
+    lines = ['# `enable_simplified_fluid_model` in YADE', '',
+             'Generated by `scripts/make_command_reference.py` from `py/simplifiedfluid/command.py` and',
+             '`attributes.py`; a test checks that it is up to date.', '',
+             '    simplifiedfluid.enable_simplified_fluid_model(command, regions={...}, meshes={...}, groups={...}, insert=False)',
+             '', '## Styles', '', '| style | dragLaw | obligatory words |', '|---|---|---|']
+    for style, (law, words) in STYLES.items():
+        lines.append(f"| `{style}` | `{law}` | {', '.join(f'`{w}` value' for w in words)} |")
+    lines += ['', 'The obligatory words set `fluidViscosity` (kinematic, [m^2/s]), `fluidDensity` [kg/m^3] and `Cd` [-].', '',
+              '## Keywords', '', '| keyword | attribute | type | default | what it does |', '|---|---|---|---|---|']
+    for keyword, (attribute, kind) in COMMAND_KEYWORDS.items():
+        if attribute == 'label':  # YADE's own engine attribute
+            default, doc = "''", "The engine's YADE label: with it the engine is reachable as a global of that name."
+        else:
+            a = byName[attribute]
+            default, doc = ("'all' (mask 0)" if attribute == 'mask' else repr(a.default)), a.doc
+        lines.append(f"| `{keyword}` | `{attribute}` | {_TYPES[kind]} | {default} | {doc} |")
+    lines += ['', "`particle_group all` means every sphere. A group name from `groups` maps to `mask` (an integer)",
+              "or to `ids` (a list). Region and mesh names are looked up in `regions` and `meshes`.", '',
+              '## Where the YADE engine goes beyond the page', '', '| attribute | what |', '|---|---|']
+    lines += [f'| `{name}` | {what} |' for name, what in BEYOND_THE_PAGE]
+    return '\n'.join(lines) + '\n'

@@ -1,0 +1,153 @@
+"""The reference command, enable_simplified_fluid_model, parsed into a SimplifiedFluidEngine."""
+import numpy as np
+import pytest
+from yade import wrapper
+
+import simplifiedfluid as sf
+from simplifiedfluid.command import COMMAND_KEYWORDS, parseCommand
+
+from scenes import randomCloud, standardEngines
+
+WATER = ((0, 0, 0), (0.2, 0.2, 0.4))
+REGIONS, MESHES, GROUPS = {'water': WATER}, {'myMesh': [1, 2, 3]}, {'grains': 0b10, 'few': [4, 5, 6]}
+PAGE_EXAMPLE = ('enable_simplified_fluid_model particle_group all Schiller_Naumann fluid_viscosity 0.0002 '
+                'fluid_density 1000 region water source_mesh myMesh')
+
+
+def build(command, **kw):
+    return sf.enable_simplified_fluid_model(command, regions=REGIONS, meshes=MESHES, groups=GROUPS, **kw)
+
+
+def test_page_example_gives_the_documented_defaults_and_the_given_values():
+    e = build(PAGE_EXAMPLE)
+    assert (e.dragLaw, e.fluidViscosity, e.fluidDensity, e.mask, e.sourceMesh) == ('SchillerNaumann', 2e-4, 1000, 0, (1, 2, 3))
+    assert (e.region.lower, e.region.upper) == WATER
+    defaults = sf.SimplifiedFluidEngine()
+    for name in ('cellSizeRelative', 'direction', 'resistanceRatio', 'volumeFractionThreshold', 'voidfractionCorrection',
+                 'volumeCorrection', 'attenuate', 'ghostBins', 'verbosity', 'fieldUpdateInterval', 'label'):
+        assert getattr(e, name) == getattr(defaults, name), name
+    assert (e.cellSizeRelative, e.direction, e.resistanceRatio, e.volumeFractionThreshold, e.attenuate) == (5, 'z', 10, 1, 1)
+    assert (e.voidfractionCorrection, e.volumeCorrection, e.ghostBins, e.verbosity, e.fieldUpdateInterval) == (True, False, 2, 2, 1)
+
+
+ROUND_TRIP = {
+    'id': ('fluid1', 'label', 'fluid1'),
+    'particle_group': ('grains', 'mask', 0b10),
+    'region': ('water', 'region', None),
+    'cell_size_relative': ('3.5', 'cellSizeRelative', 3.5),
+    'direction': ('x', 'direction', 'x'),
+    'resistance_ratio': ('4', 'resistanceRatio', 4.0),
+    'volumefraction_threshold': ('0.6', 'volumeFractionThreshold', 0.6),
+    'enable_voidfraction_correction': ('no', 'voidfractionCorrection', False),
+    'enable_volume_correction': ('yes', 'volumeCorrection', True),
+    'attenuate': ('0.5', 'attenuate', 0.5),
+    'nbins_comm': ('3', 'ghostBins', 3),
+    'verbosity_level': ('1', 'verbosity', 1),
+    'field_update_timestep': ('7', 'fieldUpdateInterval', 7),
+    'source_mesh': ('myMesh', 'sourceMesh', (1, 2, 3)),
+}
+
+
+def test_every_keyword_has_a_round_trip_case():
+    assert set(ROUND_TRIP) == set(COMMAND_KEYWORDS)
+
+
+@pytest.mark.parametrize('keyword', sorted(ROUND_TRIP))
+def test_every_keyword_round_trips(keyword):
+    word, attribute, expected = ROUND_TRIP[keyword]
+    before = f'{keyword} {word} ' if keyword in ('id', 'particle_group') else ''
+    after = f' {keyword} {word}' if keyword not in ('id', 'particle_group', 'region') else ''
+    e = build(f'{before}DiFelice fluid_viscosity 1e-6 fluid_density 1000 region water{after}')
+    assert getattr(e, attribute) == (expected if expected is not None else e.region)
+    assert COMMAND_KEYWORDS[keyword][0] == attribute
+
+
+@pytest.mark.parametrize('style, law', [('Schiller_Naumann', 'SchillerNaumann'), ('DiFelice', 'DiFelice'),
+                                        ('Zastawny', 'Zastawny'), ('const_Cd Cd 0.47', 'constCd')])
+def test_styles(style, law):
+    e = build(f'{style} fluid_viscosity 1e-6 fluid_density 998 region water')
+    assert (e.dragLaw, e.fluidViscosity, e.fluidDensity) == (law, 1e-6, 998)
+    assert e.Cd == (0.47 if law == 'constCd' else None)
+
+
+def test_a_group_given_by_ids():
+    assert build('particle_group few DiFelice fluid_viscosity 1e-6 fluid_density 1 region water').ids == (4, 5, 6)
+
+
+MALFORMED = [
+    ('', "end of command): expected a style"),
+    ('Stokes fluid_viscosity 1 fluid_density 1 region water', "word 1 'Stokes': expected a style (Schiller_Naumann"),
+    ('particle_group all Stokes fluid_viscosity 1 fluid_density 1 region water', "word 3 'Stokes': expected a style"),
+    ('DiFelice fluid_density 1 fluid_viscosity 1 region water', "word 2 'fluid_density': expected the obligatory word 'fluid_viscosity'"),
+    ('DiFelice fluid_viscosity 1 region water', "word 4 'region': expected the obligatory word 'fluid_density'"),
+    ('const_Cd fluid_viscosity 1 fluid_density 1 region water', "word 2 'fluid_viscosity': expected the obligatory word 'Cd'"),
+    ('const_Cd Cd fluid_viscosity 1 fluid_density 1 region water', "word 3 'fluid_viscosity': expected a number after 'Cd'"),
+    ('DiFelice fluid_viscosity', "after word 2 (end of command): expected a number after 'fluid_viscosity'"),
+    ('DiFelice fluid_viscosity abc fluid_density 1 region water', "word 3 'abc': expected a number after 'fluid_viscosity'"),
+    ('DiFelice fluid_viscosity 1 fluid_density nan region water', "word 5 'nan': expected a finite number"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1', "(end of command): expected the mandatory keyword 'region'"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region', "after word 6 (end of command): expected a region-ID after 'region'"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region sea', "word 7 'sea': expected a known region-ID (known: water)"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region water source_mesh other', "word 9 'other': expected a known mesh-ID (known: myMesh)"),
+    ('particle_group sand DiFelice fluid_viscosity 1 fluid_density 1 region water', "word 2 'sand': expected a known group-ID (known: few, grains, all)"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region water region water', "word 8 'region': expected each keyword once ('region' is already word 6)"),
+    ('id a id b DiFelice fluid_viscosity 1 fluid_density 1 region water', "word 3 'id': expected each keyword once"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region water nbins_comm 1', "word 9 '1': expected an integer >= 2 after 'nbins_comm'"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region water nbins_comm 2.5', "word 9 '2.5': expected an integer after 'nbins_comm'"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region water direction w', "word 9 'w': expected x, y or z after 'direction'"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region water enable_volume_correction maybe', "word 9 'maybe': expected yes or no"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region water verbosity_level 3', "word 9 '3': expected 0, 1 or 2 after 'verbosity_level'"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region water field_update_timestep 0', "word 9 '0': expected an integer >= 1"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region water colour blue', "word 8 'colour': expected a field keyword: region, cell_size_relative"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region water particle_group all', "word 8 'particle_group': expected a field keyword (it goes before the style)"),
+    ('DiFelice fluid_viscosity -1 fluid_density 1 region water', "fluidViscosity: must be >= 0"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region water cell_size_relative 0', "cellSizeRelative: must be > 0"),
+]
+
+
+@pytest.mark.parametrize('command, message', MALFORMED, ids=[f'case{k}' for k in range(len(MALFORMED))])
+def test_malformed_commands_raise_and_leave_the_engines_alone(O, command, message):
+    O.engines = standardEngines(wrapper.PyRunner(command='pass'))
+    before = [type(e) for e in O.engines]
+    with pytest.raises(sf.SimplifiedFluidCommandError) as error:
+        build(command, insert=True)
+    assert message in str(error.value)
+    assert str(error.value).count('\n') == 0  # one line
+    assert [type(e) for e in O.engines] == before
+
+
+def test_insert_puts_the_engine_just_before_newton(O):
+    O.engines = standardEngines(wrapper.PyRunner(command='pass'))
+    e = build(PAGE_EXAMPLE.replace(' source_mesh myMesh', ''), insert=True)
+    assert O.engines[-2] is e and isinstance(O.engines[-1], wrapper.NewtonIntegrator)
+
+
+def test_a_command_and_keyword_arguments_give_identical_drag(O):
+    forces = []
+    for how in ('command', 'keywords'):
+        O.reset()
+        ids = randomCloud(O, 300, ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39)), seed=4, speed=0.05)
+        if how == 'command':
+            O.engines = standardEngines(wrapper.PyRunner(command='pass'))
+            build('id water particle_group all DiFelice fluid_viscosity 1e-6 fluid_density 1000 region water '
+                  'cell_size_relative 2 resistance_ratio 5 field_update_timestep 2', insert=True)
+        else:
+            O.engines = standardEngines(sf.SimplifiedFluidEngine(label='water', dragLaw='DiFelice', fluidViscosity=1e-6,
+                                                                 fluidDensity=1000, region=WATER, cellSizeRelative=2,
+                                                                 resistanceRatio=5, fieldUpdateInterval=2))
+        O.dt = 1e-4
+        history = []
+        for _ in range(100):
+            O.step()
+            history.append([tuple(O.engines[-2].dragForce(i)) for i in ids])
+        forces.append(np.array(history))
+    assert np.any(forces[0] != 0)
+    assert np.array_equal(forces[0], forces[1])
+
+
+def test_the_reference_table_in_doc_is_up_to_date():
+    import os
+    from simplifiedfluid.command import referenceTable
+    path = os.path.join(os.path.dirname(__file__), '..', '..', 'doc', 'command-reference.md')
+    with open(path) as f:
+        assert f.read() == referenceTable(), 'run scripts/make_command_reference.py'
