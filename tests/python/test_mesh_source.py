@@ -115,3 +115,28 @@ def test_no_source_mesh_means_no_mesh_fields(O):
     O.engines = [wrapper.ForceResetter(), fluid]
     O.step()
     assert np.all(fluid.meshFraction == 0) and fluid.meshReport['area'] == 0
+
+
+def test_a_mesh_imported_from_stl(O, tmp_path):
+    # the aligned box of the tests above, as an ASCII STL file with outward normals
+    lo, hi = np.array(BOX_LO), np.array(BOX_HI)
+    corner = lambda i, j, k: tuple(np.where([i, j, k], hi, lo))
+    quads = [[(0, 0, 0), (0, 1, 0), (1, 1, 0), (1, 0, 0)], [(0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)],
+             [(0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1)], [(0, 1, 0), (0, 1, 1), (1, 1, 1), (1, 1, 0)],
+             [(0, 0, 0), (0, 0, 1), (0, 1, 1), (0, 1, 0)], [(1, 0, 0), (1, 1, 0), (1, 1, 1), (1, 0, 1)]]
+    lines = ['solid box']
+    for q in quads:
+        for tri in ((q[0], q[1], q[2]), (q[0], q[2], q[3])):
+            lines += ['facet normal 0 0 0', 'outer loop'] + ['vertex %r %r %r' % corner(*v) for v in tri] + ['endloop', 'endfacet']
+    path = tmp_path / 'box.stl'
+    path.write_text('\n'.join(lines + ['endsolid box']) + '\n')
+    from yade import ymport
+    ids = O.bodies.append(ymport.stl(str(path)))
+    assert len(ids) == 12
+    fluid = meshEngine(ids)
+    O.engines = [wrapper.ForceResetter(), mover(ids, 'TranslationEngine'), fluid, wrapper.NewtonIntegrator(gravity=(0, 0, 0))]
+    O.step()
+    # STL stores single-precision coordinates, so the imported box is 0.08 m^3 to ~1e-7 only
+    assert fluid.meshReport['closed'] and fluid.meshReport['volume'] == pytest.approx(0.08, rel=1e-6)
+    assert np.sum(fluid.meshFraction) * math.prod(fluid.cellSize) == pytest.approx(0.08, rel=1e-12)  # sampled: exact
+    assert np.allclose(levelFluidFlux(fluid)[5:10], -0.4 * 0.4 * SPEED, rtol=1e-6, atol=0)
