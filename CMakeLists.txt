@@ -60,6 +60,13 @@ set(SFE_PY_INSTALL_DIR ${SFE_PY_INSTALL_DEFAULT} CACHE PATH "Where the simplifie
 install(TARGETS _simplifiedfluid LIBRARY DESTINATION ${SFE_PY_INSTALL_DIR}/simplifiedfluid)
 install(FILES ${SFE_PY_SOURCES} DESTINATION ${SFE_PY_INSTALL_DIR}/simplifiedfluid)
 
+# Micro-benchmarks of the kernels (Google Benchmark), run by hand.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(sfcore_benchmarks pkg/bench/kernels_benchmark.cpp)
+  target_link_libraries(sfcore_benchmarks PRIVATE sfcore benchmark::benchmark)
+endif()
+
 if(SFE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

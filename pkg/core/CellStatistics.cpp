@@ -19,6 +19,11 @@ namespace {
 			lo[a] = std::max(0, int(std::floor((x[a] - r - grid.origin[a]) / grid.cellSize[a])));
 			hi[a] = std::min(grid.shape[a] - 1, int(std::floor((x[a] + r - grid.origin[a]) / grid.cellSize[a])));
 		}
+		if (lo[0] == hi[0] && lo[1] == hi[1] && lo[2] == hi[2]) { // the whole sphere in one cell: no quadrature
+			cells.assign(1, grid.index(lo[0], lo[1], lo[2]));
+			shares.assign(1, 1.0);
+			return;
+		}
 		double total = 0;
 		for (int i = lo[0]; i <= hi[0]; ++i)
 			for (int j = lo[1]; j <= hi[1]; ++j)

@@ -32,6 +32,22 @@ struct GridGeometry {
 	std::int64_t cellOf(const Vector3& x) const;
 	// The n-th cell (0 <= n < cellsPerLevel()) of level k, walking the two other axes.
 	std::int64_t levelCell(int level, int n) const;
+	// f(c) for every cell of a level, in levelCell order, without a division per cell.
+	template <class F> void forEachCellOfLevel(int level, F&& f) const
+	{
+		const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+		std::array<int, 3> ijk {{0, 0, 0}};
+		ijk[axis] = level;
+		const std::int64_t base = index(ijk);
+		ijk[axis] = 0;
+		ijk[a] = 1;
+		const std::int64_t strideA = index(ijk);
+		ijk[a] = 0;
+		ijk[b] = 1;
+		const std::int64_t strideB = index(ijk);
+		for (int i = 0; i < shape[a]; ++i)
+			for (int j = 0; j < shape[b]; ++j) f(base + i * strideA + j * strideB);
+	}
 };
 
 struct GridRequest {

@@ -20,17 +20,16 @@ namespace {
 		const int axis = grid.axis;
 		const double A = grid.cellArea();
 		double regionCells = 0;
-		for (int n = 0; n < grid.cellsPerLevel(); ++n) regionCells += f.inRegion(grid.levelCell(level, n));
+		grid.forEachCellOfLevel(level, [&](std::int64_t c) { regionCells += f.inRegion(c); });
 		const double Q = flow.inflowVelocity * A * regionCells;
 		LevelFlux sum;
-		for (int n = 0; n < grid.cellsPerLevel(); ++n) {
-			const std::int64_t c = grid.levelCell(level, n);
+		grid.forEachCellOfLevel(level, [&](std::int64_t c) {
 			const double terms[3] = {f.fluidFraction(c) * f.fluidVelocity[c], f.particleFraction(c) * f.particleVelocity[c][axis], f.meshFlux(c)};
 			for (double t : terms) {
 				sum.net += A * t;
 				sum.scale += A * std::abs(t);
 			}
-		}
+		});
 		sum.net -= Q;
 		sum.scale += std::abs(Q);
 		return sum;
@@ -39,17 +38,17 @@ namespace {
 
 LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, FluidField& f)
 {
-	const int axis = grid.axis, nLevels = grid.levelCount(), perLevel = grid.cellsPerLevel();
+	const int axis = grid.axis, nLevels = grid.levelCount();
 	LevelReport report;
 	std::int64_t closedCells = 0, withoutOpen = 0, unbalanced = 0;
 	int firstUnbalanced = std::numeric_limits<int>::max();
 	double worst = 0;
-#pragma omp parallel for reduction(+ : closedCells, withoutOpen, unbalanced) reduction(min : firstUnbalanced) reduction(max : worst) schedule(static)
+	// Threads only pay off on large grids (the micro-benchmark: slower on 2 threads below ~1e5 cells).
+#pragma omp parallel for reduction(+ : closedCells, withoutOpen, unbalanced) reduction(min : firstUnbalanced) reduction(max : worst) schedule(static) if (grid.cellCount() > 200000)
 	for (int k = 0; k < nLevels; ++k) {
 		// The cell area A is common to every cell of a level and cancels from G_k; Q_k / A = U * cells in the region.
 		double prescribed = 0, openConductance = 0, regionCells = 0;
-		for (int n = 0; n < perLevel; ++n) {
-			const std::int64_t c = grid.levelCell(k, n);
+		grid.forEachCellOfLevel(k, [&](std::int64_t c) {
 			const double lambda = f.volumeFraction[c], vd = f.particleVelocity[c][axis];
 			regionCells += f.inRegion(c);
 			prescribed += f.particleFraction(c) * vd + f.meshFlux(c);
@@ -59,21 +58,17 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 				++closedCells;
 			} else
 				openConductance += f.fluidFraction(c) / (1.0 + lambda * flow.resistanceRatio);
-		}
+		});
 		if (openConductance > 0) {
 			const double G = (flow.inflowVelocity * regionCells - prescribed) / openConductance;
-			for (int n = 0; n < perLevel; ++n) {
-				const std::int64_t c = grid.levelCell(k, n);
+			grid.forEachCellOfLevel(k, [&](std::int64_t c) {
 				f.fluidVelocity[c] = f.closed[c] ? f.particleVelocity[c][axis] : G / (1.0 + f.volumeFraction[c] * flow.resistanceRatio);
-			}
+			});
 			continue;
 		}
 		// No open cell carries fluid: the level moves with its particles, and the balance may fail.
 		++withoutOpen;
-		for (int n = 0; n < perLevel; ++n) {
-			const std::int64_t c = grid.levelCell(k, n);
-			f.fluidVelocity[c] = f.particleVelocity[c][axis];
-		}
+		grid.forEachCellOfLevel(k, [&](std::int64_t c) { f.fluidVelocity[c] = f.particleVelocity[c][axis]; });
 		const LevelFlux flux = levelFlux(grid, flow, f, k);
 		const double relative = flux.scale > 0 ? std::abs(flux.net) / flux.scale : 0.0;
 		if (relative > 1e-12) {

@@ -18,11 +18,8 @@ std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidF
 	std::vector<double> drag(nLevels, 0.0), fluidVolume(nLevels, 0.0);
 	for (std::size_t p = 0; p < particles.size(); ++p) // serial: the sums do not depend on the thread count
 		if (particles.cell[p] >= 0) drag[levelOf(grid, particles.cell[p])] += force[p][grid.axis];
-	for (int k = 0; k < nLevels; ++k)
-		for (int n = 0; n < grid.cellsPerLevel(); ++n) {
-			const std::int64_t c = grid.levelCell(k, n);
-			fluidVolume[k] += grid.cellVolume() * field.fluidFraction(c); // fluidFraction is of the whole cell
-		}
+	for (int k = 0; k < nLevels; ++k) // fluidFraction is of the whole cell
+		grid.forEachCellOfLevel(k, [&](std::int64_t c) { fluidVolume[k] += grid.cellVolume() * field.fluidFraction(c); });
 	std::vector<double> gradient(nLevels);
 	for (int k = 0; k < nLevels; ++k)
 		gradient[k] = fluidDensity * gravityAlongAxis - (fluidVolume[k] > 0 ? drag[k] / fluidVolume[k] : 0.0);

@@ -1,0 +1,80 @@
+// Google Benchmark micro-benchmarks of the core kernels, per particle or per cell.
+// Built by the normal build (target sfcore_benchmarks), run by hand:
+//   ./build/sfcore_benchmarks --benchmark_counters_tabular=true
+#include "CellStatistics.hpp"
+#include "DragAssembly.hpp"
+#include "LevelFlowSolver.hpp"
+
+#include <benchmark/benchmark.h>
+#include <random>
+
+namespace {
+
+struct Scene {
+	sfe::GridGeometry grid;
+	sfe::ParticleSet particles;
+	sfe::FluidField field;
+};
+
+// n particles of 1 mm at 5% solid fraction in a 1 x 1 x 4 column, cells of 5 diameters.
+Scene makeScene(std::int64_t n)
+{
+	Scene s;
+	const double d = 1e-3, side = std::cbrt(n * M_PI / 6 * d * d * d / 0.05 / 4);
+	sfe::GridRequest r;
+	r.lower = Eigen::Vector3d::Zero();
+	r.upper = Eigen::Vector3d(side, side, 4 * side);
+	r.maxDiameter = d;
+	s.grid = sfe::sizeGrid(r).geometry;
+	s.field.resize(s.grid);
+	std::mt19937 rng(1);
+	std::uniform_real_distribution<double> u(0, 1), v(-0.01, 0.01);
+	s.particles.setMembers(std::vector<int>(n), std::vector<double>(n, d / 2));
+	for (std::int64_t p = 0; p < n; ++p) {
+		s.particles.position[p] = Eigen::Vector3d(u(rng) * side, u(rng) * side, u(rng) * 4 * side);
+		s.particles.velocity[p] = Eigen::Vector3d(v(rng), v(rng), v(rng));
+		s.particles.cell[p] = s.grid.cellOf(s.particles.position[p]);
+	}
+	return s;
+}
+
+void binning(benchmark::State& state, sfe::BinningMethod method)
+{
+	Scene s = makeScene(state.range(0));
+	for (auto _ : state) sfe::binParticles(s.grid, s.particles, 0.9, s.field, method);
+	state.counters["ns/particle"] = benchmark::Counter(double(state.iterations() * state.range(0)), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void levelSolve(benchmark::State& state)
+{
+	Scene s = makeScene(state.range(0));
+	sfe::binParticles(s.grid, s.particles, 0.9, s.field);
+	sfe::FlowParameters flow;
+	for (auto _ : state) benchmark::DoNotOptimize(sfe::solveLevels(s.grid, flow, s.field));
+	state.counters["ns/cell"] = benchmark::Counter(double(state.iterations() * s.grid.cellCount()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void drag(benchmark::State& state, const std::string& lawName)
+{
+	Scene s = makeScene(state.range(0));
+	sfe::binParticles(s.grid, s.particles, 0.9, s.field);
+	sfe::solveLevels(s.grid, sfe::FlowParameters {}, s.field);
+	sfe::DragLaw law = sfe::makeDragLaw(lawName);
+	if (auto* c = std::get_if<sfe::ConstantCd>(&law)) c->Cd = 0.44;
+	sfe::DragSettings settings;
+	settings.fluid = {1000, 1e-6};
+	std::vector<Eigen::Vector3d> force;
+	for (auto _ : state) benchmark::DoNotOptimize(sfe::assembleDrag(law, settings, s.grid, s.field, s.particles, force));
+	state.counters["ns/particle"] = benchmark::Counter(double(state.iterations() * state.range(0)), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+} // namespace
+
+BENCHMARK_CAPTURE(binning, centroid, sfe::BinningMethod::centroid)->Arg(10000)->Arg(100000);
+BENCHMARK_CAPTURE(binning, overlap, sfe::BinningMethod::overlap)->Arg(10000);
+BENCHMARK(levelSolve)->Arg(10000)->Arg(100000);
+BENCHMARK_CAPTURE(drag, constCd, std::string("constCd"))->Arg(100000);
+BENCHMARK_CAPTURE(drag, SchillerNaumann, std::string("SchillerNaumann"))->Arg(100000);
+BENCHMARK_CAPTURE(drag, DiFelice, std::string("DiFelice"))->Arg(100000);
+BENCHMARK_CAPTURE(drag, Zastawny, std::string("Zastawny"))->Arg(100000);
+BENCHMARK_MAIN();
