@@ -90,16 +90,14 @@ namespace {
 		d["sampledCells"] = r.sampledCells;
 		return d;
 	}
-	np::ndarray meshFraction(const FluidModel& m)
+	// A mesh field, or zeros when there is no source mesh (the field is then not stored).
+	np::ndarray meshField(const FluidModel& m, const std::vector<double>& values)
 	{
 		const auto shape = fieldShape(m);
-		return m.field.hasMesh() ? toNumpy(m.field.meshFraction, shape) : toNumpy(std::vector<double>(m.grid().cellCount(), 0.0), shape);
+		return m.field.hasMesh() ? toNumpy(values, shape) : toNumpy(std::vector<double>(m.grid().cellCount(), 0.0), shape);
 	}
-	np::ndarray meshVelocity(const FluidModel& m)
-	{
-		const auto shape = fieldShape(m);
-		return m.field.hasMesh() ? toNumpy(m.field.meshVelocity, shape) : toNumpy(std::vector<double>(m.grid().cellCount(), 0.0), shape);
-	}
+	np::ndarray meshFraction(const FluidModel& m) { return meshField(m, m.field.meshFraction); }
+	np::ndarray meshVelocity(const FluidModel& m) { return meshField(m, m.field.meshVelocity); }
 	void setPressureGradientGravity(FluidModel& m, const bp::object& g)
 	{
 		if (g.is_none())
