@@ -107,6 +107,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._assertions = {}
         self._clippedCells = 0
         self._pvd = None
+        self._offsetStale = True
         for name, value in kw.items():
             setattr(self, name, value)
         self._checkConsistency(requireRegion=False)
@@ -269,6 +270,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         O = wrapper.Omega()
         if not self._configured:
             self._configure()
+            self._lastFieldIter = None  # new settings take effect at once: field, gravity and offset
+            self._offsetStale = True
         if self._bridge is None:
             self._bridge = self._makeBridge()
         model, bridge, iteration = self._model, self._bridge, O.iter
@@ -285,7 +288,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                 return
             bridge.gather(model, O)
         offset = self._regionOffset(O.time)
-        model.setRegionOffset(offset)
+        if self._values['regionMotion'] is not None or self._offsetStale:
+            model.setRegionOffset(offset)  # a static region keeps the offset it was set to
+            self._offsetStale = False
         if not self._gridValid:
             self._buildGrid()
         located = model.locate()
@@ -298,7 +303,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if self._lastFieldIter is None or iteration - self._lastFieldIter >= self._values['fieldUpdateInterval']:
             self._updateField()
             self._lastFieldIter = iteration
-        self._setBuoyancy(O)
+            self._setBuoyancy(O)  # gravity is read with the field, not at every step
         report = model.computeForces()
         if report['nonFinite']:
             self._warnOnce('nonFiniteForce', f"{report['nonFinite']} drag forces came out NaN or infinite and were set to zero")

@@ -1,5 +1,6 @@
 """The engine's Python API: defaults, bad input, labels and docs, the verbosity rule."""
 import builtins
+import math
 import os
 import subprocess
 import sys
@@ -156,3 +157,20 @@ def test_import_inside_a_yade_script(tmp_path):
     env = dict(os.environ, PYTHONPATH=os.environ['SFE_PYTHONPATH'])
     out = subprocess.run(['yade', '-n', '-x', str(script)], capture_output=True, text=True, env=env, timeout=120)
     assert 'DRAG native True' in out.stdout, out.stdout + out.stderr
+
+
+def test_settings_changed_mid_run_apply_at_the_next_step(O):
+    ids = randomCloud(O, 20, BOX, speed=0.0)
+    for i in ids:
+        O.bodies[i].dynamic = False  # at rest under gravity: the force is the buoyancy alone
+    fluid = cloudEngine(fieldUpdateInterval=10, regionMotion=(0.0, 0.0, 0.01))
+    O.engines = standardEngines(fluid)
+    O.dt = 0.1
+    O.run(3, True)
+    assert fluid.dragForce(ids[0]).norm() == 0 and fluid.gridOrigin[2] == pytest.approx(0.002, abs=1e-15)
+    fluid.buoyancy = 'hydrostatic'
+    fluid.regionMotion = None
+    O.step()  # within the 10-step field interval
+    volume = 4 / 3 * math.pi * O.bodies[ids[0]].shape.radius ** 3
+    assert fluid.dragForce(ids[0])[2] == pytest.approx(1000 * 9.81 * volume, rel=1e-12)
+    assert tuple(fluid.gridOrigin) == (0, 0, 0)  # back to the region's own position
