@@ -94,7 +94,8 @@ def run(O, ids, U):
     middle = surfaceHeight(O, ids)
     O.run(half, True)
     excess = -(fluid.pressureGradient + RHO_F * G)  # dp/dz above hydrostatic, per level
-    return dict(rise=(surfaceHeight(O, ids) - middle) / D, pressureDrop=np.sum(excess) * fluid.cellSize[2])
+    return dict(rise=(surfaceHeight(O, ids) - middle) / D, pressureDrop=np.sum(excess) * fluid.cellSize[2],
+                profile=fluid.volumeFraction.mean(axis=(0, 1)))
 
 
 @pytest.fixture(scope='module')
@@ -112,14 +113,16 @@ def bed():
     weight = len(ids) * math.pi * D ** 3 / 6 * (RHO_P - RHO_F) * G / WIDTH ** 2
     uniform = balanceUmf(1 - eps)
     # the fixed bed: dp = a U + b U^2 through two inflows, extrapolated to the weight
-    fixed = {U: run(O, ids, U)["pressureDrop"] for U in (0.6 * uniform, 0.9 * uniform)}  # both below the bed's U_mf
-    (U1, p1), (U2, p2) = fixed.items()
+    fixed = {U: run(O, ids, U) for U in (0.6 * uniform, 0.9 * uniform)}  # both below the bed's U_mf
+    (U1, r1), (U2, r2) = fixed.items()
+    p1, p2 = r1['pressureDrop'], r2['pressureDrop']
     b = (p2 / U2 - p1 / U1) / (U2 - U1)
     a = p1 / U1 - b * U1
     measured = (-a + math.sqrt(a * a + 4 * b * weight)) / (2 * b) if b else weight / a
     runs = {f: run(O, ids, f * measured) for f in (0.9, 1.1, 1.5)}
     O.reset()
-    return dict(eps=eps, uniformUmf=uniform, profileUmf=balanceUmf(lam), measuredUmf=measured, runs=runs,
+    # the balance over the voidage profile the bed has under flow, at the end of the fixed-bed run
+    return dict(eps=eps, uniformUmf=uniform, profileUmf=balanceUmf(r2['profile']), measuredUmf=measured, runs=runs,
                 weightPerArea=weight)
 
 
