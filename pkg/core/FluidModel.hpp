@@ -49,7 +49,6 @@ public:
 	const GridGeometry& grid() const { return geometry; }
 	// Moves the grid rigidly with its region: origin = region lower corner + offset.
 	void setRegionOffset(const Eigen::Vector3d& offset);
-	const Eigen::Vector3d& regionOffset() const { return offset; }
 
 	// Cell of each particle from its state (-1 outside the region box, gone, or not finite).
 	LocateReport locate();

@@ -205,8 +205,6 @@ namespace {
 	np::ndarray volumeFraction(const FluidModel& m) { return toNumpy(m.field.volumeFraction, fieldShape(m)); }
 	np::ndarray particleVelocity(const FluidModel& m) { return toNumpy(m.field.particleVelocity, fieldShape(m)); }
 	np::ndarray fluidVelocity(const FluidModel& m) { return toNumpy(m.field.fluidVelocity, fieldShape(m)); }
-	np::ndarray closedCells(const FluidModel& m) { return toNumpy(m.field.closed, fieldShape(m)); }
-	np::ndarray particleVolume(const FluidModel& m) { return toNumpy(m.field.particleVolume, fieldShape(m)); }
 	np::ndarray effectiveVolume(const FluidModel& m) { return toNumpy(m.field.effectiveVolume, fieldShape(m)); }
 	np::ndarray pressureGradient(const FluidModel& m)
 	{
@@ -307,8 +305,6 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	        .def("volumeFraction", &volumeFraction)
 	        .def("particleVelocity", &particleVelocity)
 	        .def("fluidVelocity", &fluidVelocity)
-	        .def("closedCells", &closedCells)
-	        .def("particleVolume", &particleVolume)
 	        .def("levelResiduals", &levelResiduals)
 	        .def("gridShape", &gridShape)
 	        .def("gridOrigin", &gridOrigin)
