@@ -4,6 +4,8 @@
 # Per-engine times come from YADE's timing (O.timingEnabled, Engine.execTime). Steps are driven by
 # O.step() from this thread; the last column repeats the native engine under O.run(n, True), where
 # a Python engine also pays for taking the GIL from the waiting main thread at every step.
+# "tall": the same particles in a region 20 times taller (mostly empty), with the fields stored on
+# the occupied block (the default) and on the whole grid; tall/compact is their cost ratio.
 import random
 import sys
 import time
@@ -15,7 +17,7 @@ from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, HydroForceEn
 
 from simplifiedfluid import SimplifiedFluidEngine
 
-RADIUS, SOLID_FRACTION, STEPS = 0.001, 0.05, 20
+RADIUS, SOLID_FRACTION, STEPS, TALL = 0.001, 0.05, 20, 20
 
 
 def buildCloud(n, seed=1):
@@ -73,23 +75,39 @@ def floor(engine, n):
 
 
 sizes = [int(float(a)) for a in sys.argv[1:]] or [1000, 10000, 100000]
+REPEATS = 3  # each configuration is measured this many times, interleaved; the minimum is kept
 rows = []
 for n in sizes:
     region = buildCloud(n)
-    bare, _ = measure(n, [])
-    _, hydro = measure(n, [hydroEngine(n, region)])
-    fluid = lambda bridge: SimplifiedFluidEngine(region=region, fluidDensity=1000, fluidViscosity=1e-6, bridge=bridge)
+    tallBox = (region[0], (region[1][0], region[1][1], TALL * region[1][2]))
+    fluid = lambda bridge, box=region: SimplifiedFluidEngine(region=box, fluidDensity=1000, fluidViscosity=1e-6, bridge=bridge)
+
+    def wholeGrid():
+        e = fluid('native', tallBox)
+        e._model.setCompactStorage(False)
+        return e
+
+    runs = {'bare': lambda: measure(n, [])[0], 'hydro': lambda: measure(n, [hydroEngine(n, region)])[1],
+            'native': lambda: measure(n, [fluid('native')])[1], 'python': lambda: measure(n, [fluid('python')])[1],
+            'run': lambda: measure(n, [fluid('native')], background=True)[1],
+            'tall': lambda: measure(n, [fluid('native', tallBox)])[1], 'whole': lambda: measure(n, [wholeGrid()])[1]}
+    best = {k: float('inf') for k in runs}
+    for _ in range(REPEATS):
+        for k, run in runs.items():
+            if k == 'python' and best[k] < float('inf'):
+                continue  # 100x slower and far from the noise: once is enough
+            best[k] = min(best[k], run())
+    O.loadTmp('cloud')
     native = fluid('native')
-    _, sfeNative = measure(n, [native])
-    floorNative = floor(native, n)
-    _, sfePython = measure(n, [fluid('python')])
-    _, sfeRun = measure(n, [fluid('native')], background=True)
-    rows.append((n, bare, hydro, sfeNative, sfePython, floorNative, sfeRun))
+    O.engines = demEngines([native])
+    O.run(2, True)
+    floorNative = min(floor(native, n) for _ in range(REPEATS))
+    rows.append((n, best['bare'], best['hydro'], best['native'], best['python'], floorNative, best['run'], best['tall'], best['whole']))
 
 print('\nns per particle-step (engine alone, from Engine.execTime; bare = whole DEM step without a fluid engine)')
 header = ('N', 'bare DEM', 'HydroForce', 'SFE native', 'SFE python', 'native floor', 'native/Hydro', 'native/bare',
-          'python/native', 'native O.run')
+          'python/native', 'native O.run', 'tall', 'tall whole', 'tall/compact', 'whole/compact')
 print(' | '.join(f'{h:>12}' for h in header))
-for n, bare, hydro, sn, sp, fl, sr in rows:
-    cells = (n, bare, hydro, sn, sp, fl, sn / hydro, sn / bare, sp / sn, sr)
-    print(' | '.join(f'{c:>12.0f}' if i < 6 or i == 9 else f'{c:>12.2f}' for i, c in enumerate(cells)))
+for n, bare, hydro, sn, sp, fl, sr, st, sw in rows:
+    cells = (n, bare, hydro, sn, sp, fl, sn / hydro, sn / bare, sp / sn, sr, st, sw, st / sn, sw / sn)
+    print(' | '.join(f'{c:>12.2f}' if i in (6, 7, 8, 12, 13) else f'{c:>12.0f}' for i, c in enumerate(cells)))

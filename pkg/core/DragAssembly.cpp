@@ -14,16 +14,17 @@ namespace {
 #pragma omp parallel for reduction(+ : outOfRange, nonFinite, inside) schedule(static)
 		for (std::int64_t p = 0; p < n; ++p) {
 			const std::int64_t c = particles.cell[p];
-			if (c < 0) continue;
+			if (c == ParticleSet::outsideRegion) continue;
 			++inside;
+			const bool stored = c >= 0; // else an empty cell off the stored block
 			Eigen::Vector3d w = -particles.velocity[p];
-			w[grid.axis] += field.fluidVelocity[c];
+			w[grid.axis] += stored ? field.fluidVelocity[c] : field.emptyCellVelocityOfLevel(particles.level[p]);
 			SlipInput in;
 			in.diameter = 2 * particles.radius[p];
 			in.slipSpeed = w.norm();
 			if constexpr (Law::usesVoidFraction) {
-				in.voidFraction = s.voidfractionCorrection ? interpolateVoidFraction(grid, field.volumeFraction, particles.position[p])
-				                                           : 1.0 - field.volumeFraction[c];
+				in.voidFraction = s.voidfractionCorrection ? interpolateVoidFraction(grid, field, particles.position[p])
+				                                           : 1.0 - (stored ? field.volumeFraction[c] : 0.0);
 			}
 			if constexpr (Law::usesOrientation) {
 				if (s.symmetryAxis && in.slipSpeed > 0) {

@@ -1,4 +1,6 @@
-// Per-cell fields of the simplified fluid model, all of length grid.cellCount() (C order).
+// Per-cell fields of the simplified fluid model, stored on a block of the grid (C order over the
+// block): FluidModel keeps only the block that holds particles and mesh. A cell outside the block
+// is empty (lambda = 0, no mesh) and open, so its fluid velocity is that of its level's empty cells.
 #pragma once
 
 #include "GridGeometry.hpp"
@@ -9,6 +11,7 @@
 namespace sfe {
 
 struct FluidField {
+	CellBlock block; // where the per-cell vectors live; block.grid is the grid they are indexed on
 	std::vector<double> particleVolume;            // sum of V_p of the centres in the cell [m^3]
 	std::vector<double> effectiveVolume;           // V_c^eff [m^3]
 	std::vector<double> volumeFraction;            // lambda_c, clipped to [0, volumeFractionMax]
@@ -22,9 +25,20 @@ struct FluidField {
 	std::vector<double> regionFraction;
 	bool meshInEffectiveVolume {false};
 	std::int64_t clippedCells {0};
+	// Per level of the block: the region cells (sum of inRegion) of the level outside the block,
+	// which the level solve counts as empty open cells (empty: none), and the velocity G_k of an
+	// empty open cell, written by the solve.
+	std::vector<double> outsideRegionCells, emptyCellVelocity;
+	double emptyLevelVelocity {0}; // u in a level with no particle and no mesh: the inflow velocity U
 
-	void resize(const GridGeometry& grid)
+	// A field over the whole grid (a single block).
+	void resize(const GridGeometry& grid) { resize(CellBlock(grid)); }
+	void resize(const CellBlock& newBlock)
 	{
+		block = newBlock;
+		const GridGeometry& grid = block.grid;
+		outsideRegionCells.clear();
+		emptyCellVelocity.assign(grid.levelCount(), 0.0);
 		const auto n = std::size_t(grid.cellCount());
 		particleVolume.assign(n, 0.0);
 		effectiveVolume.assign(n, grid.cellVolume());
@@ -47,6 +61,15 @@ struct FluidField {
 		return std::max(0.0, openFraction(c) * (1.0 - volumeFraction[c]) - (meshInEffectiveVolume ? 0.0 : sigma(c)));
 	}
 	double particleFraction(std::int64_t c) const { return openFraction(c) * volumeFraction[c]; }
+	double outsideCells(int level) const { return outsideRegionCells.empty() ? 0.0 : outsideRegionCells[level]; }
+	// u of an empty open cell in the whole grid's level k, on the block or off it.
+	double emptyCellVelocityOfLevel(int wholeLevel) const
+	{
+		const int k = wholeLevel - block.firstLevel();
+		return k >= 0 && k < int(emptyCellVelocity.size()) ? emptyCellVelocity[k] : emptyLevelVelocity;
+	}
+	// lambda of the whole grid's cell ijk: 0 off the block, where every cell is empty.
+	double volumeFractionAt(const std::array<int, 3>& ijk) const { return block.contains(ijk) ? volumeFraction[block.index(ijk)] : 0.0; }
 };
 
 } // namespace sfe

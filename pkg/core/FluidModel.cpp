@@ -1,5 +1,6 @@
 #include "FluidModel.hpp"
 
+#include <climits>
 #include <stdexcept>
 
 namespace sfe {
@@ -13,15 +14,41 @@ GridSizing FluidModel::buildGrid()
 	const GridSizing sizing = sizeGrid(request);
 	geometry = sizing.geometry;
 	geometry.origin += offset;
-	field.resize(geometry);
 	gridBuilt = true;
+	setRegionFraction({});
+	// The block is chosen at the first field update; until then one cell is stored.
+	field.resize(compactStorage ? CellBlock(geometry, {{0, 0, 0}}, {{0, 0, 0}}) : CellBlock(geometry));
 	return sizing;
+}
+
+void FluidModel::setRegionFraction(std::vector<double> fraction)
+{
+	if (!gridBuilt) throw std::logic_error("FluidModel::setRegionFraction before buildGrid");
+	if (!fraction.empty() && std::int64_t(fraction.size()) != geometry.cellCount())
+		throw std::invalid_argument("volumeCorrection: the region fractions do not match the grid");
+	regionFraction = std::move(fraction);
+	levelRegionCells.assign(geometry.levelCount(), 0.0);
+	for (int k = 0; k < geometry.levelCount(); ++k)
+		geometry.forEachCellOfLevel(k, [&](std::int64_t c) { levelRegionCells[k] += regionFractionOf(c); });
 }
 
 void FluidModel::setRegionOffset(const Eigen::Vector3d& newOffset)
 {
 	offset = newOffset;
-	if (gridBuilt) geometry.origin = gridRequest.lower + offset;
+	if (!gridBuilt) return;
+	geometry.origin = gridRequest.lower + offset;
+	field.block = CellBlock(geometry, field.block.lo, field.block.hi); // moves with the grid; the data stay
+}
+
+std::int64_t FluidModel::blockCell(const Eigen::Vector3d& x, int& level) const
+{
+	std::array<int, 3> ijk;
+	if (!geometry.indicesOf(x, ijk)) {
+		level = -1;
+		return ParticleSet::outsideRegion;
+	}
+	level = ijk[geometry.axis];
+	return field.block.contains(ijk) ? field.block.index(ijk) : ParticleSet::outsideBlock;
 }
 
 LocateReport FluidModel::locate()
@@ -31,15 +58,17 @@ LocateReport FluidModel::locate()
 	std::int64_t missing = 0, nonFinite = 0, inside = 0;
 #pragma omp parallel for reduction(+ : missing, nonFinite, inside) schedule(static)
 	for (std::int64_t p = 0; p < n; ++p) {
-		std::int64_t c = -1;
+		std::int64_t c = ParticleSet::outsideRegion;
+		int level = -1;
 		if (!particles.present[p])
 			++missing;
 		else if (!particles.position[p].allFinite() || !particles.velocity[p].allFinite())
 			++nonFinite;
 		else
-			c = geometry.cellOf(particles.position[p]);
+			c = blockCell(particles.position[p], level);
 		particles.cell[p] = c;
-		inside += c >= 0;
+		particles.level[p] = level;
+		inside += c != ParticleSet::outsideRegion;
 	}
 	LocateReport report;
 	report.missing = missing;
@@ -52,46 +81,165 @@ void FluidModel::restrictTo(const std::vector<std::uint8_t>& keep)
 {
 	if (keep.size() != particles.size()) throw std::invalid_argument("restrictTo: one flag per group particle is needed");
 	for (std::size_t p = 0; p < keep.size(); ++p)
-		if (!keep[p]) particles.cell[p] = -1;
+		if (!keep[p]) {
+			particles.cell[p] = ParticleSet::outsideRegion;
+			particles.level[p] = -1;
+		}
+}
+
+CellBlock FluidModel::occupiedBlock() const
+{
+	if (!compactStorage) return CellBlock(geometry);
+	int lo0 = INT_MAX, lo1 = INT_MAX, lo2 = INT_MAX, hi0 = -1, hi1 = -1, hi2 = -1;
+	const auto n = std::int64_t(particles.size());
+#pragma omp parallel for reduction(min : lo0, lo1, lo2) reduction(max : hi0, hi1, hi2) schedule(static)
+	for (std::int64_t p = 0; p < n; ++p) {
+		std::array<int, 3> ijk;
+		if (!particles.inRegion(p) || !geometry.indicesOf(particles.position[p], ijk)) continue;
+		lo0 = std::min(lo0, ijk[0]), lo1 = std::min(lo1, ijk[1]), lo2 = std::min(lo2, ijk[2]);
+		hi0 = std::max(hi0, ijk[0]), hi1 = std::max(hi1, ijk[1]), hi2 = std::max(hi2, ijk[2]);
+	}
+	std::array<int, 3> lo {{lo0, lo1, lo2}}, hi {{hi0, hi1, hi2}};
+	if (sourceMesh)
+		for (const Eigen::Vector3d& v : sourceMesh->vertices)
+			for (int a = 0; a < 3; ++a) {
+				const double s = std::floor((v[a] - geometry.origin[a]) / geometry.cellSize[a]);
+				const int i = int(std::clamp(s, 0.0, double(geometry.shape[a] - 1)));
+				lo[a] = std::min(lo[a], i);
+				hi[a] = std::max(hi[a], i);
+			}
+	if (hi[0] < 0) return CellBlock(geometry, {{0, 0, 0}}, {{0, 0, 0}}); // nothing to store
+	// One cell of padding: overlap binning spreads a sphere (r <= h / 2) into the neighbours.
+	for (int a = 0; a < 3; ++a) {
+		lo[a] = std::max(0, lo[a] - 1);
+		hi[a] = std::min(geometry.shape[a] - 1, hi[a] + 1);
+	}
+	return CellBlock(geometry, lo, hi);
+}
+
+void FluidModel::placeParticles()
+{
+	const auto n = std::int64_t(particles.size());
+#pragma omp parallel for schedule(static)
+	for (std::int64_t p = 0; p < n; ++p)
+		if (particles.inRegion(p)) particles.cell[p] = blockCell(particles.position[p], particles.level[p]);
 }
 
 LevelReport FluidModel::updateField()
 {
+	if (!gridBuilt) throw std::logic_error("FluidModel::updateField before buildGrid");
+	const CellBlock block = occupiedBlock();
+	if (!(block == field.block)) {
+		field.resize(block);
+		placeParticles();
+	}
+	const GridGeometry& stored = field.block.grid;
 	if (!sourceMesh) {
 		field.meshFraction.clear();
 		field.meshVelocity.clear();
 		meshGeometry = MeshGeometry();
 		lastMeshVertices.clear();
 	} else {
-		if (sourceMesh->vertices != lastMeshVertices || geometry.origin != lastMeshOrigin || meshSamples != lastMeshSamples
-		    || meshGeometry.fraction.size() != std::size_t(geometry.cellCount())) {
-			meshGeometry = measureMesh(geometry, *sourceMesh, meshSamples);
+		if (sourceMesh->vertices != lastMeshVertices || stored.origin != lastMeshOrigin || !(field.block == lastMeshBlock)
+		    || meshSamples != lastMeshSamples || meshGeometry.fraction.size() != std::size_t(stored.cellCount())) {
+			meshGeometry = measureMesh(stored, *sourceMesh, meshSamples);
 			lastMeshVertices = sourceMesh->vertices;
-			lastMeshOrigin = geometry.origin;
+			lastMeshOrigin = stored.origin;
+			lastMeshBlock = field.block;
 			lastMeshSamples = meshSamples;
 		}
 		applyMeshVelocity(meshGeometry, *sourceMesh, field); // velocities change while a mesh stands still
 	}
 	updateEffectiveVolume();
-	binParticles(geometry, particles, flow.volumeFractionMax, field, binning);
-	return solveLevels(geometry, flow, field);
+	binParticles(stored, particles, flow.volumeFractionMax, field, binning);
+	LevelReport report = solveLevels(stored, flow, field);
+	if (report.firstUnbalancedLevel >= 0) report.firstUnbalancedLevel += field.block.firstLevel();
+	return report;
 }
 
 void FluidModel::updateEffectiveVolume()
 {
-	const std::int64_t n = geometry.cellCount();
-	if (volumeCorrection && !regionFraction.empty() && std::int64_t(regionFraction.size()) != n)
-		throw std::invalid_argument("volumeCorrection: the region fractions do not match the grid");
-	field.regionFraction = volumeCorrection ? regionFraction : std::vector<double>();
+	const CellBlock& block = field.block;
+	const GridGeometry& stored = block.grid;
+	const std::int64_t n = stored.cellCount();
+	const bool corrected = volumeCorrection && !regionFraction.empty();
+	if (corrected) {
+		field.regionFraction.resize(n);
+		for (int i = 0; i < stored.shape[0]; ++i)
+			for (int j = 0; j < stored.shape[1]; ++j)
+				for (int k = 0; k < stored.shape[2]; ++k)
+					field.regionFraction[stored.index(i, j, k)] = regionFraction[geometry.index(i + block.lo[0], j + block.lo[1], k + block.lo[2])];
+	} else
+		field.regionFraction.clear();
 	field.meshInEffectiveVolume = volumeCorrection && field.hasMesh() && meshGeometry.report.closed;
-	for (std::int64_t c = 0; c < n; ++c) field.effectiveVolume[c] = geometry.cellVolume() * field.openFraction(c);
+	for (std::int64_t c = 0; c < n; ++c) field.effectiveVolume[c] = stored.cellVolume() * field.openFraction(c);
+	// The region cells of each level that lie off the block count as empty open cells.
+	field.outsideRegionCells.clear();
+	if (stored.cellsPerLevel() == geometry.cellsPerLevel()) return;
+	field.outsideRegionCells.assign(stored.levelCount(), 0.0);
+	for (int k = 0; k < stored.levelCount(); ++k) {
+		double inside = 0;
+		stored.forEachCellOfLevel(k, [&](std::int64_t c) { inside += field.inRegion(c); });
+		const double whole = corrected ? levelRegionCells[k + block.firstLevel()] : double(geometry.cellsPerLevel());
+		field.outsideRegionCells[k] = std::max(0.0, whole - inside);
+	}
+}
+
+FluidField FluidModel::expandedField() const
+{
+	if (!gridBuilt) throw std::logic_error("FluidModel::expandedField before buildGrid");
+	FluidField whole;
+	whole.resize(geometry);
+	whole.regionFraction = volumeCorrection ? regionFraction : std::vector<double>();
+	whole.meshInEffectiveVolume = field.meshInEffectiveVolume;
+	whole.clippedCells = field.clippedCells;
+	whole.emptyLevelVelocity = field.emptyLevelVelocity;
+	for (int k = 0; k < geometry.levelCount(); ++k) whole.emptyCellVelocity[k] = field.emptyCellVelocityOfLevel(k);
+	const std::int64_t n = geometry.cellCount();
+	if (field.hasMesh()) {
+		whole.meshFraction.assign(n, 0.0);
+		whole.meshVelocity.assign(n, 0.0);
+	}
+	for (int i = 0; i < geometry.shape[0]; ++i)
+		for (int j = 0; j < geometry.shape[1]; ++j)
+			for (int k = 0; k < geometry.shape[2]; ++k) {
+				const std::array<int, 3> ijk {{i, j, k}};
+				const std::int64_t c = geometry.index(ijk);
+				if (!field.block.contains(ijk)) {
+					whole.effectiveVolume[c] = geometry.cellVolume() * whole.openFraction(c);
+					whole.fluidVelocity[c] = whole.emptyCellVelocity[ijk[geometry.axis]];
+					continue;
+				}
+				const std::int64_t b = field.block.index(ijk);
+				whole.particleVolume[c] = field.particleVolume[b];
+				whole.effectiveVolume[c] = field.effectiveVolume[b];
+				whole.volumeFraction[c] = field.volumeFraction[b];
+				whole.particleVelocity[c] = field.particleVelocity[b];
+				whole.fluidVelocity[c] = field.fluidVelocity[b];
+				whole.closed[c] = field.closed[b];
+				if (field.hasMesh()) {
+					whole.meshFraction[c] = field.meshFraction[b];
+					whole.meshVelocity[c] = field.meshVelocity[b];
+				}
+			}
+	return whole;
+}
+
+std::vector<double> FluidModel::levelResiduals() const
+{
+	if (!gridBuilt) throw std::logic_error("FluidModel::levelResiduals before buildGrid");
+	std::vector<double> whole(geometry.levelCount(), 0.0);
+	const std::vector<double> stored = levelFluxResidual(field.block.grid, flow, field);
+	for (std::size_t k = 0; k < stored.size(); ++k) whole[k + field.block.firstLevel()] = stored[k];
+	return whole;
 }
 
 DragReport FluidModel::computeForces()
 {
 	const DragReport report = assembleDrag(law, drag, geometry, field, particles, lastForce);
 	if (pressureGradientGravity) {
-		lastPressureGradient = levelPressureGradient(geometry, field, particles, lastForce, drag.fluid.density,
+		const bool corrected = volumeCorrection && !regionFraction.empty();
+		lastPressureGradient = levelPressureGradient(geometry, field, particles, lastForce, corrected ? levelRegionCells : std::vector<double>(), drag.fluid.density,
 		                                             (*pressureGradientGravity)[geometry.axis]);
 		addPressureForce(geometry, particles, lastPressureGradient, lastForce);
 	} else

@@ -30,10 +30,13 @@ public:
 	std::optional<SourceMesh> sourceMesh;
 	int meshSamples {4};
 	const MeshSourceReport& meshReport() const { return meshGeometry.report; }
-	// volumeCorrection: V_c^eff = the part of the cell inside the region (regionFraction, set by the
-	// caller) and outside a closed source mesh.
+	// volumeCorrection: V_c^eff = the part of the cell inside the region (setRegionFraction) and
+	// outside a closed source mesh.
 	bool volumeCorrection {false};
-	std::vector<double> regionFraction;
+	// The part of each cell of the whole grid inside the region (empty: every cell wholly inside).
+	void setRegionFraction(std::vector<double> fraction);
+	// false: store the whole grid (the reference the compact block is tested against).
+	bool compactStorage {true};
 	// D when the group is empty or to override it (0: the group's largest diameter).
 	double referenceDiameter {0};
 	// Gravity for buoyancy='pressureGradient'; none: no pressure-gradient force.
@@ -54,8 +57,14 @@ public:
 	LocateReport locate();
 	// Drops the particles for which keep[p] == 0 (a non-box region's finer test).
 	void restrictTo(const std::vector<std::uint8_t>& keep);
-	// Rebuilds the per-cell statistics and solves the levels.
+	// Chooses the stored block (the cells holding particles and mesh, padded by one cell), rebuilds
+	// the per-cell statistics there and solves the levels.
 	LevelReport updateField();
+	// The fields over the whole grid, the cells off the block filled in as empty ones (O(grid): for
+	// output, not for the step).
+	FluidField expandedField() const;
+	// levelFluxResidual over the whole grid's levels (0 for levels off the block).
+	std::vector<double> levelResiduals() const;
 	DragReport computeForces();
 	const std::vector<Eigen::Vector3d>& forces() const { return lastForce; }
 	// dp/dd per level at the last computeForces (empty without buoyancy='pressureGradient').
@@ -69,8 +78,14 @@ private:
 	MeshGeometry meshGeometry;
 	std::vector<Eigen::Vector3d> lastMeshVertices;
 	Eigen::Vector3d lastMeshOrigin {Eigen::Vector3d::Constant(NAN)};
+	CellBlock lastMeshBlock;
 	int lastMeshSamples {0};
+	std::vector<double> regionFraction, levelRegionCells; // whole grid; per level of the whole grid
 	void updateEffectiveVolume();
+	CellBlock occupiedBlock() const;
+	void placeParticles();
+	std::int64_t blockCell(const Eigen::Vector3d& x, int& level) const;
+	double regionFractionOf(std::int64_t wholeCell) const { return regionFraction.empty() ? 1.0 : regionFraction[wholeCell]; }
 	std::vector<Eigen::Vector3d> lastForce;
 	std::vector<double> lastPressureGradient;
 };

@@ -9,16 +9,31 @@
 
 namespace sfe {
 
-std::int64_t GridGeometry::cellOf(const Vector3& x) const
+bool GridGeometry::indicesOf(const Vector3& x, std::array<int, 3>& ijk) const
 {
-	std::array<int, 3> ijk;
 	for (int a = 0; a < 3; ++a) {
 		const double s = (x[a] - origin[a]) / cellSize[a];
 		// The negated comparison also rejects NaN.
-		if (!(s >= 0.0 && s <= double(shape[a]))) return -1;
+		if (!(s >= 0.0 && s <= double(shape[a]))) return false;
 		ijk[a] = std::min(int(s), shape[a] - 1); // the upper face belongs to the last cell
 	}
-	return index(ijk);
+	return true;
+}
+
+std::int64_t GridGeometry::cellOf(const Vector3& x) const
+{
+	std::array<int, 3> ijk;
+	return indicesOf(x, ijk) ? index(ijk) : -1;
+}
+
+CellBlock::CellBlock(const GridGeometry& whole, const std::array<int, 3>& first, const std::array<int, 3>& last)
+    : lo(first), hi(last), grid(whole)
+{
+	for (int a = 0; a < 3; ++a) {
+		if (first[a] < 0 || last[a] >= whole.shape[a] || last[a] < first[a]) throw std::invalid_argument("CellBlock: the block must lie inside the grid and not be empty");
+		grid.shape[a] = last[a] - first[a] + 1;
+		grid.origin[a] = whole.origin[a] + first[a] * whole.cellSize[a];
+	}
 }
 
 std::int64_t GridGeometry::levelCell(int level, int n) const

@@ -30,6 +30,8 @@ struct GridGeometry {
 
 	// Cell holding x, or -1 when x is outside the closed box [origin, upper()] or not finite.
 	std::int64_t cellOf(const Vector3& x) const;
+	// The (i, j, k) of the cell holding x; false (ijk unset) where cellOf gives -1.
+	bool indicesOf(const Vector3& x, std::array<int, 3>& ijk) const;
 	// The n-th cell (0 <= n < cellsPerLevel()) of level k, walking the two other axes.
 	std::int64_t levelCell(int level, int n) const;
 	// f(c) for every cell of a level, in levelCell order, without a division per cell.
@@ -48,6 +50,27 @@ struct GridGeometry {
 		for (int i = 0; i < shape[a]; ++i)
 			for (int j = 0; j < shape[b]; ++j) f(base + i * strideA + j * strideB);
 	}
+};
+
+// A box of cells [lo, hi] (inclusive) of a grid, seen as a grid of its own with the same cells.
+// The fields are stored only on the block that holds particles and mesh (FluidModel).
+struct CellBlock {
+	std::array<int, 3> lo {{0, 0, 0}}, hi {{0, 0, 0}};
+	GridGeometry grid;
+
+	CellBlock() = default;
+	CellBlock(const GridGeometry& whole, const std::array<int, 3>& lo, const std::array<int, 3>& hi);
+	explicit CellBlock(const GridGeometry& whole) : CellBlock(whole, {{0, 0, 0}}, {{whole.shape[0] - 1, whole.shape[1] - 1, whole.shape[2] - 1}}) { }
+	bool contains(const std::array<int, 3>& ijk) const
+	{
+		for (int a = 0; a < 3; ++a)
+			if (ijk[a] < lo[a] || ijk[a] > hi[a]) return false;
+		return true;
+	}
+	// Block cell of the whole grid's cell ijk, which must be inside.
+	std::int64_t index(const std::array<int, 3>& ijk) const { return grid.index(ijk[0] - lo[0], ijk[1] - lo[1], ijk[2] - lo[2]); }
+	int firstLevel() const { return lo[grid.axis]; }
+	bool operator==(const CellBlock& o) const { return lo == o.lo && hi == o.hi; }
 };
 
 struct GridRequest {

@@ -16,9 +16,14 @@ struct ParticleSet {
 	std::vector<Eigen::Vector3d> position, velocity;
 	std::vector<Eigen::Quaterniond> orientation; // filled only when the law needs it
 	std::vector<std::uint8_t> present;           // 0: the body is gone from the scene
-	std::vector<std::int64_t> cell;              // cell holding the centre, -1 outside the region
+	// Cell holding the centre, as an index of the stored block; outsideRegion or outsideBlock.
+	std::vector<std::int64_t> cell;
+	std::vector<int> level; // level of the whole grid holding the centre, -1 outside the region
+	static constexpr std::int64_t outsideRegion = -1;
+	static constexpr std::int64_t outsideBlock = -2; // in the region, in an empty cell off the block
 
 	std::size_t size() const { return ids.size(); }
+	bool inRegion(std::size_t p) const { return cell[p] != outsideRegion; }
 
 	void setMembers(std::vector<int> newIds, std::vector<double> newRadius)
 	{
@@ -29,7 +34,8 @@ struct ParticleSet {
 		velocity.assign(n, Eigen::Vector3d::Zero());
 		orientation.assign(n, Eigen::Quaterniond::Identity());
 		present.assign(n, 1);
-		cell.assign(n, -1);
+		cell.assign(n, outsideRegion);
+		level.assign(n, -1);
 	}
 	double maxDiameter() const
 	{

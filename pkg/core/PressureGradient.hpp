@@ -12,10 +12,12 @@
 
 namespace sfe {
 
-// dp/dd per level [Pa/m] from the drag in `force` (drag only, no buoyancy yet). A level with no
-// fluid keeps the hydrostatic value rho_f g.e_d.
+// dp/dd per level of the whole grid [Pa/m] from the drag in `force` (drag only, no buoyancy yet).
+// A level with no fluid keeps the hydrostatic value rho_f g.e_d. levelRegionCells: the region
+// cells of each level (empty: every cell of the level).
 std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidField& field, const ParticleSet& particles,
-                                          const std::vector<Eigen::Vector3d>& force, double fluidDensity, double gravityAlongAxis);
+                                          const std::vector<Eigen::Vector3d>& force, const std::vector<double>& levelRegionCells,
+                                          double fluidDensity, double gravityAlongAxis);
 
 // force[p] += -V_p dp/dd e_d for every particle inside the region.
 void addPressureForce(const GridGeometry& grid, const ParticleSet& particles, const std::vector<double>& gradient,

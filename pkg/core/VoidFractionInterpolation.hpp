@@ -9,7 +9,8 @@
 
 namespace sfe {
 
-inline double interpolateVoidFraction(const GridGeometry& grid, const std::vector<double>& lambda, const Eigen::Vector3d& x)
+// lambdaAt(ijk) gives lambda of the grid's cell ijk.
+template <class LambdaAt> double interpolateVoidFraction(const GridGeometry& grid, const LambdaAt& lambdaAt, const Eigen::Vector3d& x)
 {
 	int lo[3];
 	double t[3];
@@ -40,9 +41,21 @@ inline double interpolateVoidFraction(const GridGeometry& grid, const std::vecto
 			ijk[a] = lo[a] + up;
 			w *= up ? t[a] : 1 - t[a];
 		}
-		if (w != 0) eps += w * (1.0 - lambda[grid.index(ijk)]);
+		if (w != 0) eps += w * (1.0 - lambdaAt(ijk));
 	}
 	return eps;
+}
+
+// Over a field stored on its block: cells off the block are empty.
+inline double interpolateVoidFraction(const GridGeometry& grid, const FluidField& field, const Eigen::Vector3d& x)
+{
+	return interpolateVoidFraction(grid, [&](const std::array<int, 3>& ijk) { return field.volumeFractionAt(ijk); }, x);
+}
+
+// Over a whole-grid lambda array.
+inline double interpolateVoidFraction(const GridGeometry& grid, const std::vector<double>& lambda, const Eigen::Vector3d& x)
+{
+	return interpolateVoidFraction(grid, [&](const std::array<int, 3>& ijk) { return lambda[grid.index(ijk)]; }, x);
 }
 
 } // namespace sfe

@@ -156,7 +156,7 @@ void YadeNativeBridge::apply(const FluidModel& model) const
 	const ParticleSet& ps = model.particles;
 	const auto& f = model.forces();
 	for (std::size_t p = 0; p < ps.size(); ++p)
-		if (ps.cell[p] >= 0) symbols->forceAdd(forces, ps.ids[p], f[p], false);
+		if (ps.inRegion(p)) symbols->forceAdd(forces, ps.ids[p], f[p], false);
 }
 
 void YadeNativeBridge::floorStep(FluidModel& model) const

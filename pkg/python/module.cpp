@@ -71,14 +71,23 @@ namespace {
 	void setVolumeCorrection(FluidModel& m, bool on, const bp::object& regionFraction)
 	{
 		m.volumeCorrection = on;
-		m.regionFraction.clear();
-		if (regionFraction.is_none()) return;
+		if (regionFraction.is_none()) {
+			if (m.hasGrid()) m.setRegionFraction({});
+			return;
+		}
 		const np::ndarray a = bp::extract<np::ndarray>(regionFraction);
 		const std::size_t n = m.hasGrid() ? m.grid().cellCount() : 0;
 		if (a.get_nd() != 3 || std::size_t(a.shape(0) * a.shape(1) * a.shape(2)) != n)
 			throw std::invalid_argument("volumeCorrection: region fractions must have the grid's shape");
 		const double* f = checkedData<double>(a.reshape(bp::make_tuple(Py_intptr_t(n))), n, 0, "regionFraction");
-		m.regionFraction.assign(f, f + n);
+		m.setRegionFraction(std::vector<double>(f, f + n));
+	}
+	void setCompactStorage(FluidModel& m, bool on) { m.compactStorage = on; }
+	// The stored block, as (lower cell, upper cell) of the whole grid, both included.
+	bp::tuple storedBlock(const FluidModel& m)
+	{
+		const CellBlock& b = m.field.block;
+		return bp::make_tuple(bp::make_tuple(b.lo[0], b.lo[1], b.lo[2]), bp::make_tuple(b.hi[0], b.hi[1], b.hi[2]));
 	}
 	bp::dict meshReport(const FluidModel& m)
 	{
@@ -90,14 +99,21 @@ namespace {
 		d["sampledCells"] = r.sampledCells;
 		return d;
 	}
-	// A mesh field, or zeros when there is no source mesh (the field is then not stored).
-	np::ndarray meshField(const FluidModel& m, const std::vector<double>& values)
+	// A whole-grid field: the stored block expanded, the cells off it filled in as empty ones.
+	template <class Member> np::ndarray wholeField(const FluidModel& m, Member member)
 	{
 		const auto shape = fieldShape(m);
-		return m.field.hasMesh() ? toNumpy(values, shape) : toNumpy(std::vector<double>(m.grid().cellCount(), 0.0), shape);
+		return toNumpy(m.expandedField().*member, shape);
 	}
-	np::ndarray meshFraction(const FluidModel& m) { return meshField(m, m.field.meshFraction); }
-	np::ndarray meshVelocity(const FluidModel& m) { return meshField(m, m.field.meshVelocity); }
+	// A mesh field, or zeros when there is no source mesh (the field is then not stored).
+	np::ndarray meshField(const FluidModel& m, std::vector<double> FluidField::*member)
+	{
+		const auto shape = fieldShape(m);
+		const FluidField whole = m.expandedField();
+		return whole.hasMesh() ? toNumpy(whole.*member, shape) : toNumpy(std::vector<double>(m.grid().cellCount(), 0.0), shape);
+	}
+	np::ndarray meshFraction(const FluidModel& m) { return meshField(m, &FluidField::meshFraction); }
+	np::ndarray meshVelocity(const FluidModel& m) { return meshField(m, &FluidField::meshVelocity); }
 	void setPressureGradientGravity(FluidModel& m, const bp::object& g)
 	{
 		if (g.is_none())
@@ -200,12 +216,18 @@ namespace {
 		return toNumpy(m.forces(), {Py_intptr_t(m.particles.size())});
 	}
 	np::ndarray positions(const FluidModel& m) { return toNumpy(m.particles.position, {Py_intptr_t(m.particles.size())}); }
-	np::ndarray cells(const FluidModel& m) { return toNumpy(m.particles.cell, {Py_intptr_t(m.particles.size())}); }
+	// 1 for the group particles whose centre is in the region at the last locate.
+	np::ndarray inRegion(const FluidModel& m)
+	{
+		std::vector<std::uint8_t> in(m.particles.size());
+		for (std::size_t p = 0; p < in.size(); ++p) in[p] = m.particles.inRegion(p);
+		return toNumpy(in, {Py_intptr_t(in.size())});
+	}
 	np::ndarray ids(const FluidModel& m) { return toNumpy(m.particles.ids, {Py_intptr_t(m.particles.size())}); }
-	np::ndarray volumeFraction(const FluidModel& m) { return toNumpy(m.field.volumeFraction, fieldShape(m)); }
-	np::ndarray particleVelocity(const FluidModel& m) { return toNumpy(m.field.particleVelocity, fieldShape(m)); }
-	np::ndarray fluidVelocity(const FluidModel& m) { return toNumpy(m.field.fluidVelocity, fieldShape(m)); }
-	np::ndarray effectiveVolume(const FluidModel& m) { return toNumpy(m.field.effectiveVolume, fieldShape(m)); }
+	np::ndarray volumeFraction(const FluidModel& m) { return wholeField(m, &FluidField::volumeFraction); }
+	np::ndarray particleVelocity(const FluidModel& m) { return wholeField(m, &FluidField::particleVelocity); }
+	np::ndarray fluidVelocity(const FluidModel& m) { return wholeField(m, &FluidField::fluidVelocity); }
+	np::ndarray effectiveVolume(const FluidModel& m) { return wholeField(m, &FluidField::effectiveVolume); }
 	np::ndarray pressureGradient(const FluidModel& m)
 	{
 		return toNumpy(m.pressureGradient(), {Py_intptr_t(m.pressureGradient().size())});
@@ -213,7 +235,7 @@ namespace {
 	np::ndarray levelResiduals(const FluidModel& m)
 	{
 		fieldShape(m);
-		const auto r = levelFluxResidual(m.grid(), m.flow, m.field);
+		const auto r = m.levelResiduals();
 		return toNumpy(r, {Py_intptr_t(r.size())});
 	}
 	bp::tuple gridShape(const FluidModel& m)
@@ -300,7 +322,9 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	        .def("computeForces", &computeForces)
 	        .def("forces", &forces)
 	        .def("positions", &positions)
-	        .def("cells", &cells)
+	        .def("inRegion", &inRegion)
+	        .def("setCompactStorage", &setCompactStorage)
+	        .def("storedBlock", &storedBlock)
 	        .def("ids", &ids)
 	        .def("volumeFraction", &volumeFraction)
 	        .def("particleVelocity", &particleVelocity)

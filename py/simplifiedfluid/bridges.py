@@ -73,9 +73,9 @@ class PythonBridge:
         return int(n - present.sum())
 
     def apply(self, model, O):
-        forces, cells, ids = model.forces(), model.cells(), model.ids()
+        forces, inside, ids = model.forces(), model.inRegion(), model.ids()
         container = O.forces
-        for k in np.flatnonzero(cells >= 0).tolist():
+        for k in np.flatnonzero(inside).tolist():
             container.addF(int(ids[k]), Vector3(*forces[k]))
 
     def floorStep(self, model, O):

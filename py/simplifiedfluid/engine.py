@@ -330,9 +330,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             'fluidVelocity': m.fluidVelocity(), 'effectiveVolume': m.effectiveVolume(), 'meshFraction': m.meshFraction()})
 
     def _restrictToPredicate(self, predicate, offset):
-        cells, positions = self._model.cells(), self._model.positions() - np.asarray(offset)
-        keep = np.ones(len(cells), dtype=np.uint8)
-        for k in np.flatnonzero(cells >= 0).tolist():
+        inside, positions = self._model.inRegion(), self._model.positions() - np.asarray(offset)
+        keep = np.ones(len(inside), dtype=np.uint8)
+        for k in np.flatnonzero(inside).tolist():
             keep[k] = bool(predicate(Vector3(*positions[k]), 0.0))
         self._model.restrictTo(keep)
 

@@ -86,7 +86,9 @@ TEST(FluidModel, BuildGridFromGroupDiameter)
 	EXPECT_EQ(g.shape[1], 3);
 	EXPECT_EQ(g.shape[2], 4);
 	EXPECT_DOUBLE_EQ(g.cellSize[1], 0.8 / 3);
-	EXPECT_EQ(m.field.volumeFraction.size(), std::size_t(48));
+	m.locate();
+	m.updateField();
+	EXPECT_EQ(m.expandedField().volumeFraction.size(), std::size_t(48));
 	// No particle with a positive radius: the cell size is undefined.
 	FluidModel empty;
 	empty.gridRequest.lower = Vector3d(0, 0, 0);
@@ -106,6 +108,7 @@ TEST(FluidModel, CellStatisticsMatchHandBinning)
 		EXPECT_EQ(report.inside, std::int64_t(m.particles.size()));
 		m.updateField();
 		const auto& g = m.grid();
+		const sfe::FluidField f = m.expandedField();
 		const double Vc = g.cellSize[0] * g.cellSize[1] * g.cellSize[2];
 		std::vector<double> volume(g.cellCount(), 0.0);
 		std::vector<Vector3d> momentum(g.cellCount(), Vector3d::Zero());
@@ -113,23 +116,25 @@ TEST(FluidModel, CellStatisticsMatchHandBinning)
 		for (std::size_t p = 0; p < m.particles.size(); ++p) {
 			const double V = sphereVolume(m.particles.radius[p]);
 			const std::int64_t c = handCell(g, m.particles.position[p]);
-			ASSERT_EQ(m.particles.cell[p], c);
+			ASSERT_TRUE(m.particles.inRegion(p));
+			ASSERT_EQ(g.cellOf(m.particles.position[p]), c);
 			volume[c] += V;
 			momentum[c] += V * m.particles.velocity[p];
 			total += V;
 		}
 		double binned = 0;
-		for (double V : m.field.particleVolume) binned += V;
+		for (double V : f.particleVolume) binned += V;
 		EXPECT_LT(relErr(binned, total), 1e-12) << "seed " << seed;
-		EXPECT_EQ(m.field.clippedCells, 0);
+		EXPECT_EQ(f.clippedCells, 0);
 		for (std::int64_t c = 0; c < g.cellCount(); ++c) {
-			EXPECT_LT(std::abs(m.field.particleVolume[c] - volume[c]), 1e-12 * total) << "cell " << c;
-			EXPECT_NEAR(m.field.volumeFraction[c], volume[c] / Vc, 1e-12) << "cell " << c;
+			EXPECT_LT(std::abs(f.particleVolume[c] - volume[c]), 1e-12 * total) << "cell " << c;
+			EXPECT_NEAR(f.volumeFraction[c], volume[c] / Vc, 1e-12) << "cell " << c;
 			const Vector3d vbar = volume[c] > 0 ? Vector3d(momentum[c] / volume[c]) : Vector3d::Zero();
-			EXPECT_LT((m.field.particleVelocity[c] - vbar).norm(), 1e-12) << "cell " << c;
+			EXPECT_LT((f.particleVelocity[c] - vbar).norm(), 1e-12) << "cell " << c;
 		}
-		// And the levels it feeds balance mass.
-		for (double r : sfe::levelFluxResidual(g, m.flow, m.field)) EXPECT_LE(std::abs(r), 1e-12);
+		// And the levels it feeds balance mass, on the block and over the whole grid.
+		for (double r : m.levelResiduals()) EXPECT_LE(std::abs(r), 1e-12);
+		for (double r : sfe::levelFluxResidual(g, m.flow, f)) EXPECT_LE(std::abs(r), 1e-12);
 	}
 }
 
@@ -145,10 +150,11 @@ TEST(FluidModel, VolumeFractionClipped)
 	for (int p = 0; p < 3; ++p) m.particles.position[p] = Vector3d(0.05, 0.05, 0.05); // 1.57 cell volumes
 	m.locate();
 	m.updateField();
-	EXPECT_EQ(m.field.volumeFraction[0], m.flow.volumeFractionMax);
-	EXPECT_EQ(m.field.volumeFraction[1], 0.0);
-	EXPECT_EQ(m.field.clippedCells, 1);
-	EXPECT_NEAR(m.field.particleVolume[0], 3 * sphereVolume(0.05), 1e-15);
+	const sfe::FluidField f = m.expandedField();
+	EXPECT_EQ(f.volumeFraction[0], m.flow.volumeFractionMax);
+	EXPECT_EQ(f.volumeFraction[1], 0.0);
+	EXPECT_EQ(f.clippedCells, 1);
+	EXPECT_NEAR(f.particleVolume[0], 3 * sphereVolume(0.05), 1e-15);
 }
 
 // ---- particles that do not count ----------------------------------------------------------------
@@ -209,9 +215,9 @@ TEST(FluidModel, NonFiniteParticlesAreExcluded)
 		EXPECT_EQ(report.nonFinite, 3) << lawName;
 		EXPECT_EQ(report.inside, 57) << lawName;
 		m.updateField();
+		const sfe::FluidField f = m.expandedField();
 		for (std::int64_t c = 0; c < m.grid().cellCount(); ++c) {
-			EXPECT_TRUE(std::isfinite(m.field.volumeFraction[c]) && std::isfinite(m.field.fluidVelocity[c])
-			            && m.field.particleVelocity[c].allFinite())
+			EXPECT_TRUE(std::isfinite(f.volumeFraction[c]) && std::isfinite(f.fluidVelocity[c]) && f.particleVelocity[c].allFinite())
 			    << lawName << " cell " << c;
 		}
 		const auto drag = m.computeForces();
@@ -258,7 +264,7 @@ TEST(FluidModel, SingleParticleInInflowMatchesHandSolution)
 	const int N = g.shape[0] * g.shape[1];
 	const double G = U * N / ((1 - lambda) / (1 + 10 * lambda) + N - 1);
 	const double u = G / (1 + 10 * lambda);
-	EXPECT_LT(relErr(m.field.fluidVelocity[m.particles.cell[0]], u), 1e-12);
+	EXPECT_LT(relErr(m.expandedField().fluidVelocity[g.cellOf(m.particles.position[0])], u), 1e-12);
 	const double d = 2 * r, Re = d * u / nu;
 	const double F = 0.5 * rho * snCd(Re) * M_PI * r * r * u * u;
 	const Vector3d f = m.forces()[0];
@@ -417,9 +423,10 @@ TEST(FluidModel, DiFeliceUsesVoidFractionAtParticle)
 		return 0.5 * rho * cd0 * M_PI * r * r * std::pow(eps, 2 - chi) * w * w;
 	};
 	runStep(m);
-	for (double u : m.field.fluidVelocity) ASSERT_EQ(u, 0.0); // nothing moves along d
-	const double epsInterp = handVoidFraction(m.grid(), m.field.volumeFraction, m.particles.position[0]);
-	const double epsCell = 1 - m.field.volumeFraction[m.particles.cell[0]];
+	const sfe::FluidField f = m.expandedField();
+	for (double u : f.fluidVelocity) ASSERT_EQ(u, 0.0); // nothing moves along d
+	const double epsInterp = handVoidFraction(m.grid(), f.volumeFraction, m.particles.position[0]);
+	const double epsCell = 1 - f.volumeFraction[m.grid().cellOf(m.particles.position[0])];
 	ASSERT_GT(std::abs(epsInterp - epsCell), 1e-3); // the two modes really differ here
 	EXPECT_LT(relErr(m.forces()[0].norm(), expectedForce(epsInterp)), 1e-12);
 	m.drag.voidfractionCorrection = false;

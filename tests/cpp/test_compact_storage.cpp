@@ -1,0 +1,207 @@
+// The fields are stored only on the block of cells that holds particles and mesh (FluidModel,
+// compactStorage). Against the whole-grid storage, on a tall region whose particles fill the
+// bottom: same fields everywhere, same forces and pressure gradients, also for particles that
+// leave the block between field updates, while the block holds a small part of the grid.
+#include "FluidModel.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace {
+
+using Eigen::Vector3d;
+using sfe::FluidModel;
+
+struct Options {
+	const char* law {"SchillerNaumann"};
+	sfe::BinningMethod binning {sfe::BinningMethod::centroid};
+	bool pressureGradient {false};
+	bool regionFraction {false};
+	bool plate {false};
+	int axis {2};
+};
+
+// Region [0,1] x [0,1] x [0,20] (axis z), particles in a 0.3-wide corner of the bottom metre.
+FluidModel tallModel(bool compact, const Options& o, unsigned seed)
+{
+	FluidModel m;
+	m.compactStorage = compact;
+	Vector3d upper(1, 1, 1);
+	upper[o.axis] = 20;
+	m.gridRequest.lower = Vector3d::Zero();
+	m.gridRequest.upper = upper;
+	m.gridRequest.axis = o.axis;
+	m.gridRequest.cellSizeRelative = 1.25; // h = 0.125: the cells of a 20 and a 40 high region are the same
+	m.law = sfe::makeDragLaw(o.law);
+	m.binning = o.binning;
+	m.drag.fluid = {1000, 1e-6};
+	m.flow.inflowVelocity = 0.03;
+	if (o.pressureGradient) m.pressureGradientGravity = Vector3d(0, 0, -9.81);
+	std::mt19937 rng(seed);
+	std::uniform_real_distribution<double> r(0.01, 0.04), x(0.05, 0.35), v(-0.2, 0.2);
+	const int n = 400;
+	std::vector<int> ids(n);
+	std::vector<double> radii(n);
+	for (int p = 0; p < n; ++p) {
+		ids[p] = p;
+		radii[p] = r(rng);
+	}
+	radii[0] = 0.05; // D = 0.1
+	m.setMembers(ids, radii);
+	for (int p = 0; p < n; ++p) {
+		m.particles.position[p] = Vector3d(x(rng), x(rng), x(rng));
+		m.particles.velocity[p] = Vector3d(v(rng), v(rng), v(rng));
+	}
+	m.buildGrid();
+	if (o.regionFraction) {
+		std::vector<double> f(m.grid().cellCount());
+		for (double& c : f) c = std::uniform_real_distribution<double>(0.3, 1.0)(rng);
+		m.volumeCorrection = true;
+		m.setRegionFraction(f);
+	}
+	if (o.plate) { // an open plate across d at 0.6, moving along d
+		sfe::SourceMesh plate;
+		const double z = 0.6;
+		auto at = [&](double a, double b) {
+			Vector3d p;
+			p[o.axis] = z;
+			p[(o.axis + 1) % 3] = a;
+			p[(o.axis + 2) % 3] = b;
+			return p;
+		};
+		plate.vertices = {at(0.1, 0.1), at(0.5, 0.1), at(0.5, 0.5), at(0.1, 0.1), at(0.5, 0.5), at(0.1, 0.5)};
+		plate.velocity = {0.05, 0.05};
+		m.sourceMesh = plate;
+	}
+	return m;
+}
+
+void step(FluidModel& m, bool update)
+{
+	m.locate();
+	if (update) m.updateField();
+	m.computeForces();
+}
+
+double relDiff(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
+
+void expectSameFields(const FluidModel& compact, const FluidModel& whole, const std::string& what)
+{
+	const sfe::FluidField a = compact.expandedField(), b = whole.expandedField();
+	ASSERT_EQ(a.volumeFraction.size(), b.volumeFraction.size());
+	double worst = 0;
+	for (std::size_t c = 0; c < a.volumeFraction.size(); ++c) {
+		worst = std::max(worst, std::abs(a.volumeFraction[c] - b.volumeFraction[c]));
+		worst = std::max(worst, relDiff(a.fluidVelocity[c], b.fluidVelocity[c]));
+		worst = std::max(worst, relDiff(a.effectiveVolume[c], b.effectiveVolume[c]));
+		worst = std::max(worst, (a.particleVelocity[c] - b.particleVelocity[c]).norm());
+		if (b.hasMesh()) worst = std::max(worst, std::abs(a.meshFraction[c] - b.meshFraction[c]));
+	}
+	EXPECT_LT(worst, 1e-12) << what;
+	const auto ra = compact.levelResiduals(), rb = whole.levelResiduals();
+	ASSERT_EQ(ra.size(), rb.size());
+	for (std::size_t k = 0; k < ra.size(); ++k) EXPECT_LE(std::abs(ra[k]), 1e-12) << what << " level " << k;
+}
+
+void expectSameForces(const FluidModel& compact, const FluidModel& whole, const std::string& what)
+{
+	double worst = 0, scale = 0;
+	for (std::size_t p = 0; p < compact.forces().size(); ++p) {
+		worst = std::max(worst, (compact.forces()[p] - whole.forces()[p]).norm());
+		scale = std::max(scale, whole.forces()[p].norm());
+	}
+	ASSERT_GT(scale, 0.0) << what;
+	EXPECT_LT(worst, 1e-12 * scale) << what;
+	ASSERT_EQ(compact.pressureGradient().size(), whole.pressureGradient().size()) << what;
+	for (std::size_t k = 0; k < whole.pressureGradient().size(); ++k)
+		EXPECT_LT(relDiff(compact.pressureGradient()[k], whole.pressureGradient()[k]), 1e-12) << what << " level " << k;
+}
+
+TEST(CompactStorage, MatchesWholeGridStorage)
+{
+	std::vector<std::pair<std::string, Options>> cases;
+	for (const char* law : {"SchillerNaumann", "DiFelice", "Zastawny", "constCd"}) {
+		Options o;
+		o.law = law;
+		cases.emplace_back(law, o);
+	}
+	Options overlap;
+	overlap.binning = sfe::BinningMethod::overlap;
+	cases.emplace_back("overlap binning", overlap);
+	Options gradient;
+	gradient.pressureGradient = true;
+	gradient.law = "DiFelice";
+	cases.emplace_back("pressure gradient", gradient);
+	Options corrected = gradient;
+	corrected.regionFraction = true;
+	cases.emplace_back("volumeCorrection", corrected);
+	Options plate;
+	plate.plate = true;
+	cases.emplace_back("open plate", plate);
+	for (int axis : {0, 1}) {
+		Options o = gradient;
+		o.axis = axis;
+		cases.emplace_back("axis " + std::to_string(axis), o);
+	}
+	for (const auto& [name, o] : cases)
+		for (unsigned seed : {1u, 2u}) {
+			FluidModel compact = tallModel(true, o, seed), whole = tallModel(false, o, seed);
+			if (auto* c = std::get_if<sfe::ConstantCd>(&compact.law)) c->Cd = 0.8, std::get<sfe::ConstantCd>(whole.law).Cd = 0.8;
+			step(compact, true);
+			step(whole, true);
+			const std::string what = name + " seed " + std::to_string(seed);
+			expectSameFields(compact, whole, what);
+			expectSameForces(compact, whole, what);
+			// The block is the particles' corner (0.4 of a 20-high, 1-wide region), padded.
+			EXPECT_LT(compact.field.block.grid.cellCount() * 25, compact.grid().cellCount()) << what;
+			EXPECT_EQ(whole.field.block.grid.cellCount(), whole.grid().cellCount()) << what;
+
+			// Between field updates particles leave the block: up the column, and sideways.
+			for (FluidModel* m : {&compact, &whole}) {
+				m->particles.position[3][o.axis] = 7.3;
+				m->particles.position[4][(o.axis + 1) % 3] = 0.93;
+				m->particles.position[5][(o.axis + 2) % 3] = 0.81;
+				step(*m, false);
+			}
+			EXPECT_EQ(compact.particles.cell[3], sfe::ParticleSet::outsideBlock) << what;
+			EXPECT_EQ(compact.particles.cell[4], sfe::ParticleSet::outsideBlock) << what;
+			expectSameForces(compact, whole, what + ", off the block");
+			// The next update grows the block to hold them.
+			step(compact, true);
+			step(whole, true);
+			EXPECT_GE(compact.particles.cell[3], 0) << what;
+			expectSameFields(compact, whole, what + ", grown block");
+			expectSameForces(compact, whole, what + ", grown block");
+		}
+}
+
+// Only the block's cells are visited by a field update: doubling the height of an empty region
+// leaves the block and the field unchanged.
+TEST(CompactStorage, BlockDoesNotGrowWithEmptyRegion)
+{
+	Options o;
+	FluidModel low = tallModel(true, o, 3);
+	FluidModel high = tallModel(true, o, 3);
+	high.gridRequest.upper[2] = 40;
+	high.buildGrid();
+	step(low, true);
+	step(high, true);
+	EXPECT_EQ(high.grid().cellCount(), 2 * low.grid().cellCount());
+	EXPECT_TRUE(low.field.block == high.field.block);
+	EXPECT_EQ(low.field.volumeFraction, high.field.volumeFraction);
+	EXPECT_EQ(low.forces(), high.forces());
+}
+
+// No particle in the region and no mesh: one cell is stored, and u = U everywhere.
+TEST(CompactStorage, EmptyRegionStoresOneCell)
+{
+	Options o;
+	FluidModel m = tallModel(true, o, 4);
+	for (auto& x : m.particles.position) x = Vector3d(5, 5, 5);
+	step(m, true);
+	EXPECT_EQ(m.field.block.grid.cellCount(), 1);
+	for (double u : m.expandedField().fluidVelocity) EXPECT_EQ(u, m.flow.inflowVelocity);
+}
+
+} // namespace
