@@ -1,6 +1,8 @@
 # The engine's cost on a bed at rest with stock contact laws, next to the bare DEM step, all in
 # this one run. The bed is a hexagonal packing of touching spheres, so every contact is active.
 # Run with:  yade -n -j2 -x scripts/bench_bed.py [N]      (default N = 50000)
+# "added (wall)" is the difference of whole steps; "engine/bare" is the engine's own Engine.execTime
+# over the bare step, the steadier of the two on a noisy machine.
 import sys
 import time
 
@@ -8,6 +10,8 @@ from yade import O, pack
 from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, InsertionSortCollider, InteractionLoop,
                           Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom_FrictPhys_CundallStrack,
                           NewtonIntegrator)
+
+from yade import wrapper
 
 from simplifiedfluid import SimplifiedFluidEngine
 
@@ -23,25 +27,45 @@ print(f'{len(O.bodies)} spheres')
 
 
 def measure(extra):
+    """(wall time of a whole step, the extra engine's own time per step from Engine.execTime) [s]."""
     O.loadTmp('bed')
     O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()]),
                  InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()])] \
         + extra + [NewtonIntegrator(gravity=(0, 0, -9.81), damping=0.2)]
     for _ in range(2):
         O.step()
+    O.timingEnabled = True
+    for e in O.engines:
+        e.execTime = 0
     start = time.perf_counter()
     for _ in range(STEPS):
         O.step()
-    return (time.perf_counter() - start) / STEPS
+    wall = (time.perf_counter() - start) / STEPS
+    O.timingEnabled = False
+    return wall, (extra[0].execTime * 1e-9 / STEPS if extra else 0.0)
+
+
+class Floor(SimplifiedFluidEngine):
+    """The bridge floor: reads the group's state and adds a zero force, nothing else."""
+
+    def _step(self):
+        super()._step() if self._bridge is None else self._bridge.floorStep(self._model, wrapper.Omega())
 
 
 fluid = lambda **kw: SimplifiedFluidEngine(region=region, fluidDensity=1000, fluidViscosity=1e-6, **kw)
-bare = measure([])
-rows = [('SchillerNaumann, field every step', measure([fluid()])),
-        ('SchillerNaumann, fieldUpdateInterval=10', measure([fluid(fieldUpdateInterval=10)])),
-        ('constCd (no Re), every step', measure([fluid(dragLaw='constCd', Cd=0.44)])),
-        ('DiFelice (eps interpolation), every step', measure([fluid(dragLaw='DiFelice')]))]
+configs = [('SchillerNaumann, field every step', lambda: fluid()),
+           ('SchillerNaumann, fieldUpdateInterval=10', lambda: fluid(fieldUpdateInterval=10)),
+           ('constCd (no Re), every step', lambda: fluid(dragLaw='constCd', Cd=0.44)),
+           ('DiFelice (eps interpolation), every step', lambda: fluid(dragLaw='DiFelice')),
+           ('bridge floor: state read + zero force', lambda: Floor(region=region, fluidDensity=1000, fluidViscosity=1e-6))]
+REPEATS = 3  # interleaved; the minimum of each is kept
+bare, wall, own = float('inf'), {}, {}
+for _ in range(REPEATS):
+    bare = min(bare, measure([])[0])
+    for name, make in configs:
+        w, e = measure([make()])
+        wall[name], own[name] = min(wall.get(name, w), w), min(own.get(name, e), e)
 print(f'\nbare DEM step: {bare * 1e3:.2f} ms = {bare / len(O.bodies) * 1e9:.0f} ns per particle')
-print(f"{'engine':<44} | {'step [ms]':>9} | {'added':>7}")
-for name, t in rows:
-    print(f'{name:<44} | {t * 1e3:9.2f} | {(t - bare) / bare * 100:6.1f}%')
+print(f"{'engine':<44} | {'step [ms]':>9} | {'added (wall)':>12} | {'engine/bare':>11}")
+for name, _ in configs:
+    print(f'{name:<44} | {wall[name] * 1e3:9.2f} | {(wall[name] - bare) / bare * 100:11.1f}% | {own[name] / bare * 100:10.1f}%')

@@ -15,17 +15,19 @@ namespace {
 	// function is called through a free-function pointer of this shape.
 	using GetStateFn = std::vector<double> (*)(const void* self, const std::vector<int>& ids);
 	using LengthFn = long (*)(void* self);
-	using GetItemFn = boost::shared_ptr<void> (*)(void* self, int id);
+	// Body::byId(id, scene) returns a reference to the container's pointer: no reference count.
+	using BodyByIdFn = const boost::shared_ptr<void>& (*)(int id, void* scene);
 	using ForceAddFn = void (*)(void* self, long id, const Eigen::Vector3d& f, bool permanent);
 
 	constexpr const char* getStateName = "_ZNK4yade9Subdomain21getStateValuesFromIdsERKSt6vectorIiSaIiEE";
 	constexpr const char* lengthName = "_ZN4yade15pyBodyContainer6lengthEv";
-	constexpr const char* getItemName = "_ZN4yade15pyBodyContainer9pyGetitemEi";
+	constexpr const char* bodyByIdName = "_ZN4yade4Body4byIdEiPNS_5SceneE";
 	constexpr const char* forceAddName = "_ZN4yade16pyForceContainer9force_addElRKN5Eigen6MatrixIdLi3ELi1ELi0ELi3ELi1EEEb";
 	// Boost.Python registers classes under typeid(T).name(); these symbols hold those strings.
 	constexpr const char* subdomainTypeName = "_ZTSN4yade9SubdomainE";
 	constexpr const char* bodyContainerTypeName = "_ZTSN4yade15pyBodyContainerE";
 	constexpr const char* forceContainerTypeName = "_ZTSN4yade16pyForceContainerE";
+	constexpr const char* sceneTypeName = "_ZTSN4yade5SceneE";
 
 	// A std::type_info carrying only a name: Boost.Python (BOOST_PYTHON_TYPE_ID_NAME on GCC) keys its
 	// registry by that name, so this finds YADE's registration without YADE's headers.
@@ -47,9 +49,9 @@ namespace {
 struct YadeSymbols {
 	GetStateFn getState {nullptr};
 	LengthFn length {nullptr};
-	GetItemFn getItem {nullptr};
+	BodyByIdFn bodyById {nullptr};
 	ForceAddFn forceAdd {nullptr};
-	const char *subdomainType {nullptr}, *bodyContainerType {nullptr}, *forceContainerType {nullptr};
+	const char *subdomainType {nullptr}, *bodyContainerType {nullptr}, *forceContainerType {nullptr}, *sceneType {nullptr};
 
 	std::vector<std::string> load(const std::string& wrapperPath, const std::string& libyadePath)
 	{
@@ -63,11 +65,12 @@ struct YadeSymbols {
 		};
 		getState = reinterpret_cast<GetStateFn>(find(getStateName, true));
 		length = reinterpret_cast<LengthFn>(find(lengthName, false));
-		getItem = reinterpret_cast<GetItemFn>(find(getItemName, false));
+		bodyById = reinterpret_cast<BodyByIdFn>(find(bodyByIdName, true));
 		forceAdd = reinterpret_cast<ForceAddFn>(find(forceAddName, false));
 		subdomainType = static_cast<const char*>(find(subdomainTypeName, true));
 		bodyContainerType = static_cast<const char*>(find(bodyContainerTypeName, false));
 		forceContainerType = static_cast<const char*>(find(forceContainerTypeName, false));
+		sceneType = static_cast<const char*>(find(sceneTypeName, true));
 		if (!wrapper.handle) missing.insert(missing.begin(), "library not loaded: " + wrapperPath);
 		return missing; // the libraries stay loaded by YADE; the pointers remain valid
 	}
@@ -102,14 +105,16 @@ std::vector<std::string> YadeNativeBridge::missingSymbols(const std::string& wra
 	return s.load(wrapperPath, libyadePath);
 }
 
-void YadeNativeBridge::bind(bp::object bodiesObj, bp::object forcesObj, bp::object subdomainObj)
+void YadeNativeBridge::bind(bp::object bodiesObj, bp::object forcesObj, bp::object subdomainObj, bp::object sceneObj)
 {
 	bodies = cppObject(bodiesObj, symbols->bodyContainerType, "BodyContainer");
 	forces = cppObject(forcesObj, symbols->forceContainerType, "ForceContainer");
 	subdomain = cppObject(subdomainObj, symbols->subdomainType, "Subdomain");
+	scene = cppObject(sceneObj, symbols->sceneType, "Scene");
 	bodiesObject = bodiesObj;
 	forcesObject = forcesObj;
 	subdomainObject = subdomainObj;
+	sceneObject = sceneObj;
 }
 
 std::int64_t YadeNativeBridge::gather(FluidModel& model) const
@@ -119,33 +124,41 @@ std::int64_t YadeNativeBridge::gather(FluidModel& model) const
 	const auto n = std::int64_t(ps.size());
 	const long bodyCount = symbols->length(bodies);
 	std::int64_t missing = 0;
-	// Parallel chunks: the state read scales with threads, and touches no Python object.
+	// Parallel chunks: the state read scales with threads, and touches no Python object. Each
+	// thread reads its share in blocks, so the state YADE returns stays small enough to come from
+	// the heap and the cache (one large read per thread was a fresh mmap, page faults included).
+	constexpr std::int64_t block = 1024;
 #pragma omp parallel reduction(+ : missing)
 	{
 		const int threads = omp_get_num_threads(), t = omp_get_thread_num();
 		const std::int64_t begin = n * t / threads, end = n * (t + 1) / threads;
 		std::vector<int> ids;
 		std::vector<std::int64_t> slot;
-		ids.reserve(end - begin);
-		slot.reserve(end - begin);
-		for (std::int64_t p = begin; p < end; ++p) {
-			const int id = ps.ids[p];
-			const bool present = id >= 0 && id < bodyCount && symbols->getItem(bodies, id).get() != nullptr;
-			ps.present[p] = present;
-			if (!present) {
-				++missing;
-				continue;
+		ids.reserve(block);
+		slot.reserve(block);
+		for (std::int64_t first = begin; first < end; first += block) {
+			ids.clear();
+			slot.clear();
+			for (std::int64_t p = first; p < std::min(end, first + block); ++p) {
+				const int id = ps.ids[p];
+				const bool present = id >= 0 && id < bodyCount && symbols->bodyById(id, scene).get() != nullptr;
+				ps.present[p] = present;
+				if (!present) {
+					++missing;
+					continue;
+				}
+				ids.push_back(id);
+				slot.push_back(p);
 			}
-			ids.push_back(id);
-			slot.push_back(p);
-		}
-		const std::vector<double> state = symbols->getState(subdomain, ids);
-		for (std::size_t k = 0; k < slot.size(); ++k) {
-			const double* s = &state[13 * k];
-			const std::int64_t p = slot[k];
-			ps.position[p] = Eigen::Vector3d(s[0], s[1], s[2]);
-			ps.velocity[p] = Eigen::Vector3d(s[3], s[4], s[5]);
-			ps.orientation[p] = Eigen::Quaterniond(s[12], s[9], s[10], s[11]); // stored as x, y, z, w
+			if (ids.empty()) continue;
+			const std::vector<double> state = symbols->getState(subdomain, ids);
+			for (std::size_t k = 0; k < slot.size(); ++k) {
+				const double* s = &state[13 * k];
+				const std::int64_t p = slot[k];
+				ps.position[p] = Eigen::Vector3d(s[0], s[1], s[2]);
+				ps.velocity[p] = Eigen::Vector3d(s[3], s[4], s[5]);
+				ps.orientation[p] = Eigen::Quaterniond(s[12], s[9], s[10], s[11]); // stored as x, y, z, w
+			}
 		}
 	}
 	return missing;

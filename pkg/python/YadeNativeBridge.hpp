@@ -3,8 +3,9 @@
 // objects they act on are found through Boost.Python's converter registry by type name:
 //   Subdomain::getStateValuesFromIds(ids)  -> pos, vel, angVel, ori (13 doubles per body),
 //                                            reads the current scene, needs no GIL
-//   pyBodyContainer::length / pyGetitem    -> existence check (an erased id is a null pointer;
-//                                            getStateValuesFromIds would abort on it)
+//   pyBodyContainer::length, Body::byId    -> existence check (an erased id is a null pointer;
+//                                            getStateValuesFromIds would abort on it); byId
+//                                            returns a reference, so no reference count moves
 //   pyForceContainer::force_add            -> adds the drag (serially: it is slower from 2 threads)
 #pragma once
 
@@ -27,8 +28,9 @@ public:
 	// The missing symbols (empty: all there), without throwing.
 	static std::vector<std::string> missingSymbols(const std::string& wrapperPath, const std::string& libyadePath);
 
-	// Binds to O.bodies, O.forces and a Subdomain instance; call again whenever the scene changes.
-	void bind(boost::python::object bodies, boost::python::object forces, boost::python::object subdomain);
+	// Binds to O.bodies, O.forces, a Subdomain instance and O._sceneObj (all of the current scene);
+	// call again whenever the scene changes.
+	void bind(boost::python::object bodies, boost::python::object forces, boost::python::object subdomain, boost::python::object scene);
 	// Fills present, position, velocity and orientation of every group particle.
 	// Returns the number of bodies that are gone.
 	std::int64_t gather(FluidModel& model) const;
@@ -39,8 +41,8 @@ public:
 
 private:
 	std::unique_ptr<YadeSymbols> symbols;
-	boost::python::object bodiesObject, forcesObject, subdomainObject; // keep the C++ objects alive
-	void *bodies {nullptr}, *forces {nullptr};
+	boost::python::object bodiesObject, forcesObject, subdomainObject, sceneObject; // keep the C++ objects alive
+	void *bodies {nullptr}, *forces {nullptr}, *scene {nullptr};
 	const void* subdomain {nullptr};
 };
 

@@ -37,14 +37,14 @@ class NativeBridge:
 
     def gather(self, model, O):
         """Reads the group's state; returns the number of bodies that are gone."""
-        self._impl.bind(O.bodies, O.forces, self._subdomain)  # fresh handles: the scene may have changed
+        self._impl.bind(O.bodies, O.forces, self._subdomain, O._sceneObj)  # fresh handles: the scene may have changed
         return self._impl.gather(model)
 
     def apply(self, model, O):
         self._impl.apply(model)
 
     def floorStep(self, model, O):
-        self._impl.bind(O.bodies, O.forces, self._subdomain)
+        self._impl.bind(O.bodies, O.forces, self._subdomain, O._sceneObj)
         self._impl.floorStep(model)
 
 
