@@ -6,6 +6,8 @@
 # a Python engine also pays for taking the GIL from the waiting main thread at every step.
 # "tall": the same particles in a region 20 times taller (mostly empty), with the fields stored on
 # the occupied block (the default) and on the whole grid; tall/compact is their cost ratio.
+# "1/10 inside": a region holding the bottom tenth of the cloud; the other particles cost only the
+# state read and the membership test, next to the floor.
 import random
 import sys
 import time
@@ -80,6 +82,7 @@ rows = []
 for n in sizes:
     region = buildCloud(n)
     tallBox = (region[0], (region[1][0], region[1][1], TALL * region[1][2]))
+    tenthBox = (region[0], (region[1][0], region[1][1], 0.1 * region[1][2]))
     fluid = lambda bridge, box=region: SimplifiedFluidEngine(region=box, fluidDensity=1000, fluidViscosity=1e-6, bridge=bridge)
 
     def wholeGrid():
@@ -90,7 +93,8 @@ for n in sizes:
     runs = {'bare': lambda: measure(n, [])[0], 'hydro': lambda: measure(n, [hydroEngine(n, region)])[1],
             'native': lambda: measure(n, [fluid('native')])[1], 'python': lambda: measure(n, [fluid('python')])[1],
             'run': lambda: measure(n, [fluid('native')], background=True)[1],
-            'tall': lambda: measure(n, [fluid('native', tallBox)])[1], 'whole': lambda: measure(n, [wholeGrid()])[1]}
+            'tall': lambda: measure(n, [fluid('native', tallBox)])[1], 'whole': lambda: measure(n, [wholeGrid()])[1],
+            'tenth': lambda: measure(n, [fluid('native', tenthBox)])[1]}
     best = {k: float('inf') for k in runs}
     for _ in range(REPEATS):
         for k, run in runs.items():
@@ -102,12 +106,12 @@ for n in sizes:
     O.engines = demEngines([native])
     O.run(2, True)
     floorNative = min(floor(native, n) for _ in range(REPEATS))
-    rows.append((n, best['bare'], best['hydro'], best['native'], best['python'], floorNative, best['run'], best['tall'], best['whole']))
+    rows.append((n, best['bare'], best['hydro'], best['native'], best['python'], floorNative, best['run'], best['tall'], best['whole'], best['tenth']))
 
 print('\nns per particle-step (engine alone, from Engine.execTime; bare = whole DEM step without a fluid engine)')
 header = ('N', 'bare DEM', 'HydroForce', 'SFE native', 'SFE python', 'native floor', 'native/Hydro', 'native/bare',
-          'python/native', 'native O.run', 'tall', 'tall whole', 'tall/compact', 'whole/compact')
+          'python/native', 'native O.run', 'tall', 'tall whole', 'tall/compact', 'whole/compact', '1/10 inside')
 print(' | '.join(f'{h:>12}' for h in header))
-for n, bare, hydro, sn, sp, fl, sr, st, sw in rows:
-    cells = (n, bare, hydro, sn, sp, fl, sn / hydro, sn / bare, sp / sn, sr, st, sw, st / sn, sw / sn)
+for n, bare, hydro, sn, sp, fl, sr, st, sw, s10 in rows:
+    cells = (n, bare, hydro, sn, sp, fl, sn / hydro, sn / bare, sp / sn, sr, st, sw, st / sn, sw / sn, s10)
     print(' | '.join(f'{c:>12.2f}' if i in (6, 7, 8, 12, 13) else f'{c:>12.0f}' for i, c in enumerate(cells)))

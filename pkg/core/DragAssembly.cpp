@@ -1,17 +1,22 @@
 #include "DragAssembly.hpp"
 #include "VoidFractionInterpolation.hpp"
 
+#include <stdexcept>
+
 namespace sfe {
 
 namespace {
 	template <class Law>
 	DragReport assemble(const Law& law, const DragSettings& s, const GridGeometry& grid, const FluidField& field,
-	                    const ParticleSet& particles, std::vector<Eigen::Vector3d>& force)
+	                    const ParticleSet& particles, const DragStepRecord* before, std::vector<Eigen::Vector3d>& force,
+	                    std::vector<Eigen::Vector3d>& dragOut)
 	{
 		const auto n = std::int64_t(particles.size());
 		force.assign(n, Eigen::Vector3d::Zero());
+		dragOut.assign(n, Eigen::Vector3d::Zero());
 		std::int64_t outOfRange = 0, nonFinite = 0, inside = 0;
-#pragma omp parallel for reduction(+ : outOfRange, nonFinite, inside) schedule(static)
+		double minTau = INFINITY;
+#pragma omp parallel for reduction(+ : outOfRange, nonFinite, inside) reduction(min : minTau) schedule(static)
 		for (std::int64_t p = 0; p < n; ++p) {
 			const std::int64_t c = particles.cell[p];
 			if (c == ParticleSet::outsideRegion) continue;
@@ -33,27 +38,40 @@ namespace {
 				}
 			}
 			LawDiagnostics diag;
-			const double beta = law.coefficient(in, s.fluid, diag);
+			const double beta = s.attenuate * law.coefficient(in, s.fluid, diag);
 			outOfRange += diag.outOfRange;
-			Eigen::Vector3d f = s.attenuate * beta * w + s.buoyancyPerVolume * ParticleSet::volumeOf(particles.radius[p]);
+			const double m = particles.mass.empty() ? 0.0 : particles.mass[p];
+			if (m > 0 && beta > 0) minTau = std::min(minTau, m / beta);
+			Eigen::Vector3d drag = beta * w;
+			if (s.implicit && m > 0) {
+				const Eigen::Vector3d otherAcceleration = before ? Eigen::Vector3d((particles.velocity[p] - before->velocity[p]) / before->timeStep - before->drag[p] / m)
+				                                                 : Eigen::Vector3d::Zero();
+				drag = exponentialDrag(m, beta, w, otherAcceleration.allFinite() ? otherAcceleration : Eigen::Vector3d::Zero(), s.timeStep);
+			}
+			Eigen::Vector3d f = drag + s.buoyancyPerVolume * ParticleSet::volumeOf(particles.radius[p]);
 			if (!f.allFinite()) {
 				++nonFinite;
 				f.setZero();
+				drag.setZero();
 			}
 			force[p] = f;
+			dragOut[p] = drag;
 		}
 		DragReport report;
 		report.law.outOfRange = outOfRange;
 		report.nonFinite = nonFinite;
 		report.inside = inside;
+		report.minResponseTime = minTau;
 		return report;
 	}
 }
 
 DragReport assembleDrag(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
-                        const ParticleSet& particles, std::vector<Eigen::Vector3d>& force)
+                        const ParticleSet& particles, const DragStepRecord* before, std::vector<Eigen::Vector3d>& force,
+                        std::vector<Eigen::Vector3d>& drag)
 {
-	return std::visit([&](const auto& l) { return assemble(l, settings, grid, field, particles, force); }, law);
+	if (settings.implicit && !(settings.timeStep > 0)) throw std::invalid_argument("dragIntegration='implicit' needs a positive time step");
+	return std::visit([&](const auto& l) { return assemble(l, settings, grid, field, particles, before, force, drag); }, law);
 }
 
 } // namespace sfe

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "FluidField.hpp"
+#include "ImplicitDrag.hpp"
 #include "ParticleSet.hpp"
 #include "draglaws/DragLaw.hpp"
 
@@ -18,16 +19,24 @@ struct DragSettings {
 	bool voidfractionCorrection {true};
 	Eigen::Vector3d buoyancyPerVolume {Eigen::Vector3d::Zero()}; // -rho_f g for hydrostatic buoyancy
 	std::optional<Eigen::Vector3d> symmetryAxis;                  // in the particle frame; none: phi = 0
+	bool implicit {false};                                        // dragIntegration='implicit' (ImplicitDrag.hpp)
+	double timeStep {0};                                          // dt of the step the force acts over [s]
 };
 
 struct DragReport {
 	LawDiagnostics law;
 	std::int64_t nonFinite {0}; // particles whose force came out NaN/inf and was set to zero
 	std::int64_t inside {0};
+	// The smallest particle response time m / (attenuate beta) [s] (infinite when none is defined:
+	// no mass, or no drag), against which an explicit step is checked.
+	double minResponseTime {INFINITY};
 };
 
-// Writes force[p] for every particle (zero outside the region or when gone).
+// Writes force[p] (drag and buoyancy) and drag[p] (drag alone) for every particle, zero outside the
+// region or when gone. With settings.implicit, `before` is the record of the previous step (nullptr:
+// none, so a_o = 0); particles without a mass get the explicit drag.
 DragReport assembleDrag(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
-                        const ParticleSet& particles, std::vector<Eigen::Vector3d>& force);
+                        const ParticleSet& particles, const DragStepRecord* before, std::vector<Eigen::Vector3d>& force,
+                        std::vector<Eigen::Vector3d>& drag);
 
 } // namespace sfe

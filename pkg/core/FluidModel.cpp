@@ -234,9 +234,11 @@ std::vector<double> FluidModel::levelResiduals() const
 	return whole;
 }
 
-DragReport FluidModel::computeForces()
+DragReport FluidModel::computeForces(std::int64_t iteration)
 {
-	const DragReport report = assembleDrag(law, drag, geometry, field, particles, lastForce);
+	const DragStepRecord* before = drag.implicit ? history.before(iteration, particles.size()) : nullptr;
+	const DragReport report = assembleDrag(law, drag, geometry, field, particles, before, lastForce, lastDrag);
+	if (drag.implicit) history.record(iteration, drag.timeStep, particles.velocity, lastDrag);
 	if (pressureGradientGravity) {
 		const bool corrected = volumeCorrection && !regionFraction.empty();
 		lastPressureGradient = levelPressureGradient(geometry, field, particles, lastForce, corrected ? levelRegionCells : std::vector<double>(), drag.fluid.density,

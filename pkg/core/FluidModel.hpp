@@ -44,7 +44,13 @@ public:
 	ParticleSet particles;
 	FluidField field;
 
-	void setMembers(std::vector<int> ids, std::vector<double> radius) { particles.setMembers(std::move(ids), std::move(radius)); }
+	// The group; mass (one per member, or empty) is needed by implicit drag and the response time.
+	void setMembers(std::vector<int> ids, std::vector<double> radius, std::vector<double> mass = {})
+	{
+		if (!mass.empty() && mass.size() != ids.size()) throw std::invalid_argument("setMembers: one mass per member is needed");
+		particles.setMembers(std::move(ids), std::move(radius), std::move(mass));
+		history.clear();
+	}
 
 	// Sizes the grid from the region box and the group's largest diameter; allocates the fields.
 	GridSizing buildGrid();
@@ -65,7 +71,9 @@ public:
 	FluidField expandedField() const;
 	// levelFluxResidual over the whole grid's levels (0 for levels off the block).
 	std::vector<double> levelResiduals() const;
-	DragReport computeForces();
+	// The forces of step `iteration` (its time step in drag.timeStep). Implicit drag measures each
+	// particle's other acceleration from the previous iteration's record.
+	DragReport computeForces(std::int64_t iteration = -1);
 	const std::vector<Eigen::Vector3d>& forces() const { return lastForce; }
 	// dp/dd per level at the last computeForces (empty without buoyancy='pressureGradient').
 	const std::vector<double>& pressureGradient() const { return lastPressureGradient; }
@@ -86,7 +94,8 @@ private:
 	void placeParticles();
 	std::int64_t blockCell(const Eigen::Vector3d& x, int& level) const;
 	double regionFractionOf(std::int64_t wholeCell) const { return regionFraction.empty() ? 1.0 : regionFraction[wholeCell]; }
-	std::vector<Eigen::Vector3d> lastForce;
+	std::vector<Eigen::Vector3d> lastForce, lastDrag;
+	DragHistory history;
 	std::vector<double> lastPressureGradient;
 };
 

@@ -12,6 +12,7 @@ namespace sfe {
 struct ParticleSet {
 	std::vector<int> ids;
 	std::vector<double> radius;
+	std::vector<double> mass; // [kg]; empty or 0: unknown (explicit drag, no response time)
 
 	std::vector<Eigen::Vector3d> position, velocity;
 	std::vector<Eigen::Quaterniond> orientation; // filled only when the law needs it
@@ -25,10 +26,11 @@ struct ParticleSet {
 	std::size_t size() const { return ids.size(); }
 	bool inRegion(std::size_t p) const { return cell[p] != outsideRegion; }
 
-	void setMembers(std::vector<int> newIds, std::vector<double> newRadius)
+	void setMembers(std::vector<int> newIds, std::vector<double> newRadius, std::vector<double> newMass = {})
 	{
 		ids = std::move(newIds);
 		radius = std::move(newRadius);
+		mass = std::move(newMass);
 		const std::size_t n = ids.size();
 		position.assign(n, Eigen::Vector3d::Zero());
 		velocity.assign(n, Eigen::Vector3d::Zero());

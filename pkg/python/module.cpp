@@ -144,12 +144,18 @@ namespace {
 		m.gridRequest.cellSizeRelative = cellSizeRelative;
 		m.gridRequest.maxCells = maxCells;
 	}
-	void setMembers(FluidModel& m, const np::ndarray& ids, const np::ndarray& radius)
+	void setMembers(FluidModel& m, const np::ndarray& ids, const np::ndarray& radius, const np::ndarray& mass)
 	{
 		const std::size_t n = ids.shape(0);
 		const int* id = checkedData<int>(ids, n, 0, "ids");
 		const double* r = checkedData<double>(radius, n, 0, "radius");
-		m.setMembers(std::vector<int>(id, id + n), std::vector<double>(r, r + n));
+		const double* w = checkedData<double>(mass, n, 0, "mass");
+		m.setMembers(std::vector<int>(id, id + n), std::vector<double>(r, r + n), std::vector<double>(w, w + n));
+	}
+	void setDragIntegration(FluidModel& m, const std::string& mode)
+	{
+		if (mode != "explicit" && mode != "implicit") throw std::invalid_argument("dragIntegration: unknown '" + mode + "'; valid: explicit, implicit");
+		m.drag.implicit = mode == "implicit";
 	}
 	bp::dict buildGrid(FluidModel& m)
 	{
@@ -201,13 +207,15 @@ namespace {
 		d["worstRelativeResidual"] = r.worstRelativeResidual;
 		return d;
 	}
-	bp::dict computeForces(FluidModel& m)
+	bp::dict computeForces(FluidModel& m, long iteration, double timeStep)
 	{
-		const DragReport r = m.computeForces();
+		m.drag.timeStep = timeStep;
+		const DragReport r = m.computeForces(iteration);
 		bp::dict d;
 		d["outOfRange"] = r.law.outOfRange;
 		d["nonFinite"] = r.nonFinite;
 		d["inside"] = r.inside;
+		d["minResponseTime"] = r.minResponseTime;
 		return d;
 	}
 	np::ndarray forces(const FluidModel& m)
@@ -312,14 +320,15 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	        .def("setSymmetryAxis", &setSymmetryAxis)
 	        .def("setFlow", &setFlow, (bp::arg("resistanceRatio"), bp::arg("threshold"), bp::arg("volumeFractionMax"), bp::arg("inflowVelocity")))
 	        .def("setGridRequest", &setGridRequest, (bp::arg("lower"), bp::arg("upper"), bp::arg("axis"), bp::arg("cellSizeRelative"), bp::arg("maxCells")))
-	        .def("setMembers", &setMembers)
+	        .def("setMembers", &setMembers, (bp::arg("ids"), bp::arg("radius"), bp::arg("mass")))
 	        .def("buildGrid", &buildGrid)
 	        .add_property("hasGrid", &FluidModel::hasGrid)
 	        .def("setState", &setState)
 	        .def("locate", &locate)
 	        .def("restrictTo", &restrictTo)
 	        .def("updateField", &updateField)
-	        .def("computeForces", &computeForces)
+	        .def("computeForces", &computeForces, (bp::arg("iteration"), bp::arg("timeStep")))
+	        .def("setDragIntegration", &setDragIntegration)
 	        .def("forces", &forces)
 	        .def("positions", &positions)
 	        .def("inRegion", &inRegion)

@@ -9,12 +9,13 @@ from numbers import Integral, Real
 from . import _simplifiedfluid
 from .region import normaliseRegion
 
-__all__ = ['Attribute', 'ATTRIBUTES', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS']
+__all__ = ['Attribute', 'ATTRIBUTES', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS']
 
 DIRECTIONS = ('x', 'y', 'z')
 BUOYANCY_MODES = ('none', 'hydrostatic', 'pressureGradient')
 VOLUME_FRACTION_METHODS = ('centroid', 'overlap')
 BRIDGE_MODES = ('auto', 'native', 'python')
+DRAG_INTEGRATIONS = ('explicit', 'implicit')
 # Published coefficient sets a0..a8 (MODEL.md section 6).
 ZASTAWNY_SHAPES = {
     'ellipsoid5:4': (1.95, 18.12, 1.023, 4.26, 0.384, 21.52, 0.990, 2.86, 0.260),
@@ -180,12 +181,17 @@ ATTRIBUTES = [
               _choice(VOLUME_FRACTION_METHODS)),
     Attribute('voidfractionCorrection', True, "Interpolate the void fraction trilinearly at the particle (DiFelice only). Input.",
               _boolean),
-    Attribute('fieldUpdateInterval', 1, "Steps between two updates of the fluid field [-]. Input.", _integer(1)),
+    Attribute('fieldUpdateInterval', 1, "Steps between two updates of the fluid field [-]: the field is rebuilt at the "
+              "iterations that are multiples of it, and at once when there is none (first step, new group or settings, "
+              "reloaded scene). Input.", _integer(1)),
     Attribute('inflowVelocity', 0.0, "Superficial inflow velocity U along direction [m/s]; 0 for a closed vessel. Input.",
               _number()),
     Attribute('buoyancy', 'none', "'none'; 'hydrostatic' (-rho_f V_p g, g from NewtonIntegrator); or 'pressureGradient' "
               "(-V_p dp/dd from each level's momentum balance, needed for hindered settling and fluidisation). Input.",
               _choice(BUOYANCY_MODES)),
+    Attribute('dragIntegration', 'explicit', "'explicit': F = beta w, stable for O.dt below about 2 tau_p (warned once when "
+              "O.dt > tau_p = m/beta); 'implicit': the exact exponential response over the step, stable for any O.dt, "
+              "with the particle's other acceleration taken from its last step. Input.", _choice(DRAG_INTEGRATIONS)),
     Attribute('zastawnyCoefficients', 'ellipsoid5:4', "Zastawny a0..a8: 'ellipsoid5:4', 'ellipsoid5:2' or 9 numbers [-]. Input.",
               _zastawnyCoefficients),
     Attribute('symmetryAxis', None, "Zastawny: the particle's symmetry axis in its own frame, rotated by its orientation; "

@@ -10,6 +10,7 @@ from yade.minieigenHP import Vector3
 from . import _simplifiedfluid
 from .attributes import ATTRIBUTES, DIRECTIONS, ZASTAWNY_SHAPES
 from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
+from .persistence import UNSAVED, engineCommand, savedSettings
 from .volumecorrection import regionFractions
 from .vtkoutput import PvdCollection, writeImageData
 
@@ -28,12 +29,35 @@ class SimplifiedFluidWarning(UserWarning):
 
 def _runEngine(token):
     """The PyRunner command: find this engine in O.engines by identity and run its step."""
-    for engine in wrapper.Omega().engines:
-        if id(engine) == token:
+    O = wrapper.Omega()
+    engines = O.engines
+    for engine in engines:
+        if isinstance(engine, SimplifiedFluidEngine) and id(engine) == token:
             engine._step()
             return
-    raise SimplifiedFluidError('SimplifiedFluidEngine: the engine that owns this command is no longer in O.engines '
-                               '(a reloaded scene keeps only a plain PyRunner); create a new SimplifiedFluidEngine')
+    _adoptReloaded(O, engines, token)
+
+
+def _adoptReloaded(O, engines, token):
+    """A reloaded scene holds a plain PyRunner with this command: put an engine with its saved
+    settings in its place (from the next step on, as YADE defers engine changes made inside a step)
+    and run this step with it."""
+    for k, runner in enumerate(engines):
+        settings = savedSettings(runner.command, token) if isinstance(runner, wrapper.PyRunner) else None
+        if settings is None:
+            continue
+        unsaved = settings.pop(UNSAVED, ())
+        if unsaved:
+            raise SimplifiedFluidError(f"SimplifiedFluidEngine: {', '.join(unsaved)} could not be saved with the scene (a "
+                                       f"yade.pack predicate or a Python callable); after loading, replace O.engines[{k}] "
+                                       "with a new SimplifiedFluidEngine")
+        engine = SimplifiedFluidEngine(**settings, label=runner.label, dead=runner.dead)
+        engines[k] = engine
+        O.engines = engines
+        engine._step()
+        return
+    raise SimplifiedFluidError('SimplifiedFluidEngine: the engine that owns this command is no longer in O.engines; '
+                               'create a new SimplifiedFluidEngine')
 
 
 _NAMES = tuple(a.name for a in ATTRIBUTES)
@@ -50,6 +74,8 @@ def _attributeProperty(attribute):
 
     def set(self, value):
         self._values[attribute.name] = attribute.check(attribute.name, value)
+        self._given[attribute.name] = value
+        self.command = engineCommand(id(self), self._given)  # what O.save keeps of the engine
         self._configured = False
         if attribute.name in _GROUP_ATTRIBUTES:
             self._groupValid = False
@@ -95,8 +121,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             raise TypeError(f"SimplifiedFluidEngine: unknown attribute {unknown[0]!r}; valid: {', '.join(_NAMES + _YADE_KEYWORDS)}")
         wrapper.PyRunner.__init__(self, **{k: kw.pop(k) for k in _YADE_KEYWORDS if k in kw})
         self.iterPeriod, self.initRun = 1, True
-        self.command = f"__import__('simplifiedfluid.engine').engine._runEngine({id(self)})"
         self._values = {a.name: a.default for a in ATTRIBUTES}
+        self._given = {}
+        self.command = engineCommand(id(self), self._given)
         self._model = _simplifiedfluid.FluidModel()
         self._bridge = None
         self._configured = self._groupValid = self._gridValid = False
@@ -137,6 +164,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             m.setZastawnyCoefficients(ZASTAWNY_SHAPES[a] if isinstance(a, str) else a)
         m.setFluid(density=v['fluidDensity'], viscosity=v['fluidViscosity'], attenuate=v['attenuate'])
         m.setVoidfractionCorrection(v['voidfractionCorrection'])
+        m.setDragIntegration(v['dragIntegration'])
         m.setBinning(v['volumeFractionMethod'])
         m.setSymmetryAxis(v['symmetryAxis'])
         m.setReferenceDiameter(v['referenceDiameter'] or 0.0)
@@ -185,7 +213,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             candidates = bodies
         else:
             candidates = (bodies[i] for i in v['ids'] if i < count)
-        ids, radii = [], []
+        ids, radii, masses = [], [], []
         mask = v['mask']
         for b in candidates:
             if b is None or not isinstance(b.shape, wrapper.Sphere):
@@ -194,10 +222,11 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                 continue
             ids.append(b.id)
             radii.append(b.shape.radius)
+            masses.append(b.state.mass)
         self._meshIds = self._collectMesh(bodies, count)
         order = np.argsort(ids, kind='stable')
         self._sortedIds = np.asarray(ids, dtype=np.int32)[order]
-        self._model.setMembers(self._sortedIds, np.asarray(radii, dtype=np.float64)[order])
+        self._model.setMembers(self._sortedIds, np.asarray(radii, dtype=np.float64)[order], np.asarray(masses, dtype=np.float64)[order])
         self._bodyCount = count
         self._groupValid = True
         self._lastFieldIter = None  # the field belongs to the old group
@@ -300,11 +329,17 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         predicate = self._values['region'].predicate
         if predicate is not None:
             self._restrictToPredicate(predicate, offset)
-        if self._lastFieldIter is None or iteration - self._lastFieldIter >= self._values['fieldUpdateInterval']:
+        # On iterations, never on wall-clock time: multiples of the interval (so a reloaded or
+        # restarted run keeps the schedule), and at once when there is no field yet.
+        if self._lastFieldIter is None or iteration % self._values['fieldUpdateInterval'] == 0:
             self._updateField()
             self._lastFieldIter = iteration
             self._setBuoyancy(O)  # gravity is read with the field, not at every step
-        report = model.computeForces()
+        report = model.computeForces(iteration, O.dt)
+        if self._values['dragIntegration'] == 'explicit' and O.dt > report['minResponseTime']:
+            self._warnOnce('explicitTimeStep', f"O.dt={O.dt:g} s exceeds the smallest particle response time tau_p=m/beta="
+                           f"{report['minResponseTime']:g} s; explicit drag oscillates and diverges above about 2 tau_p. "
+                           f"Use dragIntegration='implicit' (stable for any O.dt) or O.dt < {report['minResponseTime']:g}")
         if report['nonFinite']:
             self._warnOnce('nonFiniteForce', f"{report['nonFinite']} drag forces came out NaN or infinite and were set to zero")
         self._assert('zastawnyRange', report['outOfRange'], f"Zastawny: {report['outOfRange']} particles outside the law's "

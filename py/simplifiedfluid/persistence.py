@@ -1,0 +1,57 @@
+"""The engine across O.save / O.load. YADE saves a PyRunner as its command string, so the command
+carries the settings the user gave, as a Python literal after a comment mark; a reloaded scene's
+plain PyRunner rebuilds the engine from it at its first step.
+
+Only plain values survive: numbers, strings, booleans, None and sequences of them (Vector3 and
+numpy arrays become tuples). A yade.pack predicate or a callable cannot be saved; its name is
+listed, and the reloaded engine stops with an error that says what to set again.
+"""
+import ast
+from numbers import Integral, Real
+
+__all__ = ['engineCommand', 'savedSettings', 'UNSAVED']
+
+_CALL = "__import__('simplifiedfluid.engine').engine._runEngine({token})"
+_MARK = '  # simplifiedfluid settings: '
+UNSAVED = '_unsaved'
+
+
+class _NotLiteral(Exception):
+    pass
+
+
+def _literal(value):
+    if value is None or isinstance(value, (bool, str)):
+        return value
+    if isinstance(value, Integral):
+        return int(value)
+    if isinstance(value, Real):
+        return float(value)
+    if callable(value):
+        raise _NotLiteral
+    try:
+        items = list(value)
+    except TypeError:
+        raise _NotLiteral from None
+    return tuple(_literal(v) for v in items)
+
+
+def engineCommand(token, given):
+    """The PyRunner command of the engine `token` (its id) with the settings `given` (name -> value)."""
+    settings, unsaved = {}, []
+    for name, value in given.items():
+        try:
+            settings[name] = _literal(value)
+        except _NotLiteral:
+            unsaved.append(name)
+    if unsaved:
+        settings[UNSAVED] = tuple(unsaved)
+    return _CALL.format(token=token) + _MARK + repr(settings)
+
+
+def savedSettings(command, token):
+    """The settings in a command made by engineCommand for `token`; None if it is not one."""
+    head, mark, tail = command.partition(_MARK)
+    if not mark or head != _CALL.format(token=token):
+        return None
+    return ast.literal_eval(tail)
