@@ -1,6 +1,8 @@
 # Cost per particle-step of SimplifiedFluidEngine next to the bare DEM step and YADE's own
 # HydroForceEngine, on the same loose cloud of spheres, all measured in this one run.
 # Run with:  yade -n -x scripts/bench_step.py [N ...]      (default N = 1000 10000 100000)
+#            yade -n -j1 -x scripts/bench_step.py --only native,hydro 100000   (some columns only;
+#            run with -j1 and -j2 for the OpenMP speed-up; the others print as nan)
 # Per-engine times come from YADE's timing (O.timingEnabled, Engine.execTime). Steps are driven by
 # O.step() from this thread; the last column repeats the native engine under O.run(n, True), where
 # a Python engine also pays for taking the GIL from the waiting main thread at every step.
@@ -76,7 +78,8 @@ def floor(engine, n):
     return (time.perf_counter() - start) / STEPS / n * 1e9
 
 
-sizes = [int(float(a)) for a in sys.argv[1:]] or [1000, 10000, 100000]
+only = next((a.split('=', 1)[1] if '=' in a else sys.argv[sys.argv.index(a) + 1] for a in sys.argv[1:] if a.startswith('--only')), None)
+sizes = [int(float(a)) for a in sys.argv[1:] if a[0].isdigit() and a != only] or [1000, 10000, 100000]
 REPEATS = 3  # each configuration is measured this many times, interleaved; the minimum is kept
 rows = []
 for n in sizes:
@@ -98,6 +101,9 @@ for n in sizes:
     best = {k: float('inf') for k in runs}
     for _ in range(REPEATS):
         for k, run in runs.items():
+            if only and k not in only.split(','):
+                best[k] = float('nan')
+                continue
             if k == 'python' and best[k] < float('inf'):
                 continue  # 100x slower and far from the noise: once is enough
             best[k] = min(best[k], run())
