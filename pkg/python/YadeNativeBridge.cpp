@@ -117,6 +117,12 @@ void YadeNativeBridge::bind(bp::object bodiesObj, bp::object forcesObj, bp::obje
 	sceneObject = sceneObj;
 }
 
+bool YadeNativeBridge::boundTo(bp::object sceneObj) const
+{
+	// The bound scene is kept alive by sceneObject, so a new scene never has its address.
+	return scene && cppObject(sceneObj, symbols->sceneType, "Scene") == scene;
+}
+
 std::int64_t YadeNativeBridge::gather(FluidModel& model) const
 {
 	if (!bodies) throw std::logic_error("native bridge: gather before bind");

@@ -31,6 +31,8 @@ public:
 	// Binds to O.bodies, O.forces, a Subdomain instance and O._sceneObj (all of the current scene);
 	// call again whenever the scene changes.
 	void bind(boost::python::object bodies, boost::python::object forces, boost::python::object subdomain, boost::python::object scene);
+	// Whether bind was last called with this scene (O._sceneObj), so the handles are still valid.
+	bool boundTo(boost::python::object scene) const;
 	// Fills present, position, velocity and orientation of every group particle.
 	// Returns the number of bodies that are gone.
 	std::int64_t gather(FluidModel& model) const;

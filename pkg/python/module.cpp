@@ -348,6 +348,7 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	bp::class_<YadeNativeBridge, boost::noncopyable>("YadeNativeBridge", "Direct calls into the loaded YADE libraries.",
 	                                                 bp::init<std::string, std::string>((bp::arg("wrapperPath"), bp::arg("libyadePath"))))
 	        .def("bind", &YadeNativeBridge::bind, (bp::arg("bodies"), bp::arg("forces"), bp::arg("subdomain"), bp::arg("scene")))
+	        .def("boundTo", &YadeNativeBridge::boundTo)
 	        .def("gather", &YadeNativeBridge::gather)
 	        .def("apply", &YadeNativeBridge::apply)
 	        .def("floorStep", &YadeNativeBridge::floorStep);

@@ -35,16 +35,21 @@ class NativeBridge:
         self._impl = _simplifiedfluid.YadeNativeBridge(wrapper.__file__, libyadePath())
         self._subdomain = wrapper.Subdomain()  # only its exported member function is used
 
+    def _bind(self, O):
+        scene = O._sceneObj
+        if not self._impl.boundTo(scene):  # a new scene (O.reset, O.load): fetch its handles again
+            self._impl.bind(O.bodies, O.forces, self._subdomain, scene)
+
     def gather(self, model, O):
         """Reads the group's state; returns the number of bodies that are gone."""
-        self._impl.bind(O.bodies, O.forces, self._subdomain, O._sceneObj)  # fresh handles: the scene may have changed
+        self._bind(O)
         return self._impl.gather(model)
 
     def apply(self, model, O):
         self._impl.apply(model)
 
     def floorStep(self, model, O):
-        self._impl.bind(O.bodies, O.forces, self._subdomain, O._sceneObj)
+        self._bind(O)
         self._impl.floorStep(model)
 
 

@@ -102,6 +102,7 @@ def test_save_and_load_keep_the_engine_and_its_forces(O, tmp_path, how, interval
         reloaded.append(_forces(ids))
     engine = next(e for e in O.engines if e.label == 'fluidToSave')
     assert isinstance(engine, sf.SimplifiedFluidEngine)
+    assert all(O.forces.f(i, True) == engine.dragForce(i) for i in ids)  # the forces reach the loaded scene
     assert (engine.dragLaw, engine.fieldUpdateInterval, engine.resistanceRatio, engine.buoyancy) == ('DiFelice', interval, 3.5, 'pressureGradient')
     reference, reloaded = np.array(reference), np.array(reloaded)
     assert np.abs(reference).max() > 0
