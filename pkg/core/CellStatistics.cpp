@@ -44,7 +44,8 @@ namespace {
 	}
 }
 
-void binParticles(const GridGeometry& grid, const ParticleSet& particles, double lambdaMax, FluidField& field, BinningMethod method)
+void binParticles(const GridGeometry& grid, const ParticleSet& particles, double lambdaMax, FluidField& field, BinningMethod method,
+                  const FieldReducer* reducer)
 {
 	const std::int64_t nCells = grid.cellCount();
 	std::vector<Eigen::Vector3d> momentum(nCells, Eigen::Vector3d::Zero());
@@ -63,6 +64,14 @@ void binParticles(const GridGeometry& grid, const ParticleSet& particles, double
 			field.particleVolume[cells[n]] += shares[n] * V;
 			momentum[cells[n]] += shares[n] * V * particles.velocity[p];
 		}
+	}
+	if (reducer) {
+		reducer->sum(field.particleVolume);
+		std::vector<double> flat(3 * nCells);
+		for (std::int64_t c = 0; c < nCells; ++c)
+			for (int a = 0; a < 3; ++a) flat[3 * c + a] = momentum[c][a];
+		reducer->sum(flat);
+		for (std::int64_t c = 0; c < nCells; ++c) momentum[c] = Eigen::Vector3d(flat[3 * c], flat[3 * c + 1], flat[3 * c + 2]);
 	}
 	std::int64_t clipped = 0;
 #pragma omp parallel for reduction(+ : clipped) schedule(static)

@@ -87,7 +87,7 @@ void FluidModel::restrictTo(const std::vector<std::uint8_t>& keep)
 		}
 }
 
-CellBlock FluidModel::occupiedBlock() const
+CellBlock FluidModel::occupiedBlock(const FieldReducer* reducer) const
 {
 	if (!compactStorage) return CellBlock(geometry);
 	int lo0 = INT_MAX, lo1 = INT_MAX, lo2 = INT_MAX, hi0 = -1, hi1 = -1, hi2 = -1;
@@ -108,6 +108,11 @@ CellBlock FluidModel::occupiedBlock() const
 				lo[a] = std::min(lo[a], i);
 				hi[a] = std::max(hi[a], i);
 			}
+	if (reducer) { // the union of the ranks' blocks: max of -lo and of hi
+		std::vector<double> bounds {-double(lo[0]), -double(lo[1]), -double(lo[2]), double(hi[0]), double(hi[1]), double(hi[2])};
+		reducer->max(bounds);
+		for (int a = 0; a < 3; ++a) lo[a] = int(-bounds[a]), hi[a] = int(bounds[3 + a]);
+	}
 	if (hi[0] < 0) return CellBlock(geometry, {{0, 0, 0}}, {{0, 0, 0}}); // nothing to store
 	// One cell of padding: overlap binning spreads a sphere (r <= h / 2) into the neighbours.
 	for (int a = 0; a < 3; ++a) {
@@ -125,10 +130,10 @@ void FluidModel::placeParticles()
 		if (particles.inRegion(p)) particles.cell[p] = blockCell(particles.position[p], particles.level[p]);
 }
 
-LevelReport FluidModel::updateField()
+LevelReport FluidModel::updateField(const FieldReducer* reducer)
 {
 	if (!gridBuilt) throw std::logic_error("FluidModel::updateField before buildGrid");
-	const CellBlock block = occupiedBlock();
+	const CellBlock block = occupiedBlock(reducer);
 	if (!(block == field.block)) {
 		field.resize(block);
 		placeParticles();
@@ -151,7 +156,7 @@ LevelReport FluidModel::updateField()
 		applyMeshVelocity(meshGeometry, *sourceMesh, field); // velocities change while a mesh stands still
 	}
 	updateEffectiveVolume();
-	binParticles(stored, particles, flow.volumeFractionMax, field, binning);
+	binParticles(stored, particles, flow.volumeFractionMax, field, binning, reducer);
 	LevelReport report = solveLevels(stored, flow, field);
 	if (report.firstUnbalancedLevel >= 0) report.firstUnbalancedLevel += field.block.firstLevel();
 	return report;
@@ -234,7 +239,7 @@ std::vector<double> FluidModel::levelResiduals() const
 	return whole;
 }
 
-DragReport FluidModel::computeForces(std::int64_t iteration)
+DragReport FluidModel::computeForces(std::int64_t iteration, const FieldReducer* reducer)
 {
 	const DragStepRecord* before = drag.implicit ? history.before(iteration, particles.size()) : nullptr;
 	const DragReport report = assembleDrag(law, drag, geometry, field, particles, before, lastForce, lastDrag);
@@ -242,7 +247,7 @@ DragReport FluidModel::computeForces(std::int64_t iteration)
 	if (pressureGradientGravity) {
 		const bool corrected = volumeCorrection && !regionFraction.empty();
 		lastPressureGradient = levelPressureGradient(geometry, field, particles, lastForce, corrected ? levelRegionCells : std::vector<double>(), drag.fluid.density,
-		                                             (*pressureGradientGravity)[geometry.axis]);
+		                                             (*pressureGradientGravity)[geometry.axis], reducer);
 		addPressureForce(geometry, particles, lastPressureGradient, lastForce);
 	} else
 		lastPressureGradient.clear();

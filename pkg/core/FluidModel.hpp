@@ -65,7 +65,8 @@ public:
 	void restrictTo(const std::vector<std::uint8_t>& keep);
 	// Chooses the stored block (the cells holding particles and mesh, padded by one cell), rebuilds
 	// the per-cell statistics there and solves the levels.
-	LevelReport updateField();
+	// With a reducer (a distributed run) the block and the cell sums are agreed over the ranks.
+	LevelReport updateField(const FieldReducer* reducer = nullptr);
 	// The fields over the whole grid, the cells off the block filled in as empty ones (O(grid): for
 	// output, not for the step).
 	FluidField expandedField() const;
@@ -73,7 +74,7 @@ public:
 	std::vector<double> levelResiduals() const;
 	// The forces of step `iteration` (its time step in drag.timeStep). Implicit drag measures each
 	// particle's other acceleration from the previous iteration's record.
-	DragReport computeForces(std::int64_t iteration = -1);
+	DragReport computeForces(std::int64_t iteration = -1, const FieldReducer* reducer = nullptr);
 	const std::vector<Eigen::Vector3d>& forces() const { return lastForce; }
 	// dp/dd per level at the last computeForces (empty without buoyancy='pressureGradient').
 	const std::vector<double>& pressureGradient() const { return lastPressureGradient; }
@@ -90,7 +91,7 @@ private:
 	int lastMeshSamples {0};
 	std::vector<double> regionFraction, levelRegionCells; // whole grid; per level of the whole grid
 	void updateEffectiveVolume();
-	CellBlock occupiedBlock() const;
+	CellBlock occupiedBlock(const FieldReducer* reducer) const;
 	void placeParticles();
 	std::int64_t blockCell(const Eigen::Vector3d& x, int& level) const;
 	double regionFractionOf(std::int64_t wholeCell) const { return regionFraction.empty() ? 1.0 : regionFraction[wholeCell]; }

@@ -5,6 +5,7 @@
 // hindered settling follows Richardson-Zaki only with it.
 #pragma once
 
+#include "FieldReducer.hpp"
 #include "FluidField.hpp"
 #include "ParticleSet.hpp"
 
@@ -14,10 +15,11 @@ namespace sfe {
 
 // dp/dd per level of the whole grid [Pa/m] from the drag in `force` (drag only, no buoyancy yet).
 // A level with no fluid keeps the hydrostatic value rho_f g.e_d. levelRegionCells: the region
-// cells of each level (empty: every cell of the level).
+// cells of each level (empty: every cell of the level). With a reducer the drag of each level is
+// summed over the ranks.
 std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidField& field, const ParticleSet& particles,
                                           const std::vector<Eigen::Vector3d>& force, const std::vector<double>& levelRegionCells,
-                                          double fluidDensity, double gravityAlongAxis);
+                                          double fluidDensity, double gravityAlongAxis, const FieldReducer* reducer = nullptr);
 
 // force[p] += -V_p dp/dd e_d for every particle inside the region.
 void addPressureForce(const GridGeometry& grid, const ParticleSet& particles, const std::vector<double>& gradient,

@@ -5,6 +5,7 @@
 
 #include "../core/FluidModel.hpp"
 
+#include <optional>
 #include <stdexcept>
 
 namespace sfe::py {
@@ -195,9 +196,32 @@ namespace {
 		const auto* k = checkedData<std::uint8_t>(keep, m.particles.size(), 0, "keep");
 		m.restrictTo(std::vector<std::uint8_t>(k, k + m.particles.size()));
 	}
-	bp::dict updateField(FluidModel& m)
+	// A FieldReducer that calls a Python object's sum(a) and max(a), which reduce the numpy array a in
+	// place over the ranks (mpi4py's Allreduce on YADE's mpy.comm). Runs with the GIL held.
+	class PythonReducer : public FieldReducer {
+	public:
+		explicit PythonReducer(bp::object reducer) : object(std::move(reducer)) { }
+		void sum(std::vector<double>& values) const override { call("sum", values); }
+		void max(std::vector<double>& values) const override { call("max", values); }
+
+	private:
+		bp::object object;
+		void call(const char* method, std::vector<double>& values) const
+		{
+			np::ndarray a = np::from_data(values.data(), np::dtype::get_builtin<double>(), bp::make_tuple(Py_intptr_t(values.size())),
+			                              bp::make_tuple(sizeof(double)), bp::object());
+			object.attr(method)(a);
+		}
+	};
+	std::optional<PythonReducer> reducerOf(const bp::object& reducer)
 	{
-		const LevelReport r = m.updateField();
+		return reducer.is_none() ? std::nullopt : std::optional<PythonReducer>(PythonReducer(reducer));
+	}
+
+	bp::dict updateField(FluidModel& m, const bp::object& reducerObject)
+	{
+		const auto reducer = reducerOf(reducerObject);
+		const LevelReport r = m.updateField(reducer ? &*reducer : nullptr);
 		bp::dict d;
 		d["clippedCells"] = m.field.clippedCells;
 		d["closedCells"] = r.closedCells;
@@ -207,10 +231,11 @@ namespace {
 		d["worstRelativeResidual"] = r.worstRelativeResidual;
 		return d;
 	}
-	bp::dict computeForces(FluidModel& m, long iteration, double timeStep)
+	bp::dict computeForces(FluidModel& m, long iteration, double timeStep, const bp::object& reducerObject)
 	{
 		m.drag.timeStep = timeStep;
-		const DragReport r = m.computeForces(iteration);
+		const auto reducer = reducerOf(reducerObject);
+		const DragReport r = m.computeForces(iteration, reducer ? &*reducer : nullptr);
 		bp::dict d;
 		d["outOfRange"] = r.law.outOfRange;
 		d["nonFinite"] = r.nonFinite;
@@ -326,8 +351,8 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	        .def("setState", &setState)
 	        .def("locate", &locate)
 	        .def("restrictTo", &restrictTo)
-	        .def("updateField", &updateField)
-	        .def("computeForces", &computeForces, (bp::arg("iteration"), bp::arg("timeStep")))
+	        .def("updateField", &updateField, (bp::arg("reducer") = bp::object()))
+	        .def("computeForces", &computeForces, (bp::arg("iteration"), bp::arg("timeStep"), bp::arg("reducer") = bp::object()))
 	        .def("setDragIntegration", &setDragIntegration)
 	        .def("forces", &forces)
 	        .def("positions", &positions)

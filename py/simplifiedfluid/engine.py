@@ -10,6 +10,7 @@ from yade.minieigenHP import Vector3
 from . import _simplifiedfluid
 from .attributes import ATTRIBUTES, DIRECTIONS, ZASTAWNY_SHAPES
 from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
+from .distributed import mpiContext
 from .persistence import UNSAVED, engineCommand, savedSettings
 from .volumecorrection import regionFractions
 from .vtkoutput import PvdCollection, writeImageData
@@ -135,6 +136,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._clippedCells = 0
         self._pvd = None
         self._offsetStale = True
+        self._mpi = self._groupRank = None  # the MPI context (yade.mpy) and the rank the group was made for
+        self._fieldReady = False
         for name, value in kw.items():
             setattr(self, name, value)
         self._checkConsistency(requireRegion=False)
@@ -215,9 +218,12 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             candidates = (bodies[i] for i in v['ids'] if i < count)
         ids, radii, masses = [], [], []
         mask = v['mask']
+        rank = self._mpi.rank if self._mpi else None
         for b in candidates:
             if b is None or not isinstance(b.shape, wrapper.Sphere):
                 continue
+            if rank is not None and b.subdomain != rank:
+                continue  # under MPI a rank bins and drags only the bodies it owns, never mirrors
             if mask and not (b.groupMask & mask):
                 continue
             ids.append(b.id)
@@ -228,6 +234,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._sortedIds = np.asarray(ids, dtype=np.int32)[order]
         self._model.setMembers(self._sortedIds, np.asarray(radii, dtype=np.float64)[order], np.asarray(masses, dtype=np.float64)[order])
         self._bodyCount = count
+        self._groupRank = rank
         self._groupValid = True
         self._lastFieldIter = None  # the field belongs to the old group
 
@@ -256,8 +263,15 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             vertices[3 * n:3 * n + 3] = world
         self._model.setSourceMesh(vertices, velocity, self._values['meshSamples'])
 
-    def _buildGrid(self):
+    def _buildGrid(self, mpi=None):
+        """Sizes the grid; False when there is nothing to size it by (under MPI: on no rank)."""
         v, m = self._values, self._model
+        if mpi and not v['referenceDiameter']:  # D is the largest diameter of the whole group, on every rank
+            largest = np.array([m.maxDiameter()])
+            mpi.reducer.max(largest)
+            if largest[0] <= 0:
+                return False
+            m.setReferenceDiameter(float(largest[0]))
         sizing = m.buildGrid()
         fractions = None
         if v['volumeCorrection'] and v['region'].predicate is not None:
@@ -268,6 +282,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                            f"largest diameter; raised to one diameter ({self._model.maxDiameter():g} m)")
         self._gridValid = True
         self._lastFieldIter = None
+        self._fieldReady = False
+        return True
 
     def _setBuoyancy(self, O):
         v, m = self._values, self._model
@@ -304,16 +320,24 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if self._bridge is None:
             self._bridge = self._makeBridge()
         model, bridge, iteration = self._model, self._bridge, O.iter
+        # Under yade.mpy every rank, the master included, takes part in each reduction: no early
+        # return there, and field updates fall on the same iterations everywhere.
+        mpi = self._mpi = mpiContext(self._mpi)
+        rank = mpi.rank if mpi else None
+        hasMesh = self._values['sourceMesh'] is not None
+        if mpi and hasMesh:
+            raise SimplifiedFluidError('sourceMesh: not supported under yade.mpy yet (the mesh fractions are not reduced over the ranks)')
+        fieldDue = iteration % self._values['fieldUpdateInterval'] == 0
         continuous = self._lastIter is not None and iteration == self._lastIter + 1
-        if not self._groupValid or not continuous or len(O.bodies) != self._bodyCount:
+        if not self._groupValid or not continuous or len(O.bodies) != self._bodyCount or rank != self._groupRank \
+                or (mpi and (fieldDue or mpi.migrating)):  # under MPI bodies change owners: read them again
             self._refreshGroup(O)
         self._lastIter = iteration
-        hasMesh = self._values['sourceMesh'] is not None
-        if model.memberCount() == 0 and not hasMesh:
+        if model.memberCount() == 0 and not hasMesh and not mpi:
             return
         if bridge.gather(model, O):
             self._refreshGroup(O)  # bodies were erased: drop them before anything reads them
-            if model.memberCount() == 0 and not hasMesh:
+            if model.memberCount() == 0 and not hasMesh and not mpi:
                 return
             bridge.gather(model, O)
         offset = self._regionOffset(O.time)
@@ -321,7 +345,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             model.setRegionOffset(offset)  # a static region keeps the offset it was set to
             self._offsetStale = False
         if not self._gridValid:
-            self._buildGrid()
+            if not self._buildGrid(mpi):
+                return  # no particle on any rank and no referenceDiameter: nothing to size a grid by
         located = model.locate()
         if located['nonFinite']:
             self._warnOnce('nonFiniteState', f"{located['nonFinite']} group particles have a NaN or infinite position or "
@@ -331,11 +356,12 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             self._restrictToPredicate(predicate, offset)
         # On iterations, never on wall-clock time: multiples of the interval (so a reloaded or
         # restarted run keeps the schedule), and at once when there is no field yet.
-        if self._lastFieldIter is None or iteration % self._values['fieldUpdateInterval'] == 0:
-            self._updateField()
+        if (not self._fieldReady or fieldDue) if mpi else (self._lastFieldIter is None or fieldDue):
+            self._updateField(mpi)
             self._lastFieldIter = iteration
+            self._fieldReady = True
             self._setBuoyancy(O)  # gravity is read with the field, not at every step
-        report = model.computeForces(iteration, O.dt)
+        report = model.computeForces(iteration, O.dt, mpi.reducer if mpi else None)
         if self._values['dragIntegration'] == 'explicit' and O.dt > report['minResponseTime']:
             self._warnOnce('explicitTimeStep', f"O.dt={O.dt:g} s exceeds the smallest particle response time tau_p=m/beta="
                            f"{report['minResponseTime']:g} s; explicit drag oscillates and diverges above about 2 tau_p. "
@@ -371,12 +397,12 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             keep[k] = bool(predicate(Vector3(*positions[k]), 0.0))
         self._model.restrictTo(keep)
 
-    def _updateField(self):
+    def _updateField(self, mpi=None):
         if self._meshIds:
             self._updateSourceMesh(wrapper.Omega())
         else:
             self._model.clearSourceMesh()
-        report = self._model.updateField()
+        report = self._model.updateField(mpi.reducer if mpi else None)
         self._clippedCells = report['clippedCells']
         if report['clippedCells']:
             self._warnOnce('clipped', f"{report['clippedCells']} cells had a volume fraction above volumeFractionMax="

@@ -1,0 +1,82 @@
+# A dilute settling column run serially and then under yade.mpy on NP ranks (master + workers),
+# written so the two runs can be compared (tests/python/test_mpi.py runs it). Every rank runs this
+# script: yade.mpy spawns the workers with the same command line.
+#   SFE_MPI_OUT=dir SFE_MPI_NP=3 yade -n -x tests/python/mpi/settling_column.py
+import json
+import os
+
+from yade import mpy as mp
+from yade import utils, wrapper
+
+import simplifiedfluid as sf
+
+OUT, NP, STEPS = os.environ['SFE_MPI_OUT'], int(os.environ.get('SFE_MPI_NP', '3')), int(os.environ.get('SFE_MPI_STEPS', '50'))
+INTERVAL = int(os.environ.get('SFE_MPI_INTERVAL', '1'))
+# 'owners': set here by x; 'decomposition': mpy's DOMAIN_DECOMPOSITION; 'migration': owners by x,
+# bodies crossing between ranks and mpy reallocating them (REALLOCATE_FREQUENCY = 1).
+MODE = os.environ.get('SFE_MPI_MODE', 'owners')
+SIDEWAYS = 4.0 if MODE == 'migration' else 0.001  # x speed [m/s]
+records = []
+
+
+def record():
+    """Per step: the drag of the bodies this rank owns; on the master also the fields."""
+    rank = mp.rank or 0
+    O = wrapper.Omega()
+    fluid = next(e for e in O.engines if isinstance(e, sf.SimplifiedFluidEngine))
+    step = {'iter': O.iter, 'forces': {b.id: tuple(fluid.dragForce(b.id)) for b in O.bodies
+                                        if b is not None and isinstance(b.shape, wrapper.Sphere) and (not mp.O.splitted or b.subdomain == rank)}}
+    if rank == 0:
+        step['volumeFraction'] = fluid.volumeFraction.ravel().tolist()
+        step['fluidVelocity'] = fluid.fluidVelocity.ravel().tolist()
+        step['particleVelocity'] = fluid.particleVelocity.ravel().tolist()
+        step['levelResiduals'] = fluid.levelResiduals().tolist()
+    records.append(step)
+
+
+def build():
+    mat = O.materials.append(wrapper.FrictMat(density=2500))
+    O.bodies.append(utils.wall(-1.0, axis=2))  # the master's body, far below
+    for i in range(6):
+        for j in range(4):
+            for k in range(10):
+                b = utils.sphere((0.01 + 0.03 * i, 0.01 + 0.03 * j, 0.05 + 0.03 * k), 0.004 + 0.0002 * ((i + j + k) % 5), material=mat)
+                b.state.vel = (SIDEWAYS * ((i * 7 + k) % 3 - 1), 0, -0.01 * ((j + k) % 4))
+                O.bodies.append(b)
+    fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.18, 0.12, 0.36)), fluidDensity=1000, fluidViscosity=1e-6,
+                                     cellSizeRelative=2, inflowVelocity=0.002, buoyancy='pressureGradient', dragLaw='DiFelice',
+                                     fieldUpdateInterval=INTERVAL, label='fluid')
+    O.engines = [wrapper.ForceResetter(),
+                 wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb(), wrapper.Bo1_Wall_Aabb()], label='collider'),
+                 wrapper.InteractionLoop([wrapper.Ig2_Sphere_Sphere_ScGeom(), wrapper.Ig2_Wall_Sphere_ScGeom()],
+                                         [wrapper.Ip2_FrictMat_FrictMat_FrictPhys()], [wrapper.Law2_ScGeom_FrictPhys_CundallStrack()]),
+                 fluid, wrapper.NewtonIntegrator(gravity=(0, 0, -9.81), damping=0, label='newton'),
+                 wrapper.PyRunner(command='record()', iterPeriod=1, label='recorder')]
+    O.dt = 1e-4
+
+
+build()
+O.saveTmp('initial')
+if not mp.rank:  # the serial reference, on the master only
+    O.run(STEPS, True)
+    with open(os.path.join(OUT, 'serial.json'), 'w') as f:
+        json.dump(records, f)
+    records.clear()
+    O.loadTmp('initial')
+# Owners by x: rank 1 on the left, NP - 1 on the right; the master keeps the wall. (Set only now:
+# NewtonIntegrator moves only the bodies of the scene's own subdomain, 0 in a serial run.)
+if MODE == 'decomposition':
+    mp.DOMAIN_DECOMPOSITION = True
+else:
+    for b in O.bodies:
+        if isinstance(b.shape, wrapper.Sphere):
+            b.subdomain = 1 + int(b.state.pos[0] / 0.03) * (NP - 1) // 6
+if MODE == 'migration':
+    mp.REALLOCATE_FREQUENCY = 1
+    collider.verletDist = 0.0005  # the collider runs often, and each run may move bodies between ranks
+mp.mpirun(STEPS, NP)
+with open(os.path.join(OUT, f'rank{mp.rank}.json'), 'w') as f:
+    json.dump(records, f)
+mp.comm.Barrier()
+if mp.rank == 0:
+    mp.disconnect()

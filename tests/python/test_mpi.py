@@ -1,0 +1,60 @@
+"""The engine under YADE's MPI mode: a settling column run serially and with yade.mpy on 3 ranks
+(master + 2 workers) gives the same fields and drag (tests/python/mpi/settling_column.py)."""
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(HERE, 'mpi', 'settling_column.py')
+
+
+def runColumn(tmp_path, np_, interval=1, mode='owners', steps=50):
+    env = dict(os.environ, SFE_MPI_OUT=str(tmp_path), SFE_MPI_NP=str(np_), SFE_MPI_STEPS=str(steps), SFE_MPI_INTERVAL=str(interval),
+               SFE_MPI_MODE=mode,
+               PYTHONPATH=os.environ['SFE_PYTHONPATH'],
+               # OpenMPI as root, and more ranks than the 2 cores of CI
+               OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1', OMPI_MCA_rmaps_base_oversubscribe='1')
+    run = subprocess.run(['yade', '-n', '-j1', '-x', SCRIPT], env=env, capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
+    load = lambda name: json.load(open(tmp_path / name))
+    return load('serial.json'), [load(f'rank{r}.json') for r in range(np_)]
+
+
+def relativeDifference(a, b):
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return np.abs(a - b).max() / max(np.abs(b).max(), 1e-300)
+
+
+@pytest.mark.parametrize('mode, interval', [('owners', 1), ('owners', 5), ('decomposition', 1), ('migration', 5)])
+def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval):
+    """owners: set by the script; decomposition: mpy.DOMAIN_DECOMPOSITION; migration: bodies cross
+    between the workers and mpy reallocates them (REALLOCATE_FREQUENCY = 1)."""
+    serial, ranks = runColumn(tmp_path, 3, interval, mode)
+    master = ranks[0]
+    assert len(serial) == len(master) >= 45 and [s['iter'] for s in serial] == [m['iter'] for m in master]
+    for s, m in zip(serial, master):
+        assert s['iter'] == m['iter']
+        for name in ('volumeFraction', 'fluidVelocity', 'particleVelocity'):
+            assert relativeDifference(m[name], s[name]) < 1e-10, (name, s['iter'])
+        assert np.abs(m['levelResiduals']).max() < 1e-10  # every level balances mass in the MPI run
+    assert np.abs(np.asarray(serial[0]['volumeFraction'])).max() > 0.01
+    ownerAt = []  # per step: body -> the one rank that gave it drag
+    for k in range(len(serial)):
+        owners = {}
+        for r, steps in enumerate(ranks):
+            for body in steps[k]['forces']:
+                owners.setdefault(body, []).append(r)
+        assert sorted(owners) == sorted(serial[k]['forces']) and all(len(o) == 1 and o[0] > 0 for o in owners.values()), \
+            'every sphere gets drag on exactly one worker, none on the master'
+        ownerAt.append({body: o[0] for body, o in owners.items()})
+        reference = serial[k]['forces']
+        distributed = {body: f for steps in ranks for body, f in steps[k]['forces'].items()}
+        ids = sorted(reference)
+        F, Fs = np.array([distributed[i] for i in ids]), np.array([reference[i] for i in ids])
+        assert relativeDifference(F, Fs) < 1e-10, k
+        assert abs(F[:, 2].sum() - Fs[:, 2].sum()) < 1e-10 * np.abs(Fs[:, 2]).sum()  # no drag counted twice
+    moved = sum(ownerAt[0][body] != ownerAt[-1][body] for body in ownerAt[0])
+    assert moved > 20 if mode == 'migration' else moved == 0  # in the migration run bodies did change ranks
