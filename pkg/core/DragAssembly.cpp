@@ -8,8 +8,8 @@ namespace sfe {
 namespace {
 	template <class Law>
 	DragReport assemble(const Law& law, const DragSettings& s, const GridGeometry& grid, const FluidField& field,
-	                    const ParticleSet& particles, const DragStepRecord* before, std::vector<Eigen::Vector3d>& force,
-	                    std::vector<Eigen::Vector3d>& dragOut)
+	                    const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration,
+	                    std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>& dragOut)
 	{
 		const auto n = std::int64_t(particles.size());
 		force.assign(n, Eigen::Vector3d::Zero());
@@ -44,9 +44,8 @@ namespace {
 			if (m > 0 && beta > 0) minTau = std::min(minTau, m / beta);
 			Eigen::Vector3d drag = beta * w;
 			if (s.implicit && m > 0) {
-				const Eigen::Vector3d otherAcceleration = before ? Eigen::Vector3d((particles.velocity[p] - before->velocity[p]) / before->timeStep - before->drag[p] / m)
-				                                                 : Eigen::Vector3d::Zero();
-				drag = exponentialDrag(m, beta, w, otherAcceleration.allFinite() ? otherAcceleration : Eigen::Vector3d::Zero(), s.timeStep);
+				const Eigen::Vector3d a = otherAcceleration ? (*otherAcceleration)[p] : Eigen::Vector3d::Zero();
+				drag = exponentialDrag(m, beta, w, a.allFinite() ? a : Eigen::Vector3d::Zero(), s.timeStep);
 			}
 			Eigen::Vector3d f = drag + s.buoyancyPerVolume * ParticleSet::volumeOf(particles.radius[p]);
 			if (!f.allFinite()) {
@@ -67,11 +66,11 @@ namespace {
 }
 
 DragReport assembleDrag(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
-                        const ParticleSet& particles, const DragStepRecord* before, std::vector<Eigen::Vector3d>& force,
-                        std::vector<Eigen::Vector3d>& drag)
+                        const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration,
+                        std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>& drag)
 {
 	if (settings.implicit && !(settings.timeStep > 0)) throw std::invalid_argument("dragIntegration='implicit' needs a positive time step");
-	return std::visit([&](const auto& l) { return assemble(l, settings, grid, field, particles, before, force, drag); }, law);
+	return std::visit([&](const auto& l) { return assemble(l, settings, grid, field, particles, otherAcceleration, force, drag); }, law);
 }
 
 } // namespace sfe

@@ -21,6 +21,7 @@ struct DragSettings {
 	std::optional<Eigen::Vector3d> symmetryAxis;                  // in the particle frame; none: phi = 0
 	bool implicit {false};                                        // dragIntegration='implicit' (ImplicitDrag.hpp)
 	double timeStep {0};                                          // dt of the step the force acts over [s]
+	Eigen::Vector3d gravity {Eigen::Vector3d::Zero()};            // part of the other acceleration, implicit only
 };
 
 struct DragReport {
@@ -33,10 +34,10 @@ struct DragReport {
 };
 
 // Writes force[p] (drag and buoyancy) and drag[p] (drag alone) for every particle, zero outside the
-// region or when gone. With settings.implicit, `before` is the record of the previous step (nullptr:
-// none, so a_o = 0); particles without a mass get the explicit drag.
+// region or when gone. With settings.implicit, otherAcceleration[p] is a_o (nullptr: 0); particles
+// without a mass get the explicit drag.
 DragReport assembleDrag(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
-                        const ParticleSet& particles, const DragStepRecord* before, std::vector<Eigen::Vector3d>& force,
-                        std::vector<Eigen::Vector3d>& drag);
+                        const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration,
+                        std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>& drag);
 
 } // namespace sfe

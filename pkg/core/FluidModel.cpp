@@ -239,18 +239,43 @@ std::vector<double> FluidModel::levelResiduals() const
 	return whole;
 }
 
-DragReport FluidModel::computeForces(std::int64_t iteration, const FieldReducer* reducer)
+void FluidModel::addPressureGradient(const FieldReducer* reducer)
 {
-	const DragStepRecord* before = drag.implicit ? history.before(iteration, particles.size()) : nullptr;
-	const DragReport report = assembleDrag(law, drag, geometry, field, particles, before, lastForce, lastDrag);
-	if (drag.implicit) history.record(iteration, drag.timeStep, particles.velocity, lastDrag);
-	if (pressureGradientGravity) {
-		const bool corrected = volumeCorrection && !regionFraction.empty();
-		lastPressureGradient = levelPressureGradient(geometry, field, particles, lastForce, corrected ? levelRegionCells : std::vector<double>(), drag.fluid.density,
-		                                             (*pressureGradientGravity)[geometry.axis], reducer);
-		addPressureForce(geometry, particles, lastPressureGradient, lastForce);
-	} else
+	if (!pressureGradientGravity) {
 		lastPressureGradient.clear();
+		return;
+	}
+	const bool corrected = volumeCorrection && !regionFraction.empty();
+	lastPressureGradient = levelPressureGradient(geometry, field, particles, lastForce, corrected ? levelRegionCells : std::vector<double>(),
+	                                             drag.fluid.density, (*pressureGradientGravity)[geometry.axis], reducer);
+	addPressureForce(geometry, particles, lastPressureGradient, lastForce);
+}
+
+std::vector<Eigen::Vector3d> FluidModel::otherAccelerations(const FieldReducer* reducer)
+{
+	// The engine's own non-drag forces (buoyancy, pressure) from the explicit drag of this step:
+	// the pressure gradient depends on the drag, and at the terminal velocity the two drags agree.
+	DragSettings explicitDrag = drag;
+	explicitDrag.implicit = false;
+	assembleDrag(law, explicitDrag, geometry, field, particles, nullptr, lastForce, lastDrag);
+	addPressureGradient(reducer);
+	const std::size_t n = particles.size();
+	std::vector<Eigen::Vector3d> a(n, Eigen::Vector3d::Zero());
+	const bool haveOther = particles.otherForce.size() == n;
+	for (std::size_t p = 0; p < n; ++p) {
+		const double m = particles.mass.empty() ? 0.0 : particles.mass[p];
+		if (!(m > 0) || !particles.inRegion(p)) continue;
+		const Eigen::Vector3d own = lastForce[p] - lastDrag[p];
+		a[p] = drag.gravity + ((haveOther ? particles.otherForce[p] : Eigen::Vector3d::Zero()) + own) / m;
+	}
+	return a;
+}
+
+DragReport FluidModel::computeForces(const FieldReducer* reducer)
+{
+	const std::vector<Eigen::Vector3d> otherAcceleration = drag.implicit ? otherAccelerations(reducer) : std::vector<Eigen::Vector3d>();
+	const DragReport report = assembleDrag(law, drag, geometry, field, particles, drag.implicit ? &otherAcceleration : nullptr, lastForce, lastDrag);
+	addPressureGradient(reducer);
 	return report;
 }
 

@@ -49,7 +49,6 @@ public:
 	{
 		if (!mass.empty() && mass.size() != ids.size()) throw std::invalid_argument("setMembers: one mass per member is needed");
 		particles.setMembers(std::move(ids), std::move(radius), std::move(mass));
-		history.clear();
 	}
 
 	// Sizes the grid from the region box and the group's largest diameter; allocates the fields.
@@ -72,9 +71,9 @@ public:
 	FluidField expandedField() const;
 	// levelFluxResidual over the whole grid's levels (0 for levels off the block).
 	std::vector<double> levelResiduals() const;
-	// The forces of step `iteration` (its time step in drag.timeStep). Implicit drag measures each
-	// particle's other acceleration from the previous iteration's record.
-	DragReport computeForces(std::int64_t iteration = -1, const FieldReducer* reducer = nullptr);
+	// The forces of a step (its time step in drag.timeStep). Implicit drag takes each particle's other
+	// acceleration from drag.gravity, particles.otherForce and the engine's own non-drag forces.
+	DragReport computeForces(const FieldReducer* reducer = nullptr);
 	const std::vector<Eigen::Vector3d>& forces() const { return lastForce; }
 	// dp/dd per level at the last computeForces (empty without buoyancy='pressureGradient').
 	const std::vector<double>& pressureGradient() const { return lastPressureGradient; }
@@ -96,7 +95,8 @@ private:
 	std::int64_t blockCell(const Eigen::Vector3d& x, int& level) const;
 	double regionFractionOf(std::int64_t wholeCell) const { return regionFraction.empty() ? 1.0 : regionFraction[wholeCell]; }
 	std::vector<Eigen::Vector3d> lastForce, lastDrag;
-	DragHistory history;
+	std::vector<Eigen::Vector3d> otherAccelerations(const FieldReducer* reducer);
+	void addPressureGradient(const FieldReducer* reducer);
 	std::vector<double> lastPressureGradient;
 };
 

@@ -18,11 +18,13 @@ namespace {
 	// Body::byId(id, scene) returns a reference to the container's pointer: no reference count.
 	using BodyByIdFn = const boost::shared_ptr<void>& (*)(int id, void* scene);
 	using ForceAddFn = void (*)(void* self, long id, const Eigen::Vector3d& f, bool permanent);
+	using ForceGetFn = Eigen::Vector3d (*)(void* self, long id, bool sync);
 
 	constexpr const char* getStateName = "_ZNK4yade9Subdomain21getStateValuesFromIdsERKSt6vectorIiSaIiEE";
 	constexpr const char* lengthName = "_ZN4yade15pyBodyContainer6lengthEv";
 	constexpr const char* bodyByIdName = "_ZN4yade4Body4byIdEiPNS_5SceneE";
 	constexpr const char* forceAddName = "_ZN4yade16pyForceContainer9force_addElRKN5Eigen6MatrixIdLi3ELi1ELi0ELi3ELi1EEEb";
+	constexpr const char* forceGetName = "_ZN4yade16pyForceContainer9force_getElb";
 	// Boost.Python registers classes under typeid(T).name(); these symbols hold those strings.
 	constexpr const char* subdomainTypeName = "_ZTSN4yade9SubdomainE";
 	constexpr const char* bodyContainerTypeName = "_ZTSN4yade15pyBodyContainerE";
@@ -51,6 +53,7 @@ struct YadeSymbols {
 	LengthFn length {nullptr};
 	BodyByIdFn bodyById {nullptr};
 	ForceAddFn forceAdd {nullptr};
+	ForceGetFn forceGet {nullptr};
 	const char *subdomainType {nullptr}, *bodyContainerType {nullptr}, *forceContainerType {nullptr}, *sceneType {nullptr};
 
 	std::vector<std::string> load(const std::string& wrapperPath, const std::string& libyadePath)
@@ -67,6 +70,7 @@ struct YadeSymbols {
 		length = reinterpret_cast<LengthFn>(find(lengthName, false));
 		bodyById = reinterpret_cast<BodyByIdFn>(find(bodyByIdName, true));
 		forceAdd = reinterpret_cast<ForceAddFn>(find(forceAddName, false));
+		forceGet = reinterpret_cast<ForceGetFn>(find(forceGetName, false));
 		subdomainType = static_cast<const char*>(find(subdomainTypeName, true));
 		bodyContainerType = static_cast<const char*>(find(bodyContainerTypeName, false));
 		forceContainerType = static_cast<const char*>(find(forceContainerTypeName, false));
@@ -129,6 +133,8 @@ std::int64_t YadeNativeBridge::gather(FluidModel& model) const
 	ParticleSet& ps = model.particles;
 	const auto n = std::int64_t(ps.size());
 	const long bodyCount = symbols->length(bodies);
+	const bool implicit = model.drag.implicit;
+	if (implicit) ps.otherForce.assign(n, Eigen::Vector3d::Zero());
 	std::int64_t missing = 0;
 	// Parallel chunks: the state read scales with threads, and touches no Python object. Each
 	// thread reads its share in blocks, so the state YADE returns stays small enough to come from
@@ -164,6 +170,8 @@ std::int64_t YadeNativeBridge::gather(FluidModel& model) const
 				ps.position[p] = Eigen::Vector3d(s[0], s[1], s[2]);
 				ps.velocity[p] = Eigen::Vector3d(s[3], s[4], s[5]);
 				ps.orientation[p] = Eigen::Quaterniond(s[12], s[9], s[10], s[11]); // stored as x, y, z, w
+				// Implicit drag: the contact forces of this step; unsynced, so one body's thread sums.
+				if (implicit) ps.otherForce[p] = symbols->forceGet(forces, ps.ids[p], false);
 			}
 		}
 	}

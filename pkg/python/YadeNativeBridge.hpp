@@ -7,6 +7,7 @@
 //                                            getStateValuesFromIds would abort on it); byId
 //                                            returns a reference, so no reference count moves
 //   pyForceContainer::force_add            -> adds the drag (serially: it is slower from 2 threads)
+//   pyForceContainer::force_get            -> implicit drag only: the contact forces of the step
 #pragma once
 
 #include "../core/FluidModel.hpp"

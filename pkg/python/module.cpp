@@ -153,6 +153,16 @@ namespace {
 		const double* w = checkedData<double>(mass, n, 0, "mass");
 		m.setMembers(std::vector<int>(id, id + n), std::vector<double>(r, r + n), std::vector<double>(w, w + n));
 	}
+	// Python bridge, implicit drag: the force YADE holds for each member (n x 3).
+	void setOtherForces(FluidModel& m, const np::ndarray& forces)
+	{
+		const std::size_t n = m.particles.size();
+		const double* f = checkedData<double>(forces, n, 3, "otherForces");
+		m.particles.otherForce.resize(n);
+		for (std::size_t p = 0; p < n; ++p) m.particles.otherForce[p] = Eigen::Vector3d(f[3 * p], f[3 * p + 1], f[3 * p + 2]);
+	}
+	void setDragGravity(FluidModel& m, const bp::object& g) { m.drag.gravity = toVector3(g); }
+	bool implicitDrag(const FluidModel& m) { return m.drag.implicit; }
 	void setDragIntegration(FluidModel& m, const std::string& mode)
 	{
 		if (mode != "explicit" && mode != "implicit") throw std::invalid_argument("dragIntegration: unknown '" + mode + "'; valid: explicit, implicit");
@@ -231,11 +241,11 @@ namespace {
 		d["worstRelativeResidual"] = r.worstRelativeResidual;
 		return d;
 	}
-	bp::dict computeForces(FluidModel& m, long iteration, double timeStep, const bp::object& reducerObject)
+	bp::dict computeForces(FluidModel& m, double timeStep, const bp::object& reducerObject)
 	{
 		m.drag.timeStep = timeStep;
 		const auto reducer = reducerOf(reducerObject);
-		const DragReport r = m.computeForces(iteration, reducer ? &*reducer : nullptr);
+		const DragReport r = m.computeForces(reducer ? &*reducer : nullptr);
 		bp::dict d;
 		d["outOfRange"] = r.law.outOfRange;
 		d["nonFinite"] = r.nonFinite;
@@ -352,7 +362,10 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	        .def("locate", &locate)
 	        .def("restrictTo", &restrictTo)
 	        .def("updateField", &updateField, (bp::arg("reducer") = bp::object()))
-	        .def("computeForces", &computeForces, (bp::arg("iteration"), bp::arg("timeStep"), bp::arg("reducer") = bp::object()))
+	        .def("computeForces", &computeForces, (bp::arg("timeStep"), bp::arg("reducer") = bp::object()))
+	        .def("setOtherForces", &setOtherForces)
+	        .def("setDragGravity", &setDragGravity)
+	        .def("implicitDrag", &implicitDrag)
 	        .def("setDragIntegration", &setDragIntegration)
 	        .def("forces", &forces)
 	        .def("positions", &positions)

@@ -63,7 +63,9 @@ class PythonBridge:
         ori = np.zeros((n, 4))
         ori[:, 3] = 1.0
         present = np.zeros(n, dtype=np.uint8)
-        bodies = O.bodies
+        implicit = model.implicitDrag()
+        other = np.zeros((n, 3)) if implicit else None
+        bodies, container = O.bodies, O.forces
         count = len(bodies)
         for k, i in enumerate(ids.tolist()):
             b = bodies[i] if 0 <= i < count else None
@@ -74,7 +76,11 @@ class PythonBridge:
             q = s.ori
             ori[k] = (q[0], q[1], q[2], q[3])
             present[k] = 1
+            if implicit:
+                other[k] = container.f(i, False)  # the contact forces of this step, as the native bridge reads them
         model.setState(pos, vel, ori, present)
+        if implicit:
+            model.setOtherForces(other)
         return int(n - present.sum())
 
     def apply(self, model, O):

@@ -289,9 +289,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         v, m = self._values, self._model
         m.setBuoyancyPerVolume((0.0, 0.0, 0.0))
         m.setPressureGradientGravity(None)
+        gravity = next((e.gravity for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), None)
+        m.setDragGravity(tuple(gravity) if gravity is not None else (0.0, 0.0, 0.0))  # in implicit drag's other acceleration
         if v['buoyancy'] == 'none':
             return
-        gravity = next((e.gravity for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), None)
         if gravity is None:
             raise SimplifiedFluidError(f"buoyancy: {v['buoyancy']!r} needs the gravity of a NewtonIntegrator in O.engines")
         if v['buoyancy'] == 'hydrostatic':
@@ -361,7 +362,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             self._lastFieldIter = iteration
             self._fieldReady = True
             self._setBuoyancy(O)  # gravity is read with the field, not at every step
-        report = model.computeForces(iteration, O.dt, mpi.reducer if mpi else None)
+        report = model.computeForces(O.dt, mpi.reducer if mpi else None)
         if self._values['dragIntegration'] == 'explicit' and O.dt > report['minResponseTime']:
             self._warnOnce('explicitTimeStep', f"O.dt={O.dt:g} s exceeds the smallest particle response time tau_p=m/beta="
                            f"{report['minResponseTime']:g} s; explicit drag oscillates and diverges above about 2 tau_p. "

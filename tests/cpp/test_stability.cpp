@@ -89,6 +89,7 @@ double settle(bool implicit, double dtOverTau, int steps, double* tauOut = nullp
 	model.drag.fluid = {rhoF, nu};
 	model.drag.implicit = implicit;
 	model.drag.timeStep = dtOverTau * tau;
+	model.drag.gravity = Vector3d(0, 0, -g); // the other acceleration implicit drag integrates with
 	model.buildGrid();
 	Vector3d v = Vector3d::Zero();
 	for (int n = 0; n < steps; ++n) {
@@ -96,7 +97,7 @@ double settle(bool implicit, double dtOverTau, int steps, double* tauOut = nullp
 		model.particles.velocity[0] = v;
 		model.locate();
 		model.updateField();
-		model.computeForces(n);
+		model.computeForces();
 		v += model.drag.timeStep * (model.forces()[0] / m + Vector3d(0, 0, -g));
 		if (!v.allFinite() || v.norm() > 1e3) return NAN;
 	}
@@ -121,6 +122,38 @@ TEST(Stability, ImplicitDragReachesTerminalVelocityForAnyTimeStep)
 	EXPECT_GT(tau, 0);
 }
 
+// a_o is that of this step, so the first step does not fall freely (g dt would be 100 times the
+// terminal velocity at dt = 100 tau): it lands within a factor 2 of it (beta is frozen at its
+// value for w = 0, the Stokes one), and the next steps converge geometrically. A sphere at rest on a support (its contacts, in otherForce,
+// carry its weight) gets no implicit drag at any dt.
+TEST(Stability, ImplicitDragUsesThisStepsOtherForces)
+{
+	const double reference = settle(false, 0.01, 3000);
+	EXPECT_LT(std::abs(settle(true, 100.0, 1) - reference), reference);
+	EXPECT_LT(std::abs(settle(true, 100.0, 25) - reference), 1e-9 * reference);
+	for (double dt : {1e-6, 1e-3, 1.0}) {
+		FluidModel m;
+		m.gridRequest.lower = Vector3d(0, 0, 0);
+		m.gridRequest.upper = Vector3d(0.01, 0.01, 0.01);
+		const double r = 1e-4, mass = 2500 * 4.0 / 3.0 * M_PI * r * r * r;
+		m.setMembers({0}, {r}, {mass});
+		m.drag.fluid = {1000, 1e-6};
+		m.drag.implicit = true;
+		m.drag.timeStep = dt;
+		m.drag.gravity = Vector3d(0, 0, -9.81);
+		m.buildGrid();
+		m.particles.position[0] = Vector3d(0.005, 0.005, 0.005);
+		m.particles.otherForce = {Vector3d(0, 0, 9.81 * mass)};
+		m.locate();
+		m.updateField();
+		m.computeForces();
+		EXPECT_EQ(m.forces()[0], Vector3d::Zero()) << dt;
+		m.particles.otherForce.clear(); // unsupported: implicit drag pulls it back towards the fluid
+		m.computeForces();
+		EXPECT_GT(m.forces()[0][2], 0.0) << dt;
+	}
+}
+
 // The smallest response time is reported, for the explicit-step warning.
 TEST(Stability, ResponseTimeIsReported)
 {
@@ -135,7 +168,7 @@ TEST(Stability, ResponseTimeIsReported)
 	m.particles.velocity[0] = Vector3d(0, 0, -1e-6);
 	m.locate();
 	m.updateField();
-	const auto report = m.computeForces(0);
+	const auto report = m.computeForces();
 	const double stokesTau = mass / (3 * M_PI * 1000 * 1e-6 * 2 * r);
 	EXPECT_LT(std::abs(report.minResponseTime - stokesTau), 1e-3 * stokesTau);
 }
@@ -174,6 +207,7 @@ TEST(Stability, RandomisedScenesStayFiniteAndBalanced)
 		const double rMax = size.minCoeff() * uniform(0.02, 0.3);
 		std::vector<int> ids(n);
 		std::vector<double> radius(n), mass(n);
+		m.drag.gravity = Vector3d(uniform(-10, 10), uniform(-10, 10), uniform(-10, 10));
 		for (int p = 0; p < n; ++p) {
 			ids[p] = p;
 			radius[p] = rMax * uniform(0.2, 1.0);
@@ -201,7 +235,7 @@ TEST(Stability, RandomisedScenesStayFiniteAndBalanced)
 			}
 			m.locate();
 			const sfe::LevelReport level = m.updateField();
-			const sfe::DragReport drag = m.computeForces(step);
+			const sfe::DragReport drag = m.computeForces();
 			EXPECT_EQ(drag.nonFinite, 0) << what;
 			for (const Vector3d& f : m.forces()) ASSERT_TRUE(f.allFinite()) << what;
 			const sfe::FluidField whole = m.expandedField();
@@ -241,7 +275,7 @@ TEST(Stability, ExtremeGrids)
 		}
 		m.locate();
 		const auto level = m.updateField();
-		m.computeForces(0);
+		m.computeForces();
 		for (const Vector3d& f : m.forces()) EXPECT_TRUE(f.allFinite());
 		for (double res : m.levelResiduals()) EXPECT_LE(std::abs(res), 1e-12);
 		EXPECT_EQ(level.levelsWithoutOpenCell, 0);

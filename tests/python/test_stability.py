@@ -63,10 +63,10 @@ def test_explicit_drag_above_two_response_times_warns_and_diverges(O):
     assert all(math.isfinite(f) for f in fluid.dragForce(0))
 
 
-def _saveLoadScene(O, interval):
+def _saveLoadScene(O, interval, integration):
     ids = randomCloud(O, 150, ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39)), seed=3)
     fluid = cloudEngine(label='fluidToSave', fieldUpdateInterval=interval, inflowVelocity=0.01, buoyancy='pressureGradient',
-                        dragLaw='DiFelice', region=((0, 0, 0), (0.2, 0.2, 0.4)), resistanceRatio=3.5)
+                        dragLaw='DiFelice', region=((0, 0, 0), (0.2, 0.2, 0.4)), resistanceRatio=3.5, dragIntegration=integration)
     O.engines = standardEngines(fluid)
     O.dt = 1e-4
     return ids
@@ -79,9 +79,9 @@ def _forces(ids):
 
 
 @pytest.mark.parametrize('how', ['tmp', 'file'])
-@pytest.mark.parametrize('interval', [1, 5])
-def test_save_and_load_keep_the_engine_and_its_forces(O, tmp_path, how, interval):
-    ids = _saveLoadScene(O, interval)
+@pytest.mark.parametrize('interval, integration', [(1, 'explicit'), (5, 'explicit'), (1, 'implicit'), (5, 'implicit')])
+def test_save_and_load_keep_the_engine_and_its_forces(O, tmp_path, how, interval, integration):
+    ids = _saveLoadScene(O, interval, integration)
     O.run(10, True)
     if how == 'tmp':
         O.saveTmp('sfe')
@@ -103,7 +103,8 @@ def test_save_and_load_keep_the_engine_and_its_forces(O, tmp_path, how, interval
     engine = next(e for e in O.engines if e.label == 'fluidToSave')
     assert isinstance(engine, sf.SimplifiedFluidEngine)
     assert all(O.forces.f(i, True) == engine.dragForce(i) for i in ids)  # the forces reach the loaded scene
-    assert (engine.dragLaw, engine.fieldUpdateInterval, engine.resistanceRatio, engine.buoyancy) == ('DiFelice', interval, 3.5, 'pressureGradient')
+    assert (engine.dragLaw, engine.fieldUpdateInterval, engine.resistanceRatio, engine.buoyancy, engine.dragIntegration) == \
+        ('DiFelice', interval, 3.5, 'pressureGradient', integration)
     reference, reloaded = np.array(reference), np.array(reloaded)
     assert np.abs(reference).max() > 0
     assert np.abs(reloaded - reference).max() <= 1e-12 * np.abs(reference).max()
