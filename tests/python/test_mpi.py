@@ -11,9 +11,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.path.join(HERE, 'mpi', 'settling_column.py')
 
 
-def runColumn(tmp_path, np_, interval=1, mode='owners', steps=50):
+def runColumn(tmp_path, np_, interval=1, mode='owners', integration='explicit', steps=50):
     env = dict(os.environ, SFE_MPI_OUT=str(tmp_path), SFE_MPI_NP=str(np_), SFE_MPI_STEPS=str(steps), SFE_MPI_INTERVAL=str(interval),
-               SFE_MPI_MODE=mode,
+               SFE_MPI_MODE=mode, SFE_MPI_INTEGRATION=integration,
                PYTHONPATH=os.environ['SFE_PYTHONPATH'],
                # OpenMPI as root, and more ranks than the 2 cores of CI
                OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1', OMPI_MCA_rmaps_base_oversubscribe='1')
@@ -28,11 +28,12 @@ def relativeDifference(a, b):
     return np.abs(a - b).max() / max(np.abs(b).max(), 1e-300)
 
 
-@pytest.mark.parametrize('mode, interval', [('owners', 1), ('owners', 5), ('decomposition', 1), ('migration', 5)])
-def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval):
+@pytest.mark.parametrize('mode, interval, integration', [('owners', 1, 'explicit'), ('owners', 5, 'explicit'), ('owners', 1, 'implicit'),
+                                                         ('decomposition', 1, 'explicit'), ('migration', 5, 'explicit')])
+def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, integration):
     """owners: set by the script; decomposition: mpy.DOMAIN_DECOMPOSITION; migration: bodies cross
     between the workers and mpy reallocates them (REALLOCATE_FREQUENCY = 1)."""
-    serial, ranks = runColumn(tmp_path, 3, interval, mode)
+    serial, ranks = runColumn(tmp_path, 3, interval, mode, integration)
     master = ranks[0]
     assert len(serial) == len(master) >= 45 and [s['iter'] for s in serial] == [m['iter'] for m in master]
     for s, m in zip(serial, master):

@@ -2,6 +2,7 @@
 # written so the two runs can be compared (tests/python/test_mpi.py runs it). Every rank runs this
 # script: yade.mpy spawns the workers with the same command line.
 #   SFE_MPI_OUT=dir SFE_MPI_NP=3 yade -n -x tests/python/mpi/settling_column.py
+# (optional: SFE_MPI_STEPS, SFE_MPI_INTERVAL, SFE_MPI_MODE, SFE_MPI_INTEGRATION)
 import json
 import os
 
@@ -12,6 +13,7 @@ import simplifiedfluid as sf
 
 OUT, NP, STEPS = os.environ['SFE_MPI_OUT'], int(os.environ.get('SFE_MPI_NP', '3')), int(os.environ.get('SFE_MPI_STEPS', '50'))
 INTERVAL = int(os.environ.get('SFE_MPI_INTERVAL', '1'))
+INTEGRATION = os.environ.get('SFE_MPI_INTEGRATION', 'explicit')
 # 'owners': set here by x; 'decomposition': mpy's DOMAIN_DECOMPOSITION; 'migration': owners by x,
 # bodies crossing between ranks and mpy reallocating them (REALLOCATE_FREQUENCY = 1).
 MODE = os.environ.get('SFE_MPI_MODE', 'owners')
@@ -45,7 +47,7 @@ def build():
                 O.bodies.append(b)
     fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.18, 0.12, 0.36)), fluidDensity=1000, fluidViscosity=1e-6,
                                      cellSizeRelative=2, inflowVelocity=0.002, buoyancy='pressureGradient', dragLaw='DiFelice',
-                                     fieldUpdateInterval=INTERVAL, label='fluid')
+                                     fieldUpdateInterval=INTERVAL, dragIntegration=INTEGRATION, label='fluid')
     O.engines = [wrapper.ForceResetter(),
                  wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb(), wrapper.Bo1_Wall_Aabb()], label='collider'),
                  wrapper.InteractionLoop([wrapper.Ig2_Sphere_Sphere_ScGeom(), wrapper.Ig2_Wall_Sphere_ScGeom()],
