@@ -66,12 +66,9 @@ void binParticles(const GridGeometry& grid, const ParticleSet& particles, double
 		}
 	}
 	if (reducer) {
-		reducer->sum(field.particleVolume);
-		std::vector<double> flat(3 * nCells);
-		for (std::int64_t c = 0; c < nCells; ++c)
-			for (int a = 0; a < 3; ++a) flat[3 * c + a] = momentum[c][a];
-		reducer->sum(flat);
-		for (std::int64_t c = 0; c < nCells; ++c) momentum[c] = Eigen::Vector3d(flat[3 * c], flat[3 * c + 1], flat[3 * c + 2]);
+		static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "the momenta are reduced as one array of doubles");
+		reducer->sum(field.particleVolume.data(), field.particleVolume.size());
+		reducer->sum(momentum.data()->data(), 3 * momentum.size());
 	}
 	std::int64_t clipped = 0;
 #pragma omp parallel for reduction(+ : clipped) schedule(static)

@@ -3,15 +3,15 @@
 // the levels are solved. Every rank then holds the same field. Serial runs pass no reducer.
 #pragma once
 
-#include <vector>
+#include <cstddef>
 
 namespace sfe {
 
 struct FieldReducer {
 	virtual ~FieldReducer() = default;
 	// In place, element by element, over all ranks; every rank calls them in the same order.
-	virtual void sum(std::vector<double>& values) const = 0;
-	virtual void max(std::vector<double>& values) const = 0;
+	virtual void sum(double* values, std::size_t count) const = 0;
+	virtual void max(double* values, std::size_t count) const = 0;
 };
 
 } // namespace sfe

@@ -110,7 +110,7 @@ CellBlock FluidModel::occupiedBlock(const FieldReducer* reducer) const
 			}
 	if (reducer) { // the union of the ranks' blocks: max of -lo and of hi
 		std::vector<double> bounds {-double(lo[0]), -double(lo[1]), -double(lo[2]), double(hi[0]), double(hi[1]), double(hi[2])};
-		reducer->max(bounds);
+		reducer->max(bounds.data(), bounds.size());
 		for (int a = 0; a < 3; ++a) lo[a] = int(-bounds[a]), hi[a] = int(bounds[3 + a]);
 	}
 	if (hi[0] < 0) return CellBlock(geometry, {{0, 0, 0}}, {{0, 0, 0}}); // nothing to store

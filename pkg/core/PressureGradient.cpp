@@ -10,7 +10,7 @@ std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidF
 	std::vector<double> drag(nLevels, 0.0), fluidVolume(nLevels, 0.0);
 	for (std::size_t p = 0; p < particles.size(); ++p) // serial: the sums do not depend on the thread count
 		if (particles.inRegion(p)) drag[particles.level[p]] += force[p][grid.axis];
-	if (reducer) reducer->sum(drag);
+	if (reducer) reducer->sum(drag.data(), drag.size());
 	// Off the stored block every cell is empty, so its fluid volume is its region volume.
 	for (int k = 0; k < nLevels; ++k) fluidVolume[k] = grid.cellVolume() * (levelRegionCells.empty() ? grid.cellsPerLevel() : levelRegionCells[k]);
 	const GridGeometry& stored = field.block.grid;

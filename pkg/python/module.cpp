@@ -211,14 +211,14 @@ namespace {
 	class PythonReducer : public FieldReducer {
 	public:
 		explicit PythonReducer(bp::object reducer) : object(std::move(reducer)) { }
-		void sum(std::vector<double>& values) const override { call("sum", values); }
-		void max(std::vector<double>& values) const override { call("max", values); }
+		void sum(double* values, std::size_t count) const override { call("sum", values, count); }
+		void max(double* values, std::size_t count) const override { call("max", values, count); }
 
 	private:
 		bp::object object;
-		void call(const char* method, std::vector<double>& values) const
+		void call(const char* method, double* values, std::size_t count) const
 		{
-			np::ndarray a = np::from_data(values.data(), np::dtype::get_builtin<double>(), bp::make_tuple(Py_intptr_t(values.size())),
+			np::ndarray a = np::from_data(values, np::dtype::get_builtin<double>(), bp::make_tuple(Py_intptr_t(count)),
 			                              bp::make_tuple(sizeof(double)), bp::object());
 			object.attr(method)(a);
 		}
