@@ -106,15 +106,31 @@ namespace {
 		const auto shape = fieldShape(m);
 		return toNumpy(m.expandedField().*member, shape);
 	}
-	// A mesh field, or zeros when there is no source mesh (the field is then not stored).
+	// A mesh field of an expanded field, or zeros when there is no source mesh (then not stored).
+	np::ndarray meshArray(const FluidField& whole, std::vector<double> FluidField::*member, const std::vector<Py_intptr_t>& shape)
+	{
+		return whole.hasMesh() ? toNumpy(whole.*member, shape) : toNumpy(std::vector<double>(whole.volumeFraction.size(), 0.0), shape);
+	}
 	np::ndarray meshField(const FluidModel& m, std::vector<double> FluidField::*member)
 	{
 		const auto shape = fieldShape(m);
-		const FluidField whole = m.expandedField();
-		return whole.hasMesh() ? toNumpy(whole.*member, shape) : toNumpy(std::vector<double>(m.grid().cellCount(), 0.0), shape);
+		return meshArray(m.expandedField(), member, shape);
 	}
 	np::ndarray meshFraction(const FluidModel& m) { return meshField(m, &FluidField::meshFraction); }
 	np::ndarray meshVelocity(const FluidModel& m) { return meshField(m, &FluidField::meshVelocity); }
+	// The fields written to VTK, from a single expansion of the block.
+	bp::dict outputFields(const FluidModel& m)
+	{
+		const auto shape = fieldShape(m);
+		const FluidField whole = m.expandedField();
+		bp::dict d;
+		d["volumeFraction"] = toNumpy(whole.volumeFraction, shape);
+		d["particleVelocity"] = toNumpy(whole.particleVelocity, shape);
+		d["fluidVelocity"] = toNumpy(whole.fluidVelocity, shape);
+		d["effectiveVolume"] = toNumpy(whole.effectiveVolume, shape);
+		d["meshFraction"] = meshArray(whole, &FluidField::meshFraction, shape);
+		return d;
+	}
 	void setPressureGradientGravity(FluidModel& m, const bp::object& g)
 	{
 		if (g.is_none())
@@ -348,6 +364,7 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	        .def("meshReport", &meshReport)
 	        .def("meshFraction", &meshFraction)
 	        .def("meshVelocity", &meshVelocity)
+	        .def("outputFields", &outputFields)
 	        .def("setPressureGradientGravity", &setPressureGradientGravity)
 	        .def("effectiveVolume", &effectiveVolume)
 	        .def("pressureGradient", &pressureGradient)

@@ -137,7 +137,6 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._pvd = None
         self._offsetStale = True
         self._mpi = self._groupRank = None  # the MPI context (yade.mpy) and the rank the group was made for
-        self._fieldReady = False
         for name, value in kw.items():
             setattr(self, name, value)
         self._checkConsistency(requireRegion=False)
@@ -236,7 +235,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._bodyCount = count
         self._groupRank = rank
         self._groupValid = True
-        self._lastFieldIter = None  # the field belongs to the old group
+        if not self._mpi:  # under MPI the field stays on the common schedule; a local refresh must not force an update
+            self._lastFieldIter = None  # the field belongs to the old group
 
     def _collectMesh(self, bodies, count):
         spec = self._values['sourceMesh']
@@ -282,7 +282,6 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                            f"largest diameter; raised to one diameter ({self._model.maxDiameter():g} m)")
         self._gridValid = True
         self._lastFieldIter = None
-        self._fieldReady = False
         return True
 
     def _setBuoyancy(self, O):
@@ -330,6 +329,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             raise SimplifiedFluidError('sourceMesh: not supported under yade.mpy yet (the mesh fractions are not reduced over the ranks)')
         fieldDue = iteration % self._values['fieldUpdateInterval'] == 0
         continuous = self._lastIter is not None and iteration == self._lastIter + 1
+        if rank != self._groupRank:  # split or merged by mpy: every rank sizes the grid and the field again, together
+            self._gridValid = False
         if not self._groupValid or not continuous or len(O.bodies) != self._bodyCount or rank != self._groupRank \
                 or (mpi and (fieldDue or mpi.migrating)):  # under MPI bodies change owners: read them again
             self._refreshGroup(O)
@@ -357,10 +358,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             self._restrictToPredicate(predicate, offset)
         # On iterations, never on wall-clock time: multiples of the interval (so a reloaded or
         # restarted run keeps the schedule), and at once when there is no field yet.
-        if (not self._fieldReady or fieldDue) if mpi else (self._lastFieldIter is None or fieldDue):
+        if self._lastFieldIter is None or fieldDue:
             self._updateField(mpi)
             self._lastFieldIter = iteration
-            self._fieldReady = True
             self._setBuoyancy(O)  # gravity is read with the field, not at every step
         report = model.computeForces(O.dt, mpi.reducer if mpi else None)
         if self._values['dragIntegration'] == 'explicit' and O.dt > report['minResponseTime']:
@@ -387,9 +387,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
     def writeVTK(self, path):
         """Writes the current fields to an ImageData file `path` (.vti) with VTK; ParaView reads it."""
         m = self._grid('writeVTK')
-        writeImageData(path, tuple(m.gridOrigin()), tuple(m.cellSize()), m.gridShape(), {
-            'volumeFraction': m.volumeFraction(), 'particleVelocity': m.particleVelocity(),
-            'fluidVelocity': m.fluidVelocity(), 'effectiveVolume': m.effectiveVolume(), 'meshFraction': m.meshFraction()})
+        writeImageData(path, tuple(m.gridOrigin()), tuple(m.cellSize()), m.gridShape(), dict(m.outputFields()))
 
     def _restrictToPredicate(self, predicate, offset):
         inside, positions = self._model.inRegion(), self._model.positions() - np.asarray(offset)
