@@ -50,19 +50,26 @@ void binParticles(const GridGeometry& grid, const ParticleSet& particles, double
 	const std::int64_t nCells = grid.cellCount();
 	std::vector<Eigen::Vector3d> momentum(nCells, Eigen::Vector3d::Zero());
 	std::fill(field.particleVolume.begin(), field.particleVolume.end(), 0.0);
-	std::vector<std::int64_t> cells;
-	std::vector<double> shares;
-	for (std::size_t p = 0; p < particles.size(); ++p) {
-		if (particles.cell[p] < 0) continue;
-		const double V = ParticleSet::volumeOf(particles.radius[p]);
-		if (method == BinningMethod::centroid) {
-			cells.assign(1, particles.cell[p]);
-			shares.assign(1, 1.0);
-		} else
+	// Serial, so the sums do not depend on the thread count (and agree with a distributed run).
+	if (method == BinningMethod::centroid) {
+		for (std::size_t p = 0; p < particles.size(); ++p) {
+			const std::int64_t c = particles.cell[p];
+			if (c < 0) continue;
+			const double V = ParticleSet::volumeOf(particles.radius[p]);
+			field.particleVolume[c] += V;
+			momentum[c] += V * particles.velocity[p];
+		}
+	} else {
+		std::vector<std::int64_t> cells;
+		std::vector<double> shares;
+		for (std::size_t p = 0; p < particles.size(); ++p) {
+			if (particles.cell[p] < 0) continue;
+			const double V = ParticleSet::volumeOf(particles.radius[p]);
 			overlapShares(grid, particles, p, cells, shares);
-		for (std::size_t n = 0; n < cells.size(); ++n) {
-			field.particleVolume[cells[n]] += shares[n] * V;
-			momentum[cells[n]] += shares[n] * V * particles.velocity[p];
+			for (std::size_t n = 0; n < cells.size(); ++n) {
+				field.particleVolume[cells[n]] += shares[n] * V;
+				momentum[cells[n]] += shares[n] * V * particles.velocity[p];
+			}
 		}
 	}
 	if (reducer) {

@@ -9,17 +9,21 @@ namespace {
 	template <class Law>
 	DragReport assemble(const Law& law, const DragSettings& s, const GridGeometry& grid, const FluidField& field,
 	                    const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration,
-	                    std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>& dragOut)
+	                    std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* dragOut)
 	{
 		const auto n = std::int64_t(particles.size());
-		force.assign(n, Eigen::Vector3d::Zero());
-		dragOut.assign(n, Eigen::Vector3d::Zero());
+		force.resize(n);
+		if (dragOut) dragOut->resize(n);
 		std::int64_t outOfRange = 0, nonFinite = 0, inside = 0;
 		double minTau = INFINITY;
 #pragma omp parallel for reduction(+ : outOfRange, nonFinite, inside) reduction(min : minTau) schedule(static)
 		for (std::int64_t p = 0; p < n; ++p) {
 			const std::int64_t c = particles.cell[p];
-			if (c == ParticleSet::outsideRegion) continue;
+			if (c == ParticleSet::outsideRegion) {
+				force[p].setZero();
+				if (dragOut) (*dragOut)[p].setZero();
+				continue;
+			}
 			++inside;
 			const bool stored = c >= 0; // else an empty cell off the stored block
 			Eigen::Vector3d w = -particles.velocity[p];
@@ -54,7 +58,7 @@ namespace {
 				drag.setZero();
 			}
 			force[p] = f;
-			dragOut[p] = drag;
+			if (dragOut) (*dragOut)[p] = drag;
 		}
 		DragReport report;
 		report.law.outOfRange = outOfRange;
@@ -67,7 +71,7 @@ namespace {
 
 DragReport assembleDrag(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
                         const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration,
-                        std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>& drag)
+                        std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* drag)
 {
 	if (settings.implicit && !(settings.timeStep > 0)) throw std::invalid_argument("dragIntegration='implicit' needs a positive time step");
 	return std::visit([&](const auto& l) { return assemble(l, settings, grid, field, particles, otherAcceleration, force, drag); }, law);

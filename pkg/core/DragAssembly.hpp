@@ -33,11 +33,12 @@ struct DragReport {
 	double minResponseTime {INFINITY};
 };
 
-// Writes force[p] (drag and buoyancy) and drag[p] (drag alone) for every particle, zero outside the
-// region or when gone. With settings.implicit, otherAcceleration[p] is a_o (nullptr: 0); particles
-// without a mass get the explicit drag.
+// Writes force[p] (drag and buoyancy) and, when drag is given, drag[p] (drag alone) for every
+// particle, zero outside the region or when gone. Each array is written once: the loop is bound by
+// memory traffic at large N. With settings.implicit, otherAcceleration[p] is a_o (nullptr: 0);
+// particles without a mass get the explicit drag.
 DragReport assembleDrag(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
                         const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration,
-                        std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>& drag);
+                        std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* drag = nullptr);
 
 } // namespace sfe

@@ -51,55 +51,70 @@ std::int64_t FluidModel::blockCell(const Eigen::Vector3d& x, int& level) const
 	return field.block.contains(ijk) ? field.block.index(ijk) : ParticleSet::outsideBlock;
 }
 
+void FluidModel::locateParticle(std::size_t p, LocateReport& report)
+{
+	std::int64_t c = ParticleSet::outsideRegion;
+	int level = -1;
+	std::array<int, 3> ijk;
+	if (!particles.present[p])
+		++report.missing;
+	else if (!particles.position[p].allFinite() || !particles.velocity[p].allFinite())
+		++report.nonFinite;
+	else if (geometry.indicesOf(particles.position[p], ijk)) {
+		level = ijk[geometry.axis];
+		c = field.block.contains(ijk) ? field.block.index(ijk) : ParticleSet::outsideBlock;
+		++report.inside;
+		for (int a = 0; a < 3; ++a) report.lo[a] = std::min(report.lo[a], ijk[a]), report.hi[a] = std::max(report.hi[a], ijk[a]);
+	}
+	particles.cell[p] = c;
+	particles.level[p] = level;
+}
+
+void FluidModel::finishLocate(const LocateReport& report)
+{
+	if (!gridBuilt) throw std::logic_error("FluidModel::locate before buildGrid");
+	located = report;
+}
+
 LocateReport FluidModel::locate()
 {
 	if (!gridBuilt) throw std::logic_error("FluidModel::locate before buildGrid");
 	const auto n = std::int64_t(particles.size());
-	std::int64_t missing = 0, nonFinite = 0, inside = 0;
-#pragma omp parallel for reduction(+ : missing, nonFinite, inside) schedule(static)
-	for (std::int64_t p = 0; p < n; ++p) {
-		std::int64_t c = ParticleSet::outsideRegion;
-		int level = -1;
-		if (!particles.present[p])
-			++missing;
-		else if (!particles.position[p].allFinite() || !particles.velocity[p].allFinite())
-			++nonFinite;
-		else
-			c = blockCell(particles.position[p], level);
-		particles.cell[p] = c;
-		particles.level[p] = level;
-		inside += c != ParticleSet::outsideRegion;
-	}
 	LocateReport report;
-	report.missing = missing;
-	report.nonFinite = nonFinite;
-	report.inside = inside;
+#pragma omp parallel
+	{
+		LocateReport mine;
+#pragma omp for schedule(static) nowait
+		for (std::int64_t p = 0; p < n; ++p) locateParticle(p, mine);
+#pragma omp critical(sfeLocate)
+		report.merge(mine);
+	}
+	finishLocate(report);
 	return report;
 }
 
 void FluidModel::restrictTo(const std::vector<std::uint8_t>& keep)
 {
 	if (keep.size() != particles.size()) throw std::invalid_argument("restrictTo: one flag per group particle is needed");
-	for (std::size_t p = 0; p < keep.size(); ++p)
+	LocateReport kept = located;
+	kept.inside = 0, kept.lo = LocateReport().lo, kept.hi = LocateReport().hi;
+	for (std::size_t p = 0; p < keep.size(); ++p) {
 		if (!keep[p]) {
 			particles.cell[p] = ParticleSet::outsideRegion;
 			particles.level[p] = -1;
 		}
+		std::array<int, 3> ijk;
+		if (!particles.inRegion(p) || !geometry.indicesOf(particles.position[p], ijk)) continue;
+		++kept.inside;
+		for (int a = 0; a < 3; ++a) kept.lo[a] = std::min(kept.lo[a], ijk[a]), kept.hi[a] = std::max(kept.hi[a], ijk[a]);
+	}
+	located = kept;
 }
 
 CellBlock FluidModel::occupiedBlock(const FieldReducer* reducer) const
 {
 	if (!compactStorage) return CellBlock(geometry);
-	int lo0 = INT_MAX, lo1 = INT_MAX, lo2 = INT_MAX, hi0 = -1, hi1 = -1, hi2 = -1;
-	const auto n = std::int64_t(particles.size());
-#pragma omp parallel for reduction(min : lo0, lo1, lo2) reduction(max : hi0, hi1, hi2) schedule(static)
-	for (std::int64_t p = 0; p < n; ++p) {
-		std::array<int, 3> ijk;
-		if (!particles.inRegion(p) || !geometry.indicesOf(particles.position[p], ijk)) continue;
-		lo0 = std::min(lo0, ijk[0]), lo1 = std::min(lo1, ijk[1]), lo2 = std::min(lo2, ijk[2]);
-		hi0 = std::max(hi0, ijk[0]), hi1 = std::max(hi1, ijk[1]), hi2 = std::max(hi2, ijk[2]);
-	}
-	std::array<int, 3> lo {{lo0, lo1, lo2}}, hi {{hi0, hi1, hi2}};
+	std::array<int, 3> lo = located.lo, hi = located.hi; // of the particles, from locate
 	if (sourceMesh)
 		for (const Eigen::Vector3d& v : sourceMesh->vertices)
 			for (int a = 0; a < 3; ++a) {
@@ -159,6 +174,7 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 	binParticles(stored, particles, flow.volumeFractionMax, field, binning, reducer);
 	LevelReport report = solveLevels(stored, flow, field);
 	if (report.firstUnbalancedLevel >= 0) report.firstUnbalancedLevel += field.block.firstLevel();
+	report.clippedCells = field.clippedCells;
 	return report;
 }
 
@@ -257,7 +273,7 @@ std::vector<Eigen::Vector3d> FluidModel::otherAccelerations(const FieldReducer* 
 	// the pressure gradient depends on the drag, and at the terminal velocity the two drags agree.
 	DragSettings explicitDrag = drag;
 	explicitDrag.implicit = false;
-	assembleDrag(law, explicitDrag, geometry, field, particles, nullptr, lastForce, lastDrag);
+	assembleDrag(law, explicitDrag, geometry, field, particles, nullptr, lastForce, &lastDrag);
 	addPressureGradient(reducer);
 	const std::size_t n = particles.size();
 	std::vector<Eigen::Vector3d> a(n, Eigen::Vector3d::Zero());
@@ -274,7 +290,7 @@ std::vector<Eigen::Vector3d> FluidModel::otherAccelerations(const FieldReducer* 
 DragReport FluidModel::computeForces(const FieldReducer* reducer)
 {
 	const std::vector<Eigen::Vector3d> otherAcceleration = drag.implicit ? otherAccelerations(reducer) : std::vector<Eigen::Vector3d>();
-	const DragReport report = assembleDrag(law, drag, geometry, field, particles, drag.implicit ? &otherAcceleration : nullptr, lastForce, lastDrag);
+	const DragReport report = assembleDrag(law, drag, geometry, field, particles, drag.implicit ? &otherAcceleration : nullptr, lastForce);
 	addPressureGradient(reducer);
 	return report;
 }

@@ -9,6 +9,7 @@
 #include "MeshSource.hpp"
 #include "PressureGradient.hpp"
 
+#include <climits>
 #include <optional>
 
 namespace sfe {
@@ -17,6 +18,13 @@ struct LocateReport {
 	std::int64_t missing {0};   // bodies gone from the scene
 	std::int64_t nonFinite {0}; // position or velocity NaN/inf: no drag, not binned
 	std::int64_t inside {0};
+	// Whole-grid cell bounds of the particles in the region (hi < 0: none); they size the stored block.
+	std::array<int, 3> lo {{INT_MAX, INT_MAX, INT_MAX}}, hi {{-1, -1, -1}};
+	void merge(const LocateReport& o)
+	{
+		missing += o.missing, nonFinite += o.nonFinite, inside += o.inside;
+		for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], o.lo[a]), hi[a] = std::max(hi[a], o.hi[a]);
+	}
 };
 
 class FluidModel {
@@ -60,6 +68,11 @@ public:
 
 	// Cell of each particle from its state (-1 outside the region box, gone, or not finite).
 	LocateReport locate();
+	// locate() in pieces, for a bridge that places each particle as soon as it has read its state
+	// (one pass over the particles instead of two): locateParticle from any thread, each with its
+	// own report, then finishLocate with the merged report.
+	void locateParticle(std::size_t p, LocateReport& report);
+	void finishLocate(const LocateReport& report);
 	// Drops the particles for which keep[p] == 0 (a non-box region's finer test).
 	void restrictTo(const std::vector<std::uint8_t>& keep);
 	// Chooses the stored block (the cells holding particles and mesh, padded by one cell), rebuilds
@@ -90,6 +103,7 @@ private:
 	int lastMeshSamples {0};
 	std::vector<double> regionFraction, levelRegionCells; // whole grid; per level of the whole grid
 	void updateEffectiveVolume();
+	LocateReport located; // of the last locate
 	CellBlock occupiedBlock(const FieldReducer* reducer) const;
 	void placeParticles();
 	std::int64_t blockCell(const Eigen::Vector3d& x, int& level) const;

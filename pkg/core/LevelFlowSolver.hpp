@@ -25,6 +25,7 @@ struct LevelReport {
 	std::int64_t unbalancedLevels {0};      // of those, the ones whose flux balance fails
 	int firstUnbalancedLevel {-1};
 	double worstRelativeResidual {0};
+	std::int64_t clippedCells {0}; // cells whose volume fraction was clipped to volumeFractionMax
 };
 
 // Writes fluidVelocity and closed for every cell.

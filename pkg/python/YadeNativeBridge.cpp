@@ -127,7 +127,7 @@ bool YadeNativeBridge::boundTo(bp::object sceneObj) const
 	return scene && cppObject(sceneObj, symbols->sceneType, "Scene") == scene;
 }
 
-std::int64_t YadeNativeBridge::gather(FluidModel& model) const
+LocateReport YadeNativeBridge::gather(FluidModel& model, bool locate) const
 {
 	if (!bodies) throw std::logic_error("native bridge: gather before bind");
 	ParticleSet& ps = model.particles;
@@ -135,47 +135,75 @@ std::int64_t YadeNativeBridge::gather(FluidModel& model) const
 	const long bodyCount = symbols->length(bodies);
 	const bool implicit = model.drag.implicit;
 	if (implicit) ps.otherForce.assign(n, Eigen::Vector3d::Zero());
-	std::int64_t missing = 0;
+	LocateReport report;
 	// Parallel chunks: the state read scales with threads, and touches no Python object. Each
 	// thread reads its share in blocks, so the state YADE returns stays small enough to come from
 	// the heap and the cache (one large read per thread was a fresh mmap, page faults included).
 	constexpr std::int64_t block = 1024;
-#pragma omp parallel reduction(+ : missing)
+#pragma omp parallel
 	{
 		const int threads = omp_get_num_threads(), t = omp_get_thread_num();
 		const std::int64_t begin = n * t / threads, end = n * (t + 1) / threads;
+		LocateReport mine;
 		std::vector<int> ids;
 		std::vector<std::int64_t> slot;
 		ids.reserve(block);
 		slot.reserve(block);
 		for (std::int64_t first = begin; first < end; first += block) {
+			const std::int64_t last = std::min(end, first + block);
 			ids.clear();
 			slot.clear();
-			for (std::int64_t p = first; p < std::min(end, first + block); ++p) {
+			for (std::int64_t p = first; p < last; ++p) {
 				const int id = ps.ids[p];
 				const bool present = id >= 0 && id < bodyCount && symbols->bodyById(id, scene).get() != nullptr;
 				ps.present[p] = present;
 				if (!present) {
-					++missing;
+					++mine.missing;
 					continue;
 				}
 				ids.push_back(id);
 				slot.push_back(p);
 			}
-			if (ids.empty()) continue;
-			const std::vector<double> state = symbols->getState(subdomain, ids);
-			for (std::size_t k = 0; k < slot.size(); ++k) {
-				const double* s = &state[13 * k];
-				const std::int64_t p = slot[k];
-				ps.position[p] = Eigen::Vector3d(s[0], s[1], s[2]);
-				ps.velocity[p] = Eigen::Vector3d(s[3], s[4], s[5]);
-				ps.orientation[p] = Eigen::Quaterniond(s[12], s[9], s[10], s[11]); // stored as x, y, z, w
-				// Implicit drag: the contact forces of this step; unsynced, so one body's thread sums.
-				if (implicit) ps.otherForce[p] = symbols->forceGet(forces, ps.ids[p], false);
+			if (!ids.empty()) {
+				const std::vector<double> state = symbols->getState(subdomain, ids);
+				for (std::size_t k = 0; k < slot.size(); ++k) {
+					const double* s = &state[13 * k];
+					const std::int64_t p = slot[k];
+					ps.position[p] = Eigen::Vector3d(s[0], s[1], s[2]);
+					ps.velocity[p] = Eigen::Vector3d(s[3], s[4], s[5]);
+					ps.orientation[p] = Eigen::Quaterniond(s[12], s[9], s[10], s[11]); // stored as x, y, z, w
+					// Implicit drag: the contact forces of this step; unsynced, so one body's thread sums.
+					if (implicit) ps.otherForce[p] = symbols->forceGet(forces, ps.ids[p], false);
+				}
+			}
+			if (locate) {
+				LocateReport placed;
+				for (std::int64_t p = first; p < last; ++p) model.locateParticle(p, placed);
+				placed.missing = 0; // counted above
+				mine.merge(placed);
 			}
 		}
+#pragma omp critical(sfeGather)
+		report.merge(mine);
 	}
-	return missing;
+	if (locate) model.finishLocate(report);
+	return report;
+}
+
+StepReport YadeNativeBridge::step(FluidModel& model, bool updateField, double timeStep) const
+{
+	StepReport r;
+	r.located = gather(model, true);
+	if (r.located.missing) return r;
+	if (updateField) {
+		r.field = model.updateField();
+		r.fieldUpdated = true;
+	}
+	model.drag.timeStep = timeStep;
+	r.drag = model.computeForces();
+	apply(model);
+	r.applied = true;
+	return r;
 }
 
 void YadeNativeBridge::apply(const FluidModel& model) const
@@ -188,7 +216,7 @@ void YadeNativeBridge::apply(const FluidModel& model) const
 
 void YadeNativeBridge::floorStep(FluidModel& model) const
 {
-	gather(model);
+	gather(model, false);
 	const ParticleSet& ps = model.particles;
 	const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
 	for (std::size_t p = 0; p < ps.size(); ++p)

@@ -20,6 +20,14 @@ namespace sfe::py {
 
 struct YadeSymbols; // resolved function pointers and type names
 
+struct StepReport {
+	LocateReport located;
+	bool fieldUpdated {false};
+	LevelReport field; // when fieldUpdated
+	bool applied {false}; // forces computed and added (false: bodies were gone)
+	DragReport drag;      // when applied
+};
+
 class YadeNativeBridge {
 public:
 	// Loads the symbols from the given shared objects (already loaded in this process). Throws
@@ -34,9 +42,13 @@ public:
 	void bind(boost::python::object bodies, boost::python::object forces, boost::python::object subdomain, boost::python::object scene);
 	// Whether bind was last called with this scene (O._sceneObj), so the handles are still valid.
 	bool boundTo(boost::python::object scene) const;
-	// Fills present, position, velocity and orientation of every group particle.
-	// Returns the number of bodies that are gone.
-	std::int64_t gather(FluidModel& model) const;
+	// Fills present, position, velocity and orientation of every group particle (missing counts the
+	// bodies that are gone). With locate (the grid built) it also places each particle
+	// (FluidModel::locateParticle) right after reading it: one pass instead of two.
+	LocateReport gather(FluidModel& model, bool locate) const;
+	// A whole step of the native path in one call: gather and locate, the field when due, the forces
+	// and force_add. When bodies are gone it stops after the gather, so the caller drops them first.
+	StepReport step(FluidModel& model, bool updateField, double timeStep) const;
 	// force_add for every particle inside the region.
 	void apply(const FluidModel& model) const;
 	// The bridge floor: a state read and a zero force on every group particle.

@@ -208,15 +208,6 @@ namespace {
 			ps.orientation[p] = Eigen::Quaterniond(q[4 * p + 3], q[4 * p], q[4 * p + 1], q[4 * p + 2]);
 		}
 	}
-	bp::dict locate(FluidModel& m)
-	{
-		const LocateReport r = m.locate();
-		bp::dict d;
-		d["missing"] = r.missing;
-		d["nonFinite"] = r.nonFinite;
-		d["inside"] = r.inside;
-		return d;
-	}
 	void restrictTo(FluidModel& m, const np::ndarray& keep)
 	{
 		const auto* k = checkedData<std::uint8_t>(keep, m.particles.size(), 0, "keep");
@@ -244,30 +235,22 @@ namespace {
 		return reducer.is_none() ? std::nullopt : std::optional<PythonReducer>(PythonReducer(reducer));
 	}
 
-	bp::dict updateField(FluidModel& m, const bp::object& reducerObject)
+	LevelReport updateField(FluidModel& m, const bp::object& reducerObject)
 	{
 		const auto reducer = reducerOf(reducerObject);
-		const LevelReport r = m.updateField(reducer ? &*reducer : nullptr);
-		bp::dict d;
-		d["clippedCells"] = m.field.clippedCells;
-		d["closedCells"] = r.closedCells;
-		d["levelsWithoutOpenCell"] = r.levelsWithoutOpenCell;
-		d["unbalancedLevels"] = r.unbalancedLevels;
-		d["firstUnbalancedLevel"] = r.firstUnbalancedLevel;
-		d["worstRelativeResidual"] = r.worstRelativeResidual;
-		return d;
+		return m.updateField(reducer ? &*reducer : nullptr);
 	}
-	bp::dict computeForces(FluidModel& m, double timeStep, const bp::object& reducerObject)
+	DragReport computeForces(FluidModel& m, double timeStep, const bp::object& reducerObject)
 	{
 		m.drag.timeStep = timeStep;
 		const auto reducer = reducerOf(reducerObject);
-		const DragReport r = m.computeForces(reducer ? &*reducer : nullptr);
-		bp::dict d;
-		d["outOfRange"] = r.law.outOfRange;
-		d["nonFinite"] = r.nonFinite;
-		d["inside"] = r.inside;
-		d["minResponseTime"] = r.minResponseTime;
-		return d;
+		return m.computeForces(reducer ? &*reducer : nullptr);
+	}
+	std::int64_t gatherState(const YadeNativeBridge& b, FluidModel& m) { return b.gather(m, false).missing; }
+	std::int64_t outOfRange(const DragReport& r) { return r.law.outOfRange; }
+	template <class Struct, class Member> void readonly(bp::class_<Struct>& c, const char* name, Member Struct::*member, const char* doc)
+	{
+		c.add_property(name, bp::make_getter(member, bp::return_value_policy<bp::return_by_value>()), doc);
 	}
 	np::ndarray forces(const FluidModel& m)
 	{
@@ -349,6 +332,29 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	bp::def("missingYadeSymbols", &missingSymbols, (bp::arg("wrapperPath"), bp::arg("libyadePath")),
 	        "Symbols the native bridge needs that the loaded YADE libraries do not export.");
 
+	bp::class_<sfe::LocateReport> located("LocateReport", "Where the group's particles are, at a step.", bp::no_init);
+	readonly(located, "missing", &sfe::LocateReport::missing, "bodies gone from the scene");
+	readonly(located, "nonFinite", &sfe::LocateReport::nonFinite, "particles with a NaN or infinite position or velocity");
+	readonly(located, "inside", &sfe::LocateReport::inside, "particles in the region");
+	bp::class_<sfe::LevelReport> level("LevelReport", "The field update: volume fractions and the level solve.", bp::no_init);
+	readonly(level, "clippedCells", &sfe::LevelReport::clippedCells, "cells clipped to volumeFractionMax");
+	readonly(level, "closedCells", &sfe::LevelReport::closedCells, "closed cells");
+	readonly(level, "levelsWithoutOpenCell", &sfe::LevelReport::levelsWithoutOpenCell, "levels where no open cell carries fluid");
+	readonly(level, "unbalancedLevels", &sfe::LevelReport::unbalancedLevels, "of those, the ones that cannot conserve mass");
+	readonly(level, "firstUnbalancedLevel", &sfe::LevelReport::firstUnbalancedLevel, "the first of them, -1 if none");
+	readonly(level, "worstRelativeResidual", &sfe::LevelReport::worstRelativeResidual, "its relative mass-balance residual");
+	bp::class_<sfe::DragReport> drag("DragReport", "The forces of a step.", bp::no_init);
+	drag.add_property("outOfRange", &outOfRange, "particles outside the law's validity");
+	readonly(drag, "nonFinite", &sfe::DragReport::nonFinite, "forces that came out NaN or infinite and were set to zero");
+	readonly(drag, "inside", &sfe::DragReport::inside, "particles that got a force");
+	readonly(drag, "minResponseTime", &sfe::DragReport::minResponseTime, "the smallest m / beta [s]");
+	bp::class_<StepReport> step("StepReport", "One native step (YadeNativeBridge.step).", bp::no_init);
+	readonly(step, "located", &StepReport::located, "LocateReport");
+	readonly(step, "fieldUpdated", &StepReport::fieldUpdated, "whether the field was updated");
+	readonly(step, "field", &StepReport::field, "LevelReport, when fieldUpdated");
+	readonly(step, "applied", &StepReport::applied, "forces added (False: bodies were gone, nothing added)");
+	readonly(step, "drag", &StepReport::drag, "DragReport, when applied");
+
 	bp::class_<FluidModel, boost::noncopyable>("FluidModel", "Core of the simplified fluid model (no YADE inside).")
 	        .add_property("dragLaw", &getDragLaw, &setDragLaw)
 	        .def("setCd", &setCd)
@@ -376,7 +382,7 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	        .def("buildGrid", &buildGrid)
 	        .add_property("hasGrid", &FluidModel::hasGrid)
 	        .def("setState", &setState)
-	        .def("locate", &locate)
+	        .def("locate", &FluidModel::locate)
 	        .def("restrictTo", &restrictTo)
 	        .def("updateField", &updateField, (bp::arg("reducer") = bp::object()))
 	        .def("computeForces", &computeForces, (bp::arg("timeStep"), bp::arg("reducer") = bp::object()))
@@ -404,7 +410,8 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	                                                 bp::init<std::string, std::string>((bp::arg("wrapperPath"), bp::arg("libyadePath"))))
 	        .def("bind", &YadeNativeBridge::bind, (bp::arg("bodies"), bp::arg("forces"), bp::arg("subdomain"), bp::arg("scene")))
 	        .def("boundTo", &YadeNativeBridge::boundTo)
-	        .def("gather", &YadeNativeBridge::gather)
+	        .def("gather", &gatherState, "Reads the group's state; returns the number of bodies that are gone.")
+	        .def("step", &YadeNativeBridge::step, (bp::arg("model"), bp::arg("updateField"), bp::arg("timeStep")))
 	        .def("apply", &YadeNativeBridge::apply)
 	        .def("floorStep", &YadeNativeBridge::floorStep);
 }

@@ -48,6 +48,11 @@ class NativeBridge:
     def apply(self, model, O):
         self._impl.apply(model)
 
+    def step(self, model, updateField, timeStep, O):
+        """The whole native step: gather and locate, the field when due, the forces and force_add."""
+        self._bind(O)
+        return self._impl.step(model, updateField, timeStep)
+
     def floorStep(self, model, O):
         self._bind(O)
         self._impl.floorStep(model)

@@ -136,6 +136,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._clippedCells = 0
         self._pvd = None
         self._offsetStale = True
+        self._gravityFree = False  # True: the model holds no gravity term and nothing needs one
         self._mpi = self._groupRank = None  # the MPI context (yade.mpy) and the rank the group was made for
         for name, value in kw.items():
             setattr(self, name, value)
@@ -178,6 +179,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if v['fluidDensity'] == 0:
             self._warnOnce('zeroDensity', 'fluidDensity is 0, so the drag is zero; set fluidDensity [kg/m^3]')
         self._configured = True
+        self._gravityFree = False  # _setBuoyancy sets the gravity terms again
 
     def _makeBridge(self):
         mode = self._values['bridge']
@@ -286,8 +288,15 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
 
     def _setBuoyancy(self, O):
         v, m = self._values, self._model
+        needsGravity = v['buoyancy'] != 'none' or v['dragIntegration'] == 'implicit'
+        if not needsGravity and self._gravityFree:
+            return  # nothing reads gravity, and the model already holds none
+        self._gravityFree = not needsGravity
         m.setBuoyancyPerVolume((0.0, 0.0, 0.0))
         m.setPressureGradientGravity(None)
+        m.setDragGravity((0.0, 0.0, 0.0))
+        if not needsGravity:
+            return
         gravity = next((e.gravity for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), None)
         m.setDragGravity(tuple(gravity) if gravity is not None else (0.0, 0.0, 0.0))  # in implicit drag's other acceleration
         if v['buoyancy'] == 'none':
@@ -337,44 +346,95 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._lastIter = iteration
         if model.memberCount() == 0 and not hasMesh and not mpi:
             return
+        offset = self._regionOffset(O.time)
+        if self._values['regionMotion'] is not None or self._offsetStale:
+            model.setRegionOffset(offset)  # a static region keeps the offset it was set to
+            self._offsetStale = False
+        # On iterations, never on wall-clock time: multiples of the interval (so a reloaded or
+        # restarted run keeps the schedule), and at once when there is no field yet.
+        predicate = self._values['region'].predicate
+        if bridge.name == 'native' and predicate is None and not mpi:
+            self._nativeStep(O, fieldDue, hasMesh)
+        else:
+            self._stepInParts(O, fieldDue, hasMesh, predicate, offset)
+        period = self._values['vtkPeriod']
+        if period and iteration % period == 0:
+            self._writeSeriesStep(O)
+
+    def _nativeStep(self, O, fieldDue, hasMesh):
+        """The step in one native call (state read and placement fused, no Python per phase)."""
+        model, bridge = self._model, self._bridge
+        if not self._gridValid and not self._buildGrid():
+            return
+        update = self._lastFieldIter is None or fieldDue
+        if update:
+            self._beforeFieldUpdate(O)
+        step = bridge.step(model, update, O.dt, O)
+        if not step.applied:  # bodies were erased: drop them before anything reads them, and step again
+            self._refreshGroup(O)
+            if model.memberCount() == 0 and not hasMesh:
+                return
+            update = True
+            self._beforeFieldUpdate(O)
+            step = bridge.step(model, update, O.dt, O)
+        self._checkLocated(step.located)
+        if step.fieldUpdated:
+            self._lastFieldIter = O.iter
+            self._checkField(step.field)
+        self._checkDrag(step.drag, O.dt)
+
+    def _stepInParts(self, O, fieldDue, hasMesh, predicate, offset):
+        """The step phase by phase: the Python bridge, a non-box region, or yade.mpy."""
+        model, bridge, mpi = self._model, self._bridge, self._mpi
         if bridge.gather(model, O):
             self._refreshGroup(O)  # bodies were erased: drop them before anything reads them
             if model.memberCount() == 0 and not hasMesh and not mpi:
                 return
             bridge.gather(model, O)
-        offset = self._regionOffset(O.time)
-        if self._values['regionMotion'] is not None or self._offsetStale:
-            model.setRegionOffset(offset)  # a static region keeps the offset it was set to
-            self._offsetStale = False
         if not self._gridValid:
             if not self._buildGrid(mpi):
                 return  # no particle on any rank and no referenceDiameter: nothing to size a grid by
-        located = model.locate()
-        if located['nonFinite']:
-            self._warnOnce('nonFiniteState', f"{located['nonFinite']} group particles have a NaN or infinite position or "
-                           "velocity; they get no drag and are not binned")
-        predicate = self._values['region'].predicate
+        self._checkLocated(model.locate())
         if predicate is not None:
             self._restrictToPredicate(predicate, offset)
-        # On iterations, never on wall-clock time: multiples of the interval (so a reloaded or
-        # restarted run keeps the schedule), and at once when there is no field yet.
         if self._lastFieldIter is None or fieldDue:
-            self._updateField(mpi)
-            self._lastFieldIter = iteration
-            self._setBuoyancy(O)  # gravity is read with the field, not at every step
-        report = model.computeForces(O.dt, mpi.reducer if mpi else None)
-        if self._values['dragIntegration'] == 'explicit' and O.dt > report['minResponseTime']:
-            self._warnOnce('explicitTimeStep', f"O.dt={O.dt:g} s exceeds the smallest particle response time tau_p=m/beta="
-                           f"{report['minResponseTime']:g} s; explicit drag oscillates and diverges above about 2 tau_p. "
-                           f"Use dragIntegration='implicit' (stable for any O.dt) or O.dt < {report['minResponseTime']:g}")
-        if report['nonFinite']:
-            self._warnOnce('nonFiniteForce', f"{report['nonFinite']} drag forces came out NaN or infinite and were set to zero")
-        self._assert('zastawnyRange', report['outOfRange'], f"Zastawny: {report['outOfRange']} particles outside the law's "
-                     "validity 0.1 <= Re <= 300 (extended: C_d Re held below, C_d held above)")
+            self._beforeFieldUpdate(O)
+            self._checkField(model.updateField(mpi.reducer if mpi else None))
+            self._lastFieldIter = O.iter
+        self._checkDrag(model.computeForces(O.dt, mpi.reducer if mpi else None), O.dt)
         bridge.apply(model, O)
-        period = self._values['vtkPeriod']
-        if period and iteration % period == 0:
-            self._writeSeriesStep(O)
+
+    def _beforeFieldUpdate(self, O):
+        """Inputs read with the field, not at every step: the source mesh and gravity."""
+        if self._meshIds:
+            self._updateSourceMesh(O)
+        else:
+            self._model.clearSourceMesh()
+        self._setBuoyancy(O)
+
+    def _checkLocated(self, located):
+        if located.nonFinite:
+            self._warnOnce('nonFiniteState', f"{located.nonFinite} group particles have a NaN or infinite position or "
+                           "velocity; they get no drag and are not binned")
+
+    def _checkField(self, report):
+        self._clippedCells = report.clippedCells
+        if report.clippedCells:
+            self._warnOnce('clipped', f"{report.clippedCells} cells had a volume fraction above volumeFractionMax="
+                           f"{self._values['volumeFractionMax']} and were clipped (see clippedCells)")
+        self._assert('unbalancedLevel', report.unbalancedLevels,
+                     f"{report.unbalancedLevels} levels have no open cell carrying fluid and cannot conserve mass "
+                     f"(first: level {report.firstUnbalancedLevel}, relative residual {report.worstRelativeResidual:.3g})")
+
+    def _checkDrag(self, report, dt):
+        if self._values['dragIntegration'] == 'explicit' and dt > report.minResponseTime:
+            self._warnOnce('explicitTimeStep', f"O.dt={dt:g} s exceeds the smallest particle response time tau_p=m/beta="
+                           f"{report.minResponseTime:g} s; explicit drag oscillates and diverges above about 2 tau_p. "
+                           f"Use dragIntegration='implicit' (stable for any O.dt) or O.dt < {report.minResponseTime:g}")
+        if report.nonFinite:
+            self._warnOnce('nonFiniteForce', f"{report.nonFinite} drag forces came out NaN or infinite and were set to zero")
+        self._assert('zastawnyRange', report.outOfRange, f"Zastawny: {report.outOfRange} particles outside the law's "
+                     "validity 0.1 <= Re <= 300 (extended: C_d Re held below, C_d held above)")
 
     def _writeSeriesStep(self, O):
         prefix = self._values['vtkPrefix']
@@ -395,20 +455,6 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         for k in np.flatnonzero(inside).tolist():
             keep[k] = bool(predicate(Vector3(*positions[k]), 0.0))
         self._model.restrictTo(keep)
-
-    def _updateField(self, mpi=None):
-        if self._meshIds:
-            self._updateSourceMesh(wrapper.Omega())
-        else:
-            self._model.clearSourceMesh()
-        report = self._model.updateField(mpi.reducer if mpi else None)
-        self._clippedCells = report['clippedCells']
-        if report['clippedCells']:
-            self._warnOnce('clipped', f"{report['clippedCells']} cells had a volume fraction above volumeFractionMax="
-                           f"{self._values['volumeFractionMax']} and were clipped (see clippedCells)")
-        self._assert('unbalancedLevel', report['unbalancedLevels'],
-                     f"{report['unbalancedLevels']} levels have no open cell carrying fluid and cannot conserve mass "
-                     f"(first: level {report['firstUnbalancedLevel']}, relative residual {report['worstRelativeResidual']:.3g})")
 
     # ---- inspection --------------------------------------------------------------------------
     def _grid(self, what):
