@@ -47,7 +47,7 @@ if CHILD:
     engine = next(e for e in O.engines if isinstance(e, sf.SimplifiedFluidEngine))
     reducer = engine._mpi.reducer if engine._mpi else None
     if reducer:
-        reducer.calls = reducer.values = 0
+        reducer.calls = reducer.values = reducer.haloValues = 0
         reducer.seconds = 0.0
     start = time.perf_counter()
     mp.mpirun(STEPS, NP)
@@ -55,6 +55,7 @@ if CHILD:
     result = {'rank': mp.rank or 0, 'wall': wall, 'groupSize': engine.groupSize, 'gridCells': int(math.prod(engine.gridShape)),
               'block': engine._model.storedBlock(), 'levels': engine.gridShape[2],
               'calls': reducer.calls if reducer else 0, 'values': reducer.values if reducer else 0,
+              'halo': reducer.haloValues if reducer else 0,
               'seconds': reducer.seconds if reducer else 0.0}
     with open(os.path.join(OUT, f'np{NP}_rank{mp.rank or 0}.json'), 'w') as f:
         json.dump(result, f)
@@ -74,33 +75,39 @@ else:
             sys.exit(f'np={np_} failed:\n{run.stdout[-2000:]}{run.stderr[-2000:]}')
         rows[np_] = [json.load(open(os.path.join(out, f'np{np_}_rank{r}.json'))) for r in range(np_)]
     print(f'\n{N} spheres, {STEPS} steps, field update every step (fieldUpdateInterval=1), buoyancy=pressureGradient')
-    print(f"{'np':>3} | {'wall/step [ms]':>14} | {'reductions/step':>15} | {'doubles/step':>12} | {'comm/step [ms]':>14} | {'comm share':>10}")
+    print(f"{'np':>3} | {'wall/step [ms]':>14} | {'messages/step':>13} | {'halo doubles/step':>17} | {'collective doubles/step':>23} | "
+          f"{'comm/step [ms]':>14} | {'comm share':>10}")
     for np_, ranks in rows.items():
         wall = max(r['wall'] for r in ranks)
         calls = max(r['calls'] for r in ranks) / STEPS
-        values = max(r['values'] for r in ranks) / STEPS
+        halo = max(r['halo'] for r in ranks) / STEPS
+        collective = max(r['values'] - r['halo'] for r in ranks) / STEPS
         comm = max(r['seconds'] for r in ranks) / STEPS
-        print(f'{np_:>3} | {wall * 1e3:14.2f} | {calls:15.1f} | {values:12.0f} | {comm * 1e3:14.3f} | {comm / wall * 100:9.1f}%')
+        print(f'{np_:>3} | {wall * 1e3:14.2f} | {calls:13.1f} | {halo:17.0f} | {collective:23.0f} | {comm * 1e3:14.3f} | {comm / wall * 100:9.1f}%')
     ranks3 = rows[3]
-    block = ranks3[0]['block']
+    block = ranks3[1]['block']
     blockCells = math.prod(h - l + 1 for l, h in zip(*block))
-    values3 = max(r['values'] for r in ranks3) / STEPS
-    comm3 = max(r['seconds'] for r in ranks3) / STEPS
-    # Weak scaling to 64 ranks (63 workers) with the same particles per worker: the stored block, and
-    # with it each field update's message, grows with the workers; a ring allreduce moves about
-    # 2 (P - 1) / P of the message per rank, in about 2 log2 P latency steps.
-    perWorkerCells = blockCells / 2
-    message64 = values3 * 63 / 2
-    bytes3, bytes64 = 8 * values3, 8 * message64
-    print(f'\nstored block at np=3: {blockCells} cells of {ranks3[0]["gridCells"]}; {values3:.0f} doubles reduced per step')
-    print('comm/step is the time inside the reductions, waiting for the slowest rank included (here mostly waiting).')
-    # On paper, with a ring allreduce (about 2 log2 P latencies and 2 (P - 1) / P of the message per
-    # rank) on an assumed cluster network: 2 us latency, 5 GB/s.
-    latency, bandwidth, P = 2e-6, 5e9, 64
+    halo3 = max(r['halo'] for r in ranks3) / STEPS
+    collective3 = max(r['values'] - r['halo'] for r in ranks3) / STEPS
     calls3 = max(r['calls'] for r in ranks3) / STEPS
-    estimate = lambda doubles, p: calls3 * 2 * math.log2(p) * latency + 2 * (p - 1) / p * 8 * doubles / bandwidth
-    print(f'weak-scaling estimate for {P} ranks (same spheres per worker; the block, and so the message, grows with the workers):')
-    print(f'  {message64:.0f} doubles ({bytes64 / 1e6:.2f} MB) per step against {values3:.0f} ({bytes3 / 1e6:.3f} MB) at np=3, '
-          f'{message64 / values3:.0f}x; with 2 us latency and 5 GB/s: {estimate(message64, P) * 1e3:.2f} ms per step '
-          f'(np=3 on that network: {estimate(values3, 3) * 1e3:.3f} ms).')
-    print('  The reduction is global over the stored block, not bounded by a halo: see doc/user-guide.md, "YADE\'s MPI mode".')
+    levels = ranks3[0]['levels']
+    print(f'\nnp=3: stored (union) block {blockCells} cells of {ranks3[0]["gridCells"]}, {levels} levels; per step a worker sends '
+          f'{halo3:.0f} doubles on the halo (its overlap with the other worker) and takes part in {collective3:.0f} doubles of '
+          'collectives (level totals, the blocks, the drag per level)')
+    print('comm/step is the time inside the messages, waiting for the slowest rank included (here mostly waiting).')
+    # Weak scaling, on paper, to 64 ranks (63 workers in slabs, the same spheres each): a worker's halo
+    # is its overlap with its two neighbours, so it stays the same; the collectives carry a few
+    # doubles per level (levels unchanged) plus 7 per rank for the blocks. Network assumed: 2 us
+    # latency, 5 GB/s; an allreduce costs about 2 log2 P latencies and 2 (P - 1) / P of its message.
+    latency, bandwidth, P = 2e-6, 5e9, 64
+    allgather3, allgather64 = 7 * 3, 7 * P
+    collective64 = collective3 - allgather3 + allgather64
+    halo64 = 2 * halo3  # two neighbours instead of one
+    collectiveCalls = calls3 - 1  # one of the messages is the halo exchange
+    estimate = lambda halo, collective, p: (latency + 8 * halo / bandwidth) + collectiveCalls * 2 * math.log2(p) * latency \
+        + 2 * (p - 1) / p * 8 * collective / bandwidth
+    print(f'weak-scaling estimate for {P} ranks (63 workers in slabs, same spheres per worker):')
+    print(f'  halo {halo64:.0f} doubles per worker and step (2 neighbours; {halo3:.0f} at np=3), collectives {collective64:.0f} '
+          f'doubles ({collective3:.0f} at np=3); with 2 us latency and 5 GB/s: {estimate(halo64, collective64, P) * 1e3:.3f} ms per step '
+          f'(np=3 on that network: {estimate(halo3, collective3, 3) * 1e3:.3f} ms).')
+    print('  Neither grows with the grid: the halo with the overlap of neighbouring blocks, the collectives with the level count.')

@@ -45,7 +45,7 @@ namespace {
 }
 
 void binParticles(const GridGeometry& grid, const ParticleSet& particles, double lambdaMax, FluidField& field, BinningMethod method,
-                  const FieldReducer* reducer)
+                  const HaloView* halo)
 {
 	const std::int64_t nCells = grid.cellCount();
 	std::vector<Eigen::Vector3d> momentum(nCells, Eigen::Vector3d::Zero());
@@ -72,11 +72,7 @@ void binParticles(const GridGeometry& grid, const ParticleSet& particles, double
 			}
 		}
 	}
-	if (reducer) {
-		static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "the momenta are reduced as one array of doubles");
-		reducer->sum(field.particleVolume.data(), field.particleVolume.size());
-		reducer->sum(momentum.data()->data(), 3 * momentum.size());
-	}
+	if (halo) halo->layout.completeCellSums(halo->reducer, field.particleVolume, momentum);
 	std::int64_t clipped = 0;
 #pragma omp parallel for reduction(+ : clipped) schedule(static)
 	for (std::int64_t c = 0; c < nCells; ++c) {

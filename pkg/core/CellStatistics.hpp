@@ -5,18 +5,18 @@
 #pragma once
 
 #include "FluidField.hpp"
-#include "FieldReducer.hpp"
+#include "HaloLayout.hpp"
 #include "ParticleSet.hpp"
 
 namespace sfe {
 
 // Fills particleVolume, volumeFraction (clipped to lambdaMax, clippedCells counted) and
 // particleVelocity from the particles whose cell is set. The accumulation is serial, in particle
-// order, so the sums are bitwise the same for any thread count. With a reducer, the volume and
-// momentum sums of every cell are added over the ranks before lambda and vbar are formed.
+// order, so the sums are bitwise the same for any thread count. In a distributed run (halo) the
+// volume and momentum sums are completed on the halo before lambda and vbar are formed.
 enum class BinningMethod { centroid, overlap };
 
 void binParticles(const GridGeometry& grid, const ParticleSet& particles, double lambdaMax, FluidField& field,
-                  BinningMethod method = BinningMethod::centroid, const FieldReducer* reducer = nullptr);
+                  BinningMethod method = BinningMethod::centroid, const HaloView* halo = nullptr);
 
 } // namespace sfe

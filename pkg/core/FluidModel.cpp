@@ -111,7 +111,7 @@ void FluidModel::restrictTo(const std::vector<std::uint8_t>& keep)
 	located = kept;
 }
 
-CellBlock FluidModel::occupiedBlock(const FieldReducer* reducer) const
+CellBlock FluidModel::occupiedBlock(int padding) const
 {
 	if (!compactStorage) return CellBlock(geometry);
 	std::array<int, 3> lo = located.lo, hi = located.hi; // of the particles, from locate
@@ -123,18 +123,19 @@ CellBlock FluidModel::occupiedBlock(const FieldReducer* reducer) const
 				lo[a] = std::min(lo[a], i);
 				hi[a] = std::max(hi[a], i);
 			}
-	if (reducer) { // the union of the ranks' blocks: max of -lo and of hi
-		std::vector<double> bounds {-double(lo[0]), -double(lo[1]), -double(lo[2]), double(hi[0]), double(hi[1]), double(hi[2])};
-		reducer->max(bounds.data(), bounds.size());
-		for (int a = 0; a < 3; ++a) lo[a] = int(-bounds[a]), hi[a] = int(bounds[3 + a]);
-	}
 	if (hi[0] < 0) return CellBlock(geometry, {{0, 0, 0}}, {{0, 0, 0}}); // nothing to store
-	// One cell of padding: overlap binning spreads a sphere (r <= h / 2) into the neighbours.
 	for (int a = 0; a < 3; ++a) {
-		lo[a] = std::max(0, lo[a] - 1);
-		hi[a] = std::min(geometry.shape[a] - 1, hi[a] + 1);
+		lo[a] = std::max(0, lo[a] - padding);
+		hi[a] = std::min(geometry.shape[a] - 1, hi[a] + padding);
 	}
 	return CellBlock(geometry, lo, hi);
+}
+
+std::optional<HaloView> FluidModel::haloView(const FieldReducer* reducer) const
+{
+	if (!reducer) return std::nullopt;
+	if (!halo) throw std::logic_error("FluidModel: a distributed step before the distributed field update");
+	return HaloView(*halo, *reducer);
 }
 
 void FluidModel::placeParticles()
@@ -148,7 +149,16 @@ void FluidModel::placeParticles()
 LevelReport FluidModel::updateField(const FieldReducer* reducer)
 {
 	if (!gridBuilt) throw std::logic_error("FluidModel::updateField before buildGrid");
-	const CellBlock block = occupiedBlock(reducer);
+	if (reducer) {
+		if (sourceMesh) throw std::invalid_argument("sourceMesh: not supported in a distributed run (the mesh fractions are not exchanged)");
+		if (ghostBins < 1) throw std::invalid_argument("ghostBins: must be at least 1 (overlap binning reaches the next cell)");
+		const bool holdsParticles = located.hi[0] >= 0 || !compactStorage;
+		halo.emplace(geometry, holdsParticles, occupiedBlock(ghostBins), *reducer);
+	} else
+		halo.reset();
+	const std::optional<HaloView> view = haloView(reducer);
+	// One cell of padding: overlap binning spreads a sphere (r <= h / 2) into the neighbours.
+	const CellBlock block = halo ? halo->unionBlock() : occupiedBlock(1);
 	if (!(block == field.block)) {
 		field.resize(block);
 		placeParticles();
@@ -171,8 +181,8 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 		applyMeshVelocity(meshGeometry, *sourceMesh, field); // velocities change while a mesh stands still
 	}
 	updateEffectiveVolume();
-	binParticles(stored, particles, flow.volumeFractionMax, field, binning, reducer);
-	LevelReport report = solveLevels(stored, flow, field);
+	binParticles(stored, particles, flow.volumeFractionMax, field, binning, view ? &*view : nullptr);
+	LevelReport report = solveLevels(stored, flow, field, view ? &*view : nullptr);
 	if (report.firstUnbalancedLevel >= 0) report.firstUnbalancedLevel += field.block.firstLevel();
 	report.clippedCells = field.clippedCells;
 	return report;
@@ -246,11 +256,24 @@ FluidField FluidModel::expandedField() const
 	return whole;
 }
 
-std::vector<double> FluidModel::levelResiduals() const
+std::vector<std::uint8_t> FluidModel::ownedCells() const
+{
+	if (!gridBuilt) throw std::logic_error("FluidModel::ownedCells before buildGrid");
+	if (!halo) return std::vector<std::uint8_t>(geometry.cellCount(), 1);
+	std::vector<std::uint8_t> owned(geometry.cellCount(), halo->countsOutside());
+	const CellBlock& b = field.block;
+	for (int i = b.lo[0]; i <= b.hi[0]; ++i)
+		for (int j = b.lo[1]; j <= b.hi[1]; ++j)
+			for (int k = b.lo[2]; k <= b.hi[2]; ++k) owned[geometry.index(i, j, k)] = halo->owns(b.index({{i, j, k}}));
+	return owned;
+}
+
+std::vector<double> FluidModel::levelResiduals(const FieldReducer* reducer) const
 {
 	if (!gridBuilt) throw std::logic_error("FluidModel::levelResiduals before buildGrid");
 	std::vector<double> whole(geometry.levelCount(), 0.0);
-	const std::vector<double> stored = levelFluxResidual(field.block.grid, flow, field);
+	const std::optional<HaloView> view = haloView(reducer);
+	const std::vector<double> stored = levelFluxResidual(field.block.grid, flow, field, view ? &*view : nullptr);
 	for (std::size_t k = 0; k < stored.size(); ++k) whole[k + field.block.firstLevel()] = stored[k];
 	return whole;
 }
@@ -262,8 +285,9 @@ void FluidModel::addPressureGradient(const FieldReducer* reducer)
 		return;
 	}
 	const bool corrected = volumeCorrection && !regionFraction.empty();
+	const std::optional<HaloView> view = haloView(reducer);
 	lastPressureGradient = levelPressureGradient(geometry, field, particles, lastForce, corrected ? levelRegionCells : std::vector<double>(),
-	                                             drag.fluid.density, (*pressureGradientGravity)[geometry.axis], reducer);
+	                                             drag.fluid.density, (*pressureGradientGravity)[geometry.axis], view ? &*view : nullptr);
 	addPressureForce(geometry, particles, lastPressureGradient, lastForce);
 }
 

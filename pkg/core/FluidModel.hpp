@@ -77,13 +77,22 @@ public:
 	void restrictTo(const std::vector<std::uint8_t>& keep);
 	// Chooses the stored block (the cells holding particles and mesh, padded by one cell), rebuilds
 	// the per-cell statistics there and solves the levels.
-	// With a reducer (a distributed run) the block and the cell sums are agreed over the ranks.
+	// With a reducer (a distributed run) each rank keeps the block of its own particles padded by
+	// ghostBins and the union of all of them; HaloLayout says what is exchanged. Collective then.
 	LevelReport updateField(const FieldReducer* reducer = nullptr);
+	int ghostBins {2}; // >= 1: overlap binning spreads a sphere into the next cell
 	// The fields over the whole grid, the cells off the block filled in as empty ones (O(grid): for
 	// output, not for the step).
 	FluidField expandedField() const;
 	// levelFluxResidual over the whole grid's levels (0 for levels off the block).
-	std::vector<double> levelResiduals() const;
+	// Collective with a reducer (a distributed run).
+	std::vector<double> levelResiduals(const FieldReducer* reducer = nullptr) const;
+	// Per cell of the whole grid, 1 where this rank's fields are the ones to read: every cell when
+	// serial; in a distributed run the cells it owns (HaloLayout), and on rank 0 the cells off the
+	// union block too.
+	std::vector<std::uint8_t> ownedCells() const;
+	// The doubles this rank sent on the halo at the last field update (0 when serial).
+	std::size_t haloValues() const { return halo ? halo->haloValues() : 0; }
 	// The forces of a step (its time step in drag.timeStep). Implicit drag takes each particle's other
 	// acceleration from drag.gravity, particles.otherForce and the engine's own non-drag forces.
 	DragReport computeForces(const FieldReducer* reducer = nullptr);
@@ -104,7 +113,9 @@ private:
 	std::vector<double> regionFraction, levelRegionCells; // whole grid; per level of the whole grid
 	void updateEffectiveVolume();
 	LocateReport located; // of the last locate
-	CellBlock occupiedBlock(const FieldReducer* reducer) const;
+	std::optional<HaloLayout> halo; // of the last field update of a distributed run
+	std::optional<HaloView> haloView(const FieldReducer* reducer) const;
+	CellBlock occupiedBlock(int padding) const;
 	void placeParticles();
 	std::int64_t blockCell(const Eigen::Vector3d& x, int& level) const;
 	double regionFractionOf(std::int64_t wholeCell) const { return regionFraction.empty() ? 1.0 : regionFraction[wholeCell]; }

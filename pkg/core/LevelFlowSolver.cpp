@@ -1,6 +1,7 @@
 #include "LevelFlowSolver.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace sfe {
@@ -12,59 +13,86 @@ namespace {
 	}
 
 	// Sum over a level of the flux terms; with magnitudes, the scale that makes the residual relative.
+	// Over the cells this rank owns, and the cells off the block where this rank counts them.
 	struct LevelFlux {
 		double net {0}, scale {0};
 	};
-	LevelFlux levelFlux(const GridGeometry& grid, const FlowParameters& flow, const FluidField& f, int level)
+	LevelFlux levelFlux(const GridGeometry& grid, const FlowParameters& flow, const FluidField& f, int level, const HaloView* halo)
 	{
 		const int axis = grid.axis;
 		const double A = grid.cellArea();
-		double regionCells = f.outsideCells(level);
-		grid.forEachCellOfLevel(level, [&](std::int64_t c) { regionCells += f.inRegion(c); });
-		const double Q = flow.inflowVelocity * A * regionCells;
+		const double outside = countsOutside(halo) ? f.outsideCells(level) : 0.0;
+		double regionCells = outside;
 		LevelFlux sum;
-		const double outsideFlux = A * f.outsideCells(level) * f.emptyCellVelocity[level];
+		const double outsideFlux = A * outside * f.emptyCellVelocity[level];
 		sum.net += outsideFlux;
 		sum.scale += std::abs(outsideFlux);
 		grid.forEachCellOfLevel(level, [&](std::int64_t c) {
+			if (!ownsCell(halo, c)) return;
+			regionCells += f.inRegion(c);
 			const double terms[3] = {f.fluidFraction(c) * f.fluidVelocity[c], f.particleFraction(c) * f.particleVelocity[c][axis], f.meshFlux(c)};
 			for (double t : terms) {
 				sum.net += A * t;
 				sum.scale += A * std::abs(t);
 			}
 		});
+		const double Q = flow.inflowVelocity * A * regionCells;
 		sum.net -= Q;
 		sum.scale += std::abs(Q);
 		return sum;
 	}
+
+	// net and scale of every level (of `levels`, the others 0), summed over the ranks.
+	std::vector<double> levelFluxes(const GridGeometry& grid, const FlowParameters& flow, const FluidField& f, const HaloView* halo,
+	                                const std::vector<std::uint8_t>* levels = nullptr)
+	{
+		const int nLevels = grid.levelCount();
+		std::vector<double> flux(2 * nLevels, 0.0);
+		for (int k = 0; k < nLevels; ++k) {
+			if (levels && !(*levels)[k]) continue;
+			const LevelFlux l = levelFlux(grid, flow, f, k, halo);
+			flux[2 * k] = l.net, flux[2 * k + 1] = l.scale;
+		}
+		if (halo) halo->sum(flux);
+		return flux;
+	}
 }
 
-LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, FluidField& f)
+LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, FluidField& f, const HaloView* halo)
 {
 	const int axis = grid.axis, nLevels = grid.levelCount();
 	LevelReport report;
-	std::int64_t closedCells = 0, withoutOpen = 0, unbalanced = 0;
-	int firstUnbalanced = std::numeric_limits<int>::max();
-	double worst = 0;
+	std::int64_t closedCells = 0;
 	f.emptyCellVelocity.assign(nLevels, 0.0);
 	f.emptyLevelVelocity = flow.inflowVelocity;
+	// Per level, the totals of G_k: prescribed flux, open conductance and region cells. The cell area
+	// A is common to every cell of a level and cancels from G_k; Q_k / A = U * cells in the region.
+	// Cells of the level outside the block are empty and open: conductance 1 each, no prescribed flux.
+	std::vector<double> totals(3 * nLevels, 0.0);
+	const bool outside = countsOutside(halo);
 	// Threads only pay off on large grids (the micro-benchmark: slower on 2 threads below ~1e5 cells).
-#pragma omp parallel for reduction(+ : closedCells, withoutOpen, unbalanced) reduction(min : firstUnbalanced) reduction(max : worst) schedule(static) if (grid.cellCount() > 200000)
+#pragma omp parallel for reduction(+ : closedCells) schedule(static) if (grid.cellCount() > 200000)
 	for (int k = 0; k < nLevels; ++k) {
-		// The cell area A is common to every cell of a level and cancels from G_k; Q_k / A = U * cells in the region.
-		// Cells of the level outside the block are empty and open: conductance 1 each, no prescribed flux.
-		double prescribed = 0, openConductance = f.outsideCells(k), regionCells = f.outsideCells(k);
+		double prescribed = 0, openConductance = outside ? f.outsideCells(k) : 0.0, regionCells = openConductance;
 		grid.forEachCellOfLevel(k, [&](std::int64_t c) {
 			const double lambda = f.volumeFraction[c], vd = f.particleVelocity[c][axis];
+			f.closed[c] = isClosed(lambda, flow);
+			if (!ownsCell(halo, c)) return;
 			regionCells += f.inRegion(c);
 			prescribed += f.particleFraction(c) * vd + f.meshFlux(c);
-			f.closed[c] = isClosed(lambda, flow);
 			if (f.closed[c]) {
 				prescribed += f.fluidFraction(c) * vd;
 				++closedCells;
 			} else
 				openConductance += f.fluidFraction(c) / (1.0 + lambda * flow.resistanceRatio);
 		});
+		totals[3 * k] = prescribed, totals[3 * k + 1] = openConductance, totals[3 * k + 2] = regionCells;
+	}
+	if (halo) halo->sum(totals);
+	std::vector<std::uint8_t> withoutOpen(nLevels, 0);
+#pragma omp parallel for schedule(static) if (grid.cellCount() > 200000)
+	for (int k = 0; k < nLevels; ++k) {
+		const double prescribed = totals[3 * k], openConductance = totals[3 * k + 1], regionCells = totals[3 * k + 2];
 		if (openConductance > 0) {
 			const double G = (flow.inflowVelocity * regionCells - prescribed) / openConductance;
 			f.emptyCellVelocity[k] = G;
@@ -74,32 +102,29 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 			continue;
 		}
 		// No open cell carries fluid: the level moves with its particles, and the balance may fail.
-		++withoutOpen;
+		withoutOpen[k] = 1;
 		f.emptyCellVelocity[k] = 0;
 		grid.forEachCellOfLevel(k, [&](std::int64_t c) { f.fluidVelocity[c] = f.particleVelocity[c][axis]; });
-		const LevelFlux flux = levelFlux(grid, flow, f, k);
-		const double relative = flux.scale > 0 ? std::abs(flux.net) / flux.scale : 0.0;
-		if (relative > 1e-12) {
-			++unbalanced;
-			firstUnbalanced = std::min(firstUnbalanced, k);
-			worst = std::max(worst, relative);
-		}
 	}
 	report.closedCells = closedCells;
-	report.levelsWithoutOpenCell = withoutOpen;
-	report.unbalancedLevels = unbalanced;
-	report.firstUnbalancedLevel = unbalanced ? firstUnbalanced : -1;
-	report.worstRelativeResidual = worst;
+	for (std::uint8_t w : withoutOpen) report.levelsWithoutOpenCell += w;
+	if (report.levelsWithoutOpenCell) { // every rank knows these levels: the totals are global
+		const std::vector<double> flux = levelFluxes(grid, flow, f, halo, &withoutOpen);
+		for (int k = 0; k < nLevels; ++k) {
+			const double relative = flux[2 * k + 1] > 0 ? std::abs(flux[2 * k]) / flux[2 * k + 1] : 0.0;
+			if (!withoutOpen[k] || !(relative > 1e-12)) continue;
+			if (!report.unbalancedLevels++) report.firstUnbalancedLevel = k;
+			report.worstRelativeResidual = std::max(report.worstRelativeResidual, relative);
+		}
+	}
 	return report;
 }
 
-std::vector<double> levelFluxResidual(const GridGeometry& grid, const FlowParameters& flow, const FluidField& field)
+std::vector<double> levelFluxResidual(const GridGeometry& grid, const FlowParameters& flow, const FluidField& field, const HaloView* halo)
 {
+	const std::vector<double> flux = levelFluxes(grid, flow, field, halo);
 	std::vector<double> residual(grid.levelCount(), 0.0);
-	for (int k = 0; k < grid.levelCount(); ++k) {
-		const LevelFlux flux = levelFlux(grid, flow, field, k);
-		residual[k] = flux.scale > 0 ? flux.net / flux.scale : 0.0;
-	}
+	for (int k = 0; k < grid.levelCount(); ++k) residual[k] = flux[2 * k + 1] > 0 ? flux[2 * k] / flux[2 * k + 1] : 0.0;
 	return residual;
 }
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "FluidField.hpp"
+#include "HaloLayout.hpp"
 
 #include <vector>
 
@@ -28,11 +29,13 @@ struct LevelReport {
 	std::int64_t clippedCells {0}; // cells whose volume fraction was clipped to volumeFractionMax
 };
 
-// Writes fluidVelocity and closed for every cell.
-LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, FluidField& field);
+// Writes fluidVelocity and closed for every cell. In a distributed run (halo) the level totals are
+// summed over the cells each rank owns; the closed and clipped counts are of the owned cells.
+LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, FluidField& field, const HaloView* halo = nullptr);
 
 // Per level: (sum_c A [eps u + lambda vbar.d + sigma W] - Q_k) / (sum_c A |each term| + |Q_k|),
 // the relative mass-balance residual; 0 for an empty level with no inflow.
-std::vector<double> levelFluxResidual(const GridGeometry& grid, const FlowParameters& flow, const FluidField& field);
+// Collective in a distributed run.
+std::vector<double> levelFluxResidual(const GridGeometry& grid, const FlowParameters& flow, const FluidField& field, const HaloView* halo = nullptr);
 
 } // namespace sfe

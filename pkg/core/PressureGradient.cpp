@@ -4,21 +4,26 @@ namespace sfe {
 
 std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidField& field, const ParticleSet& particles,
                                           const std::vector<Eigen::Vector3d>& force, const std::vector<double>& levelRegionCells,
-                                          double fluidDensity, double gravityAlongAxis, const FieldReducer* reducer)
+                                          double fluidDensity, double gravityAlongAxis, const HaloView* halo)
 {
 	const int nLevels = grid.levelCount();
 	std::vector<double> drag(nLevels, 0.0), fluidVolume(nLevels, 0.0);
 	for (std::size_t p = 0; p < particles.size(); ++p) // serial: the sums do not depend on the thread count
 		if (particles.inRegion(p)) drag[particles.level[p]] += force[p][grid.axis];
-	if (reducer) reducer->sum(drag.data(), drag.size());
+	if (halo) halo->sum(drag);
 	// Off the stored block every cell is empty, so its fluid volume is its region volume.
 	for (int k = 0; k < nLevels; ++k) fluidVolume[k] = grid.cellVolume() * (levelRegionCells.empty() ? grid.cellsPerLevel() : levelRegionCells[k]);
 	const GridGeometry& stored = field.block.grid;
+	std::vector<double> storedVolume(stored.levelCount(), 0.0);
 	for (int k = 0; k < stored.levelCount(); ++k) { // fluidFraction is of the whole cell
-		double volume = grid.cellVolume() * field.outsideCells(k);
-		stored.forEachCellOfLevel(k, [&](std::int64_t c) { volume += grid.cellVolume() * field.fluidFraction(c); });
-		fluidVolume[k + field.block.firstLevel()] = volume;
+		double volume = countsOutside(halo) ? grid.cellVolume() * field.outsideCells(k) : 0.0;
+		stored.forEachCellOfLevel(k, [&](std::int64_t c) {
+			if (ownsCell(halo, c)) volume += grid.cellVolume() * field.fluidFraction(c);
+		});
+		storedVolume[k] = volume;
 	}
+	if (halo) halo->sum(storedVolume);
+	for (int k = 0; k < stored.levelCount(); ++k) fluidVolume[k + field.block.firstLevel()] = storedVolume[k];
 	std::vector<double> gradient(nLevels);
 	for (int k = 0; k < nLevels; ++k)
 		gradient[k] = fluidDensity * gravityAlongAxis - (fluidVolume[k] > 0 ? drag[k] / fluidVolume[k] : 0.0);

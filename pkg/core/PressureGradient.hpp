@@ -5,8 +5,8 @@
 // hindered settling follows Richardson-Zaki only with it.
 #pragma once
 
-#include "FieldReducer.hpp"
 #include "FluidField.hpp"
+#include "HaloLayout.hpp"
 #include "ParticleSet.hpp"
 
 #include <vector>
@@ -15,11 +15,11 @@ namespace sfe {
 
 // dp/dd per level of the whole grid [Pa/m] from the drag in `force` (drag only, no buoyancy yet).
 // A level with no fluid keeps the hydrostatic value rho_f g.e_d. levelRegionCells: the region
-// cells of each level (empty: every cell of the level). With a reducer the drag of each level is
-// summed over the ranks.
+// cells of each level (empty: every cell of the level). In a distributed run (halo) the drag and
+// the fluid volume of each level are summed over the ranks (the volume over the owned cells).
 std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidField& field, const ParticleSet& particles,
                                           const std::vector<Eigen::Vector3d>& force, const std::vector<double>& levelRegionCells,
-                                          double fluidDensity, double gravityAlongAxis, const FieldReducer* reducer = nullptr);
+                                          double fluidDensity, double gravityAlongAxis, const HaloView* halo = nullptr);
 
 // force[p] += -V_p dp/dd e_d for every particle inside the region.
 void addPressureForce(const GridGeometry& grid, const ParticleSet& particles, const std::vector<double>& gradient,

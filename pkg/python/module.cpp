@@ -84,6 +84,7 @@ namespace {
 		m.setRegionFraction(std::vector<double>(f, f + n));
 	}
 	void setCompactStorage(FluidModel& m, bool on) { m.compactStorage = on; }
+	void setGhostBins(FluidModel& m, int layers) { m.ghostBins = layers; }
 	// The stored block, as (lower cell, upper cell) of the whole grid, both included.
 	bp::tuple storedBlock(const FluidModel& m)
 	{
@@ -213,21 +214,39 @@ namespace {
 		const auto* k = checkedData<std::uint8_t>(keep, m.particles.size(), 0, "keep");
 		m.restrictTo(std::vector<std::uint8_t>(k, k + m.particles.size()));
 	}
-	// A FieldReducer that calls a Python object's sum(a) and max(a), which reduce the numpy array a in
-	// place over the ranks (mpi4py's Allreduce on YADE's mpy.comm). Runs with the GIL held.
+	// A FieldReducer that calls a Python object (simplifiedfluid.distributed.MpiReducer: mpi4py on
+	// YADE's mpy.comm): sum(a) and max(a) reduce the numpy array a in place, allgather(a) returns
+	// every rank's a, exchange(send, receive) swaps arrays point to point. Runs with the GIL held.
 	class PythonReducer : public FieldReducer {
 	public:
 		explicit PythonReducer(bp::object reducer) : object(std::move(reducer)) { }
-		void sum(double* values, std::size_t count) const override { call("sum", values, count); }
-		void max(double* values, std::size_t count) const override { call("max", values, count); }
+		void sum(double* values, std::size_t count) const override { object.attr("sum")(view(values, count)); }
+		void max(double* values, std::size_t count) const override { object.attr("max")(view(values, count)); }
+		int rank() const override { return bp::extract<int>(object.attr("rank")); }
+		int size() const override { return bp::extract<int>(object.attr("size")); }
+		std::vector<double> allgather(const double* values, std::size_t count) const override
+		{
+			const np::ndarray all = bp::extract<np::ndarray>(object.attr("allgather")(view(const_cast<double*>(values), count)));
+			const std::size_t n = count * size();
+			const double* a = checkedData<double>(all, n, 0, "allgather");
+			return std::vector<double>(a, a + n);
+		}
+		void exchange(const std::vector<std::vector<double>>& send, std::vector<std::vector<double>>& receive) const override
+		{
+			bp::list out, in;
+			for (std::size_t r = 0; r < send.size(); ++r) {
+				out.append(view(const_cast<double*>(send[r].data()), send[r].size()));
+				in.append(view(receive[r].data(), receive[r].size()));
+			}
+			object.attr("exchange")(out, in);
+		}
 
 	private:
 		bp::object object;
-		void call(const char* method, double* values, std::size_t count) const
+		static np::ndarray view(double* values, std::size_t count)
 		{
-			np::ndarray a = np::from_data(values, np::dtype::get_builtin<double>(), bp::make_tuple(Py_intptr_t(count)),
-			                              bp::make_tuple(sizeof(double)), bp::object());
-			object.attr(method)(a);
+			return np::from_data(values, np::dtype::get_builtin<double>(), bp::make_tuple(Py_intptr_t(count)), bp::make_tuple(sizeof(double)),
+			                     bp::object());
 		}
 	};
 	std::optional<PythonReducer> reducerOf(const bp::object& reducer)
@@ -274,10 +293,12 @@ namespace {
 	{
 		return toNumpy(m.pressureGradient(), {Py_intptr_t(m.pressureGradient().size())});
 	}
-	np::ndarray levelResiduals(const FluidModel& m)
+	np::ndarray ownedCells(const FluidModel& m) { return toNumpy(m.ownedCells(), fieldShape(m)); }
+	np::ndarray levelResiduals(const FluidModel& m, const bp::object& reducerObject)
 	{
 		fieldShape(m);
-		const auto r = m.levelResiduals();
+		const auto reducer = reducerOf(reducerObject);
+		const auto r = m.levelResiduals(reducer ? &*reducer : nullptr);
 		return toNumpy(r, {Py_intptr_t(r.size())});
 	}
 	bp::tuple gridShape(const FluidModel& m)
@@ -399,7 +420,10 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	        .def("volumeFraction", &volumeFraction)
 	        .def("particleVelocity", &particleVelocity)
 	        .def("fluidVelocity", &fluidVelocity)
-	        .def("levelResiduals", &levelResiduals)
+	        .def("levelResiduals", &levelResiduals, (bp::arg("reducer") = bp::object()))
+	        .def("setGhostBins", &setGhostBins)
+	        .def("haloValues", &FluidModel::haloValues)
+	        .def("ownedCells", &ownedCells)
 	        .def("gridShape", &gridShape)
 	        .def("gridOrigin", &gridOrigin)
 	        .def("cellSize", &cellSize)

@@ -1,13 +1,18 @@
 """The engine under YADE's MPI mode (yade.mpy). Each rank bins only the bodies it owns
-(body.subdomain == rank), never mirrors; the per-cell sums (volume, momentum), the block of
-stored cells and, with buoyancy='pressureGradient', the per-level drag are reduced over mpy.comm
-with mpi4py. Every rank then solves the same levels and applies drag to its own bodies. The master
-(rank 0, walls only) takes part in every reduction, so no rank waits alone.
-
-The reduction is global over the stored block: its size is that of the occupied cells, not a halo.
+(body.subdomain == rank), never mirrors, on its own block of cells: those of its particles padded
+by ghostBins layers. Over mpy.comm, with mpi4py (pkg/core/HaloLayout.hpp):
+  - halo, point to point: the cells where two ranks' blocks overlap (volume and momentum sums);
+  - global, a few doubles per level: the level totals of the solve (prescribed flux, open
+    conductance, region cells) over the cells each rank owns, and with
+    buoyancy='pressureGradient' the drag and fluid volume of each level;
+  - global, once per field update: every rank's block (7 doubles each).
+Every rank then has the same level velocities and applies drag to its own bodies. The master
+(rank 0, walls only) takes part in every collective, so no rank waits alone.
 """
 import sys
 import time
+
+import numpy as np
 
 __all__ = ['mpiContext', 'MpiReducer']
 
@@ -43,15 +48,39 @@ class MpiReducer:
     def __init__(self, comm):
         from mpi4py import MPI
         self._comm, self._MPI = comm, MPI
-        self.calls = self.values = 0
+        self.rank, self.size = comm.Get_rank(), comm.Get_size()
+        self.calls = self.values = self.haloValues = 0
         self.seconds = 0.0
 
-    def _reduce(self, a, op):
+    def _timed(self, count, run):
         start = time.perf_counter()
-        self._comm.Allreduce(self._MPI.IN_PLACE, a, op=op)
+        run()
         self.seconds += time.perf_counter() - start
         self.calls += 1
-        self.values += a.size
+        self.values += count
+
+    def _reduce(self, a, op):
+        self._timed(a.size, lambda: self._comm.Allreduce(self._MPI.IN_PLACE, a, op=op))
+
+    def allgather(self, a):
+        """Every rank's a, rank after rank."""
+        out = np.empty(a.size * self.size)
+        self._timed(a.size, lambda: self._comm.Allgather(a, out))
+        return out
+
+    def exchange(self, send, receive):
+        """send[r] to rank r and receive[r] from it, for the non-empty pairs."""
+        def run():
+            requests = []
+            for r, (out, into) in enumerate(zip(send, receive)):
+                if r == self.rank or (out.size == 0 and into.size == 0):
+                    continue
+                requests.append(self._comm.Irecv(into, source=r, tag=77))
+                requests.append(self._comm.Isend(out, dest=r, tag=77))
+            self._MPI.Request.Waitall(requests)
+        sent = sum(out.size for out in send)
+        self.haloValues += sent
+        self._timed(sent, run)
 
     def sum(self, a):
         self._reduce(a, self._MPI.SUM)

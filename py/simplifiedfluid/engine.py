@@ -169,6 +169,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         m.setVoidfractionCorrection(v['voidfractionCorrection'])
         m.setDragIntegration(v['dragIntegration'])
         m.setBinning(v['volumeFractionMethod'])
+        m.setGhostBins(v['ghostBins'])
         m.setSymmetryAxis(v['symmetryAxis'])
         m.setReferenceDiameter(v['referenceDiameter'] or 0.0)
         m.setFlow(resistanceRatio=v['resistanceRatio'], threshold=v['volumeFractionThreshold'],
@@ -501,9 +502,18 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                 return Vector3(*forces[k])
         return Vector3(0, 0, 0)
 
+    @property
+    def ownedCells(self):
+        """numpy (nx, ny, nz) of 0/1: 1 where this process's fields are the ones to read. All 1 in a serial run;
+        under yade.mpy each cell has exactly one owner, the lowest rank whose block covers it (rank 0 for the
+        empty cells no block covers). Output."""
+        return self._grid('ownedCells').ownedCells()
+
     def levelResiduals(self):
-        """Relative mass-balance residual of every level at the last field update, numpy (levels,). Output."""
-        return self._grid('levelResiduals').levelResiduals()
+        """Relative mass-balance residual of every level at the last field update, numpy (levels,). Under
+        yade.mpy it sums over the ranks, so call it on every rank (as a PyRunner does). Output."""
+        mpi = mpiContext(self._mpi)
+        return self._grid('levelResiduals').levelResiduals(mpi.reducer if mpi else None)
 
     def __repr__(self):
         try:

@@ -34,13 +34,22 @@ def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, i
     """owners: set by the script; decomposition: mpy.DOMAIN_DECOMPOSITION; migration: bodies cross
     between the workers and mpy reallocates them (REALLOCATE_FREQUENCY = 1)."""
     serial, ranks = runColumn(tmp_path, 3, interval, mode, integration)
-    master = ranks[0]
-    assert len(serial) == len(master) >= 45 and [s['iter'] for s in serial] == [m['iter'] for m in master]
-    for s, m in zip(serial, master):
-        assert s['iter'] == m['iter']
+    assert all(len(serial) == len(r) >= 45 and [s['iter'] for s in serial] == [m['iter'] for m in r] for r in ranks)
+    for k, s in enumerate(serial):
+        # Each rank holds complete fields on the cells it owns (halo exchange); every cell has one owner.
+        owned = np.array([r[k]['owned'] for r in ranks])
+        assert (owned.sum(axis=0) == 1).all(), s['iter']
+        assert all(owned[r].any() for r in (1, 2)), 'each worker owns cells'
         for name in ('volumeFraction', 'fluidVelocity', 'particleVelocity'):
-            assert relativeDifference(m[name], s[name]) < 1e-10, (name, s['iter'])
-        assert np.abs(m['levelResiduals']).max() < 1e-10  # every level balances mass in the MPI run
+            fields = np.array([r[k][name] for r in ranks])
+            merged = np.choose(owned.argmax(axis=0).reshape(owned.shape[1:2] + (1,) * (fields.ndim - 2)), fields)
+            assert relativeDifference(merged, s[name]) < 1e-10, (name, s['iter'])
+        for r in ranks:  # every level balances mass in the MPI run, summed over the ranks (so the same on each)
+            assert np.abs(r[k]['levelResiduals']).max() < 1e-10
+        for r in (1, 2):  # the workers' blocks overlap: they exchange that halo, less than the stored cells
+            sent, storedValues = ranks[r][k]['halo']
+            assert 0 < sent < storedValues, (r, sent, storedValues)
+        assert ranks[0][k]['halo'][0] == 0  # the master holds no particle: no halo
     assert np.abs(np.asarray(serial[0]['volumeFraction'])).max() > 0.01
     ownerAt = []  # per step: body -> the one rank that gave it drag
     for k in range(len(serial)):

@@ -6,6 +6,8 @@
 import json
 import os
 
+import numpy as np
+
 from yade import mpy as mp
 from yade import utils, wrapper
 
@@ -22,17 +24,20 @@ records = []
 
 
 def record():
-    """Per step: the drag of the bodies this rank owns; on the master also the fields."""
+    """Per step: the drag of the bodies this rank owns, the fields with the cells this rank owns, and
+    the level residuals (summed over the ranks, so every rank asks for them)."""
     rank = mp.rank or 0
     O = wrapper.Omega()
     fluid = next(e for e in O.engines if isinstance(e, sf.SimplifiedFluidEngine))
     step = {'iter': O.iter, 'forces': {b.id: tuple(fluid.dragForce(b.id)) for b in O.bodies
                                         if b is not None and isinstance(b.shape, wrapper.Sphere) and (not mp.O.splitted or b.subdomain == rank)}}
-    if rank == 0:
-        step['volumeFraction'] = fluid.volumeFraction.ravel().tolist()
-        step['fluidVelocity'] = fluid.fluidVelocity.ravel().tolist()
-        step['particleVelocity'] = fluid.particleVelocity.ravel().tolist()
-        step['levelResiduals'] = fluid.levelResiduals().tolist()
+    step['volumeFraction'] = fluid.volumeFraction.ravel().tolist()
+    step['fluidVelocity'] = fluid.fluidVelocity.ravel().tolist()
+    step['particleVelocity'] = fluid.particleVelocity.reshape(-1, 3).tolist()
+    step['owned'] = fluid.ownedCells.ravel().tolist()
+    step['levelResiduals'] = fluid.levelResiduals().tolist()
+    lo, hi = fluid._model.storedBlock()
+    step['halo'] = (fluid._model.haloValues(), 4 * int(np.prod(np.array(hi) - lo + 1)))  # sent, and 4 per stored cell
     records.append(step)
 
 

@@ -1,0 +1,57 @@
+// Where the ranks of a distributed run hold particles, and what they exchange (issue: scale-out).
+// Each rank keeps its own block, the cells of its particles padded by ghostBins layers; every
+// rank stores the union of these blocks, but only its own block gets complete per-cell sums:
+//   - halo: the cells where two ranks' blocks overlap are exchanged point to point (4 doubles a
+//     cell: volume and momentum);
+//   - levels: each cell of the union is owned by the lowest rank whose block covers it (rank 0,
+//     the master, for cells no block covers, which are empty), and the per-level totals of the
+//     solve are summed over the owned cells with one reduction of a few doubles per level.
+// So the communication per field update grows with the halo and the level count, not the grid.
+#pragma once
+
+#include "FieldReducer.hpp"
+#include "GridGeometry.hpp"
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace sfe {
+
+class HaloLayout {
+public:
+	// own: this rank's block (used when holdsParticles). Collective: gathers every rank's block.
+	HaloLayout(const GridGeometry& whole, bool holdsParticles, const CellBlock& own, const FieldReducer& reducer);
+	// The union of the ranks' blocks, which every rank stores (a single cell when no rank holds a particle).
+	const CellBlock& unionBlock() const { return stored; }
+	bool owns(std::int64_t storedCell) const { return owned[storedCell] != 0; }
+	// Whether this rank adds the terms of the cells off the union block (rank 0 does).
+	bool countsOutside() const { return rank == 0; }
+	// Adds the other ranks' partial sums on the overlaps of the blocks: afterwards every cell of
+	// this rank's own block holds the sum over all ranks. Collective.
+	void completeCellSums(const FieldReducer& reducer, std::vector<double>& volume, std::vector<Eigen::Vector3d>& momentum) const;
+	// The doubles this rank sends per field update on the halo (for the benchmark).
+	std::size_t haloValues() const;
+
+private:
+	int rank {0};
+	CellBlock stored;
+	std::vector<std::uint8_t> owned;                   // per stored cell
+	std::vector<std::vector<std::int64_t>> overlapCells; // per rank: stored cells shared with it, in C order
+};
+
+// A layout with the reducer of the current call: what the binning, the level solve and the
+// pressure gradient need of a distributed run (nullptr: serial, every cell owned, no collective).
+struct HaloView {
+	HaloView(const HaloLayout& l, const FieldReducer& r) : layout(l), reducer(r) { }
+	const HaloLayout& layout;
+	const FieldReducer& reducer;
+	bool owns(std::int64_t storedCell) const { return layout.owns(storedCell); }
+	bool countsOutside() const { return layout.countsOutside(); }
+	void sum(std::vector<double>& values) const { reducer.sum(values.data(), values.size()); }
+};
+
+inline bool ownsCell(const HaloView* halo, std::int64_t storedCell) { return !halo || halo->owns(storedCell); }
+inline bool countsOutside(const HaloView* halo) { return !halo || halo->countsOutside(); }
+
+} // namespace sfe
