@@ -29,6 +29,9 @@ struct FluidField {
 	// which the level solve counts as empty open cells (empty: none), and the velocity G_k of an
 	// empty open cell, written by the solve.
 	std::vector<double> outsideRegionCells, emptyCellVelocity;
+	// Per level of the block: its fluid volume, sum of V_c fluidFraction(c) with the cells off the
+	// block included [m^3], written by the solve (the pressure gradient divides by it).
+	std::vector<double> levelFluidVolume;
 	double emptyLevelVelocity {0}; // u in a level with no particle and no mesh: the inflow velocity U
 
 	// A field over the whole grid (a single block).
@@ -38,6 +41,7 @@ struct FluidField {
 		block = newBlock;
 		const GridGeometry& grid = block.grid;
 		outsideRegionCells.clear();
+		levelFluidVolume.clear();
 		emptyCellVelocity.assign(grid.levelCount(), 0.0);
 		const auto n = std::size_t(grid.cellCount());
 		particleVolume.assign(n, 0.0);

@@ -150,9 +150,12 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 {
 	if (!gridBuilt) throw std::logic_error("FluidModel::updateField before buildGrid");
 	if (reducer) {
-		if (sourceMesh) throw std::invalid_argument("sourceMesh: not supported in a distributed run (the mesh fractions are not exchanged)");
+		// Rank 0 alone measures the mesh: its block covers the mesh, so it owns every mesh cell and
+		// counts the mesh terms. The others need no sigma: u and the drag depend on lambda only.
+		if (sourceMesh && reducer->rank() != 0) throw std::invalid_argument("sourceMesh: in a distributed run only rank 0 measures the mesh");
+		if (sourceMesh && volumeCorrection) throw std::invalid_argument("sourceMesh with volumeCorrection: not supported in a distributed run");
 		if (ghostBins < 1) throw std::invalid_argument("ghostBins: must be at least 1 (overlap binning reaches the next cell)");
-		const bool holdsParticles = located.hi[0] >= 0 || !compactStorage;
+		const bool holdsParticles = located.hi[0] >= 0 || sourceMesh || !compactStorage;
 		halo.emplace(geometry, holdsParticles, occupiedBlock(ghostBins), *reducer);
 	} else
 		halo.reset();

@@ -68,17 +68,19 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 	// Per level, the totals of G_k: prescribed flux, open conductance and region cells. The cell area
 	// A is common to every cell of a level and cancels from G_k; Q_k / A = U * cells in the region.
 	// Cells of the level outside the block are empty and open: conductance 1 each, no prescribed flux.
-	std::vector<double> totals(3 * nLevels, 0.0);
+	constexpr int perLevel = 4; // prescribed flux, open conductance, region cells, fluid volume
+	std::vector<double> totals(perLevel * nLevels, 0.0);
 	const bool outside = countsOutside(halo);
 	// Threads only pay off on large grids (the micro-benchmark: slower on 2 threads below ~1e5 cells).
 #pragma omp parallel for reduction(+ : closedCells) schedule(static) if (grid.cellCount() > 200000)
 	for (int k = 0; k < nLevels; ++k) {
-		double prescribed = 0, openConductance = outside ? f.outsideCells(k) : 0.0, regionCells = openConductance;
+		double prescribed = 0, openConductance = outside ? f.outsideCells(k) : 0.0, regionCells = openConductance, fluidCells = regionCells;
 		grid.forEachCellOfLevel(k, [&](std::int64_t c) {
 			const double lambda = f.volumeFraction[c], vd = f.particleVelocity[c][axis];
 			f.closed[c] = isClosed(lambda, flow);
 			if (!ownsCell(halo, c)) return;
 			regionCells += f.inRegion(c);
+			fluidCells += f.fluidFraction(c);
 			prescribed += f.particleFraction(c) * vd + f.meshFlux(c);
 			if (f.closed[c]) {
 				prescribed += f.fluidFraction(c) * vd;
@@ -86,13 +88,16 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 			} else
 				openConductance += f.fluidFraction(c) / (1.0 + lambda * flow.resistanceRatio);
 		});
-		totals[3 * k] = prescribed, totals[3 * k + 1] = openConductance, totals[3 * k + 2] = regionCells;
+		double* t = &totals[perLevel * k];
+		t[0] = prescribed, t[1] = openConductance, t[2] = regionCells, t[3] = fluidCells;
 	}
 	if (halo) halo->sum(totals);
+	f.levelFluidVolume.resize(nLevels);
+	for (int k = 0; k < nLevels; ++k) f.levelFluidVolume[k] = grid.cellVolume() * totals[perLevel * k + 3];
 	std::vector<std::uint8_t> withoutOpen(nLevels, 0);
 #pragma omp parallel for schedule(static) if (grid.cellCount() > 200000)
 	for (int k = 0; k < nLevels; ++k) {
-		const double prescribed = totals[3 * k], openConductance = totals[3 * k + 1], regionCells = totals[3 * k + 2];
+		const double prescribed = totals[perLevel * k], openConductance = totals[perLevel * k + 1], regionCells = totals[perLevel * k + 2];
 		if (openConductance > 0) {
 			const double G = (flow.inflowVelocity * regionCells - prescribed) / openConductance;
 			f.emptyCellVelocity[k] = G;

@@ -13,17 +13,8 @@ std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidF
 	if (halo) halo->sum(drag);
 	// Off the stored block every cell is empty, so its fluid volume is its region volume.
 	for (int k = 0; k < nLevels; ++k) fluidVolume[k] = grid.cellVolume() * (levelRegionCells.empty() ? grid.cellsPerLevel() : levelRegionCells[k]);
-	const GridGeometry& stored = field.block.grid;
-	std::vector<double> storedVolume(stored.levelCount(), 0.0);
-	for (int k = 0; k < stored.levelCount(); ++k) { // fluidFraction is of the whole cell
-		double volume = countsOutside(halo) ? grid.cellVolume() * field.outsideCells(k) : 0.0;
-		stored.forEachCellOfLevel(k, [&](std::int64_t c) {
-			if (ownsCell(halo, c)) volume += grid.cellVolume() * field.fluidFraction(c);
-		});
-		storedVolume[k] = volume;
-	}
-	if (halo) halo->sum(storedVolume);
-	for (int k = 0; k < stored.levelCount(); ++k) fluidVolume[k + field.block.firstLevel()] = storedVolume[k];
+	// On the block, the fluid volume of the last field update (summed over the ranks by the solve).
+	for (std::size_t k = 0; k < field.levelFluidVolume.size(); ++k) fluidVolume[k + field.block.firstLevel()] = field.levelFluidVolume[k];
 	std::vector<double> gradient(nLevels);
 	for (int k = 0; k < nLevels; ++k)
 		gradient[k] = fluidDensity * gravityAlongAxis - (fluidVolume[k] > 0 ? drag[k] / fluidVolume[k] : 0.0);

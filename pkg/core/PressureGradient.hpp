@@ -15,8 +15,9 @@ namespace sfe {
 
 // dp/dd per level of the whole grid [Pa/m] from the drag in `force` (drag only, no buoyancy yet).
 // A level with no fluid keeps the hydrostatic value rho_f g.e_d. levelRegionCells: the region
-// cells of each level (empty: every cell of the level). In a distributed run (halo) the drag and
-// the fluid volume of each level are summed over the ranks (the volume over the owned cells).
+// cells of each level (empty: every cell of the level). The fluid volume of the block's levels is
+// the solve's (FluidField::levelFluidVolume). In a distributed run (halo) the drag of each level is
+// summed over the ranks.
 std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidField& field, const ParticleSet& particles,
                                           const std::vector<Eigen::Vector3d>& force, const std::vector<double>& levelRegionCells,
                                           double fluidDensity, double gravityAlongAxis, const HaloView* halo = nullptr);

@@ -243,8 +243,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
 
     def _collectMesh(self, bodies, count):
         spec = self._values['sourceMesh']
-        if spec is None:
-            return []
+        if spec is None or (self._mpi and self._mpi.rank != 0):
+            return []  # under yade.mpy the master, which owns and moves the facets, measures the mesh
         if isinstance(spec, int):
             candidates = (b for b in bodies if b.groupMask & spec)
         else:
@@ -335,8 +335,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         mpi = self._mpi = mpiContext(self._mpi)
         rank = mpi.rank if mpi else None
         hasMesh = self._values['sourceMesh'] is not None
-        if mpi and hasMesh:
-            raise SimplifiedFluidError('sourceMesh: not supported under yade.mpy yet (the mesh fractions are not reduced over the ranks)')
+        if mpi and hasMesh and self._values['volumeCorrection']:
+            raise SimplifiedFluidError('sourceMesh with volumeCorrection=True: not supported under yade.mpy (the effective cell '
+                                       'volumes of the mesh are not exchanged); use volumeCorrection=False there')
         fieldDue = iteration % self._values['fieldUpdateInterval'] == 0
         continuous = self._lastIter is not None and iteration == self._lastIter + 1
         if rank != self._groupRank:  # split or merged by mpy: every rank sizes the grid and the field again, together

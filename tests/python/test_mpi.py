@@ -11,9 +11,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.path.join(HERE, 'mpi', 'settling_column.py')
 
 
-def runColumn(tmp_path, np_, interval=1, mode='owners', integration='explicit', steps=50):
+def runColumn(tmp_path, np_, interval=1, mode='owners', integration='explicit', steps=50, mesh=False):
     env = dict(os.environ, SFE_MPI_OUT=str(tmp_path), SFE_MPI_NP=str(np_), SFE_MPI_STEPS=str(steps), SFE_MPI_INTERVAL=str(interval),
-               SFE_MPI_MODE=mode, SFE_MPI_INTEGRATION=integration,
+               SFE_MPI_MODE=mode, SFE_MPI_INTEGRATION=integration, SFE_MPI_MESH='1' if mesh else '0',
                PYTHONPATH=os.environ['SFE_PYTHONPATH'],
                # OpenMPI as root, and more ranks than the 2 cores of CI
                OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1', OMPI_MCA_rmaps_base_oversubscribe='1')
@@ -28,19 +28,21 @@ def relativeDifference(a, b):
     return np.abs(a - b).max() / max(np.abs(b).max(), 1e-300)
 
 
-@pytest.mark.parametrize('mode, interval, integration', [('owners', 1, 'explicit'), ('owners', 5, 'explicit'), ('owners', 1, 'implicit'),
-                                                         ('decomposition', 1, 'explicit'), ('migration', 5, 'explicit')])
-def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, integration):
+@pytest.mark.parametrize('mode, interval, integration, mesh', [('owners', 1, 'explicit', False), ('owners', 5, 'explicit', False),
+                                                               ('owners', 1, 'implicit', False), ('decomposition', 1, 'explicit', False),
+                                                               ('migration', 5, 'explicit', False), ('owners', 1, 'explicit', True)])
+def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, integration, mesh):
     """owners: set by the script; decomposition: mpy.DOMAIN_DECOMPOSITION; migration: bodies cross
-    between the workers and mpy reallocates them (REALLOCATE_FREQUENCY = 1)."""
-    serial, ranks = runColumn(tmp_path, 3, interval, mode, integration)
+    between the workers and mpy reallocates them (REALLOCATE_FREQUENCY = 1); mesh: a rising plate of
+    facets on the master drives the flow (sourceMesh)."""
+    serial, ranks = runColumn(tmp_path, 3, interval, mode, integration, mesh=mesh)
     assert all(len(serial) == len(r) >= 45 and [s['iter'] for s in serial] == [m['iter'] for m in r] for r in ranks)
     for k, s in enumerate(serial):
         # Each rank holds complete fields on the cells it owns (halo exchange); every cell has one owner.
         owned = np.array([r[k]['owned'] for r in ranks])
         assert (owned.sum(axis=0) == 1).all(), s['iter']
         assert all(owned[r].any() for r in (1, 2)), 'each worker owns cells'
-        for name in ('volumeFraction', 'fluidVelocity', 'particleVelocity'):
+        for name in ('volumeFraction', 'fluidVelocity', 'particleVelocity', 'meshFraction'):
             fields = np.array([r[k][name] for r in ranks])
             merged = np.choose(owned.argmax(axis=0).reshape(owned.shape[1:2] + (1,) * (fields.ndim - 2)), fields)
             assert relativeDifference(merged, s[name]) < 1e-10, (name, s['iter'])
@@ -49,8 +51,10 @@ def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, i
         for r in (1, 2):  # the workers' blocks overlap: they exchange that halo, less than the stored cells
             sent, storedValues = ranks[r][k]['halo']
             assert 0 < sent < storedValues, (r, sent, storedValues)
-        assert ranks[0][k]['halo'][0] == 0  # the master holds no particle: no halo
+        # The master holds no particle: no halo, unless it measures a mesh, whose block it then shares.
+        assert (ranks[0][k]['halo'][0] > 0) == mesh
     assert np.abs(np.asarray(serial[0]['volumeFraction'])).max() > 0.01
+    assert (np.asarray(serial[0]['meshFraction']).max() > 0.01) == mesh
     ownerAt = []  # per step: body -> the one rank that gave it drag
     for k in range(len(serial)):
         owners = {}

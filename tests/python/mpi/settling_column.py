@@ -2,7 +2,7 @@
 # written so the two runs can be compared (tests/python/test_mpi.py runs it). Every rank runs this
 # script: yade.mpy spawns the workers with the same command line.
 #   SFE_MPI_OUT=dir SFE_MPI_NP=3 yade -n -x tests/python/mpi/settling_column.py
-# (optional: SFE_MPI_STEPS, SFE_MPI_INTERVAL, SFE_MPI_MODE, SFE_MPI_INTEGRATION)
+# (optional: SFE_MPI_STEPS, SFE_MPI_INTERVAL, SFE_MPI_MODE, SFE_MPI_INTEGRATION, SFE_MPI_MESH)
 import json
 import os
 
@@ -19,6 +19,7 @@ INTEGRATION = os.environ.get('SFE_MPI_INTEGRATION', 'explicit')
 # 'owners': set here by x; 'decomposition': mpy's DOMAIN_DECOMPOSITION; 'migration': owners by x,
 # bodies crossing between ranks and mpy reallocating them (REALLOCATE_FREQUENCY = 1).
 MODE = os.environ.get('SFE_MPI_MODE', 'owners')
+MESH = os.environ.get('SFE_MPI_MESH', '0') == '1'  # a plate of facets below the spheres, rising: sourceMesh
 SIDEWAYS = 4.0 if MODE == 'migration' else 0.001  # x speed [m/s]
 records = []
 
@@ -34,6 +35,7 @@ def record():
     step['volumeFraction'] = fluid.volumeFraction.ravel().tolist()
     step['fluidVelocity'] = fluid.fluidVelocity.ravel().tolist()
     step['particleVelocity'] = fluid.particleVelocity.reshape(-1, 3).tolist()
+    step['meshFraction'] = fluid.meshFraction.ravel().tolist()
     step['owned'] = fluid.ownedCells.ravel().tolist()
     step['levelResiduals'] = fluid.levelResiduals().tolist()
     lo, hi = fluid._model.storedBlock()
@@ -50,12 +52,22 @@ def build():
                 b = utils.sphere((0.01 + 0.03 * i, 0.01 + 0.03 * j, 0.05 + 0.03 * k), 0.004 + 0.0002 * ((i + j + k) % 5), material=mat)
                 b.state.vel = (SIDEWAYS * ((i * 7 + k) % 3 - 1), 0, -0.01 * ((j + k) % 4))
                 O.bodies.append(b)
+    if MESH:  # the master owns the facets (subdomain 0) and moves them; it alone measures the mesh
+        corners = [(0.02, 0.02, 0.02), (0.14, 0.02, 0.02), (0.14, 0.1, 0.02), (0.02, 0.1, 0.02)]
+        for tri in ((0, 1, 2), (0, 2, 3)):
+            f = utils.facet([corners[i] for i in tri], wire=False, material=mat)
+            f.groupMask = 4
+            f.state.vel = (0, 0, 0.02)
+            O.bodies.append(f)
     fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.18, 0.12, 0.36)), fluidDensity=1000, fluidViscosity=1e-6,
                                      cellSizeRelative=2, inflowVelocity=0.002, buoyancy='pressureGradient', dragLaw='DiFelice',
-                                     fieldUpdateInterval=INTERVAL, dragIntegration=INTEGRATION, label='fluid')
+                                     fieldUpdateInterval=INTERVAL, dragIntegration=INTEGRATION, sourceMesh=4 if MESH else None,
+                                     label='fluid')
     O.engines = [wrapper.ForceResetter(),
-                 wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb(), wrapper.Bo1_Wall_Aabb()], label='collider'),
-                 wrapper.InteractionLoop([wrapper.Ig2_Sphere_Sphere_ScGeom(), wrapper.Ig2_Wall_Sphere_ScGeom()],
+                 wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb(), wrapper.Bo1_Wall_Aabb(), wrapper.Bo1_Facet_Aabb()],
+                                               label='collider'),
+                 wrapper.InteractionLoop([wrapper.Ig2_Sphere_Sphere_ScGeom(), wrapper.Ig2_Wall_Sphere_ScGeom(),
+                                          wrapper.Ig2_Facet_Sphere_ScGeom()],
                                          [wrapper.Ip2_FrictMat_FrictMat_FrictPhys()], [wrapper.Law2_ScGeom_FrictPhys_CundallStrack()]),
                  fluid, wrapper.NewtonIntegrator(gravity=(0, 0, -9.81), damping=0, label='newton'),
                  wrapper.PyRunner(command='record()', iterPeriod=1, label='recorder')]
