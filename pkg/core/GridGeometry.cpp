@@ -9,17 +9,6 @@
 
 namespace sfe {
 
-bool GridGeometry::indicesOf(const Vector3& x, std::array<int, 3>& ijk) const
-{
-	for (int a = 0; a < 3; ++a) {
-		const double s = (x[a] - origin[a]) / cellSize[a];
-		// The negated comparison also rejects NaN.
-		if (!(s >= 0.0 && s <= double(shape[a]))) return false;
-		ijk[a] = std::min(int(s), shape[a] - 1); // the upper face belongs to the last cell
-	}
-	return true;
-}
-
 std::int64_t GridGeometry::cellOf(const Vector3& x) const
 {
 	std::array<int, 3> ijk;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -30,8 +31,18 @@ struct GridGeometry {
 
 	// Cell holding x, or -1 when x is outside the closed box [origin, upper()] or not finite.
 	std::int64_t cellOf(const Vector3& x) const;
-	// The (i, j, k) of the cell holding x; false (ijk unset) where cellOf gives -1.
-	bool indicesOf(const Vector3& x, std::array<int, 3>& ijk) const;
+	// The (i, j, k) of the cell holding x; false (ijk unset) where cellOf gives -1. Inline: it runs
+	// for every particle at every step.
+	bool indicesOf(const Vector3& x, std::array<int, 3>& ijk) const
+	{
+		for (int a = 0; a < 3; ++a) {
+			const double s = (x[a] - origin[a]) / cellSize[a];
+			// The negated comparison also rejects NaN.
+			if (!(s >= 0.0 && s <= double(shape[a]))) return false;
+			ijk[a] = std::min(int(s), shape[a] - 1); // the upper face belongs to the last cell
+		}
+		return true;
+	}
 	// The n-th cell (0 <= n < cellsPerLevel()) of level k, walking the two other axes.
 	std::int64_t levelCell(int level, int n) const;
 	// f(c) for every cell of a level, in levelCell order, without a division per cell.
