@@ -26,8 +26,16 @@ class MpiContext:
     @property
     def migrating(self):
         """Whether mpy may move bodies between ranks at any step (REALLOCATE_FREQUENCY > 0). Then the
-        owners are read at every step (a Python loop over the bodies); else at each field update."""
+        owners are checked at every step (ownIds); else read at each field update only."""
         return self._mpy.REALLOCATE_FREQUENCY > 0
+
+    @staticmethod
+    def ownIds(O):
+        """mpy's list of the bodies this rank owns (the scene's Subdomain.ids, which mpy updates when
+        it reallocates bodies), or None when there is none to read."""
+        subD = getattr(O._sceneObj, 'subD', None)
+        ids = getattr(subD, 'ids', None) if subD is not None else None
+        return list(ids) if ids is not None else None
 
 
 def mpiContext(cache):

@@ -138,6 +138,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._offsetStale = True
         self._gravityFree = False  # True: the model holds no gravity term and nothing needs one
         self._mpi = self._groupRank = None  # the MPI context (yade.mpy) and the rank the group was made for
+        self._ownIds = None  # under yade.mpy: mpy's list of this rank's bodies when the group was read
         for name, value in kw.items():
             setattr(self, name, value)
         self._checkConsistency(requireRegion=False)
@@ -232,6 +233,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             radii.append(b.shape.radius)
             masses.append(b.state.mass)
         self._meshIds = self._collectMesh(bodies, count)
+        self._ownIds = self._mpi.ownIds(O) if self._mpi else None
         order = np.argsort(ids, kind='stable')
         self._sortedIds = np.asarray(ids, dtype=np.int32)[order]
         self._model.setMembers(self._sortedIds, np.asarray(radii, dtype=np.float64)[order], np.asarray(masses, dtype=np.float64)[order])
@@ -240,6 +242,12 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._groupValid = True
         if not self._mpi:  # under MPI the field stays on the common schedule; a local refresh must not force an update
             self._lastFieldIter = None  # the field belongs to the old group
+
+    def _ownersChanged(self, O):
+        """Under migration: whether mpy's list of this rank's bodies changed since the group was read
+        (a list comparison, not a loop over the bodies)."""
+        ids = self._mpi.ownIds(O)
+        return ids is None or ids != self._ownIds
 
     def _collectMesh(self, bodies, count):
         spec = self._values['sourceMesh']
@@ -343,7 +351,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if rank != self._groupRank:  # split or merged by mpy: every rank sizes the grid and the field again, together
             self._gridValid = False
         if not self._groupValid or not continuous or len(O.bodies) != self._bodyCount or rank != self._groupRank \
-                or (mpi and (fieldDue or mpi.migrating)):  # under MPI bodies change owners: read them again
+                or (mpi and (fieldDue or (mpi.migrating and self._ownersChanged(O)))):  # under MPI bodies change owners
             self._refreshGroup(O)
         self._lastIter = iteration
         if model.memberCount() == 0 and not hasMesh and not mpi:
