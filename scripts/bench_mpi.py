@@ -49,10 +49,12 @@ if CHILD:
     if reducer:
         reducer.calls = reducer.values = reducer.haloValues = 0
         reducer.seconds = 0.0
+    engine._stepSeconds = 0.0
     start = time.perf_counter()
     mp.mpirun(STEPS, NP)
     wall = (time.perf_counter() - start) / STEPS
-    result = {'rank': mp.rank or 0, 'wall': wall, 'groupSize': engine.groupSize, 'gridCells': int(math.prod(engine.gridShape)),
+    engineTime = engine._stepSeconds / STEPS
+    result = {'rank': mp.rank or 0, 'wall': wall, 'engine': engineTime, 'groupSize': engine.groupSize, 'gridCells': int(math.prod(engine.gridShape)),
               'block': engine._model.storedBlock(), 'levels': engine.gridShape[2],
               'calls': reducer.calls if reducer else 0, 'values': reducer.values if reducer else 0,
               'halo': reducer.haloValues if reducer else 0,
@@ -75,15 +77,16 @@ else:
             sys.exit(f'np={np_} failed:\n{run.stdout[-2000:]}{run.stderr[-2000:]}')
         rows[np_] = [json.load(open(os.path.join(out, f'np{np_}_rank{r}.json'))) for r in range(np_)]
     print(f'\n{N} spheres, {STEPS} steps, field update every step (fieldUpdateInterval=1), buoyancy=pressureGradient')
-    print(f"{'np':>3} | {'wall/step [ms]':>14} | {'messages/step':>13} | {'halo doubles/step':>17} | {'collective doubles/step':>23} | "
-          f"{'comm/step [ms]':>14} | {'comm share':>10}")
+    print(f"{'np':>3} | {'wall/step [ms]':>14} | {'engine/step [ms]':>16} | {'messages/step':>13} | {'halo doubles/step':>17} | "
+          f"{'collective doubles/step':>23} | {'comm/step [ms]':>14} | {'comm share':>10}")
     for np_, ranks in rows.items():
         wall = max(r['wall'] for r in ranks)
         calls = max(r['calls'] for r in ranks) / STEPS
         halo = max(r['halo'] for r in ranks) / STEPS
         collective = max(r['values'] - r['halo'] for r in ranks) / STEPS
         comm = max(r['seconds'] for r in ranks) / STEPS
-        print(f'{np_:>3} | {wall * 1e3:14.2f} | {calls:13.1f} | {halo:17.0f} | {collective:23.0f} | {comm * 1e3:14.3f} | {comm / wall * 100:9.1f}%')
+        engineTime = max(r['engine'] for r in ranks)
+        print(f'{np_:>3} | {wall * 1e3:14.2f} | {engineTime * 1e3:16.2f} | {calls:13.1f} | {halo:17.0f} | {collective:23.0f} | {comm * 1e3:14.3f} | {comm / wall * 100:9.1f}%')
     ranks3 = rows[3]
     block = ranks3[1]['block']
     blockCells = math.prod(h - l + 1 for l, h in zip(*block))
@@ -94,7 +97,11 @@ else:
     print(f'\nnp=3: stored (union) block {blockCells} cells of {ranks3[0]["gridCells"]}, {levels} levels; per step a worker sends '
           f'{halo3:.0f} doubles on the halo (its overlap with the other worker) and takes part in {collective3:.0f} doubles of '
           'collectives (level totals, the blocks, the drag per level)')
-    print('comm/step is the time inside the messages, waiting for the slowest rank included (here mostly waiting).')
+    print(f'a reduction over the whole stored block, as before the halo exchange, would move {4 * blockCells} doubles per step '
+          f'for the cells alone: {4 * blockCells / max(halo3, 1):.1f} times this halo')
+    print('engine/step is the engine\'s own wall time on the slowest rank, its messages included; comm/step is the time inside the '
+          'messages, waiting for the slowest rank included (here mostly waiting: on 2 cores the ranks share the cores, and the '
+          'rest of the wall time is the DEM step and mpy\'s own exchanges).')
     # Weak scaling, on paper, to 64 ranks (63 workers in slabs, the same spheres each): a worker's halo
     # is its overlap with its two neighbours, so it stays the same; the collectives carry a few
     # doubles per level (levels unchanged) plus 7 per rank for the blocks. Network assumed: 2 us

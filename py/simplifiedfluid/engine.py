@@ -1,5 +1,6 @@
 """SimplifiedFluidEngine: the YADE engine that applies drag from the simplified fluid model."""
 import math
+import time
 import warnings
 
 import numpy as np
@@ -34,7 +35,9 @@ def _runEngine(token):
     engines = O.engines
     for engine in engines:
         if isinstance(engine, SimplifiedFluidEngine) and id(engine) == token:
+            start = time.perf_counter()
             engine._step()
+            engine._stepSeconds += time.perf_counter() - start  # for benchmarks where O.timingEnabled is not at hand (mpy)
             return
     _adoptReloaded(O, engines, token)
 
@@ -139,6 +142,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._gravityFree = False  # True: the model holds no gravity term and nothing needs one
         self._mpi = self._groupRank = None  # the MPI context (yade.mpy) and the rank the group was made for
         self._ownIds = None  # under yade.mpy: mpy's list of this rank's bodies when the group was read
+        self._stepSeconds = 0.0  # wall time spent in _step
         for name, value in kw.items():
             setattr(self, name, value)
         self._checkConsistency(requireRegion=False)
