@@ -18,6 +18,17 @@ find_package(OpenMP REQUIRED)
 find_package(CGAL 5.0 REQUIRED)
 
 option(SFE_BUILD_TESTS "Build the GoogleTest unit tests" ON)
+# The build runs on the machine that runs YADE (setup.sh, CI), so it may use that CPU's vector
+# units: Eigen then vectorises the drag laws' exp and log. Every target gets the same flag, so the
+# Eigen types have one layout throughout. Turn it off to build for another machine.
+option(SFE_NATIVE_ARCH "Compile for this machine's CPU (-march=native)" ON)
+if(SFE_NATIVE_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native SFE_HAS_MARCH_NATIVE)
+  if(SFE_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 
 # Core: no YADE and no Python headers.
 add_library(sfcore STATIC

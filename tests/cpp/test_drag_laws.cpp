@@ -257,6 +257,25 @@ TEST(SchillerNaumann, StokesLimit)
 	}
 }
 
+// The batch form (the drag loop's, vectorised exp/log where the CPU has AVX) gives the one-particle
+// coefficient to round-off, from Re = 0 through the Newton regime, and for an inviscid fluid.
+TEST(SchillerNaumann, BatchMatchesOneParticle)
+{
+	const sfe::SchillerNaumann law;
+	std::vector<sfe::SlipInput> in;
+	for (double Re : {0.0, 1e-12, 1e-6, 1e-3, 0.1, 1.0, 7.3, 50.0, 300.0, 988.0, 990.0, 1e4, 1e6}) in.push_back(slip(1e-3, slipFor(Re, water, 1e-3)));
+	for (const FluidProperties& fluid : {water, FluidProperties {1000, 0.0}}) {
+		std::vector<double> batch(in.size());
+		sfe::LawDiagnostics diag;
+		law.coefficients(in.data(), int(in.size()), fluid, batch.data(), diag);
+		for (std::size_t k = 0; k < in.size(); ++k) {
+			const double one = law.coefficient(in[k], fluid, diag);
+			EXPECT_TRUE(std::isfinite(batch[k])) << k;
+			EXPECT_LE(std::abs(batch[k] - one), 1e-14 * std::abs(one)) << "slip " << in[k].slipSpeed << " nu " << fluid.kinematicViscosity;
+		}
+	}
+}
+
 // The max() form switches to 0.44 at the root of 24/Re (1 + 0.15 Re^0.687) = 0.44 (about 988.95),
 // continuously; a switch at Re = 1000 (OpenFOAM's form) would give C_d = 0.43829 at Re = 995.
 TEST(SchillerNaumann, ContinuousSwitchToNewtonRegime)

@@ -9,6 +9,7 @@ struct ConstantCd {
 	static constexpr const char* name = "constCd";
 	static constexpr bool usesVoidFraction = false;
 	static constexpr bool usesOrientation = false;
+	static constexpr bool batched = false; // one particle at a time (DragAssembly)
 
 	double Cd {0};
 

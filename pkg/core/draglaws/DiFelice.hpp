@@ -18,6 +18,7 @@ struct DiFelice {
 	static constexpr const char* name = "DiFelice";
 	static constexpr bool usesVoidFraction = true;
 	static constexpr bool usesOrientation = false;
+	static constexpr bool batched = false; // one particle at a time (DragAssembly)
 
 	static double chi(double ReEps)
 	{

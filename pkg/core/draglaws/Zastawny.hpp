@@ -17,6 +17,7 @@ struct Zastawny {
 	static constexpr const char* name = "Zastawny";
 	static constexpr bool usesVoidFraction = false;
 	static constexpr bool usesOrientation = true;
+	static constexpr bool batched = false; // one particle at a time (DragAssembly)
 	static constexpr double minRe = 0.1, maxRe = 300.0;
 
 	using Coefficients = std::array<double, 9>; // a0 .. a8
