@@ -48,7 +48,7 @@ std::int64_t FluidModel::blockCell(const Eigen::Vector3d& x, int& level) const
 		return ParticleSet::outsideRegion;
 	}
 	level = ijk[geometry.axis];
-	return field.block.contains(ijk) ? field.block.index(ijk) : ParticleSet::outsideBlock;
+	return blockCellOf(ijk);
 }
 
 void FluidModel::locateParticle(std::size_t p, LocateReport& report)
@@ -62,9 +62,8 @@ void FluidModel::locateParticle(std::size_t p, LocateReport& report)
 		++report.nonFinite;
 	else if (geometry.indicesOf(particles.position[p], ijk)) {
 		level = ijk[geometry.axis];
-		c = field.block.contains(ijk) ? field.block.index(ijk) : ParticleSet::outsideBlock;
-		++report.inside;
-		for (int a = 0; a < 3; ++a) report.lo[a] = std::min(report.lo[a], ijk[a]), report.hi[a] = std::max(report.hi[a], ijk[a]);
+		c = blockCellOf(ijk);
+		report.include(ijk);
 	}
 	particles.cell[p] = c;
 	particles.level[p] = level;
@@ -104,9 +103,7 @@ void FluidModel::restrictTo(const std::vector<std::uint8_t>& keep)
 			particles.level[p] = -1;
 		}
 		std::array<int, 3> ijk;
-		if (!particles.inRegion(p) || !geometry.indicesOf(particles.position[p], ijk)) continue;
-		++kept.inside;
-		for (int a = 0; a < 3; ++a) kept.lo[a] = std::min(kept.lo[a], ijk[a]), kept.hi[a] = std::max(kept.hi[a], ijk[a]);
+		if (particles.inRegion(p) && geometry.indicesOf(particles.position[p], ijk)) kept.include(ijk);
 	}
 	located = kept;
 }
@@ -264,10 +261,7 @@ std::vector<std::uint8_t> FluidModel::ownedCells() const
 	if (!gridBuilt) throw std::logic_error("FluidModel::ownedCells before buildGrid");
 	if (!halo) return std::vector<std::uint8_t>(geometry.cellCount(), 1);
 	std::vector<std::uint8_t> owned(geometry.cellCount(), halo->countsOutside());
-	const CellBlock& b = field.block;
-	for (int i = b.lo[0]; i <= b.hi[0]; ++i)
-		for (int j = b.lo[1]; j <= b.hi[1]; ++j)
-			for (int k = b.lo[2]; k <= b.hi[2]; ++k) owned[geometry.index(i, j, k)] = halo->owns(b.index({{i, j, k}}));
+	field.block.forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) { owned[geometry.index(ijk)] = halo->owns(c); });
 	return owned;
 }
 

@@ -20,6 +20,12 @@ struct LocateReport {
 	std::int64_t inside {0};
 	// Whole-grid cell bounds of the particles in the region (hi < 0: none); they size the stored block.
 	std::array<int, 3> lo {{INT_MAX, INT_MAX, INT_MAX}}, hi {{-1, -1, -1}};
+	// A particle in the region, in the whole grid's cell ijk.
+	void include(const std::array<int, 3>& ijk)
+	{
+		++inside;
+		for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], ijk[a]), hi[a] = std::max(hi[a], ijk[a]);
+	}
 	void merge(const LocateReport& o)
 	{
 		missing += o.missing, nonFinite += o.nonFinite, inside += o.inside;
@@ -118,6 +124,7 @@ private:
 	CellBlock occupiedBlock(int padding) const;
 	void placeParticles();
 	std::int64_t blockCell(const Eigen::Vector3d& x, int& level) const;
+	std::int64_t blockCellOf(const std::array<int, 3>& ijk) const { return field.block.contains(ijk) ? field.block.index(ijk) : ParticleSet::outsideBlock; }
 	double regionFractionOf(std::int64_t wholeCell) const { return regionFraction.empty() ? 1.0 : regionFraction[wholeCell]; }
 	std::vector<Eigen::Vector3d> lastForce, lastDrag;
 	std::vector<Eigen::Vector3d> otherAccelerations(const FieldReducer* reducer);

@@ -81,6 +81,14 @@ struct CellBlock {
 	// Block cell of the whole grid's cell ijk, which must be inside.
 	std::int64_t index(const std::array<int, 3>& ijk) const { return grid.index(ijk[0] - lo[0], ijk[1] - lo[1], ijk[2] - lo[2]); }
 	int firstLevel() const { return lo[grid.axis]; }
+	// f(ijk of the whole grid, index on the block) for every cell of the block, in C order.
+	template <class F> void forEachCell(F&& f) const
+	{
+		std::int64_t c = 0;
+		for (int i = lo[0]; i <= hi[0]; ++i)
+			for (int j = lo[1]; j <= hi[1]; ++j)
+				for (int k = lo[2]; k <= hi[2]; ++k) f(std::array<int, 3> {{i, j, k}}, c++);
+	}
 	bool operator==(const CellBlock& o) const { return lo == o.lo && hi == o.hi; }
 };
 

@@ -1,30 +1,10 @@
 #include "HaloLayout.hpp"
 
 #include <algorithm>
+#include <climits>
+#include <optional>
 
 namespace sfe {
-
-namespace {
-	struct Box {
-		bool any {false};
-		std::array<int, 3> lo {{0, 0, 0}}, hi {{-1, -1, -1}};
-		bool contains(const std::array<int, 3>& ijk) const
-		{
-			if (!any) return false;
-			for (int a = 0; a < 3; ++a)
-				if (ijk[a] < lo[a] || ijk[a] > hi[a]) return false;
-			return true;
-		}
-	};
-
-	template <class F> void forEachCell(const CellBlock& block, F&& f)
-	{
-		std::int64_t c = 0;
-		for (int i = block.lo[0]; i <= block.hi[0]; ++i)
-			for (int j = block.lo[1]; j <= block.hi[1]; ++j)
-				for (int k = block.lo[2]; k <= block.hi[2]; ++k) f(std::array<int, 3> {{i, j, k}}, c++);
-	}
-}
 
 HaloLayout::HaloLayout(const GridGeometry& whole, bool holdsParticles, const CellBlock& own, const FieldReducer& reducer) : rank(reducer.rank())
 {
@@ -32,33 +12,25 @@ HaloLayout::HaloLayout(const GridGeometry& whole, bool holdsParticles, const Cel
 	                        double(own.hi[0]), double(own.hi[1]), double(own.hi[2])};
 	const std::vector<double> all = reducer.allgather(mine, 7);
 	const int size = reducer.size(), me = rank;
-	std::vector<Box> boxes(size);
-	Box span;
+	std::vector<std::optional<CellBlock>> blocks(size); // none: the rank holds nothing
+	std::array<int, 3> lo {{INT_MAX, INT_MAX, INT_MAX}}, hi {{-1, -1, -1}};
 	for (int q = 0; q < size; ++q) {
 		const double* b = &all[7 * q];
 		if (b[0] == 0) continue;
-		boxes[q].any = true;
-		for (int a = 0; a < 3; ++a) boxes[q].lo[a] = int(b[1 + a]), boxes[q].hi[a] = int(b[4 + a]);
-		for (int a = 0; a < 3; ++a) {
-			span.lo[a] = span.any ? std::min(span.lo[a], boxes[q].lo[a]) : boxes[q].lo[a];
-			span.hi[a] = span.any ? std::max(span.hi[a], boxes[q].hi[a]) : boxes[q].hi[a];
-		}
-		span.any = true;
+		blocks[q] = CellBlock(whole, {{int(b[1]), int(b[2]), int(b[3])}}, {{int(b[4]), int(b[5]), int(b[6])}});
+		for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], blocks[q]->lo[a]), hi[a] = std::max(hi[a], blocks[q]->hi[a]);
 	}
-	stored = span.any ? CellBlock(whole, span.lo, span.hi) : CellBlock(whole, {{0, 0, 0}}, {{0, 0, 0}});
+	stored = hi[0] >= 0 ? CellBlock(whole, lo, hi) : CellBlock(whole, {{0, 0, 0}}, {{0, 0, 0}});
+	const auto covers = [&](int q, const std::array<int, 3>& ijk) { return blocks[q] && blocks[q]->contains(ijk); };
 	owned.assign(stored.grid.cellCount(), 0);
 	overlapCells.assign(size, {});
-	forEachCell(stored, [&](const std::array<int, 3>& ijk, std::int64_t c) {
+	stored.forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) {
 		int owner = 0; // cells no block covers are empty; rank 0 counts them
+		while (owner < size && !covers(owner, ijk)) ++owner;
+		owned[c] = (owner < size ? owner : 0) == me;
+		if (!covers(me, ijk)) return;
 		for (int q = 0; q < size; ++q)
-			if (boxes[q].contains(ijk)) {
-				owner = q;
-				break;
-			}
-		owned[c] = owner == me;
-		if (!boxes[me].contains(ijk)) return;
-		for (int q = 0; q < size; ++q)
-			if (q != me && boxes[q].contains(ijk)) overlapCells[q].push_back(c);
+			if (q != me && covers(q, ijk)) overlapCells[q].push_back(c);
 	});
 }
 

@@ -158,7 +158,7 @@ LocateReport YadeNativeBridge::gather(FluidModel& model, bool locate) const
 				const bool present = id >= 0 && id < bodyCount && symbols->bodyById(id, scene).get() != nullptr;
 				ps.present[p] = present;
 				if (!present) {
-					++mine.missing;
+					if (!locate) ++mine.missing; // else locateParticle counts it
 					continue;
 				}
 				ids.push_back(id);
@@ -176,12 +176,8 @@ LocateReport YadeNativeBridge::gather(FluidModel& model, bool locate) const
 					if (implicit) ps.otherForce[p] = symbols->forceGet(forces, ps.ids[p], false);
 				}
 			}
-			if (locate) {
-				LocateReport placed;
-				for (std::int64_t p = first; p < last; ++p) model.locateParticle(p, placed);
-				placed.missing = 0; // counted above
-				mine.merge(placed);
-			}
+			if (locate)
+				for (std::int64_t p = first; p < last; ++p) model.locateParticle(p, mine);
 		}
 #pragma omp critical(sfeGather)
 		report.merge(mine);

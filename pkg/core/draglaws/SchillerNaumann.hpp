@@ -18,19 +18,23 @@ struct SchillerNaumann {
 	static constexpr bool usesOrientation = false;
 	static constexpr double newtonCd = 0.44;
 
-	// C_d Re of the viscous branch, 24 (1 + 0.15 Re^0.687).
-	static double viscousCdRe(double Re) { return 24.0 * (1.0 + 0.15 * std::pow(Re, 0.687)); }
+	// C_d Re of the viscous branch, 24 (1 + 0.15 Re^0.687), from Re^0.687.
+	static double viscousCdReOf(double powered) { return 24.0 * (1.0 + 0.15 * powered); }
+	static double viscousCdRe(double Re) { return viscousCdReOf(std::pow(Re, 0.687)); }
 	// C_d Re of the whole law; finite for every Re >= 0.
 	static double CdRe(double Re) { return std::max(newtonCd * Re, viscousCdRe(Re)); }
 	static double Cd(double Re) { return CdRe(Re) / Re; }
 
 	double coefficient(const SlipInput& in, const FluidProperties& fluid, LawDiagnostics&) const
 	{
-		const double prefactor = quarterAreaDensity(in, fluid) / in.diameter; // (pi/8) rho d
-		const double newton = newtonCd * in.diameter * in.slipSpeed;
-		if (fluid.kinematicViscosity == 0.0) return prefactor * newton;
-		const double Re = reynoldsNumber(in, fluid);
-		return prefactor * std::max(newton, fluid.kinematicViscosity * viscousCdRe(Re));
+		if (fluid.kinematicViscosity == 0.0) return quarterAreaDensity(in, fluid) / in.diameter * newtonCd * in.diameter * in.slipSpeed;
+		return betaOf(in, fluid, std::pow(reynoldsNumber(in, fluid), 0.687));
+	}
+	// beta of a viscous fluid from Re^0.687: (pi/8) rho d max(0.44 d |w|, nu C_d Re).
+	static double betaOf(const SlipInput& in, const FluidProperties& fluid, double powered)
+	{
+		const double prefactor = quarterAreaDensity(in, fluid) / in.diameter, newton = newtonCd * in.diameter * in.slipSpeed;
+		return prefactor * std::max(newton, fluid.kinematicViscosity * viscousCdReOf(powered));
 	}
 
 	// coefficient() for up to maxBatch particles at once. Re^0.687 is evaluated on the whole batch as
@@ -48,14 +52,14 @@ struct SchillerNaumann {
 		Batch Re(count);
 		for (int k = 0; k < count; ++k) Re[k] = reynoldsNumber(in[k], fluid);
 #ifdef EIGEN_VECTORIZE_AVX
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized" // GCC 12 on Eigen's AVX-512 tail packets: a false positive
 		const Batch powered = (0.687 * Re.log()).exp(); // Re = 0: exp(-inf) = 0
+#pragma GCC diagnostic pop
 #else
 		const Batch powered = Re.pow(0.687);
 #endif
-		for (int k = 0; k < count; ++k) {
-			const double prefactor = quarterAreaDensity(in[k], fluid) / in[k].diameter, newton = newtonCd * in[k].diameter * in[k].slipSpeed;
-			beta[k] = prefactor * std::max(newton, fluid.kinematicViscosity * 24.0 * (1.0 + 0.15 * powered[k]));
-		}
+		for (int k = 0; k < count; ++k) beta[k] = betaOf(in[k], fluid, powered[k]);
 	}
 };
 
