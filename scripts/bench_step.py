@@ -4,19 +4,22 @@
 #            yade -n -j1 -x scripts/bench_step.py --only native,hydro 100000   (some columns only;
 #            run with -j1 and -j2 for the OpenMP speed-up; the others print as nan)
 # Per-engine times come from YADE's timing (O.timingEnabled, Engine.execTime). Steps are driven by
-# O.step() from this thread; the last column repeats the native engine under O.run(n, True), where
+# O.step() from this thread; "native O.run" repeats the native engine under O.run(n, True), where
 # a Python engine also pays for taking the GIL from the waiting main thread at every step.
 # "tall": the same particles in a region 20 times taller (mostly empty), with the fields stored on
 # the occupied block (the default) and on the whole grid; tall/compact is their cost ratio.
 # "1/10 inside": a region holding the bottom tenth of the cloud; the other particles cost only the
 # state read and the membership test, next to the floor.
+# "interval 10": fieldUpdateInterval=10; between updates the native step reads, places, computes and
+# adds each part of the particles in one pass.
+import __main__
 import random
 import sys
 import time
 
 from yade import O, utils
 from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, HydroForceEngine, InsertionSortCollider,
-                          InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
+                          InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys, PyRunner,
                           Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator)
 
 from simplifiedfluid import SimplifiedFluidEngine
@@ -71,11 +74,10 @@ def measure(n, extra, background=False):
 
 
 def floor(engine, n):
-    """The native bridge alone: read the state and add a zero force, ns per particle."""
-    start = time.perf_counter()
-    for _ in range(STEPS):
-        engine._bridge.floorStep(engine._model, O)
-    return (time.perf_counter() - start) / STEPS / n * 1e9
+    """The native bridge alone, as an engine in the DEM step like the fluid engine itself: read the
+    state and add a zero force (same parts and threads as the engine's step), ns per particle."""
+    __main__.floorEngine = engine
+    return measure(n, [PyRunner(command='floorEngine._bridge.floorStep(floorEngine._model, O)', iterPeriod=1)])[1]
 
 
 only = next((a.split('=', 1)[1] if '=' in a else sys.argv[sys.argv.index(a) + 1] for a in sys.argv[1:] if a.startswith('--only')), None)
@@ -86,7 +88,14 @@ for n in sizes:
     region = buildCloud(n)
     tallBox = (region[0], (region[1][0], region[1][1], TALL * region[1][2]))
     tenthBox = (region[0], (region[1][0], region[1][1], 0.1 * region[1][2]))
-    fluid = lambda bridge, box=region: SimplifiedFluidEngine(region=box, fluidDensity=1000, fluidViscosity=1e-6, bridge=bridge)
+    fluid = lambda bridge, box=region, **kw: SimplifiedFluidEngine(region=box, fluidDensity=1000, fluidViscosity=1e-6, bridge=bridge, **kw)
+
+    def builtEngine():
+        O.loadTmp('cloud')
+        e = fluid('native')
+        O.engines = demEngines([e])
+        O.run(2, True)  # grid and group
+        return e
 
     def wholeGrid():
         e = fluid('native', tallBox)
@@ -94,30 +103,27 @@ for n in sizes:
         return e
 
     runs = {'bare': lambda: measure(n, [])[0], 'hydro': lambda: measure(n, [hydroEngine(n, region)])[1],
-            'native': lambda: measure(n, [fluid('native')])[1], 'python': lambda: measure(n, [fluid('python')])[1],
+            'native': lambda: measure(n, [fluid('native')])[1],
+            'interval10': lambda: measure(n, [fluid('native', fieldUpdateInterval=10)])[1], 'python': lambda: measure(n, [fluid('python')])[1],
             'run': lambda: measure(n, [fluid('native')], background=True)[1],
             'tall': lambda: measure(n, [fluid('native', tallBox)])[1], 'whole': lambda: measure(n, [wholeGrid()])[1],
-            'tenth': lambda: measure(n, [fluid('native', tenthBox)])[1]}
+            'tenth': lambda: measure(n, [fluid('native', tenthBox)])[1], 'floor': lambda: floor(builtEngine(), n)}
     best = {k: float('inf') for k in runs}
     for _ in range(REPEATS):
         for k, run in runs.items():
-            if only and k not in only.split(','):
+            if only and k not in only.split(',') + ['floor']:  # the floor always
                 best[k] = float('nan')
                 continue
             if k == 'python' and best[k] < float('inf'):
                 continue  # 100x slower and far from the noise: once is enough
             best[k] = min(best[k], run())
-    O.loadTmp('cloud')
-    native = fluid('native')
-    O.engines = demEngines([native])
-    O.run(2, True)
-    floorNative = min(floor(native, n) for _ in range(REPEATS))
-    rows.append((n, best['bare'], best['hydro'], best['native'], best['python'], floorNative, best['run'], best['tall'], best['whole'], best['tenth']))
+    rows.append((n, best['bare'], best['hydro'], best['native'], best['python'], best['floor'], best['run'], best['tall'], best['whole'], best['tenth'], best['interval10']))
 
 print('\nns per particle-step (engine alone, from Engine.execTime; bare = whole DEM step without a fluid engine)')
 header = ('N', 'bare DEM', 'HydroForce', 'SFE native', 'SFE python', 'native floor', 'native/Hydro', 'native/bare',
-          'python/native', 'native O.run', 'tall', 'tall whole', 'tall/compact', 'whole/compact', '1/10 inside')
+          'python/native', 'native O.run', 'tall', 'tall whole', 'tall/compact', 'whole/compact', '1/10 inside',
+          'interval 10', 'int10/Hydro')
 print(' | '.join(f'{h:>12}' for h in header))
-for n, bare, hydro, sn, sp, fl, sr, st, sw, s10 in rows:
-    cells = (n, bare, hydro, sn, sp, fl, sn / hydro, sn / bare, sp / sn, sr, st, sw, st / sn, sw / sn, s10)
-    print(' | '.join(f'{c:>12.2f}' if i in (6, 7, 8, 12, 13) else f'{c:>12.0f}' for i, c in enumerate(cells)))
+for n, bare, hydro, sn, sp, fl, sr, st, sw, s10, si in rows:
+    cells = (n, bare, hydro, sn, sp, fl, sn / hydro, sn / bare, sp / sn, sr, st, sw, st / sn, sw / sn, s10, si, si / hydro)
+    print(' | '.join(f'{c:>12.2f}' if i in (6, 7, 8, 12, 13, 16) else f'{c:>12.0f}' for i, c in enumerate(cells)))

@@ -18,82 +18,80 @@ namespace {
 			for (int k = 0; k < count; ++k) beta[k] = law.coefficient(in[k], fluid, diag);
 	}
 
+	// One chunk of at most chunkSize particles [first, last).
 	template <class Law>
-	DragReport assemble(const Law& law, const DragSettings& s, const GridGeometry& grid, const FluidField& field,
-	                    const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration,
-	                    std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* dragOut)
+	void assembleChunk(const Law& law, const DragSettings& s, const GridGeometry& grid, const FluidField& field,
+	                   const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration, std::int64_t first,
+	                   std::int64_t last, std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* dragOut, DragReport& report)
 	{
-		const auto n = std::int64_t(particles.size());
-		force.resize(n);
-		if (dragOut) dragOut->resize(n);
-		std::int64_t outOfRange = 0, nonFinite = 0, inside = 0;
-		double minTau = INFINITY;
-		const std::int64_t chunks = (n + chunkSize - 1) / chunkSize;
-#pragma omp parallel for reduction(+ : outOfRange, nonFinite, inside) reduction(min : minTau) schedule(static)
-		for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
-			SlipInput in[chunkSize];
-			Eigen::Vector3d slip[chunkSize];
-			std::int64_t which[chunkSize];
-			double beta[chunkSize];
-			int count = 0;
-			for (std::int64_t p = chunk * chunkSize; p < std::min(n, (chunk + 1) * chunkSize); ++p) {
-				const std::int64_t c = particles.cell[p];
-				if (c == ParticleSet::outsideRegion) {
-					force[p].setZero();
-					if (dragOut) (*dragOut)[p].setZero();
-					continue;
-				}
-				const bool stored = c >= 0; // else an empty cell off the stored block
-				Eigen::Vector3d w = -particles.velocity[p];
-				w[grid.axis] += stored ? field.fluidVelocity[c] : field.emptyCellVelocityOfLevel(particles.level[p]);
-				SlipInput& i = in[count];
-				i = SlipInput();
-				i.diameter = 2 * particles.radius[p];
-				i.slipSpeed = w.norm();
-				if constexpr (Law::usesVoidFraction) {
-					i.voidFraction = s.voidfractionCorrection ? interpolateVoidFraction(grid, field, particles.position[p])
-					                                          : 1.0 - (stored ? field.volumeFraction[c] : 0.0);
-				}
-				if constexpr (Law::usesOrientation) {
-					if (s.symmetryAxis && i.slipSpeed > 0) {
-						const Eigen::Vector3d axis = particles.orientation[p] * *s.symmetryAxis;
-						i.sinAngle = std::min(1.0, axis.cross(w).norm() / (axis.norm() * i.slipSpeed));
-					}
-				}
-				slip[count] = w;
-				which[count++] = p;
+		SlipInput in[chunkSize];
+		Eigen::Vector3d slip[chunkSize];
+		std::int64_t which[chunkSize];
+		double beta[chunkSize];
+		int count = 0;
+		for (std::int64_t p = first; p < last; ++p) {
+			const std::int64_t c = particles.cell[p];
+			if (c == ParticleSet::outsideRegion) {
+				force[p].setZero();
+				if (dragOut) (*dragOut)[p].setZero();
+				continue;
 			}
-			inside += count;
-			LawDiagnostics diag;
-			coefficients(law, in, count, s.fluid, beta, diag);
-			outOfRange += diag.outOfRange;
-			for (int k = 0; k < count; ++k) {
-				const std::int64_t p = which[k];
-				const Eigen::Vector3d& w = slip[k];
-				const double b = s.attenuate * beta[k];
-				const double m = particles.mass.empty() ? 0.0 : particles.mass[p];
-				if (m > 0 && b > 0) minTau = std::min(minTau, m / b);
-				Eigen::Vector3d drag = b * w;
-				if (s.implicit && m > 0) {
-					const Eigen::Vector3d a = otherAcceleration ? (*otherAcceleration)[p] : Eigen::Vector3d::Zero();
-					drag = exponentialDrag(m, b, w, a.allFinite() ? a : Eigen::Vector3d::Zero(), s.timeStep);
-				}
-				Eigen::Vector3d f = drag + s.buoyancyPerVolume * ParticleSet::volumeOf(particles.radius[p]);
-				if (!f.allFinite()) {
-					++nonFinite;
-					f.setZero();
-					drag.setZero();
-				}
-				force[p] = f;
-				if (dragOut) (*dragOut)[p] = drag;
+			const bool stored = c >= 0; // else an empty cell off the stored block
+			Eigen::Vector3d w = -particles.velocity[p];
+			w[grid.axis] += stored ? field.fluidVelocity[c] : field.emptyCellVelocityOfLevel(particles.level[p]);
+			SlipInput& i = in[count];
+			i = SlipInput();
+			i.diameter = 2 * particles.radius[p];
+			i.slipSpeed = w.norm();
+			if constexpr (Law::usesVoidFraction) {
+				i.voidFraction = s.voidfractionCorrection ? interpolateVoidFraction(grid, field, particles.position[p])
+				                                          : 1.0 - (stored ? field.volumeFraction[c] : 0.0);
 			}
+			if constexpr (Law::usesOrientation) {
+				if (s.symmetryAxis && i.slipSpeed > 0) {
+					const Eigen::Vector3d axis = particles.orientation[p] * *s.symmetryAxis;
+					i.sinAngle = std::min(1.0, axis.cross(w).norm() / (axis.norm() * i.slipSpeed));
+				}
+			}
+			slip[count] = w;
+			which[count++] = p;
 		}
-		DragReport report;
-		report.law.outOfRange = outOfRange;
-		report.nonFinite = nonFinite;
-		report.inside = inside;
-		report.minResponseTime = minTau;
-		return report;
+		report.inside += count;
+		coefficients(law, in, count, s.fluid, beta, report.law);
+		for (int k = 0; k < count; ++k) {
+			const std::int64_t p = which[k];
+			const Eigen::Vector3d& w = slip[k];
+			const double b = s.attenuate * beta[k];
+			const double m = particles.mass.empty() ? 0.0 : particles.mass[p];
+			if (m > 0 && b > 0) report.minResponseTime = std::min(report.minResponseTime, m / b);
+			Eigen::Vector3d drag = b * w;
+			if (s.implicit && m > 0) {
+				const Eigen::Vector3d a = otherAcceleration ? (*otherAcceleration)[p] : Eigen::Vector3d::Zero();
+				drag = exponentialDrag(m, b, w, a.allFinite() ? a : Eigen::Vector3d::Zero(), s.timeStep);
+			}
+			Eigen::Vector3d f = drag + s.buoyancyPerVolume * ParticleSet::volumeOf(particles.radius[p]);
+			if (!f.allFinite()) {
+				++report.nonFinite;
+				f.setZero();
+				drag.setZero();
+			}
+			force[p] = f;
+			if (dragOut) (*dragOut)[p] = drag;
+		}
+	}
+
+	template <class Law>
+	void assembleRange(const Law& law, const DragSettings& s, const GridGeometry& grid, const FluidField& field,
+	                   const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration, std::int64_t first,
+	                   std::int64_t last, std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* dragOut, DragReport& report)
+	{
+		for (std::int64_t begin = first; begin < last; begin += chunkSize)
+			assembleChunk(law, s, grid, field, particles, otherAcceleration, begin, std::min(last, begin + chunkSize), force, dragOut, report);
+	}
+
+	void checkSettings(const DragSettings& settings)
+	{
+		if (settings.implicit && !(settings.timeStep > 0)) throw std::invalid_argument("dragIntegration='implicit' needs a positive time step");
 	}
 }
 
@@ -101,8 +99,35 @@ DragReport assembleDrag(const DragLaw& law, const DragSettings& settings, const 
                         const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration,
                         std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* drag)
 {
-	if (settings.implicit && !(settings.timeStep > 0)) throw std::invalid_argument("dragIntegration='implicit' needs a positive time step");
-	return std::visit([&](const auto& l) { return assemble(l, settings, grid, field, particles, otherAcceleration, force, drag); }, law);
+	checkSettings(settings);
+	const auto n = std::int64_t(particles.size());
+	force.resize(n);
+	if (drag) drag->resize(n);
+	const std::int64_t chunks = (n + chunkSize - 1) / chunkSize;
+	DragReport report;
+	std::visit(
+	        [&](const auto& l) {
+#pragma omp parallel
+		        {
+			        DragReport mine;
+#pragma omp for schedule(static) nowait
+			        for (std::int64_t chunk = 0; chunk < chunks; ++chunk)
+				        assembleChunk(l, settings, grid, field, particles, otherAcceleration, chunk * chunkSize,
+				                      std::min(n, (chunk + 1) * chunkSize), force, drag, mine);
+#pragma omp critical(sfeDragReport)
+			        report.merge(mine);
+		        }
+	        },
+	        law);
+	return report;
+}
+
+void assembleDragRange(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
+                       const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration, std::int64_t first,
+                       std::int64_t last, std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* drag, DragReport& report)
+{
+	checkSettings(settings);
+	std::visit([&](const auto& l) { assembleRange(l, settings, grid, field, particles, otherAcceleration, first, last, force, drag, report); }, law);
 }
 
 } // namespace sfe

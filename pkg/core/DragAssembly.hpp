@@ -9,6 +9,7 @@
 #include "ParticleSet.hpp"
 #include "draglaws/DragLaw.hpp"
 
+#include <algorithm>
 #include <optional>
 
 namespace sfe {
@@ -31,6 +32,11 @@ struct DragReport {
 	// The smallest particle response time m / (attenuate beta) [s] (infinite when none is defined:
 	// no mass, or no drag), against which an explicit step is checked.
 	double minResponseTime {INFINITY};
+	void merge(const DragReport& o)
+	{
+		law.outOfRange += o.law.outOfRange, nonFinite += o.nonFinite, inside += o.inside;
+		minResponseTime = std::min(minResponseTime, o.minResponseTime);
+	}
 };
 
 // Writes force[p] (drag and buoyancy) and, when drag is given, drag[p] (drag alone) for every
@@ -40,5 +46,10 @@ struct DragReport {
 DragReport assembleDrag(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
                         const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration,
                         std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* drag = nullptr);
+// assembleDrag for the particles [first, last) only, from any thread, into arrays already sized to
+// the group; adds to report. For a bridge that applies each part as soon as it is computed.
+void assembleDragRange(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
+                       const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration, std::int64_t first,
+                       std::int64_t last, std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* drag, DragReport& report);
 
 } // namespace sfe

@@ -316,4 +316,21 @@ DragReport FluidModel::computeForces(const FieldReducer* reducer)
 	return report;
 }
 
+void FluidModel::beginForces()
+{
+	if (!forcesAreLocal()) throw std::logic_error("FluidModel::beginForces: implicit drag and the pressure gradient need computeForces");
+	lastForce.resize(particles.size());
+	lastPressureGradient.clear();
+}
+
+void FluidModel::computeForcesOf(std::int64_t first, std::int64_t last, DragReport& report)
+{
+	assembleDragRange(law, drag, geometry, field, particles, nullptr, first, last, lastForce, nullptr, report);
+}
+
+bool FluidModel::needsOrientation() const
+{
+	return drag.symmetryAxis && std::visit([](const auto& l) { return std::decay_t<decltype(l)>::usesOrientation; }, law);
+}
+
 } // namespace sfe

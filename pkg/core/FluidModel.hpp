@@ -103,6 +103,15 @@ public:
 	// acceleration from drag.gravity, particles.otherForce and the engine's own non-drag forces.
 	DragReport computeForces(const FieldReducer* reducer = nullptr);
 	const std::vector<Eigen::Vector3d>& forces() const { return lastForce; }
+	// Whether each particle's force depends on its own state and the field alone (explicit drag, no
+	// pressure gradient, which sums the drag of all particles): then a bridge may compute and apply
+	// the forces part by part, with beginForces once and computeForcesOf on each part.
+	bool forcesAreLocal() const { return !drag.implicit && !pressureGradientGravity; }
+	void beginForces();
+	// computeForces for the particles [first, last), from any thread; adds to report.
+	void computeForcesOf(std::int64_t first, std::int64_t last, DragReport& report);
+	// Whether the law reads particles.orientation (Zastawny with a symmetry axis).
+	bool needsOrientation() const;
 	// dp/dd per level at the last computeForces (empty without buoyancy='pressureGradient').
 	const std::vector<double>& pressureGradient() const { return lastPressureGradient; }
 

@@ -1,9 +1,11 @@
 #include "YadeNativeBridge.hpp"
 
 #include <boost/shared_ptr.hpp>
+#include <atomic>
 #include <dlfcn.h>
 #include <omp.h>
 #include <stdexcept>
+#include <thread>
 #include <typeinfo>
 
 namespace sfe::py {
@@ -127,55 +129,116 @@ bool YadeNativeBridge::boundTo(bp::object sceneObj) const
 	return scene && cppObject(sceneObj, symbols->sceneType, "Scene") == scene;
 }
 
+struct PartScratch {
+	std::vector<int> ids;
+	std::vector<std::int64_t> slot;
+};
+
+namespace {
+	// Particles per part of a step: a part's state is read in one call and stays in cache until its
+	// force_add; large enough that handing a part over costs little.
+	constexpr std::int64_t partSize = 512;
+
+	struct LocateAndDrag {
+		LocateReport located;
+		DragReport drag;
+		PartScratch scratch;
+		void merge(const LocateAndDrag& o) { located.merge(o.located), drag.merge(o.drag); }
+	};
+
+	struct ReadOnly {
+		PartScratch scratch;
+		void merge(const ReadOnly&) { }
+	};
+
+	// Runs work(first, last, local) on every part, each thread taking the next part, and
+	// apply(first, last) on each part once its work is done. Thread 0 alone applies, in part order,
+	// between parts of its own: force_add is slower from two threads at once, and with one thread
+	// adding, YADE's per-thread force sums come out as a serial apply makes them.
+	template <class Local, class Work, class Apply> Local inParts(std::int64_t n, Work work, Apply apply)
+	{
+		const std::int64_t parts = (n + partSize - 1) / partSize;
+		const std::unique_ptr<std::atomic<bool>[]> done(new std::atomic<bool>[parts]);
+		for (std::int64_t k = 0; k < parts; ++k) done[k].store(false, std::memory_order_relaxed);
+		std::atomic<std::int64_t> next {0};
+		Local total;
+#pragma omp parallel
+		{
+			Local mine;
+			const bool applier = omp_get_thread_num() == 0;
+			std::int64_t applied = 0;
+			auto applyDone = [&] {
+				for (; applied < parts && done[applied].load(std::memory_order_acquire); ++applied)
+					apply(applied * partSize, std::min(n, (applied + 1) * partSize));
+			};
+			for (std::int64_t part; (part = next.fetch_add(1, std::memory_order_relaxed)) < parts;) {
+				work(part * partSize, std::min(n, (part + 1) * partSize), mine);
+				done[part].store(true, std::memory_order_release);
+				if (applier) applyDone();
+			}
+			if (applier)
+				for (applyDone(); applied < parts; applyDone()) std::this_thread::yield(); // the last parts of the others
+#pragma omp critical(sfeInParts)
+			total.merge(mine);
+		}
+		return total;
+	}
+}
+
+std::int64_t YadeNativeBridge::markPresent(ParticleSet& ps) const
+{
+	if (!bodies) throw std::logic_error("native bridge: step before bind");
+	const long bodyCount = symbols->length(bodies);
+	const auto n = std::int64_t(ps.size());
+	std::int64_t missing = 0;
+#pragma omp parallel for reduction(+ : missing) schedule(static)
+	for (std::int64_t p = 0; p < n; ++p) {
+		const int id = ps.ids[p];
+		const bool present = id >= 0 && id < bodyCount && symbols->bodyById(id, scene).get() != nullptr;
+		ps.present[p] = present;
+		missing += !present;
+	}
+	return missing;
+}
+
+void YadeNativeBridge::readState(ParticleSet& ps, std::int64_t first, std::int64_t last, bool orientation, bool contactForces,
+                                 PartScratch& scratch) const
+{
+	scratch.ids.clear();
+	scratch.slot.clear();
+	for (std::int64_t p = first; p < last; ++p)
+		if (ps.present[p]) scratch.ids.push_back(ps.ids[p]), scratch.slot.push_back(p);
+	if (scratch.ids.empty()) return;
+	const std::vector<double> state = symbols->getState(subdomain, scratch.ids);
+	for (std::size_t k = 0; k < scratch.slot.size(); ++k) {
+		const double* s = &state[13 * k];
+		const std::int64_t p = scratch.slot[k];
+		ps.position[p] = Eigen::Vector3d(s[0], s[1], s[2]);
+		ps.velocity[p] = Eigen::Vector3d(s[3], s[4], s[5]);
+		if (orientation) ps.orientation[p] = Eigen::Quaterniond(s[12], s[9], s[10], s[11]); // stored as x, y, z, w
+		// Implicit drag: the contact forces of this step; unsynced, so one body's thread sums.
+		if (contactForces) ps.otherForce[p] = symbols->forceGet(forces, ps.ids[p], false);
+	}
+}
+
 LocateReport YadeNativeBridge::gather(FluidModel& model, bool locate) const
 {
-	if (!bodies) throw std::logic_error("native bridge: gather before bind");
 	ParticleSet& ps = model.particles;
 	const auto n = std::int64_t(ps.size());
-	const long bodyCount = symbols->length(bodies);
-	const bool implicit = model.drag.implicit;
-	if (implicit) ps.otherForce.assign(n, Eigen::Vector3d::Zero());
 	LocateReport report;
-	// Parallel chunks: the state read scales with threads, and touches no Python object. Each
-	// thread reads its share in blocks, so the state YADE returns stays small enough to come from
-	// the heap and the cache (one large read per thread was a fresh mmap, page faults included).
-	constexpr std::int64_t block = 1024;
+	const std::int64_t missing = markPresent(ps);
+	if (!locate) report.missing = missing; // else locateParticle counts them
+	const bool implicit = model.drag.implicit, orientation = model.needsOrientation();
+	if (implicit) ps.otherForce.assign(n, Eigen::Vector3d::Zero());
+	const std::int64_t parts = (n + partSize - 1) / partSize;
 #pragma omp parallel
 	{
-		const int threads = omp_get_num_threads(), t = omp_get_thread_num();
-		const std::int64_t begin = n * t / threads, end = n * (t + 1) / threads;
 		LocateReport mine;
-		std::vector<int> ids;
-		std::vector<std::int64_t> slot;
-		ids.reserve(block);
-		slot.reserve(block);
-		for (std::int64_t first = begin; first < end; first += block) {
-			const std::int64_t last = std::min(end, first + block);
-			ids.clear();
-			slot.clear();
-			for (std::int64_t p = first; p < last; ++p) {
-				const int id = ps.ids[p];
-				const bool present = id >= 0 && id < bodyCount && symbols->bodyById(id, scene).get() != nullptr;
-				ps.present[p] = present;
-				if (!present) {
-					if (!locate) ++mine.missing; // else locateParticle counts it
-					continue;
-				}
-				ids.push_back(id);
-				slot.push_back(p);
-			}
-			if (!ids.empty()) {
-				const std::vector<double> state = symbols->getState(subdomain, ids);
-				for (std::size_t k = 0; k < slot.size(); ++k) {
-					const double* s = &state[13 * k];
-					const std::int64_t p = slot[k];
-					ps.position[p] = Eigen::Vector3d(s[0], s[1], s[2]);
-					ps.velocity[p] = Eigen::Vector3d(s[3], s[4], s[5]);
-					ps.orientation[p] = Eigen::Quaterniond(s[12], s[9], s[10], s[11]); // stored as x, y, z, w
-					// Implicit drag: the contact forces of this step; unsynced, so one body's thread sums.
-					if (implicit) ps.otherForce[p] = symbols->forceGet(forces, ps.ids[p], false);
-				}
-			}
+		PartScratch scratch;
+#pragma omp for schedule(static) nowait
+		for (std::int64_t part = 0; part < parts; ++part) {
+			const std::int64_t first = part * partSize, last = std::min(n, first + partSize);
+			readState(ps, first, last, orientation, implicit, scratch);
 			if (locate)
 				for (std::int64_t p = first; p < last; ++p) model.locateParticle(p, mine);
 		}
@@ -188,16 +251,51 @@ LocateReport YadeNativeBridge::gather(FluidModel& model, bool locate) const
 
 StepReport YadeNativeBridge::step(FluidModel& model, bool updateField, double timeStep) const
 {
+	if (!model.hasGrid()) throw std::logic_error("native bridge: step before the grid is built");
 	StepReport r;
-	r.located = gather(model, true);
-	if (r.located.missing) return r;
-	if (updateField) {
-		r.field = model.updateField();
-		r.fieldUpdated = true;
-	}
 	model.drag.timeStep = timeStep;
-	r.drag = model.computeForces();
-	apply(model);
+	ParticleSet& ps = model.particles;
+	const auto n = std::int64_t(ps.size());
+	const std::vector<Eigen::Vector3d>& force = model.forces();
+	auto applyForces = [&](std::int64_t first, std::int64_t last) {
+		for (std::int64_t p = first; p < last; ++p)
+			if (ps.inRegion(p)) symbols->forceAdd(forces, ps.ids[p], force[p], false);
+	};
+	if (!model.forcesAreLocal() || updateField) {
+		// Every particle is placed before the field update, and the implicit drag and the pressure
+		// gradient need all the drag before any force.
+		r.located = gather(model, true);
+		if (r.located.missing) return r;
+		if (updateField) {
+			r.field = model.updateField();
+			r.fieldUpdated = true;
+		}
+		if (!model.forcesAreLocal()) {
+			r.drag = model.computeForces();
+			apply(model);
+		} else {
+			model.beginForces();
+			r.drag = inParts<DragReport>(n, [&](std::int64_t first, std::int64_t last, DragReport& d) { model.computeForcesOf(first, last, d); },
+			                             applyForces);
+		}
+	} else {
+		// Between field updates each part is read, placed, given its force and added in one go.
+		r.located.missing = markPresent(ps);
+		if (r.located.missing) return r;
+		model.beginForces();
+		const bool orientation = model.needsOrientation();
+		const LocateAndDrag done = inParts<LocateAndDrag>(
+		        n,
+		        [&](std::int64_t first, std::int64_t last, LocateAndDrag& mine) {
+			        readState(ps, first, last, orientation, false, mine.scratch);
+			        for (std::int64_t p = first; p < last; ++p) model.locateParticle(p, mine.located);
+			        model.computeForcesOf(first, last, mine.drag);
+		        },
+		        applyForces);
+		model.finishLocate(done.located);
+		r.located = done.located;
+		r.drag = done.drag;
+	}
 	r.applied = true;
 	return r;
 }
@@ -212,11 +310,15 @@ void YadeNativeBridge::apply(const FluidModel& model) const
 
 void YadeNativeBridge::floorStep(FluidModel& model) const
 {
-	gather(model, false);
-	const ParticleSet& ps = model.particles;
+	ParticleSet& ps = model.particles;
+	markPresent(ps);
 	const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-	for (std::size_t p = 0; p < ps.size(); ++p)
-		if (ps.present[p]) symbols->forceAdd(forces, ps.ids[p], zero, false);
+	inParts<ReadOnly>(
+	        std::int64_t(ps.size()), [&](std::int64_t first, std::int64_t last, ReadOnly& mine) { readState(ps, first, last, false, false, mine.scratch); },
+	        [&](std::int64_t first, std::int64_t last) {
+		        for (std::int64_t p = first; p < last; ++p)
+			        if (ps.present[p]) symbols->forceAdd(forces, ps.ids[p], zero, false);
+	        });
 }
 
 } // namespace sfe::py

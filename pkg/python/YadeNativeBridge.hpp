@@ -6,7 +6,8 @@
 //   pyBodyContainer::length, Body::byId    -> existence check (an erased id is a null pointer;
 //                                            getStateValuesFromIds would abort on it); byId
 //                                            returns a reference, so no reference count moves
-//   pyForceContainer::force_add            -> adds the drag (serially: it is slower from 2 threads)
+//   pyForceContainer::force_add            -> adds the drag, from OpenMP thread 0 only (it is slower
+//                                            from 2 threads at once)
 //   pyForceContainer::force_get            -> implicit drag only: the contact forces of the step
 #pragma once
 
@@ -19,6 +20,7 @@
 namespace sfe::py {
 
 struct YadeSymbols; // resolved function pointers and type names
+struct PartScratch; // one thread's buffers for a state read
 
 struct StepReport {
 	LocateReport located;
@@ -47,15 +49,22 @@ public:
 	// (FluidModel::locateParticle) right after reading it: one pass instead of two.
 	LocateReport gather(FluidModel& model, bool locate) const;
 	// A whole step of the native path in one call: gather and locate, the field when due, the forces
-	// and force_add. When bodies are gone it stops after the gather, so the caller drops them first.
+	// and force_add. When bodies are gone it stops before any force, so the caller drops them first.
+	// With local forces (FluidModel::forcesAreLocal) the particles go through in parts, each part's
+	// force added while the other threads work on the next ones; between field updates a part is
+	// read, placed and given its force in one pass.
 	StepReport step(FluidModel& model, bool updateField, double timeStep) const;
 	// force_add for every particle inside the region.
 	void apply(const FluidModel& model) const;
-	// The bridge floor: a state read and a zero force on every group particle.
+	// The bridge floor: a state read and a zero force on every group particle, in the step's parts.
 	void floorStep(FluidModel& model) const;
 
 private:
 	std::unique_ptr<YadeSymbols> symbols;
+	// Sets particles.present (the body exists); returns how many are gone.
+	std::int64_t markPresent(ParticleSet& ps) const;
+	// The state of the present particles [first, last), in one call of getStateValuesFromIds.
+	void readState(ParticleSet& ps, std::int64_t first, std::int64_t last, bool orientation, bool contactForces, PartScratch& scratch) const;
 	boost::python::object bodiesObject, forcesObject, subdomainObject, sceneObject; // keep the C++ objects alive
 	void *bodies {nullptr}, *forces {nullptr}, *scene {nullptr};
 	const void* subdomain {nullptr};

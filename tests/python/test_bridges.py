@@ -43,6 +43,32 @@ def test_native_and_python_paths_give_identical_forces(O, law):
     assert nonzero > 0.9 * len(native) * len(native[0])
 
 
+@pytest.mark.parametrize('interval', [1, 3])
+def test_native_parts_give_each_body_its_force_once(O, interval):
+    """3000 spheres are 6 parts of the native step, added by one thread while the others read and
+    compute the next parts; between field updates (interval 3) each part is read, placed and given its
+    force in one pass. Forces and the velocities they integrate to agree with the Python path, and
+    every body's force in O.forces is its drag, added once."""
+    runs = {}
+    for bridge in ('native', 'python'):
+        O.reset()
+        ids = randomCloud(O, 3000, BOX, radius=(0.001, 0.002), seed=11)
+        fluid = cloudEngine(bridge=bridge, fieldUpdateInterval=interval)
+        O.engines = standardEngines(fluid)
+        O.dt = 1e-4
+        steps = []
+        for _ in range(5):
+            O.step()
+            steps.append((np.array([fluid.dragForce(i) for i in ids]), np.array([O.bodies[i].state.vel for i in ids]),
+                          np.array([O.forces.f(i, True) for i in ids])))
+        runs[bridge] = steps
+    for (fn, vn, on), (fp, vp, op) in zip(runs['native'], runs['python']):
+        assert np.count_nonzero(np.linalg.norm(fn, axis=1)) > 2900
+        assert np.allclose(fn, fp, rtol=1e-12, atol=0)
+        assert np.allclose(vn, vp, rtol=1e-12, atol=0)
+        assert np.array_equal(on, fn) and np.array_equal(op, fp)
+
+
 def test_auto_falls_back_to_python_with_one_warning(O, monkeypatch):
     monkeypatch.setattr(engineModule, 'nativeMissingSymbols', ['_ZN4yade16pyForceContainer9force_addE_fake'])
     fluid = cloudEngine(bridge='auto')
@@ -74,10 +100,11 @@ def expectedForce(fluid, O, i):
     return analytic.dragForce('SchillerNaumann', speed, d, fluid.fluidDensity, fluid.fluidViscosity) * w / speed
 
 
-@pytest.mark.parametrize('bridge', ['native', 'python'])
-def test_erased_and_added_bodies_are_picked_up(O, bridge):
+@pytest.mark.parametrize('bridge,interval', [('native', 1), ('python', 1), ('native', 3)])
+def test_erased_and_added_bodies_are_picked_up(O, bridge, interval):
+    """interval 3: the bodies are erased and added between field updates."""
     ids = randomCloud(O, 200, BOX, seed=3)
-    fluid = cloudEngine(bridge=bridge)
+    fluid = cloudEngine(bridge=bridge, fieldUpdateInterval=interval)
     O.engines = standardEngines(fluid, integrate=False)
     O.step()
     erased = ids[::7]
