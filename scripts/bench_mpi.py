@@ -104,10 +104,10 @@ else:
           'rest of the wall time is the DEM step and mpy\'s own exchanges).')
     # Weak scaling, on paper, to 64 ranks (63 workers in slabs, the same spheres each): a worker's halo
     # is its overlap with its two neighbours, so it stays the same; the collectives carry a few
-    # doubles per level (levels unchanged) plus 7 per rank for the blocks. Network assumed: 2 us
+    # doubles per level (levels unchanged) plus 8 per rank for the blocks. Network assumed: 2 us
     # latency, 5 GB/s; an allreduce costs about 2 log2 P latencies and 2 (P - 1) / P of its message.
     latency, bandwidth, P = 2e-6, 5e9, 64
-    allgather3, allgather64 = 7 * 3, 7 * P
+    allgather3, allgather64 = 8 * 3, 8 * P
     collective64 = collective3 - allgather3 + allgather64
     halo64 = 2 * halo3  # two neighbours instead of one
     collectiveCalls = calls3 - 1  # one of the messages is the halo exchange

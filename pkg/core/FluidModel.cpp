@@ -148,12 +148,12 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 	if (!gridBuilt) throw std::logic_error("FluidModel::updateField before buildGrid");
 	if (reducer) {
 		// Rank 0 alone measures the mesh: its block covers the mesh, so it owns every mesh cell and
-		// counts the mesh terms. The others need no sigma: u and the drag depend on lambda only.
+		// counts the mesh terms. The others need sigma only where it takes a closed mesh's interior
+		// out of the effective volume (shareClosedMesh); u and the drag depend on lambda alone.
 		if (sourceMesh && reducer->rank() != 0) throw std::invalid_argument("sourceMesh: in a distributed run only rank 0 measures the mesh");
-		if (sourceMesh && volumeCorrection) throw std::invalid_argument("sourceMesh with volumeCorrection: not supported in a distributed run");
 		if (ghostBins < 1) throw std::invalid_argument("ghostBins: must be at least 1 (overlap binning reaches the next cell)");
 		const bool holdsParticles = located.hi[0] >= 0 || sourceMesh || !compactStorage;
-		halo.emplace(geometry, holdsParticles, occupiedBlock(ghostBins), *reducer);
+		halo.emplace(geometry, holdsParticles, occupiedBlock(ghostBins), sourceMesh.has_value(), *reducer);
 	} else
 		halo.reset();
 	const std::optional<HaloView> view = haloView(reducer);
@@ -180,12 +180,30 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 		}
 		applyMeshVelocity(meshGeometry, *sourceMesh, field); // velocities change while a mesh stands still
 	}
+	closedMesh = field.hasMesh() && meshGeometry.report.closed;
+	if (halo && volumeCorrection && halo->anyMesh()) shareClosedMesh(*reducer);
 	updateEffectiveVolume();
 	binParticles(stored, particles, flow.volumeFractionMax, field, binning, view ? &*view : nullptr);
 	LevelReport report = solveLevels(stored, flow, field, view ? &*view : nullptr);
 	if (report.firstUnbalancedLevel >= 0) report.firstUnbalancedLevel += field.block.firstLevel();
 	report.clippedCells = field.clippedCells;
 	return report;
+}
+
+void FluidModel::shareClosedMesh(const FieldReducer& reducer)
+{
+	// Rank 0's block covers the mesh, so a rank's own block meets sigma > 0 only where it overlaps
+	// rank 0's, and the halo brings it there: 1 double a shared cell, the others adding 0.
+	double closed = closedMesh ? 1.0 : 0.0;
+	reducer.max(&closed, 1);
+	if (!(closed > 0)) return; // an open mesh leaves the effective volume as it is
+	closedMesh = true;
+	if (!sourceMesh) {
+		const auto n = std::size_t(field.block.grid.cellCount());
+		field.meshFraction.assign(n, 0.0);
+		field.meshVelocity.assign(n, 0.0); // the mesh terms are rank 0's, which owns the mesh cells
+	}
+	halo->completeCellSums(reducer, field.meshFraction);
 }
 
 void FluidModel::updateEffectiveVolume()
@@ -202,7 +220,7 @@ void FluidModel::updateEffectiveVolume()
 					field.regionFraction[stored.index(i, j, k)] = regionFraction[geometry.index(i + block.lo[0], j + block.lo[1], k + block.lo[2])];
 	} else
 		field.regionFraction.clear();
-	field.meshInEffectiveVolume = volumeCorrection && field.hasMesh() && meshGeometry.report.closed;
+	field.meshInEffectiveVolume = volumeCorrection && closedMesh;
 	for (std::int64_t c = 0; c < n; ++c) field.effectiveVolume[c] = stored.cellVolume() * field.openFraction(c);
 	// The region cells of each level that lie off the block count as empty open cells.
 	field.outsideRegionCells.clear();

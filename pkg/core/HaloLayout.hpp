@@ -6,6 +6,8 @@
 //   - levels: each cell of the union is owned by the lowest rank whose block covers it (rank 0,
 //     the master, for cells no block covers, which are empty), and the per-level totals of the
 //     solve are summed over the owned cells with one reduction of a few doubles per level.
+//   - a closed source mesh with volumeCorrection: rank 0, which measures the mesh, sends its mesh
+//     fraction on its overlaps (1 double a cell), so every rank has the effective volumes.
 // So the communication per field update grows with the halo and the level count, not the grid.
 #pragma once
 
@@ -20,8 +22,9 @@ namespace sfe {
 
 class HaloLayout {
 public:
-	// own: this rank's block (used when holdsParticles). Collective: gathers every rank's block.
-	HaloLayout(const GridGeometry& whole, bool holdsParticles, const CellBlock& own, const FieldReducer& reducer);
+	// own: this rank's block (used when holdsParticles). Collective: gathers every rank's block, and
+	// whether it measures a source mesh.
+	HaloLayout(const GridGeometry& whole, bool holdsParticles, const CellBlock& own, bool holdsMesh, const FieldReducer& reducer);
 	// The union of the ranks' blocks, which every rank stores (a single cell when no rank holds a particle).
 	const CellBlock& unionBlock() const { return stored; }
 	bool owns(std::int64_t storedCell) const { return owned[storedCell] != 0; }
@@ -30,11 +33,20 @@ public:
 	// Adds the other ranks' partial sums on the overlaps of the blocks: afterwards every cell of
 	// this rank's own block holds the sum over all ranks. Collective.
 	void completeCellSums(const FieldReducer& reducer, std::vector<double>& volume, std::vector<Eigen::Vector3d>& momentum) const;
-	// The doubles this rank sends per field update on the halo (for the benchmark).
-	std::size_t haloValues() const;
+	// The same for one value a cell (1 double a cell on the halo). Collective.
+	void completeCellSums(const FieldReducer& reducer, std::vector<double>& values) const;
+	// Whether some rank measures a source mesh (rank 0, the master, under yade.mpy).
+	bool anyMesh() const { return meshOnSomeRank; }
+	// The doubles this rank sent on the halo since the layout was made, at its field update (for the benchmark).
+	std::size_t haloValues() const { return sentValues; }
 
 private:
 	int rank {0};
+	bool meshOnSomeRank {false};
+	mutable std::size_t sentValues {0};
+	// Sends pack(c, width doubles) of each overlap cell c to the rank sharing it, and hands what it
+	// receives for c to add(c, width doubles).
+	template <class Pack, class Add> void exchangeOverlaps(const FieldReducer& reducer, int width, Pack pack, Add add) const;
 	CellBlock stored;
 	std::vector<std::uint8_t> owned;                   // per stored cell
 	std::vector<std::vector<std::int64_t>> overlapCells; // per rank: stored cells shared with it, in C order

@@ -5,7 +5,9 @@ by ghostBins layers. Over mpy.comm, with mpi4py (pkg/core/HaloLayout.hpp):
   - global, a few doubles per level: the level totals of the solve (prescribed flux, open
     conductance, region cells) over the cells each rank owns, and with
     buoyancy='pressureGradient' the drag and fluid volume of each level;
-  - global, once per field update: every rank's block (7 doubles each).
+  - global, once per field update: every rank's block and whether it measures a mesh (8 doubles
+    each); with sourceMesh and volumeCorrection, whether the mesh is closed, and then its mesh
+    fraction on the halo of the master's block.
 Every rank then has the same level velocities and applies drag to its own bodies. The master
 (rank 0, walls only) takes part in every collective, so no rank waits alone.
 """

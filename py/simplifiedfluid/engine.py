@@ -347,9 +347,6 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         mpi = self._mpi = mpiContext(self._mpi)
         rank = mpi.rank if mpi else None
         hasMesh = self._values['sourceMesh'] is not None
-        if mpi and hasMesh and self._values['volumeCorrection']:
-            raise SimplifiedFluidError('sourceMesh with volumeCorrection=True: not supported under yade.mpy (the effective cell '
-                                       'volumes of the mesh are not exchanged); use volumeCorrection=False there')
         fieldDue = iteration % self._values['fieldUpdateInterval'] == 0
         continuous = self._lastIter is not None and iteration == self._lastIter + 1
         if rank != self._groupRank:  # split or merged by mpy: every rank sizes the grid and the field again, together

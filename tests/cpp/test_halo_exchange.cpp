@@ -100,7 +100,26 @@ struct Options {
 	sfe::BinningMethod binning {sfe::BinningMethod::centroid};
 	bool implicit {false};
 	int ghostBins {2};
+	bool closedMesh {false}; // a closed box on rank 0 across both slabs, volumeCorrection on every rank
 };
+
+// The closed box [lo, hi] as a triangle soup, outward normals, moving up at 0.05 m/s.
+sfe::SourceMesh box(const Vector3d& lo, const Vector3d& hi)
+{
+	const auto v = [&](int i, int j, int k) { return Vector3d(i ? hi[0] : lo[0], j ? hi[1] : lo[1], k ? hi[2] : lo[2]); };
+	const int faces[12][3][3] = {{{0, 0, 0}, {0, 0, 1}, {0, 1, 1}}, {{0, 0, 0}, {0, 1, 1}, {0, 1, 0}}, {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}},
+	                             {{1, 0, 0}, {1, 1, 1}, {1, 0, 1}}, {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}}, {{0, 0, 0}, {1, 0, 1}, {0, 0, 1}},
+	                             {{0, 1, 0}, {0, 1, 1}, {1, 1, 1}}, {{0, 1, 0}, {1, 1, 1}, {1, 1, 0}}, {{0, 0, 0}, {0, 1, 0}, {1, 1, 0}},
+	                             {{0, 0, 0}, {1, 1, 0}, {1, 0, 0}}, {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}}, {{0, 0, 1}, {1, 1, 1}, {0, 1, 1}}};
+	sfe::SourceMesh m;
+	for (const auto& f : faces)
+		for (const auto& c : f) m.vertices.push_back(v(c[0], c[1], c[2]));
+	m.velocity.assign(12, 0.05);
+	return m;
+}
+
+// The box of Options::closedMesh: over the top of the column, in cells that hold its highest spheres.
+sfe::SourceMesh topBox() { return box(Vector3d(0.2, 0.1, 1.22), Vector3d(0.8, 0.4, 1.9)); }
 
 struct Particles {
 	std::vector<int> ids;
@@ -140,6 +159,7 @@ void configure(FluidModel& m, const Options& o)
 	m.flow.volumeFractionThreshold = 0.4; // some closed cells at the bottom
 	m.pressureGradientGravity = Vector3d(0, 0, -9.81);
 	m.ghostBins = o.ghostBins;
+	m.volumeCorrection = o.closedMesh;
 }
 
 void load(FluidModel& m, const Particles& s, const std::vector<std::size_t>& members)
@@ -164,6 +184,7 @@ void expectDistributedMatchesSerial(const Options& o, unsigned seed, int workers
 	FluidModel serial;
 	configure(serial, o);
 	load(serial, s, all);
+	if (o.closedMesh) serial.sourceMesh = topBox();
 	serial.buildGrid();
 	serial.locate();
 	serial.updateField();
@@ -185,6 +206,7 @@ void expectDistributedMatchesSerial(const Options& o, unsigned seed, int workers
 			FluidModel& m = models[r];
 			configure(m, o);
 			load(m, s, members[r]);
+			if (o.closedMesh && r == 0) m.sourceMesh = topBox(); // the master measures the mesh
 			m.buildGrid();
 			m.locate();
 			m.updateField(&reducer);
@@ -195,7 +217,15 @@ void expectDistributedMatchesSerial(const Options& o, unsigned seed, int workers
 	for (auto& t : threads) t.join();
 
 	const std::string what = std::string(o.law) + (o.binning == sfe::BinningMethod::overlap ? " overlap" : "") + (o.implicit ? " implicit" : "")
-	                         + " ghostBins " + std::to_string(o.ghostBins) + " workers " + std::to_string(workers);
+	                         + (o.closedMesh ? " closed mesh" : "") + " ghostBins " + std::to_string(o.ghostBins) + " workers "
+	                         + std::to_string(workers);
+	if (o.closedMesh) { // the interior leaves cells that hold spheres, including some the workers do not own
+		ASSERT_TRUE(serial.meshReport().closed) << what;
+		int cut = 0;
+		for (std::size_t c = 0; c < reference.effectiveVolume.size(); ++c)
+			cut += reference.particleVolume[c] > 0 && reference.effectiveVolume[c] < serial.grid().cellVolume() * (1 - 1e-9);
+		EXPECT_GT(cut, 5) << what;
+	}
 	// Fields on the owned cells; every cell has one owner.
 	std::vector<int> owners(reference.volumeFraction.size(), 0);
 	double worst = 0, uScale = 0;
@@ -209,6 +239,7 @@ void expectDistributedMatchesSerial(const Options& o, unsigned seed, int workers
 			worst = std::max(worst, std::abs(f.volumeFraction[c] - reference.volumeFraction[c]));
 			worst = std::max(worst, relDiff(f.fluidVelocity[c], reference.fluidVelocity[c], uScale));
 			worst = std::max(worst, (f.particleVelocity[c] - reference.particleVelocity[c]).norm());
+			worst = std::max(worst, relDiff(f.effectiveVolume[c], reference.effectiveVolume[c], serial.grid().cellVolume()));
 			EXPECT_EQ(f.closed[c], reference.closed[c]) << what << " cell " << c;
 		}
 		for (double x : residuals[r]) EXPECT_LT(std::abs(x), 1e-12) << what << " rank " << r;
@@ -233,12 +264,14 @@ void expectDistributedMatchesSerial(const Options& o, unsigned seed, int workers
 	// The halo: the workers send only their overlaps, the master nothing. With two workers in slabs
 	// 5 cells wide and 2 ghost layers, the overlap is at most x = 3..6 of the 10 x 5 x 20 cells (less
 	// where the two blocks' levels differ): 4 doubles for each of its cells.
+	// With the closed mesh the master also sends its sigma (1 double a cell) where its block meets a worker's.
 	const sfe::CellBlock& stored = models[1].field.block;
-	EXPECT_EQ(haloSent[0], 0u) << what;
+	EXPECT_EQ(haloSent[0] > 0, o.closedMesh) << what;
+	EXPECT_EQ(haloSent[0], models[0].haloValues()) << what;
 	for (int r = 1; r < size; ++r) {
 		EXPECT_GT(haloSent[r], 0u) << what;
 		EXPECT_EQ(haloSent[r], models[r].haloValues()) << what;
-		if (workers == 2 && o.ghostBins == 2) {
+		if (workers == 2 && o.ghostBins == 2 && !o.closedMesh) {
 			const int levels = stored.hi[2] - stored.lo[2] + 1, rows = stored.hi[1] - stored.lo[1] + 1;
 			EXPECT_LE(haloSent[r], std::size_t(4 * 4 * rows * levels)) << what;
 			EXPECT_GT(haloSent[r], std::size_t(4 * 4 * rows * levels) / 2) << what;
@@ -264,6 +297,9 @@ TEST(HaloExchange, DistributedFieldUpdateMatchesSerial)
 	Options wide;
 	wide.ghostBins = 4;
 	cases.push_back(wide);
+	Options mesh;
+	mesh.closedMesh = true;
+	cases.push_back(mesh);
 	for (const Options& o : cases)
 		for (int workers : {2, 3})
 			for (unsigned seed : {1u, 2u}) expectDistributedMatchesSerial(o, seed, workers);

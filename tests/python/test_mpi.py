@@ -11,9 +11,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.path.join(HERE, 'mpi', 'settling_column.py')
 
 
-def runColumn(tmp_path, np_, interval=1, mode='owners', integration='explicit', steps=50, mesh=False):
+def runColumn(tmp_path, np_, interval=1, mode='owners', integration='explicit', steps=50, mesh='none'):
     env = dict(os.environ, SFE_MPI_OUT=str(tmp_path), SFE_MPI_NP=str(np_), SFE_MPI_STEPS=str(steps), SFE_MPI_INTERVAL=str(interval),
-               SFE_MPI_MODE=mode, SFE_MPI_INTEGRATION=integration, SFE_MPI_MESH='1' if mesh else '0',
+               SFE_MPI_MODE=mode, SFE_MPI_INTEGRATION=integration, SFE_MPI_MESH=mesh,
                PYTHONPATH=os.environ['SFE_PYTHONPATH'],
                # OpenMPI as root, and more ranks than the 2 cores of CI
                OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1', OMPI_MCA_rmaps_base_oversubscribe='1')
@@ -28,13 +28,15 @@ def relativeDifference(a, b):
     return np.abs(a - b).max() / max(np.abs(b).max(), 1e-300)
 
 
-@pytest.mark.parametrize('mode, interval, integration, mesh', [('owners', 1, 'explicit', False), ('owners', 5, 'explicit', False),
-                                                               ('owners', 1, 'implicit', False), ('decomposition', 1, 'explicit', False),
-                                                               ('migration', 5, 'explicit', False), ('owners', 1, 'explicit', True)])
+@pytest.mark.parametrize('mode, interval, integration, mesh', [('owners', 1, 'explicit', 'none'), ('owners', 5, 'explicit', 'none'),
+                                                               ('owners', 1, 'implicit', 'none'), ('decomposition', 1, 'explicit', 'none'),
+                                                               ('migration', 5, 'explicit', 'none'), ('owners', 1, 'explicit', 'plate'),
+                                                               ('owners', 1, 'explicit', 'closed')])
 def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, integration, mesh):
     """owners: set by the script; decomposition: mpy.DOMAIN_DECOMPOSITION; migration: bodies cross
     between the workers and mpy reallocates them (REALLOCATE_FREQUENCY = 1); mesh: a rising plate of
-    facets on the master drives the flow (sourceMesh)."""
+    facets on the master drives the flow (sourceMesh), or a rising closed box whose interior leaves
+    the effective volumes (volumeCorrection), which the master shares on the halo."""
     serial, ranks = runColumn(tmp_path, 3, interval, mode, integration, mesh=mesh)
     assert all(len(serial) == len(r) >= 45 and [s['iter'] for s in serial] == [m['iter'] for m in r] for r in ranks)
     for k, s in enumerate(serial):
@@ -42,7 +44,7 @@ def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, i
         owned = np.array([r[k]['owned'] for r in ranks])
         assert (owned.sum(axis=0) == 1).all(), s['iter']
         assert all(owned[r].any() for r in (1, 2)), 'each worker owns cells'
-        for name in ('volumeFraction', 'fluidVelocity', 'particleVelocity', 'meshFraction'):
+        for name in ('volumeFraction', 'fluidVelocity', 'particleVelocity', 'meshFraction', 'effectiveVolume'):
             fields = np.array([r[k][name] for r in ranks])
             merged = np.choose(owned.argmax(axis=0).reshape(owned.shape[1:2] + (1,) * (fields.ndim - 2)), fields)
             assert relativeDifference(merged, s[name]) < 1e-10, (name, s['iter'])
@@ -52,9 +54,15 @@ def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, i
             sent, storedValues = ranks[r][k]['halo']
             assert 0 < sent < storedValues, (r, sent, storedValues)
         # The master holds no particle: no halo, unless it measures a mesh, whose block it then shares.
-        assert (ranks[0][k]['halo'][0] > 0) == mesh
+        assert (ranks[0][k]['halo'][0] > 0) == (mesh != 'none')
     assert np.abs(np.asarray(serial[0]['volumeFraction'])).max() > 0.01
-    assert (np.asarray(serial[0]['meshFraction']).max() > 0.01) == mesh
+    assert (np.asarray(serial[0]['meshFraction']).max() > 0.01) == (mesh != 'none')
+    if mesh == 'closed':  # the box's interior leaves the effective volume of cells that hold spheres, on both workers too
+        V = np.asarray(serial[0]['effectiveVolume'])
+        cut = (V < V.max() * (1 - 1e-9)) & (np.asarray(serial[0]['volumeFraction']) > 0)
+        assert cut.sum() > 10
+        for r in (1, 2):
+            assert (np.asarray(ranks[r][0]['effectiveVolume'])[cut] < V.max() * (1 - 1e-9)).sum() > 3, r
     ownerAt = []  # per step: body -> the one rank that gave it drag
     for k in range(len(serial)):
         owners = {}

@@ -9,7 +9,7 @@ import os
 import numpy as np
 
 from yade import mpy as mp
-from yade import utils, wrapper
+from yade import geom, utils, wrapper
 
 import simplifiedfluid as sf
 
@@ -19,7 +19,9 @@ INTEGRATION = os.environ.get('SFE_MPI_INTEGRATION', 'explicit')
 # 'owners': set here by x; 'decomposition': mpy's DOMAIN_DECOMPOSITION; 'migration': owners by x,
 # bodies crossing between ranks and mpy reallocating them (REALLOCATE_FREQUENCY = 1).
 MODE = os.environ.get('SFE_MPI_MODE', 'owners')
-MESH = os.environ.get('SFE_MPI_MESH', '0') == '1'  # a plate of facets below the spheres, rising: sourceMesh
+# sourceMesh: 'plate', a plate of facets below the spheres, rising; 'closed', a closed box of facets
+# just below them, rising, with volumeCorrection (its interior leaves the effective cell volumes).
+MESH = os.environ.get('SFE_MPI_MESH', 'none')
 SIDEWAYS = 4.0 if MODE == 'migration' else 0.001  # x speed [m/s]
 records = []
 
@@ -36,6 +38,7 @@ def record():
     step['fluidVelocity'] = fluid.fluidVelocity.ravel().tolist()
     step['particleVelocity'] = fluid.particleVelocity.reshape(-1, 3).tolist()
     step['meshFraction'] = fluid.meshFraction.ravel().tolist()
+    step['effectiveVolume'] = fluid.effectiveVolume.ravel().tolist()
     step['owned'] = fluid.ownedCells.ravel().tolist()
     step['levelResiduals'] = fluid.levelResiduals().tolist()
     lo, hi = fluid._model.storedBlock()
@@ -52,16 +55,22 @@ def build():
                 b = utils.sphere((0.01 + 0.03 * i, 0.01 + 0.03 * j, 0.05 + 0.03 * k), 0.004 + 0.0002 * ((i + j + k) % 5), material=mat)
                 b.state.vel = (SIDEWAYS * ((i * 7 + k) % 3 - 1), 0, -0.01 * ((j + k) % 4))
                 O.bodies.append(b)
-    if MESH:  # the master owns the facets (subdomain 0) and moves them; it alone measures the mesh
+    # The master owns the facets (subdomain 0) and moves them; it alone measures the mesh.
+    if MESH == 'plate':
         corners = [(0.02, 0.02, 0.02), (0.14, 0.02, 0.02), (0.14, 0.1, 0.02), (0.02, 0.1, 0.02)]
-        for tri in ((0, 1, 2), (0, 2, 3)):
-            f = utils.facet([corners[i] for i in tri], wire=False, material=mat)
-            f.groupMask = 4
-            f.state.vel = (0, 0, 0.02)
-            O.bodies.append(f)
+        facets = [utils.facet([corners[i] for i in tri], wire=False, material=mat) for tri in ((0, 1, 2), (0, 2, 3))]
+    elif MESH == 'closed':  # its top shares the cells of the lowest spheres, on both workers
+        facets = geom.facetBox((0.08, 0.06, 0.03), (0.06, 0.04, 0.015), wire=False, material=mat)
+    else:
+        facets = []
+    for f in facets:
+        f.groupMask = 4
+        f.state.vel = (0, 0, 0.02)
+        O.bodies.append(f)
     fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.18, 0.12, 0.36)), fluidDensity=1000, fluidViscosity=1e-6,
                                      cellSizeRelative=2, inflowVelocity=0.002, buoyancy='pressureGradient', dragLaw='DiFelice',
-                                     fieldUpdateInterval=INTERVAL, dragIntegration=INTEGRATION, sourceMesh=4 if MESH else None,
+                                     fieldUpdateInterval=INTERVAL, dragIntegration=INTEGRATION, sourceMesh=4 if facets else None,
+                                     volumeCorrection=MESH == 'closed',
                                      label='fluid')
     O.engines = [wrapper.ForceResetter(),
                  wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb(), wrapper.Bo1_Wall_Aabb(), wrapper.Bo1_Facet_Aabb()],
