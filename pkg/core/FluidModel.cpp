@@ -334,6 +334,16 @@ DragReport FluidModel::computeForces(const FieldReducer* reducer)
 	return report;
 }
 
+std::int64_t FluidModel::particlesOffOwnBlock() const
+{
+	if (!halo) return 0;
+	std::int64_t off = 0;
+	std::array<int, 3> ijk;
+	for (std::size_t p = 0; p < particles.size(); ++p)
+		if (particles.inRegion(p) && geometry.indicesOf(particles.position[p], ijk) && !halo->inOwnBlock(ijk)) ++off;
+	return off;
+}
+
 void FluidModel::beginForces()
 {
 	if (!forcesAreLocal()) throw std::logic_error("FluidModel::beginForces: implicit drag and the pressure gradient need computeForces");

@@ -7,7 +7,7 @@
 namespace sfe {
 
 HaloLayout::HaloLayout(const GridGeometry& whole, bool holdsParticles, const CellBlock& own, bool holdsMesh, const FieldReducer& reducer)
-        : rank(reducer.rank())
+        : rank(reducer.rank()), holdsParticles(holdsParticles), own(own)
 {
 	constexpr int perRank = 8;
 	const double mine[perRank] = {holdsParticles ? 1.0 : 0.0, double(own.lo[0]), double(own.lo[1]), double(own.lo[2]),

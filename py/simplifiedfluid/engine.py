@@ -412,6 +412,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             self._beforeFieldUpdate(O)
             self._checkField(model.updateField(mpi.reducer if mpi else None))
             self._lastFieldIter = O.iter
+        elif mpi:
+            self._checkOwnBlock(mpi.rank)
         self._checkDrag(model.computeForces(O.dt, mpi.reducer if mpi else None), O.dt)
         bridge.apply(model, O)
 
@@ -427,6 +429,13 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if located.nonFinite:
             self._warnOnce('nonFiniteState', f"{located.nonFinite} group particles have a NaN or infinite position or "
                            "velocity; they get no drag and are not binned")
+
+    def _checkOwnBlock(self, rank):
+        off = self._model.particlesOffOwnBlock()
+        if off:
+            self._warnOnce('offOwnBlock', f"rank {rank}: {off} spheres left this rank's block of cells since the last field "
+                           "update, and see only this rank's share of their cells until the next one; raise ghostBins "
+                           f"(now {self._values['ghostBins']}) or lower fieldUpdateInterval (now {self._values['fieldUpdateInterval']})")
 
     def _checkField(self, report):
         self._clippedCells = report.clippedCells

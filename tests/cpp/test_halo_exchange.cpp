@@ -278,6 +278,13 @@ void expectDistributedMatchesSerial(const Options& o, unsigned seed, int workers
 			EXPECT_LT(haloSent[r], std::size_t(4 * stored.grid.cellCount())) << what;
 		}
 	}
+	// A sphere of worker 1 that crosses into the far slab before the next update is counted as off
+	// its rank's own block (the warning of the engine); the others stay on it.
+	for (int r = 0; r < size; ++r) EXPECT_EQ(models[r].particlesOffOwnBlock(), 0) << what << " rank " << r;
+	models[1].particles.position[0][0] = 0.97;
+	models[1].locate();
+	EXPECT_EQ(models[1].particlesOffOwnBlock(), 1) << what;
+	EXPECT_EQ(serial.particlesOffOwnBlock(), 0) << what;
 }
 
 TEST(HaloExchange, DistributedFieldUpdateMatchesSerial)
