@@ -394,6 +394,30 @@ TEST(VoidFraction, CentresMidpointsAndClamping)
 	}
 }
 
+// A field stored on a block (the engine's case): inside it the stencil is read at strides, at its
+// edges cell by cell with the cells off the block empty. Both agree with the hand interpolation of
+// the whole grid holding zeros off the block.
+TEST(VoidFraction, StoredBlockMatchesWholeGrid)
+{
+	const sfe::GridGeometry g = interpGrid({{6, 4, 7}});
+	const sfe::CellBlock block(g, {{1, 0, 2}}, {{4, 2, 5}});
+	sfe::FluidField field;
+	field.resize(block);
+	std::vector<double> whole(g.cellCount(), 0.0);
+	std::mt19937 rng(5);
+	std::uniform_real_distribution<double> u(0, 0.6);
+	block.forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) { whole[g.index(ijk)] = field.volumeFraction[c] = u(rng); });
+	std::uniform_real_distribution<double> ux(-0.5, 1.4), uy(-0.1, 0.9), uz(-0.3, 3.0);
+	int inside = 0;
+	for (int n = 0; n < 2000; ++n) {
+		const Vector3d x(ux(rng), uy(rng), uz(rng));
+		EXPECT_NEAR(sfe::interpolateVoidFraction(g, field, x), handVoidFraction(g, whole, x), 1e-14);
+		const Vector3d s = (x - g.origin).cwiseQuotient(g.cellSize) - Vector3d::Constant(0.5);
+		inside += s[0] > 1 && s[0] < 4 && s[1] > 0 && s[1] < 2 && s[2] > 2 && s[2] < 5; // the strided path
+	}
+	EXPECT_GT(inside, 100);
+}
+
 // One cell along an axis: nothing to interpolate along it.
 TEST(VoidFraction, SingleCellAxes)
 {
