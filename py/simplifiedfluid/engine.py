@@ -125,6 +125,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             raise TypeError(f"SimplifiedFluidEngine: unknown attribute {unknown[0]!r}; valid: {', '.join(_NAMES + _YADE_KEYWORDS)}")
         wrapper.PyRunner.__init__(self, **{k: kw.pop(k) for k in _YADE_KEYWORDS if k in kw})
         self.iterPeriod, self.initRun = 1, True
+        # The command imports what it runs, so YADE need not copy the caller's locals into __main__
+        # before each run (PyRunner('pass') measured 22 against 30 us a step at N = 1e3).
+        self.updateGlobals = False
         self._values = {a.name: a.default for a in ATTRIBUTES}
         self._given = {}
         self.command = engineCommand(id(self), self._given)
