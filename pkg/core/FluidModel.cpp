@@ -337,10 +337,9 @@ DragReport FluidModel::computeForces(const FieldReducer* reducer)
 std::int64_t FluidModel::particlesOffOwnBlock() const
 {
 	if (!halo) return 0;
-	std::int64_t off = 0;
-	std::array<int, 3> ijk;
-	for (std::size_t p = 0; p < particles.size(); ++p)
-		if (particles.inRegion(p) && geometry.indicesOf(particles.position[p], ijk) && !halo->inOwnBlock(ijk)) ++off;
+	std::int64_t off = 0; // off the union block every cell was empty at the update, on every rank alike
+	for (std::int64_t c : particles.cell)
+		if (c >= 0 && !halo->inOwnBlock(c)) ++off;
 	return off;
 }
 

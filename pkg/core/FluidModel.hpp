@@ -99,9 +99,9 @@ public:
 	std::vector<std::uint8_t> ownedCells() const;
 	// The doubles this rank sent on the halo at the last field update (0 when serial).
 	std::size_t haloValues() const { return halo ? halo->haloValues() : 0; }
-	// In a distributed run, the particles in the region whose cell has left this rank's own block
-	// since the last field update: until the next one they see only this rank's share of that cell
-	// (0 when serial).
+	// In a distributed run, the particles whose cell has left this rank's own block for another
+	// rank's since the last field update: until the next one they see only this rank's share of that
+	// cell (0 when serial).
 	std::int64_t particlesOffOwnBlock() const;
 	// The forces of a step (its time step in drag.timeStep). Implicit drag takes each particle's other
 	// acceleration from drag.gravity, particles.otherForce and the engine's own non-drag forces.

@@ -7,7 +7,7 @@
 namespace sfe {
 
 HaloLayout::HaloLayout(const GridGeometry& whole, bool holdsParticles, const CellBlock& own, bool holdsMesh, const FieldReducer& reducer)
-        : rank(reducer.rank()), holdsParticles(holdsParticles), own(own)
+        : rank(reducer.rank())
 {
 	constexpr int perRank = 8;
 	const double mine[perRank] = {holdsParticles ? 1.0 : 0.0, double(own.lo[0]), double(own.lo[1]), double(own.lo[2]),
@@ -26,12 +26,14 @@ HaloLayout::HaloLayout(const GridGeometry& whole, bool holdsParticles, const Cel
 	stored = hi[0] >= 0 ? CellBlock(whole, lo, hi) : CellBlock(whole, {{0, 0, 0}}, {{0, 0, 0}});
 	const auto covers = [&](int q, const std::array<int, 3>& ijk) { return blocks[q] && blocks[q]->contains(ijk); };
 	owned.assign(stored.grid.cellCount(), 0);
+	ownBlock.assign(stored.grid.cellCount(), 0);
 	overlapCells.assign(size, {});
 	stored.forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) {
 		int owner = 0; // cells no block covers are empty; rank 0 counts them
 		while (owner < size && !covers(owner, ijk)) ++owner;
 		owned[c] = (owner < size ? owner : 0) == me;
 		if (!covers(me, ijk)) return;
+		ownBlock[c] = 1;
 		for (int q = 0; q < size; ++q)
 			if (q != me && covers(q, ijk)) overlapCells[q].push_back(c);
 	});

@@ -37,21 +37,20 @@ public:
 	void completeCellSums(const FieldReducer& reducer, std::vector<double>& values) const;
 	// Whether some rank measures a source mesh (rank 0, the master, under yade.mpy).
 	bool anyMesh() const { return meshOnSomeRank; }
-	// Whether the cell ijk of the whole grid is in this rank's own block, where its sums are complete.
-	bool inOwnBlock(const std::array<int, 3>& ijk) const { return holdsParticles && own.contains(ijk); }
+	// Whether a stored cell is in this rank's own block, where its sums are complete.
+	bool inOwnBlock(std::int64_t storedCell) const { return ownBlock[storedCell] != 0; }
 	// The doubles this rank sent on the halo since the layout was made, at its field update (for the benchmark).
 	std::size_t haloValues() const { return sentValues; }
 
 private:
 	int rank {0};
-	bool meshOnSomeRank {false}, holdsParticles {false};
-	CellBlock own;
+	bool meshOnSomeRank {false};
 	mutable std::size_t sentValues {0};
 	// Sends pack(c, width doubles) of each overlap cell c to the rank sharing it, and hands what it
 	// receives for c to add(c, width doubles).
 	template <class Pack, class Add> void exchangeOverlaps(const FieldReducer& reducer, int width, Pack pack, Add add) const;
 	CellBlock stored;
-	std::vector<std::uint8_t> owned;                   // per stored cell
+	std::vector<std::uint8_t> owned, ownBlock;          // per stored cell
 	std::vector<std::vector<std::int64_t>> overlapCells; // per rank: stored cells shared with it, in C order
 };
 

@@ -256,11 +256,7 @@ StepReport YadeNativeBridge::step(FluidModel& model, bool updateField, double ti
 	model.drag.timeStep = timeStep;
 	ParticleSet& ps = model.particles;
 	const auto n = std::int64_t(ps.size());
-	const std::vector<Eigen::Vector3d>& force = model.forces();
-	auto applyForces = [&](std::int64_t first, std::int64_t last) {
-		for (std::int64_t p = first; p < last; ++p)
-			if (ps.inRegion(p)) symbols->forceAdd(forces, ps.ids[p], force[p], false);
-	};
+	auto applyForces = [&](std::int64_t first, std::int64_t last) { applyRange(model, first, last); };
 	if (!model.forcesAreLocal() || updateField) {
 		// Every particle is placed before the field update, and the implicit drag and the pressure
 		// gradient need all the drag before any force.
@@ -300,11 +296,13 @@ StepReport YadeNativeBridge::step(FluidModel& model, bool updateField, double ti
 	return r;
 }
 
-void YadeNativeBridge::apply(const FluidModel& model) const
+void YadeNativeBridge::apply(const FluidModel& model) const { applyRange(model, 0, std::int64_t(model.particles.size())); }
+
+void YadeNativeBridge::applyRange(const FluidModel& model, std::int64_t first, std::int64_t last) const
 {
 	const ParticleSet& ps = model.particles;
 	const auto& f = model.forces();
-	for (std::size_t p = 0; p < ps.size(); ++p)
+	for (std::int64_t p = first; p < last; ++p)
 		if (ps.inRegion(p)) symbols->forceAdd(forces, ps.ids[p], f[p], false);
 }
 

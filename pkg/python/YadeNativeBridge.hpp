@@ -63,6 +63,8 @@ private:
 	std::unique_ptr<YadeSymbols> symbols;
 	// Sets particles.present (the body exists); returns how many are gone.
 	std::int64_t markPresent(ParticleSet& ps) const;
+	// force_add for the particles [first, last) inside the region.
+	void applyRange(const FluidModel& model, std::int64_t first, std::int64_t last) const;
 	// The state of the present particles [first, last), in one call of getStateValuesFromIds.
 	void readState(ParticleSet& ps, std::int64_t first, std::int64_t last, bool orientation, bool contactForces, PartScratch& scratch) const;
 	boost::python::object bodiesObject, forcesObject, subdomainObject, sceneObject; // keep the C++ objects alive
