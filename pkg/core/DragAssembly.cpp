@@ -22,8 +22,11 @@ namespace {
 	template <class Law>
 	void assembleChunk(const Law& law, const DragSettings& s, const GridGeometry& grid, const FluidField& field,
 	                   const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration, std::int64_t first,
-	                   std::int64_t last, std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* dragOut, DragReport& report)
+	                   std::int64_t last, std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* dragOut, DragReport& total)
 	{
+		// Counted in a local, merged once: through the caller's reference every particle would
+		// reload and store the counters, as a force store might alias them.
+		DragReport report;
 		SlipInput in[chunkSize];
 		Eigen::Vector3d slip[chunkSize];
 		std::int64_t which[chunkSize];
@@ -78,6 +81,7 @@ namespace {
 			force[p] = f;
 			if (dragOut) (*dragOut)[p] = drag;
 		}
+		total.merge(report);
 	}
 
 	template <class Law>

@@ -69,6 +69,13 @@ void FluidModel::locateParticle(std::size_t p, LocateReport& report)
 	particles.level[p] = level;
 }
 
+void FluidModel::locateRange(std::size_t first, std::size_t last, LocateReport& report)
+{
+	LocateReport mine; // a local, not the caller's: its counters and bounds stay in registers
+	for (std::size_t p = first; p < last; ++p) locateParticle(p, mine);
+	report.merge(mine);
+}
+
 void FluidModel::finishLocate(const LocateReport& report)
 {
 	if (!gridBuilt) throw std::logic_error("FluidModel::locate before buildGrid");
@@ -84,7 +91,7 @@ LocateReport FluidModel::locate()
 	{
 		LocateReport mine;
 #pragma omp for schedule(static) nowait
-		for (std::int64_t p = 0; p < n; ++p) locateParticle(p, mine);
+		for (std::int64_t part = 0; part < n; part += 512) locateRange(part, std::min(n, part + 512), mine);
 #pragma omp critical(sfeLocate)
 		report.merge(mine);
 	}

@@ -24,7 +24,12 @@ struct LocateReport {
 	void include(const std::array<int, 3>& ijk)
 	{
 		++inside;
-		for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], ijk[a]), hi[a] = std::max(hi[a], ijk[a]);
+		// Compare and store one index at a time: a vectorised load of the indices just stored one
+		// by one stalls on store forwarding (perf: most of the placement's time).
+		for (int a = 0; a < 3; ++a) {
+			if (ijk[a] < lo[a]) lo[a] = ijk[a];
+			if (ijk[a] > hi[a]) hi[a] = ijk[a];
+		}
 	}
 	void merge(const LocateReport& o)
 	{
@@ -76,8 +81,9 @@ public:
 	LocateReport locate();
 	// locate() in pieces, for a bridge that places each particle as soon as it has read its state
 	// (one pass over the particles instead of two): locateParticle from any thread, each with its
-	// own report, then finishLocate with the merged report.
+	// own report (or locateRange on a range of them), then finishLocate with the merged report.
 	void locateParticle(std::size_t p, LocateReport& report);
+	void locateRange(std::size_t first, std::size_t last, LocateReport& report);
 	void finishLocate(const LocateReport& report);
 	// Drops the particles for which keep[p] == 0 (a non-box region's finer test).
 	void restrictTo(const std::vector<std::uint8_t>& keep);

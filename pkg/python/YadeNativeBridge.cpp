@@ -239,8 +239,7 @@ LocateReport YadeNativeBridge::gather(FluidModel& model, bool locate) const
 		for (std::int64_t part = 0; part < parts; ++part) {
 			const std::int64_t first = part * partSize, last = std::min(n, first + partSize);
 			readState(ps, first, last, orientation, implicit, scratch);
-			if (locate)
-				for (std::int64_t p = first; p < last; ++p) model.locateParticle(p, mine);
+			if (locate) model.locateRange(first, last, mine);
 		}
 #pragma omp critical(sfeGather)
 		report.merge(mine);
@@ -284,7 +283,7 @@ StepReport YadeNativeBridge::step(FluidModel& model, bool updateField, double ti
 		        n,
 		        [&](std::int64_t first, std::int64_t last, LocateAndDrag& mine) {
 			        readState(ps, first, last, orientation, false, mine.scratch);
-			        for (std::int64_t p = first; p < last; ++p) model.locateParticle(p, mine.located);
+			        model.locateRange(first, last, mine.located);
 			        model.computeForcesOf(first, last, mine.drag);
 		        },
 		        applyForces);
