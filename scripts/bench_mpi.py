@@ -94,11 +94,14 @@ else:
     collective3 = max(r['values'] - r['halo'] for r in ranks3) / STEPS
     calls3 = max(r['calls'] for r in ranks3) / STEPS
     levels = ranks3[0]['levels']
-    print(f'\nnp=3: stored (union) block {blockCells} cells of {ranks3[0]["gridCells"]}, {levels} levels; per step a worker sends '
+    print(f'\nnp=3: a worker stores its own block, {blockCells} cells of {ranks3[0]["gridCells"]}, {levels} levels; per step a worker sends '
           f'{halo3:.0f} doubles on the halo (its overlap with the other worker) and takes part in {collective3:.0f} doubles of '
           'collectives (level totals, the blocks, the drag per level)')
-    print(f'a reduction over the whole stored block, as before the halo exchange, would move {4 * blockCells} doubles per step '
-          f'for the cells alone: {4 * blockCells / max(halo3, 1):.1f} times this halo')
+    wholeCells = math.prod(h - l + 1 for l, h in zip(*rows[1][0]['block']))  # the serial run's block: all the spheres
+    print(f'the serial run stores {wholeCells} cells; a reduction over that block, as before the halo exchange, would move '
+          f'{4 * wholeCells} doubles per step for the cells alone: {4 * wholeCells / max(halo3, 1):.1f} times this halo')
+    print('  Per rank, memory and the field update grow with its own block; at 64 ranks in slabs a worker would store about '
+          f'{blockCells} cells, its slab and the ghost layers, whatever the grid.')
     print('engine/step is the engine\'s own wall time on the slowest rank, its messages included; comm/step is the time inside the '
           'messages, waiting for the slowest rank included (here mostly waiting: on 2 cores the ranks share the cores, and the '
           'rest of the wall time is the DEM step and mpy\'s own exchanges).')

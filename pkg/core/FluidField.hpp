@@ -1,6 +1,9 @@
 // Per-cell fields of the simplified fluid model, stored on a block of the grid (C order over the
 // block): FluidModel keeps only the block that holds particles and mesh. A cell outside the block
 // is empty (lambda = 0, no mesh) and open, so its fluid velocity is that of its level's empty cells.
+// The per-level vectors cover a range of the whole grid's levels: the block's own, or in a
+// distributed run those of the union of all ranks' blocks, so that every rank indexes the level
+// totals alike while it stores the cells of its own block only.
 #pragma once
 
 #include "GridGeometry.hpp"
@@ -25,24 +28,33 @@ struct FluidField {
 	std::vector<double> regionFraction;
 	bool meshInEffectiveVolume {false};
 	std::int64_t clippedCells {0};
-	// Per level of the block: the region cells (sum of inRegion) of the level outside the block,
-	// which the level solve counts as empty open cells (empty: none), and the velocity G_k of an
-	// empty open cell, written by the solve.
+	// The range's first level, of the whole grid; level k of the per-level vectors is its level
+	// firstLevel + k.
+	int firstLevel {0};
+	// Per level: the region cells (sum of inRegion) of the whole level (empty: the block is the
+	// whole grid), set before the solve.
+	std::vector<double> levelRegionCells;
+	// Per level, written by the solve: the region cells of the level that no rank's block holds,
+	// which count as empty open cells (empty: none), and the velocity G_k of an empty open cell.
 	std::vector<double> outsideRegionCells, emptyCellVelocity;
-	// Per level of the block: its fluid volume, sum of V_c fluidFraction(c) with the cells off the
-	// block included [m^3], written by the solve (the pressure gradient divides by it).
+	// Per level: its fluid volume, sum of V_c fluidFraction(c) with the cells off the blocks
+	// included [m^3], written by the solve (the pressure gradient divides by it).
 	std::vector<double> levelFluidVolume;
 	double emptyLevelVelocity {0}; // u in a level with no particle and no mesh: the inflow velocity U
 
 	// A field over the whole grid (a single block).
 	void resize(const GridGeometry& grid) { resize(CellBlock(grid)); }
-	void resize(const CellBlock& newBlock)
+	// A block with its own levels, or the levels [levelFirst, levelFirst + levels) of the whole grid.
+	void resize(const CellBlock& newBlock) { resize(newBlock, newBlock.firstLevel(), newBlock.grid.levelCount()); }
+	void resize(const CellBlock& newBlock, int levelFirst, int levels)
 	{
 		block = newBlock;
 		const GridGeometry& grid = block.grid;
+		firstLevel = levelFirst;
+		levelRegionCells.clear();
 		outsideRegionCells.clear();
 		levelFluidVolume.clear();
-		emptyCellVelocity.assign(grid.levelCount(), 0.0);
+		emptyCellVelocity.assign(levels, 0.0);
 		const auto n = std::size_t(grid.cellCount());
 		particleVolume.assign(n, 0.0);
 		effectiveVolume.assign(n, grid.cellVolume());
@@ -66,10 +78,17 @@ struct FluidField {
 	}
 	double particleFraction(std::int64_t c) const { return openFraction(c) * volumeFraction[c]; }
 	double outsideCells(int level) const { return outsideRegionCells.empty() ? 0.0 : outsideRegionCells[level]; }
+	int levelCount() const { return int(emptyCellVelocity.size()); }
+	// f(stored cell) for every cell of the block in level k of the range (none where the block has no such level).
+	template <class F> void forEachCellOfLevel(int k, F&& f) const
+	{
+		const int s = k + firstLevel - block.firstLevel();
+		if (s >= 0 && s < block.grid.levelCount()) block.grid.forEachCellOfLevel(s, f);
+	}
 	// u of an empty open cell in the whole grid's level k, on the block or off it.
 	double emptyCellVelocityOfLevel(int wholeLevel) const
 	{
-		const int k = wholeLevel - block.firstLevel();
+		const int k = wholeLevel - firstLevel;
 		return k >= 0 && k < int(emptyCellVelocity.size()) ? emptyCellVelocity[k] : emptyLevelVelocity;
 	}
 	// lambda of the whole grid's cell ijk: 0 off the block, where every cell is empty.

@@ -165,9 +165,10 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 		halo.reset();
 	const std::optional<HaloView> view = haloView(reducer);
 	// One cell of padding: overlap binning spreads a sphere (r <= h / 2) into the neighbours.
-	const CellBlock block = halo ? halo->unionBlock() : occupiedBlock(1);
-	if (!(block == field.block)) {
-		field.resize(block);
+	const CellBlock block = halo ? halo->storedBlock() : occupiedBlock(1);
+	const int firstLevel = halo ? halo->firstLevel() : block.firstLevel(), levels = halo ? halo->levelCount() : block.grid.levelCount();
+	if (!(block == field.block) || firstLevel != field.firstLevel || levels != field.levelCount()) {
+		field.resize(block, firstLevel, levels);
 		placeParticles();
 	}
 	const GridGeometry& stored = field.block.grid;
@@ -192,7 +193,7 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 	updateEffectiveVolume();
 	binParticles(stored, particles, flow.volumeFractionMax, field, binning, view ? &*view : nullptr);
 	LevelReport report = solveLevels(stored, flow, field, view ? &*view : nullptr);
-	if (report.firstUnbalancedLevel >= 0) report.firstUnbalancedLevel += field.block.firstLevel();
+	if (report.firstUnbalancedLevel >= 0) report.firstUnbalancedLevel += field.firstLevel;
 	report.clippedCells = field.clippedCells;
 	return report;
 }
@@ -229,16 +230,10 @@ void FluidModel::updateEffectiveVolume()
 		field.regionFraction.clear();
 	field.meshInEffectiveVolume = volumeCorrection && closedMesh;
 	for (std::int64_t c = 0; c < n; ++c) field.effectiveVolume[c] = stored.cellVolume() * field.openFraction(c);
-	// The region cells of each level that lie off the block count as empty open cells.
-	field.outsideRegionCells.clear();
-	if (stored.cellsPerLevel() == geometry.cellsPerLevel()) return;
-	field.outsideRegionCells.assign(stored.levelCount(), 0.0);
-	for (int k = 0; k < stored.levelCount(); ++k) {
-		double inside = 0;
-		stored.forEachCellOfLevel(k, [&](std::int64_t c) { inside += field.inRegion(c); });
-		const double whole = corrected ? levelRegionCells[k + block.firstLevel()] : double(geometry.cellsPerLevel());
-		field.outsideRegionCells[k] = std::max(0.0, whole - inside);
-	}
+	// The whole levels' region cells: the solve counts those that no block holds as empty open cells.
+	field.levelRegionCells.resize(field.levelCount());
+	for (int k = 0; k < field.levelCount(); ++k)
+		field.levelRegionCells[k] = corrected ? levelRegionCells[k + field.firstLevel] : double(geometry.cellsPerLevel());
 }
 
 FluidField FluidModel::expandedField() const
@@ -285,7 +280,9 @@ std::vector<std::uint8_t> FluidModel::ownedCells() const
 {
 	if (!gridBuilt) throw std::logic_error("FluidModel::ownedCells before buildGrid");
 	if (!halo) return std::vector<std::uint8_t>(geometry.cellCount(), 1);
-	std::vector<std::uint8_t> owned(geometry.cellCount(), halo->countsOutside());
+	std::vector<std::uint8_t> owned(geometry.cellCount(), 0);
+	if (halo->countsOutside()) // the empty cells that no block holds
+		CellBlock(geometry).forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) { owned[c] = !halo->inSomeBlock(ijk); });
 	field.block.forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) { owned[geometry.index(ijk)] = halo->owns(c); });
 	return owned;
 }
@@ -296,7 +293,7 @@ std::vector<double> FluidModel::levelResiduals(const FieldReducer* reducer) cons
 	std::vector<double> whole(geometry.levelCount(), 0.0);
 	const std::optional<HaloView> view = haloView(reducer);
 	const std::vector<double> stored = levelFluxResidual(field.block.grid, flow, field, view ? &*view : nullptr);
-	for (std::size_t k = 0; k < stored.size(); ++k) whole[k + field.block.firstLevel()] = stored[k];
+	for (std::size_t k = 0; k < stored.size(); ++k) whole[k + field.firstLevel] = stored[k];
 	return whole;
 }
 
@@ -344,9 +341,8 @@ DragReport FluidModel::computeForces(const FieldReducer* reducer)
 std::int64_t FluidModel::particlesOffOwnBlock() const
 {
 	if (!halo) return 0;
-	std::int64_t off = 0; // off the union block every cell was empty at the update, on every rank alike
-	for (std::int64_t c : particles.cell)
-		if (c >= 0 && !halo->inOwnBlock(c)) ++off;
+	std::int64_t off = 0; // a rank stores its own block only: every particle was on it at the update
+	for (std::int64_t c : particles.cell) off += c == ParticleSet::outsideBlock;
 	return off;
 }
 

@@ -89,8 +89,9 @@ public:
 	void restrictTo(const std::vector<std::uint8_t>& keep);
 	// Chooses the stored block (the cells holding particles and mesh, padded by one cell), rebuilds
 	// the per-cell statistics there and solves the levels.
-	// With a reducer (a distributed run) each rank keeps the block of its own particles padded by
-	// ghostBins and the union of all of them; HaloLayout says what is exchanged. Collective then.
+	// With a reducer (a distributed run) each rank stores only the block of its own particles padded
+	// by ghostBins, with the levels of all ranks' blocks; HaloLayout says what is exchanged.
+	// Collective then.
 	LevelReport updateField(const FieldReducer* reducer = nullptr);
 	int ghostBins {2}; // >= 1: overlap binning spreads a sphere into the next cell
 	// The fields over the whole grid, the cells off the block filled in as empty ones (O(grid): for
@@ -100,14 +101,14 @@ public:
 	// Collective with a reducer (a distributed run).
 	std::vector<double> levelResiduals(const FieldReducer* reducer = nullptr) const;
 	// Per cell of the whole grid, 1 where this rank's fields are the ones to read: every cell when
-	// serial; in a distributed run the cells it owns (HaloLayout), and on rank 0 the cells off the
-	// union block too.
+	// serial; in a distributed run the cells it owns (HaloLayout), and on rank 0 the cells that no
+	// rank's block holds too.
 	std::vector<std::uint8_t> ownedCells() const;
 	// The doubles this rank sent on the halo at the last field update (0 when serial).
 	std::size_t haloValues() const { return halo ? halo->haloValues() : 0; }
-	// In a distributed run, the particles whose cell has left this rank's own block for another
-	// rank's since the last field update: until the next one they see only this rank's share of that
-	// cell (0 when serial).
+	// In a distributed run, the particles that have left this rank's block since the last field
+	// update: until the next one they see their cells as empty, where a serial run would see the
+	// cells of the update (0 when serial).
 	std::int64_t particlesOffOwnBlock() const;
 	// The forces of a step (its time step in drag.timeStep). Implicit drag takes each particle's other
 	// acceleration from drag.gravity, particles.otherForce and the engine's own non-drag forces.

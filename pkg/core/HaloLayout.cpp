@@ -14,29 +14,38 @@ HaloLayout::HaloLayout(const GridGeometry& whole, bool holdsParticles, const Cel
 	                              double(own.hi[0]),          double(own.hi[1]), double(own.hi[2]), holdsMesh ? 1.0 : 0.0};
 	const std::vector<double> all = reducer.allgather(mine, perRank);
 	const int size = reducer.size(), me = rank;
-	std::vector<std::optional<CellBlock>> blocks(size); // none: the rank holds nothing
-	std::array<int, 3> lo {{INT_MAX, INT_MAX, INT_MAX}}, hi {{-1, -1, -1}};
+	blocks.assign(size, std::nullopt);
+	int top = -1;
+	levelFirst = INT_MAX;
 	for (int q = 0; q < size; ++q) {
 		const double* b = &all[perRank * q];
 		if (b[7] != 0) meshOnSomeRank = true;
 		if (b[0] == 0) continue;
 		blocks[q] = CellBlock(whole, {{int(b[1]), int(b[2]), int(b[3])}}, {{int(b[4]), int(b[5]), int(b[6])}});
-		for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], blocks[q]->lo[a]), hi[a] = std::max(hi[a], blocks[q]->hi[a]);
+		levelFirst = std::min(levelFirst, blocks[q]->firstLevel());
+		top = std::max(top, blocks[q]->hi[whole.axis]);
 	}
-	stored = hi[0] >= 0 ? CellBlock(whole, lo, hi) : CellBlock(whole, {{0, 0, 0}}, {{0, 0, 0}});
-	const auto covers = [&](int q, const std::array<int, 3>& ijk) { return blocks[q] && blocks[q]->contains(ijk); };
+	if (top < 0) levelFirst = 0, top = 0; // nobody holds anything: one level, every cell empty
+	levels = top - levelFirst + 1;
+	stored = blocks[me] ? *blocks[me] : CellBlock(whole, {{0, 0, 0}}, {{0, 0, 0}});
 	owned.assign(stored.grid.cellCount(), 0);
-	ownBlock.assign(stored.grid.cellCount(), 0);
 	overlapCells.assign(size, {});
+	if (!blocks[me]) return;
+	const auto covers = [&](int q, const std::array<int, 3>& ijk) { return blocks[q] && blocks[q]->contains(ijk); };
 	stored.forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) {
-		int owner = 0; // cells no block covers are empty; rank 0 counts them
-		while (owner < size && !covers(owner, ijk)) ++owner;
-		owned[c] = (owner < size ? owner : 0) == me;
-		if (!covers(me, ijk)) return;
-		ownBlock[c] = 1;
+		int owner = 0;
+		while (!covers(owner, ijk)) ++owner; // this rank covers it, at the latest
+		owned[c] = owner == me;
 		for (int q = 0; q < size; ++q)
 			if (q != me && covers(q, ijk)) overlapCells[q].push_back(c);
 	});
+}
+
+bool HaloLayout::inSomeBlock(const std::array<int, 3>& ijk) const
+{
+	for (const auto& b : blocks)
+		if (b && b->contains(ijk)) return true;
+	return false;
 }
 
 template <class Pack, class Add> void HaloLayout::exchangeOverlaps(const FieldReducer& reducer, int width, Pack pack, Add add) const

@@ -13,7 +13,7 @@ namespace {
 	}
 
 	// Sum over a level of the flux terms; with magnitudes, the scale that makes the residual relative.
-	// Over the cells this rank owns, and the cells off the block where this rank counts them.
+	// Over the cells this rank owns, and the cells no block holds where this rank counts them.
 	struct LevelFlux {
 		double net {0}, scale {0};
 	};
@@ -27,7 +27,7 @@ namespace {
 		const double outsideFlux = A * outside * f.emptyCellVelocity[level];
 		sum.net += outsideFlux;
 		sum.scale += std::abs(outsideFlux);
-		grid.forEachCellOfLevel(level, [&](std::int64_t c) {
+		f.forEachCellOfLevel(level, [&](std::int64_t c) {
 			if (!ownsCell(halo, c)) return;
 			regionCells += f.inRegion(c);
 			const double terms[3] = {f.fluidFraction(c) * f.fluidVelocity[c], f.particleFraction(c) * f.particleVelocity[c][axis], f.meshFlux(c)};
@@ -46,7 +46,7 @@ namespace {
 	std::vector<double> levelFluxes(const GridGeometry& grid, const FlowParameters& flow, const FluidField& f, const HaloView* halo,
 	                                const std::vector<std::uint8_t>* levels = nullptr)
 	{
-		const int nLevels = grid.levelCount();
+		const int nLevels = f.levelCount();
 		std::vector<double> flux(2 * nLevels, 0.0);
 		for (int k = 0; k < nLevels; ++k) {
 			if (levels && !(*levels)[k]) continue;
@@ -60,22 +60,22 @@ namespace {
 
 LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, FluidField& f, const HaloView* halo)
 {
-	const int axis = grid.axis, nLevels = grid.levelCount();
+	const int axis = grid.axis, nLevels = f.levelCount();
 	LevelReport report;
 	std::int64_t closedCells = 0;
 	f.emptyCellVelocity.assign(nLevels, 0.0);
 	f.emptyLevelVelocity = flow.inflowVelocity;
 	// Per level, the totals of G_k: prescribed flux, open conductance and region cells. The cell area
 	// A is common to every cell of a level and cancels from G_k; Q_k / A = U * cells in the region.
-	// Cells of the level outside the block are empty and open: conductance 1 each, no prescribed flux.
+	// Cells of the level that no block holds are empty and open: conductance 1 each (times their
+	// part in the region), no prescribed flux. They are what the owned cells leave of the level.
 	constexpr int perLevel = 4; // prescribed flux, open conductance, region cells, fluid volume
 	std::vector<double> totals(perLevel * nLevels, 0.0);
-	const bool outside = countsOutside(halo);
 	// Threads only pay off on large grids (the micro-benchmark: slower on 2 threads below ~1e5 cells).
 #pragma omp parallel for reduction(+ : closedCells) schedule(static) if (grid.cellCount() > 200000)
 	for (int k = 0; k < nLevels; ++k) {
-		double prescribed = 0, openConductance = outside ? f.outsideCells(k) : 0.0, regionCells = openConductance, fluidCells = regionCells;
-		grid.forEachCellOfLevel(k, [&](std::int64_t c) {
+		double prescribed = 0, openConductance = 0, regionCells = 0, fluidCells = 0;
+		f.forEachCellOfLevel(k, [&](std::int64_t c) {
 			const double lambda = f.volumeFraction[c], vd = f.particleVelocity[c][axis];
 			f.closed[c] = isClosed(lambda, flow);
 			if (!ownsCell(halo, c)) return;
@@ -92,6 +92,13 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 		t[0] = prescribed, t[1] = openConductance, t[2] = regionCells, t[3] = fluidCells;
 	}
 	if (halo) halo->sum(totals);
+	f.outsideRegionCells.assign(f.levelRegionCells.empty() ? 0 : nLevels, 0.0);
+	for (std::size_t k = 0; k < f.outsideRegionCells.size(); ++k) {
+		double* t = &totals[perLevel * k];
+		const double outside = std::max(0.0, f.levelRegionCells[k] - t[2]);
+		f.outsideRegionCells[k] = outside;
+		t[1] += outside, t[2] += outside, t[3] += outside;
+	}
 	f.levelFluidVolume.resize(nLevels);
 	for (int k = 0; k < nLevels; ++k) f.levelFluidVolume[k] = grid.cellVolume() * totals[perLevel * k + 3];
 	std::vector<std::uint8_t> withoutOpen(nLevels, 0);
@@ -101,7 +108,7 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 		if (openConductance > 0) {
 			const double G = (flow.inflowVelocity * regionCells - prescribed) / openConductance;
 			f.emptyCellVelocity[k] = G;
-			grid.forEachCellOfLevel(k, [&](std::int64_t c) {
+			f.forEachCellOfLevel(k, [&](std::int64_t c) {
 				f.fluidVelocity[c] = f.closed[c] ? f.particleVelocity[c][axis] : G / (1.0 + f.volumeFraction[c] * flow.resistanceRatio);
 			});
 			continue;
@@ -109,7 +116,7 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 		// No open cell carries fluid: the level moves with its particles, and the balance may fail.
 		withoutOpen[k] = 1;
 		f.emptyCellVelocity[k] = 0;
-		grid.forEachCellOfLevel(k, [&](std::int64_t c) { f.fluidVelocity[c] = f.particleVelocity[c][axis]; });
+		f.forEachCellOfLevel(k, [&](std::int64_t c) { f.fluidVelocity[c] = f.particleVelocity[c][axis]; });
 	}
 	report.closedCells = closedCells;
 	for (std::uint8_t w : withoutOpen) report.levelsWithoutOpenCell += w;
@@ -128,8 +135,8 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 std::vector<double> levelFluxResidual(const GridGeometry& grid, const FlowParameters& flow, const FluidField& field, const HaloView* halo)
 {
 	const std::vector<double> flux = levelFluxes(grid, flow, field, halo);
-	std::vector<double> residual(grid.levelCount(), 0.0);
-	for (int k = 0; k < grid.levelCount(); ++k) residual[k] = flux[2 * k + 1] > 0 ? flux[2 * k] / flux[2 * k + 1] : 0.0;
+	std::vector<double> residual(field.levelCount(), 0.0);
+	for (int k = 0; k < field.levelCount(); ++k) residual[k] = flux[2 * k + 1] > 0 ? flux[2 * k] / flux[2 * k + 1] : 0.0;
 	return residual;
 }
 

@@ -29,9 +29,10 @@ struct LevelReport {
 	std::int64_t clippedCells {0}; // cells whose volume fraction was clipped to volumeFractionMax
 };
 
-// Writes fluidVelocity and closed for every cell, and levelFluidVolume. In a distributed run
-// (halo) the level totals are summed over the cells each rank owns; the closed count is of the
-// owned cells.
+// Writes fluidVelocity and closed for every cell, and levelFluidVolume and outsideRegionCells,
+// over the field's levels. The region cells of a level that no block holds (field.levelRegionCells
+// less the owned ones) are empty and open. In a distributed run (halo) the level totals are summed
+// over the cells each rank owns; the closed count is of the owned cells.
 LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, FluidField& field, const HaloView* halo = nullptr);
 
 // Per level: (sum_c A [eps u + lambda vbar.d + sigma W] - Q_k) / (sum_c A |each term| + |Q_k|),

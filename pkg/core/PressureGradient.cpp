@@ -11,10 +11,10 @@ std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidF
 	for (std::size_t p = 0; p < particles.size(); ++p) // serial: the sums do not depend on the thread count
 		if (particles.inRegion(p)) drag[particles.level[p]] += force[p][grid.axis];
 	if (halo) halo->sum(drag);
-	// Off the stored block every cell is empty, so its fluid volume is its region volume.
+	// Off every block each cell is empty, so a level's fluid volume is its region volume.
 	for (int k = 0; k < nLevels; ++k) fluidVolume[k] = grid.cellVolume() * (levelRegionCells.empty() ? grid.cellsPerLevel() : levelRegionCells[k]);
 	// On the block, the fluid volume of the last field update (summed over the ranks by the solve).
-	for (std::size_t k = 0; k < field.levelFluidVolume.size(); ++k) fluidVolume[k + field.block.firstLevel()] = field.levelFluidVolume[k];
+	for (std::size_t k = 0; k < field.levelFluidVolume.size(); ++k) fluidVolume[k + field.firstLevel] = field.levelFluidVolume[k];
 	std::vector<double> gradient(nLevels);
 	for (int k = 0; k < nLevels; ++k)
 		gradient[k] = fluidDensity * gravityAlongAxis - (fluidVolume[k] > 0 ? drag[k] / fluidVolume[k] : 0.0);

@@ -437,7 +437,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         off = self._model.particlesOffOwnBlock()
         if off:
             self._warnOnce('offOwnBlock', f"rank {rank}: {off} spheres left this rank's block of cells since the last field "
-                           "update, and see only this rank's share of their cells until the next one; raise ghostBins "
+                           "update, and see their cells as empty until the next one; raise ghostBins "
                            f"(now {self._values['ghostBins']}) or lower fieldUpdateInterval (now {self._values['fieldUpdateInterval']})")
 
     def _checkField(self, report):

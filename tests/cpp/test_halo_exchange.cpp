@@ -5,6 +5,7 @@
 // levels, one owner per cell, and a halo smaller than the stored block.
 #include "FluidModel.hpp"
 
+#include <climits>
 #include <gtest/gtest.h>
 
 #include <condition_variable>
@@ -278,6 +279,20 @@ void expectDistributedMatchesSerial(const Options& o, unsigned seed, int workers
 			EXPECT_LT(haloSent[r], std::size_t(4 * stored.grid.cellCount())) << what;
 		}
 	}
+	// Each worker stores its own block only: the cells of its spheres padded by ghostBins, not the
+	// union of the blocks; the master, without a mesh, one cell.
+	for (int r = 1; r < size; ++r) {
+		std::array<int, 3> lo {{INT_MAX, INT_MAX, INT_MAX}}, hi {{-1, -1, -1}}, ijk;
+		for (std::size_t p : members[r]) {
+			ASSERT_TRUE(serial.grid().indicesOf(s.position[p], ijk));
+			for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], ijk[a]), hi[a] = std::max(hi[a], ijk[a]);
+		}
+		for (int a = 0; a < 3; ++a)
+			lo[a] = std::max(0, lo[a] - o.ghostBins), hi[a] = std::min(serial.grid().shape[a] - 1, hi[a] + o.ghostBins);
+		EXPECT_EQ(models[r].field.block.lo, lo) << what << " rank " << r;
+		EXPECT_EQ(models[r].field.block.hi, hi) << what << " rank " << r;
+	}
+	if (!o.closedMesh) EXPECT_EQ(models[0].field.block.grid.cellCount(), 1) << what;
 	// A sphere of worker 1 that crosses into the far slab before the next update is counted as off
 	// its rank's own block (the warning of the engine); the others stay on it.
 	for (int r = 0; r < size; ++r) EXPECT_EQ(models[r].particlesOffOwnBlock(), 0) << what << " rank " << r;

@@ -50,9 +50,15 @@ def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, i
             assert relativeDifference(merged, s[name]) < 1e-10, (name, s['iter'])
         for r in ranks:  # every level balances mass in the MPI run, summed over the ranks (so the same on each)
             assert np.abs(r[k]['levelResiduals']).max() < 1e-10
-        for r in (1, 2):  # the workers' blocks overlap: they exchange that halo, less than the stored cells
+        for r in (1, 2):
+            # Each worker stores its own block only, less than the serial run's block of all the spheres
+            # (as much, once migrating spheres have spread a worker's over the column).
             sent, storedValues = ranks[r][k]['halo']
-            assert 0 < sent < storedValues, (r, sent, storedValues)
+            assert storedValues < serial[k]['halo'][1] or (mode == 'migration' and storedValues == serial[k]['halo'][1]), \
+                (r, storedValues, serial[k]['halo'][1])
+            # The workers' blocks overlap: they exchange that halo, less than their stored cells when
+            # the other worker is their only neighbour (with a mesh the master's block is one more).
+            assert 0 < sent and (mesh != 'none' or sent < storedValues), (r, sent, storedValues)
         # The master holds no particle: no halo, unless it measures a mesh, whose block it then shares.
         assert (ranks[0][k]['halo'][0] > 0) == (mesh != 'none')
     assert np.abs(np.asarray(serial[0]['volumeFraction'])).max() > 0.01
