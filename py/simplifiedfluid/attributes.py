@@ -201,8 +201,8 @@ ATTRIBUTES = [
     Attribute('vtkPrefix', 'simplifiedFluid', "Path prefix of the VTK files written every vtkPeriod steps. Input.", _string),
     Attribute('ghostBins', 2, "Layers of cells kept and exchanged around a rank's subdomain under YADE's MPI mode "
               "(nbins_comm of the reference command) [-]: each rank keeps the cells of its own particles padded by ghostBins "
-              "layers, and exchanges the cells where these blocks overlap. A particle that leaves its rank's block "
-              "between field updates sees only that rank's share of its cell, so keep ghostBins above the cells a "
+              "layers, stores only these, and exchanges the cells where the blocks overlap. A particle that leaves its "
+              "rank's block between field updates sees its cell as empty, so keep ghostBins above the cells a "
               "particle crosses in fieldUpdateInterval steps. No effect in a serial run. Input.", _integer(2)),
     Attribute('verbosity', 2, "Model assertions: 2 raises an error, 1 warns, 0 is silent. Input.", _integer(0, (0, 1, 2))),
     Attribute('bridge', 'auto', "How the engine reaches YADE: 'native' (exported YADE functions), 'python' (public "
