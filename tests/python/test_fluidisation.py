@@ -2,16 +2,26 @@
 gradient.
 - U_mf is measured as in an experiment: where the fixed bed's pressure drop, extrapolated from
   two inflows below it, reaches the bed's buoyant weight. It matches the DiFelice balance for the
-  bed's measured voidage (level by level) within 5%, and the bed rises above it, not below.
+  bed's measured voidage (level by level) within 8%, and the bed rises above it, not below. Over
+  six beds that settled differently, measured / balance was 0.947 to 1.004 (0.956 on one thread).
 - The DiFelice U_mf of the bed's interior voidage is within 30% of Wen-Yu. The bed's own U_mf is
   higher (about 1.2 times) because its floor and surface levels are looser and carry less drag.
 - Once fluidised, the pressure drop carries the buoyant weight within 5%.
 
 resistanceRatio = 0: the balance assumes a uniform bed, with the same interstitial velocity in
 every cell of a level. With the default ratio the fluid channels through the looser cells at the
-walls of this 10-diameter-wide box, and the bed needs about 15% more flow to lift."""
+walls of this 10-diameter-wide box, and the bed needs about 15% more flow to lift.
+
+The bed is computed in a child process on one thread, so that it is the same at every run: on two,
+YADE sums the contact forces in an order that varies from run to run, and the settled bed (its
+voidage from 0.389 to 0.395) and U_mf with it changed between runs. Another CPU may still settle
+another bed (the build is for the machine's own instruction set)."""
+import json
 import math
+import os
 import random
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -98,8 +108,7 @@ def run(O, ids, U):
                 profile=fluid.volumeFraction.mean(axis=(0, 1)))
 
 
-@pytest.fixture(scope='module')
-def bed():
+def computeBed():
     O = wrapper.Omega()
     O.reset()
     ids = settleBed(O)
@@ -126,12 +135,27 @@ def bed():
                 weightPerArea=weight)
 
 
+@pytest.fixture(scope='module')
+def bed():
+    env = dict(os.environ, OMP_NUM_THREADS='1', PYTHONPATH=os.pathsep.join(sys.path))
+    run = subprocess.run([sys.executable, os.path.abspath(__file__)], env=env, capture_output=True, text=True, timeout=1200)
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
+    result = json.loads(run.stdout.splitlines()[-1])
+    result['runs'] = {float(f): r for f, r in result['runs'].items()}
+    return result
+
+
+if __name__ == '__main__':
+    assert wrapper.Omega().numThreads == 1, 'run with OMP_NUM_THREADS=1'
+    print(json.dumps(computeBed(), default=lambda a: a.tolist()))
+
+
 def test_bed_is_a_dense_packing(bed):
     assert 0.36 < bed['eps'] < 0.44
 
 
 def test_measured_umf_is_the_difelice_balance_of_the_measured_voidage(bed):
-    assert bed['measuredUmf'] == pytest.approx(bed['profileUmf'], rel=0.05)
+    assert bed['measuredUmf'] == pytest.approx(bed['profileUmf'], rel=0.08)
 
 
 def test_bed_expands_above_the_measured_umf_only(bed):
