@@ -24,7 +24,10 @@ from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, HydroForceEn
 
 from simplifiedfluid import SimplifiedFluidEngine
 
-RADIUS, SOLID_FRACTION, STEPS, TALL = 0.001, 0.05, 20, 20
+RADIUS, SOLID_FRACTION, TALL = 0.001, 0.05, 20
+# Steps per measurement: at least 20, and about 2e6 particle-steps, so that a small N is timed over
+# as long as a large one (on a noisy machine a 20-step run of 1e3 spheres lasts a few ms).
+steps = lambda n: max(20, int(2e6 / n))
 
 
 def buildCloud(n, seed=1):
@@ -59,6 +62,7 @@ def measure(n, extra, background=False):
     O.loadTmp('cloud')
     O.engines = demEngines(extra)
     O.run(2, True)  # warm-up: grid build, group, collider
+    STEPS = steps(n)
     O.timingEnabled = True
     for e in O.engines:
         e.execTime, e.execCount = 0, 0
@@ -82,7 +86,7 @@ def floor(engine, n):
 
 only = next((a.split('=', 1)[1] if '=' in a else sys.argv[sys.argv.index(a) + 1] for a in sys.argv[1:] if a.startswith('--only')), None)
 sizes = [int(float(a)) for a in sys.argv[1:] if a[0].isdigit() and a != only] or [1000, 10000, 100000]
-REPEATS = 3  # each configuration is measured this many times, interleaved; the minimum is kept
+REPEATS = 5  # each configuration is measured this many times, interleaved; the minimum is kept
 rows = []
 for n in sizes:
     region = buildCloud(n)
