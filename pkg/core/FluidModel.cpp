@@ -84,6 +84,7 @@ void FluidModel::finishLocate(const LocateReport& report)
 
 LocateReport FluidModel::locate()
 {
+	constexpr std::int64_t locatePart = 512; // a range of particles placed with one local report
 	if (!gridBuilt) throw std::logic_error("FluidModel::locate before buildGrid");
 	const auto n = std::int64_t(particles.size());
 	LocateReport report;
@@ -91,7 +92,7 @@ LocateReport FluidModel::locate()
 	{
 		LocateReport mine;
 #pragma omp for schedule(static) nowait
-		for (std::int64_t part = 0; part < n; part += 512) locateRange(part, std::min(n, part + 512), mine);
+		for (std::int64_t part = 0; part < n; part += locatePart) locateRange(part, std::min(n, part + locatePart), mine);
 #pragma omp critical(sfeLocate)
 		report.merge(mine);
 	}
@@ -283,7 +284,9 @@ std::vector<std::uint8_t> FluidModel::ownedCells() const
 	std::vector<std::uint8_t> owned(geometry.cellCount(), 0);
 	if (halo->countsOutside()) // the empty cells that no block holds
 		CellBlock(geometry).forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) { owned[c] = !halo->inSomeBlock(ijk); });
-	field.block.forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) { owned[geometry.index(ijk)] = halo->owns(c); });
+	field.block.forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) {
+		if (halo->inSomeBlock(ijk)) owned[geometry.index(ijk)] = halo->owns(c); // not the one cell of a rank that holds nothing
+	});
 	return owned;
 }
 

@@ -27,7 +27,10 @@ HaloLayout::HaloLayout(const GridGeometry& whole, bool holdsParticles, const Cel
 	}
 	if (top < 0) levelFirst = 0, top = 0; // nobody holds anything: one level, every cell empty
 	levels = top - levelFirst + 1;
-	stored = blocks[me] ? *blocks[me] : CellBlock(whole, {{0, 0, 0}}, {{0, 0, 0}});
+	// A rank that holds nothing stores one cell, in the first level so that the solve writes its (empty) fields.
+	std::array<int, 3> corner {{0, 0, 0}};
+	corner[whole.axis] = levelFirst;
+	stored = blocks[me] ? *blocks[me] : CellBlock(whole, corner, corner);
 	owned.assign(stored.grid.cellCount(), 0);
 	overlapCells.assign(size, {});
 	if (!blocks[me]) return;

@@ -102,6 +102,7 @@ struct Options {
 	bool implicit {false};
 	int ghostBins {2};
 	bool closedMesh {false}; // a closed box on rank 0 across both slabs, volumeCorrection on every rank
+	double lift {0};         // raises the column: the lowest levels lie in no rank's block, the master's one cell too
 };
 
 // The closed box [lo, hi] as a triangle soup, outward normals, moving up at 0.05 m/s.
@@ -179,7 +180,8 @@ double relDiff(double a, double b, double scale) { return std::abs(a - b) / std:
 
 void expectDistributedMatchesSerial(const Options& o, unsigned seed, int workers)
 {
-	const Particles s = column(seed);
+	Particles s = column(seed);
+	for (Vector3d& x : s.position) x[2] += o.lift;
 	std::vector<std::size_t> all(s.ids.size());
 	for (std::size_t p = 0; p < all.size(); ++p) all[p] = p;
 	FluidModel serial;
@@ -218,7 +220,7 @@ void expectDistributedMatchesSerial(const Options& o, unsigned seed, int workers
 	for (auto& t : threads) t.join();
 
 	const std::string what = std::string(o.law) + (o.binning == sfe::BinningMethod::overlap ? " overlap" : "") + (o.implicit ? " implicit" : "")
-	                         + (o.closedMesh ? " closed mesh" : "") + " ghostBins " + std::to_string(o.ghostBins) + " workers "
+	                         + (o.closedMesh ? " closed mesh" : "") + (o.lift > 0 ? " lifted" : "") + " ghostBins " + std::to_string(o.ghostBins) + " workers "
 	                         + std::to_string(workers);
 	if (o.closedMesh) { // the interior leaves cells that hold spheres, including some the workers do not own
 		ASSERT_TRUE(serial.meshReport().closed) << what;
@@ -322,6 +324,9 @@ TEST(HaloExchange, DistributedFieldUpdateMatchesSerial)
 	Options mesh;
 	mesh.closedMesh = true;
 	cases.push_back(mesh);
+	Options lifted;
+	lifted.lift = 0.3;
+	cases.push_back(lifted);
 	for (const Options& o : cases)
 		for (int workers : {2, 3})
 			for (unsigned seed : {1u, 2u}) expectDistributedMatchesSerial(o, seed, workers);
