@@ -62,19 +62,19 @@ def measure(n, extra, background=False):
     O.loadTmp('cloud')
     O.engines = demEngines(extra)
     O.run(2, True)  # warm-up: grid build, group, collider
-    STEPS = steps(n)
+    count = steps(n)
     O.timingEnabled = True
     for e in O.engines:
         e.execTime, e.execCount = 0, 0
     start = time.perf_counter()
     if background:
-        O.run(STEPS, True)
+        O.run(count, True)
     else:
-        for _ in range(STEPS):
+        for _ in range(count):
             O.step()
-    wall = (time.perf_counter() - start) / STEPS / n * 1e9
+    wall = (time.perf_counter() - start) / count / n * 1e9
     O.timingEnabled = False
-    return wall, (extra[0].execTime / STEPS / n if extra else 0.0)
+    return wall, (extra[0].execTime / count / n if extra else 0.0)
 
 
 def floor(engine, n):

@@ -284,9 +284,7 @@ std::vector<std::uint8_t> FluidModel::ownedCells() const
 	std::vector<std::uint8_t> owned(geometry.cellCount(), 0);
 	if (halo->countsOutside()) // the empty cells that no block holds
 		CellBlock(geometry).forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) { owned[c] = !halo->inSomeBlock(ijk); });
-	field.block.forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) {
-		if (halo->inSomeBlock(ijk)) owned[geometry.index(ijk)] = halo->owns(c); // not the one cell of a rank that holds nothing
-	});
+	field.block.forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) { owned[geometry.index(ijk)] = halo->owns(c); });
 	return owned;
 }
 

@@ -33,7 +33,10 @@ HaloLayout::HaloLayout(const GridGeometry& whole, bool holdsParticles, const Cel
 	stored = blocks[me] ? *blocks[me] : CellBlock(whole, corner, corner);
 	owned.assign(stored.grid.cellCount(), 0);
 	overlapCells.assign(size, {});
-	if (!blocks[me]) return;
+	if (!blocks[me]) { // its one cell is empty: rank 0's when no block holds it, like every such cell
+		owned[0] = me == 0 && !inSomeBlock(corner);
+		return;
+	}
 	const auto covers = [&](int q, const std::array<int, 3>& ijk) { return blocks[q] && blocks[q]->contains(ijk); };
 	stored.forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) {
 		int owner = 0;

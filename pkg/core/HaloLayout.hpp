@@ -1,6 +1,6 @@
 // Where the ranks of a distributed run hold particles, and what they exchange (issue: scale-out).
 // Each rank stores only its own block, the cells of its particles padded by ghostBins layers (a
-// rank with nothing stores one cell and owns none), so memory and the field update grow with what
+// rank with nothing stores one cell), so memory and the field update grow with what
 // a rank holds, not with the grid. Only the own block gets complete per-cell sums:
 //   - halo: the cells where two ranks' blocks overlap are exchanged point to point (4 doubles a
 //     cell: volume and momentum);
