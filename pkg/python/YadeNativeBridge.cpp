@@ -21,12 +21,16 @@ namespace {
 	using BodyByIdFn = const boost::shared_ptr<void>& (*)(int id, void* scene);
 	using ForceAddFn = void (*)(void* self, long id, const Eigen::Vector3d& f, bool permanent);
 	using ForceGetFn = Eigen::Vector3d (*)(void* self, long id, bool sync);
+	using OmegaInstanceFn = void* (*)();
+	using GetSceneFn = const boost::shared_ptr<void>& (*)(const void* omega);
 
 	constexpr const char* getStateName = "_ZNK4yade9Subdomain21getStateValuesFromIdsERKSt6vectorIiSaIiEE";
 	constexpr const char* lengthName = "_ZN4yade15pyBodyContainer6lengthEv";
 	constexpr const char* bodyByIdName = "_ZN4yade4Body4byIdEiPNS_5SceneE";
 	constexpr const char* forceAddName = "_ZN4yade16pyForceContainer9force_addElRKN5Eigen6MatrixIdLi3ELi1ELi0ELi3ELi1EEEb";
 	constexpr const char* forceGetName = "_ZN4yade16pyForceContainer9force_getElb";
+	constexpr const char* omegaInstanceName = "_ZN9SingletonIN4yade5OmegaEE8instanceEv";
+	constexpr const char* getSceneName = "_ZNK4yade5Omega8getSceneEv";
 	// Boost.Python registers classes under typeid(T).name(); these symbols hold those strings.
 	constexpr const char* subdomainTypeName = "_ZTSN4yade9SubdomainE";
 	constexpr const char* bodyContainerTypeName = "_ZTSN4yade15pyBodyContainerE";
@@ -56,6 +60,8 @@ struct YadeSymbols {
 	BodyByIdFn bodyById {nullptr};
 	ForceAddFn forceAdd {nullptr};
 	ForceGetFn forceGet {nullptr};
+	OmegaInstanceFn omegaInstance {nullptr};
+	GetSceneFn getScene {nullptr};
 	const char *subdomainType {nullptr}, *bodyContainerType {nullptr}, *forceContainerType {nullptr}, *sceneType {nullptr};
 
 	std::vector<std::string> load(const std::string& wrapperPath, const std::string& libyadePath)
@@ -73,6 +79,8 @@ struct YadeSymbols {
 		bodyById = reinterpret_cast<BodyByIdFn>(find(bodyByIdName, true));
 		forceAdd = reinterpret_cast<ForceAddFn>(find(forceAddName, false));
 		forceGet = reinterpret_cast<ForceGetFn>(find(forceGetName, false));
+		omegaInstance = reinterpret_cast<OmegaInstanceFn>(find(omegaInstanceName, true));
+		getScene = reinterpret_cast<GetSceneFn>(find(getSceneName, true));
 		subdomainType = static_cast<const char*>(find(subdomainTypeName, true));
 		bodyContainerType = static_cast<const char*>(find(bodyContainerTypeName, false));
 		forceContainerType = static_cast<const char*>(find(forceContainerTypeName, false));
@@ -123,10 +131,10 @@ void YadeNativeBridge::bind(bp::object bodiesObj, bp::object forcesObj, bp::obje
 	sceneObject = sceneObj;
 }
 
-bool YadeNativeBridge::boundTo(bp::object sceneObj) const
+bool YadeNativeBridge::boundToCurrentScene() const
 {
 	// The bound scene is kept alive by sceneObject, so a new scene never has its address.
-	return scene && cppObject(sceneObj, symbols->sceneType, "Scene") == scene;
+	return scene && symbols->getScene(symbols->omegaInstance()).get() == scene;
 }
 
 struct PartScratch {
@@ -292,7 +300,17 @@ StepReport YadeNativeBridge::step(FluidModel& model, bool updateField, double ti
 		r.drag = done.drag;
 	}
 	r.applied = true;
+	const LevelReport& f = r.field;
+	const DragReport& d = r.drag;
+	r.attention = r.located.nonFinite || (r.fieldUpdated && (f.clippedCells || f.unbalancedLevels)) || d.nonFinite || d.law.outOfRange
+	              || (!model.drag.implicit && timeStep > d.minResponseTime);
 	return r;
+}
+
+bp::object YadeNativeBridge::steadyStep(FluidModel& model, bool updateField, double timeStep, long bodyCount) const
+{
+	if (!boundToCurrentScene() || symbols->length(bodies) != bodyCount) return bp::object();
+	return bp::object(step(model, updateField, timeStep));
 }
 
 void YadeNativeBridge::apply(const FluidModel& model) const { applyRange(model, 0, std::int64_t(model.particles.size())); }

@@ -9,6 +9,8 @@
 //   pyForceContainer::force_add            -> adds the drag, from OpenMP thread 0 only (it is slower
 //                                            from 2 threads at once)
 //   pyForceContainer::force_get            -> implicit drag only: the contact forces of the step
+//   Singleton<Omega>::instance, Omega::getScene -> the current scene, so that a step checks that the
+//                                            handles are still of it without a Python call
 #pragma once
 
 #include "../core/FluidModel.hpp"
@@ -28,6 +30,10 @@ struct StepReport {
 	LevelReport field; // when fieldUpdated
 	bool applied {false}; // forces computed and added (false: bodies were gone)
 	DragReport drag;      // when applied
+	// Something the caller must report or count: a non-finite state or force, clipped cells, an
+	// unbalanced level, a drag law out of range, or an explicit step above the response time.
+	// False at almost every step, so the caller reads nothing else of the report.
+	bool attention {false};
 };
 
 class YadeNativeBridge {
@@ -42,8 +48,8 @@ public:
 	// Binds to O.bodies, O.forces, a Subdomain instance and O._sceneObj (all of the current scene);
 	// call again whenever the scene changes.
 	void bind(boost::python::object bodies, boost::python::object forces, boost::python::object subdomain, boost::python::object scene);
-	// Whether bind was last called with this scene (O._sceneObj), so the handles are still valid.
-	bool boundTo(boost::python::object scene) const;
+	// Whether bind was last called with the scene that is current now, so the handles are still valid.
+	bool boundToCurrentScene() const;
 	// Fills present, position, velocity and orientation of every group particle (missing counts the
 	// bodies that are gone). With locate (the grid built) it also places each particle
 	// (FluidModel::locateParticle) right after reading it: one pass instead of two.
@@ -54,6 +60,9 @@ public:
 	// force added while the other threads work on the next ones; between field updates a part is
 	// read, placed and given its force in one pass.
 	StepReport step(FluidModel& model, bool updateField, double timeStep) const;
+	// step, for a caller that already holds a steady group: nothing (None) when the current scene
+	// is not the bound one or its body count is not bodyCount, so that the caller refreshes first.
+	boost::python::object steadyStep(FluidModel& model, bool updateField, double timeStep, long bodyCount) const;
 	// force_add for every particle inside the region.
 	void apply(const FluidModel& model) const;
 	// The bridge floor: a state read and a zero force on every group particle, in the step's parts.

@@ -375,6 +375,7 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	readonly(step, "field", &StepReport::field, "LevelReport, when fieldUpdated");
 	readonly(step, "applied", &StepReport::applied, "forces added (False: bodies were gone, nothing added)");
 	readonly(step, "drag", &StepReport::drag, "DragReport, when applied");
+	readonly(step, "attention", &StepReport::attention, "something in the reports to warn of or count (else nothing to read)");
 
 	bp::class_<FluidModel, boost::noncopyable>("FluidModel", "Core of the simplified fluid model (no YADE inside).")
 	        .add_property("dragLaw", &getDragLaw, &setDragLaw)
@@ -434,9 +435,10 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	bp::class_<YadeNativeBridge, boost::noncopyable>("YadeNativeBridge", "Direct calls into the loaded YADE libraries.",
 	                                                 bp::init<std::string, std::string>((bp::arg("wrapperPath"), bp::arg("libyadePath"))))
 	        .def("bind", &YadeNativeBridge::bind, (bp::arg("bodies"), bp::arg("forces"), bp::arg("subdomain"), bp::arg("scene")))
-	        .def("boundTo", &YadeNativeBridge::boundTo)
+	        .def("boundToCurrentScene", &YadeNativeBridge::boundToCurrentScene)
 	        .def("gather", &gatherState, "Reads the group's state; returns the number of bodies that are gone.")
 	        .def("step", &YadeNativeBridge::step, (bp::arg("model"), bp::arg("updateField"), bp::arg("timeStep")))
+	        .def("steadyStep", &YadeNativeBridge::steadyStep, (bp::arg("model"), bp::arg("updateField"), bp::arg("timeStep"), bp::arg("bodyCount")))
 	        .def("apply", &YadeNativeBridge::apply)
 	        .def("floorStep", &YadeNativeBridge::floorStep);
 }

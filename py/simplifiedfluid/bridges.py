@@ -34,11 +34,14 @@ class NativeBridge:
     def __init__(self):
         self._impl = _simplifiedfluid.YadeNativeBridge(wrapper.__file__, libyadePath())
         self._subdomain = wrapper.Subdomain()  # only its exported member function is used
+        # The step of a steady group (None when the scene or its body count changed), called
+        # without a Python frame of its own: inside the DEM step the interpreter's data is out of
+        # cache, so every Python call there is slow.
+        self.steadyStep = self._impl.steadyStep
 
     def _bind(self, O):
-        scene = O._sceneObj
-        if not self._impl.boundTo(scene):  # a new scene (O.reset, O.load): fetch its handles again
-            self._impl.bind(O.bodies, O.forces, self._subdomain, scene)
+        if not self._impl.boundToCurrentScene():  # a new scene (O.reset, O.load): fetch its handles again
+            self._impl.bind(O.bodies, O.forces, self._subdomain, O._sceneObj)
 
     def gather(self, model, O):
         """Reads the group's state; returns the number of bodies that are gone."""

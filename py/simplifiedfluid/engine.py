@@ -34,7 +34,7 @@ def _runEngine(token):
     O = wrapper.Omega()
     engines = O.engines
     for engine in engines:
-        if isinstance(engine, SimplifiedFluidEngine) and id(engine) == token:
+        if id(engine) == token and isinstance(engine, SimplifiedFluidEngine):
             start = time.perf_counter()
             engine._step()
             engine._stepSeconds += time.perf_counter() - start  # for benchmarks where O.timingEnabled is not at hand (mpy)
@@ -80,7 +80,7 @@ def _attributeProperty(attribute):
         self._values[attribute.name] = attribute.check(attribute.name, value)
         self._given[attribute.name] = value
         self.command = engineCommand(id(self), self._given)  # what O.save keeps of the engine
-        self._configured = False
+        self._configured = self._steady = False
         if attribute.name in _GROUP_ATTRIBUTES:
             self._groupValid = False
         if attribute.name in _GRID_ATTRIBUTES | _GROUP_ATTRIBUTES:
@@ -134,6 +134,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._model = _simplifiedfluid.FluidModel()
         self._bridge = None
         self._configured = self._groupValid = self._gridValid = False
+        self._steady = self._updateNeedsPython = False  # see _steadyStep
         self._bodyCount = self._lastIter = self._lastFieldIter = None
         self._sortedIds = np.zeros(0, dtype=np.int32)
         self._meshIds = []
@@ -338,6 +339,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         # O.load of an earlier state); this engine must run at every step.
         self.iterLast = -1
         O = wrapper.Omega()
+        if self._steady and self._steadyStep(O):
+            return
+        self._steady = False  # until a native step finds the settings steady again
         if not self._configured:
             self._configure()
             self._lastFieldIter = None  # new settings take effect at once: field, gravity and offset
@@ -391,11 +395,35 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             update = True
             self._beforeFieldUpdate(O)
             step = bridge.step(model, update, O.dt, O)
-        self._checkLocated(step.located)
+        self._afterNativeStep(step, O.iter, O.dt)
+        v = self._values
+        self._steady = v['regionMotion'] is None and not v['vtkPeriod']
+        self._updateNeedsPython = bool(self._meshIds) or not self._gravityFree  # _beforeFieldUpdate has work
+
+    def _steadyStep(self, O):
+        """The step of an unchanged scene, group, grid and settings, with no Python per phase;
+        False when it does not apply (the scene, its body count or the schedule changed, a field
+        update needs the mesh or gravity read, or yade.mpy split the scene) and the full step must run."""
+        iteration = O.iter
+        due = iteration % self._values['fieldUpdateInterval'] == 0
+        if iteration != self._lastIter + 1 or (due and self._updateNeedsPython) or mpiContext(None) is not None:
+            return False
+        step = self._bridge.steadyStep(self._model, due, O.dt, self._bodyCount)
+        if step is None or not step.applied:
+            return False
+        self._lastIter = iteration
+        self._afterNativeStep(step, iteration, O.dt)
+        return True
+
+    def _afterNativeStep(self, step, iteration, dt):
         if step.fieldUpdated:
-            self._lastFieldIter = O.iter
-            self._checkField(step.field)
-        self._checkDrag(step.drag, O.dt)
+            self._lastFieldIter = iteration
+            self._clippedCells = 0  # unless _checkField counts some
+        if step.attention:  # else nothing in the reports to warn of or count
+            self._checkLocated(step.located)
+            if step.fieldUpdated:
+                self._checkField(step.field)
+            self._checkDrag(step.drag, dt)
 
     def _stepInParts(self, O, fieldDue, hasMesh, predicate, offset):
         """The step phase by phase: the Python bridge, a non-box region, or yade.mpy."""

@@ -136,3 +136,84 @@ def test_engine_follows_the_scene_after_reset(O):
         for i in ids:
             assert O.forces.f(i, True) == fluid.dragForce(i)
             assert np.allclose(fluid.dragForce(i), expectedForce(fluid, O, i), rtol=1e-10, atol=0)
+
+
+
+def countSteadySteps(fluid):
+    """Wraps the engine's steady native step: the returned list grows by one at each step it ran."""
+    bridge, ran = fluid._bridge, []
+    native = bridge.steadyStep
+
+    def counted(*args):
+        step = native(*args)
+        if step is not None and step.applied:
+            ran.append(1)
+        return step
+    bridge.steadyStep = counted
+    return ran
+
+
+def stepHistory(O, steady, interval, steps=6):
+    """Drag and velocities after each step of a 500-sphere cloud, with the steady native step on or
+    off; also how many steps it ran."""
+    O.reset()
+    ids = randomCloud(O, 500, BOX, seed=5)
+    fluid = cloudEngine(fieldUpdateInterval=interval)
+    O.engines = standardEngines(fluid)
+    O.dt = 1e-4
+    history, ran = [], None
+    for _ in range(steps):
+        if not steady:
+            fluid._steady = False  # as a setting changed before every step
+        O.step()
+        ran = ran if ran is not None else countSteadySteps(fluid)
+        history.append((np.array([fluid.dragForce(i) for i in ids]), np.array([O.bodies[i].state.vel for i in ids])))
+    return history, len(ran)
+
+
+@pytest.mark.parametrize('interval', [1, 3])
+def test_steady_steps_give_the_forces_of_full_steps(O, interval):
+    """Once group, grid and settings are unchanged the engine runs the native step with no Python per
+    phase (_steadyStep). Its forces and velocities equal those of the full step to the last bit."""
+    steady, ran = stepHistory(O, True, interval)
+    full, ranFull = stepHistory(O, False, interval)
+    assert (ran, ranFull) == (5, 0)  # every step after the first, and none
+    for (fs, vs), (ff, vf) in zip(steady, full):
+        assert np.count_nonzero(np.linalg.norm(fs, axis=1)) > 490
+        assert np.array_equal(fs, ff) and np.array_equal(vs, vf)
+
+
+def test_steady_step_refuses_another_scene_or_body_count(O):
+    """The steady step checks in C++ that the current scene is the bound one and has the body count
+    the group was read from; otherwise it returns None and touches nothing."""
+    ids = randomCloud(O, 50, BOX)
+    fluid = cloudEngine()
+    O.engines = standardEngines(fluid, integrate=False)
+    O.run(2, True)
+    bridge, model = fluid._bridge, fluid._model
+    assert bridge.steadyStep(model, False, O.dt, len(ids)).applied
+    assert bridge.steadyStep(model, False, O.dt, len(ids) + 1) is None
+    O.reset()
+    randomCloud(O, 50, BOX)
+    assert bridge.steadyStep(model, False, O.dt, len(ids)) is None
+
+
+def test_reports_of_steady_steps_still_warn(O):
+    """A NaN velocity, and an explicit time step above the response time, that appear once the engine
+    runs steady steps are reported as at a full step (the step's attention flag)."""
+    ids = randomCloud(O, 100, BOX)
+    fluid = cloudEngine(verbosity=1)
+    O.engines = [wrapper.ForceResetter(), fluid]  # nothing integrates: the bad state stays
+    O.dt = 1e-6
+    O.run(1, True)
+    ran = countSteadySteps(fluid)
+    O.run(2, True)
+    O.bodies[ids[3]].state.vel = (float('nan'), 0, 0)
+    with pytest.warns(sf.SimplifiedFluidWarning, match='NaN or infinite'):
+        O.run(1, True)
+    assert len(ran) == 3 and fluid.dragForce(ids[3]).norm() == 0
+    O.bodies[ids[3]].state.vel = (0, 0, 0)
+    O.dt = 10.0
+    with pytest.warns(sf.SimplifiedFluidWarning, match='explicit drag oscillates'):
+        O.run(1, True)
+    assert len(ran) == 4
