@@ -1,6 +1,7 @@
 #include "YadeNativeBridge.hpp"
 
 #include <boost/shared_ptr.hpp>
+#include <algorithm>
 #include <atomic>
 #include <dlfcn.h>
 #include <omp.h>
@@ -144,8 +145,9 @@ struct PartScratch {
 
 namespace {
 	// Particles per part of a step: a part's state is read in one call and stays in cache until its
-	// force_add; large enough that handing a part over costs little.
-	constexpr std::int64_t partSize = 512;
+	// force_add; up to 512, so that handing a part over costs little, and down to 64 so that a small
+	// group still makes about 4 parts a thread (at N = 1e3 two parts left one thread idle).
+	std::int64_t partSizeFor(std::int64_t n) { return std::clamp<std::int64_t>(n / (4 * omp_get_max_threads()), 64, 512); }
 
 	struct LocateAndDrag {
 		LocateReport located;
@@ -165,7 +167,7 @@ namespace {
 	// adding, YADE's per-thread force sums come out as a serial apply makes them.
 	template <class Local, class Work, class Apply> Local inParts(std::int64_t n, Work work, Apply apply)
 	{
-		const std::int64_t parts = (n + partSize - 1) / partSize;
+		const std::int64_t partSize = partSizeFor(n), parts = (n + partSize - 1) / partSize;
 		const std::unique_ptr<std::atomic<bool>[]> done(new std::atomic<bool>[parts]);
 		for (std::int64_t k = 0; k < parts; ++k) done[k].store(false, std::memory_order_relaxed);
 		std::atomic<std::int64_t> next {0};
@@ -238,7 +240,7 @@ LocateReport YadeNativeBridge::gather(FluidModel& model, bool locate) const
 	if (!locate) report.missing = missing; // else locateParticle counts them
 	const bool implicit = model.drag.implicit, orientation = model.needsOrientation();
 	if (implicit) ps.otherForce.assign(n, Eigen::Vector3d::Zero());
-	const std::int64_t parts = (n + partSize - 1) / partSize;
+	const std::int64_t partSize = partSizeFor(n), parts = (n + partSize - 1) / partSize;
 #pragma omp parallel
 	{
 		LocateReport mine;

@@ -45,7 +45,7 @@ def test_native_and_python_paths_give_identical_forces(O, law):
 
 @pytest.mark.parametrize('interval', [1, 3])
 def test_native_parts_give_each_body_its_force_once(O, interval):
-    """3000 spheres are 6 parts of the native step, added by one thread while the others read and
+    """3000 spheres are 8 parts of the native step on two threads, added by one thread while the others read and
     compute the next parts; between field updates (interval 3) each part is read, placed and given its
     force in one pass. Forces and the velocities they integrate to agree with the Python path, and
     every body's force in O.forces is its drag, added once."""
