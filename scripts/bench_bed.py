@@ -16,7 +16,7 @@ from yade import wrapper
 from simplifiedfluid import SimplifiedFluidEngine
 
 n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 50000
-STEPS, RADIUS = 20, 0.001
+STEPS, RADIUS = 50, 0.001
 side = (n * (2 * RADIUS) ** 3 / 0.74 / 2) ** (1 / 3)  # a 1 x 1 x 2 column of touching spheres
 O.materials.append(FrictMat(density=2500, young=1e7))
 O.bodies.append(pack.regularHexa(pack.inAlignedBox((0, 0, 0), (side, side, 2 * side)), RADIUS, 0))
@@ -58,7 +58,7 @@ configs = [('SchillerNaumann, field every step', lambda: fluid()),
            ('constCd (no Re), every step', lambda: fluid(dragLaw='constCd', Cd=0.44)),
            ('DiFelice (eps interpolation), every step', lambda: fluid(dragLaw='DiFelice')),
            ('bridge floor: state read + zero force', lambda: Floor(region=region, fluidDensity=1000, fluidViscosity=1e-6))]
-REPEATS = 3  # interleaved; the minimum of each is kept
+REPEATS = 5  # interleaved; the minimum of each is kept
 bare, wall, own = float('inf'), {}, {}
 for _ in range(REPEATS):
     bare = min(bare, measure([])[0])

@@ -3,6 +3,7 @@
 //   ./build/sfcore_benchmarks --benchmark_counters_tabular=true
 #include "CellStatistics.hpp"
 #include "DragAssembly.hpp"
+#include "FluidModel.hpp"
 #include "LevelFlowSolver.hpp"
 
 #include <benchmark/benchmark.h>
@@ -68,8 +69,55 @@ void drag(benchmark::State& state, const std::string& lawName)
 	state.counters["ns/particle"] = benchmark::Counter(double(state.iterations() * state.range(0)), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// The scene's particles in a FluidModel with its grid built and its field updated once.
+sfe::FluidModel makeModel(std::int64_t n)
+{
+	Scene s = makeScene(n);
+	sfe::FluidModel m;
+	m.gridRequest.lower = Eigen::Vector3d::Zero();
+	m.gridRequest.upper = s.grid.origin + Eigen::Vector3d(s.grid.shape[0], s.grid.shape[1], s.grid.shape[2]).cwiseProduct(s.grid.cellSize);
+	m.setMembers(std::vector<int>(n), std::vector<double>(n, 0.5e-3));
+	m.drag.fluid = {1000, 1e-6};
+	m.buildGrid();
+	m.particles.position = s.particles.position;
+	m.particles.velocity = s.particles.velocity;
+	m.locate();
+	m.updateField();
+	return m;
+}
+
+// Placing each particle in its cell (FluidModel::locate, all threads).
+void locate(benchmark::State& state)
+{
+	sfe::FluidModel m = makeModel(state.range(0));
+	for (auto _ : state) benchmark::DoNotOptimize(m.locate());
+	state.counters["ns/particle"] = benchmark::Counter(double(state.iterations() * state.range(0)), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// What the native step does between field updates once the state is read: placement and the
+// SchillerNaumann forces, part by part on one thread (the bridge's parts run on every thread).
+void betweenUpdates(benchmark::State& state)
+{
+	sfe::FluidModel m = makeModel(state.range(0));
+	const auto n = std::int64_t(m.particles.size());
+	m.beginForces();
+	for (auto _ : state) {
+		sfe::LocateReport located;
+		sfe::DragReport drag;
+		for (std::int64_t first = 0; first < n; first += 512) {
+			const std::int64_t last = std::min(n, first + 512);
+			m.locateRange(first, last, located);
+			m.computeForcesOf(first, last, drag);
+		}
+		benchmark::DoNotOptimize(drag);
+	}
+	state.counters["ns/particle"] = benchmark::Counter(double(state.iterations() * state.range(0)), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 } // namespace
 
+BENCHMARK(locate)->Arg(100000);
+BENCHMARK(betweenUpdates)->Arg(10000)->Arg(100000);
 BENCHMARK_CAPTURE(binning, centroid, sfe::BinningMethod::centroid)->Arg(10000)->Arg(100000);
 BENCHMARK_CAPTURE(binning, overlap, sfe::BinningMethod::overlap)->Arg(10000);
 BENCHMARK(levelSolve)->Arg(10000)->Arg(100000);
