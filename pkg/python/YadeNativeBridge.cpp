@@ -36,7 +36,6 @@ namespace {
 	constexpr const char* subdomainTypeName = "_ZTSN4yade9SubdomainE";
 	constexpr const char* bodyContainerTypeName = "_ZTSN4yade15pyBodyContainerE";
 	constexpr const char* forceContainerTypeName = "_ZTSN4yade16pyForceContainerE";
-	constexpr const char* sceneTypeName = "_ZTSN4yade5SceneE";
 
 	// A std::type_info carrying only a name: Boost.Python (BOOST_PYTHON_TYPE_ID_NAME on GCC) keys its
 	// registry by that name, so this finds YADE's registration without YADE's headers.
@@ -63,7 +62,7 @@ struct YadeSymbols {
 	ForceGetFn forceGet {nullptr};
 	OmegaInstanceFn omegaInstance {nullptr};
 	GetSceneFn getScene {nullptr};
-	const char *subdomainType {nullptr}, *bodyContainerType {nullptr}, *forceContainerType {nullptr}, *sceneType {nullptr};
+	const char *subdomainType {nullptr}, *bodyContainerType {nullptr}, *forceContainerType {nullptr};
 
 	std::vector<std::string> load(const std::string& wrapperPath, const std::string& libyadePath)
 	{
@@ -85,7 +84,6 @@ struct YadeSymbols {
 		subdomainType = static_cast<const char*>(find(subdomainTypeName, true));
 		bodyContainerType = static_cast<const char*>(find(bodyContainerTypeName, false));
 		forceContainerType = static_cast<const char*>(find(forceContainerTypeName, false));
-		sceneType = static_cast<const char*>(find(sceneTypeName, true));
 		if (!wrapper.handle) missing.insert(missing.begin(), "library not loaded: " + wrapperPath);
 		return missing; // the libraries stay loaded by YADE; the pointers remain valid
 	}
@@ -102,7 +100,8 @@ namespace {
 	}
 }
 
-YadeNativeBridge::YadeNativeBridge(const std::string& wrapperPath, const std::string& libyadePath) : symbols(new YadeSymbols)
+YadeNativeBridge::YadeNativeBridge(const std::string& wrapperPath, const std::string& libyadePath, bp::object subdomainObj)
+    : symbols(new YadeSymbols), subdomainObject(subdomainObj)
 {
 	const auto missing = symbols->load(wrapperPath, libyadePath);
 	if (!missing.empty()) {
@@ -110,6 +109,7 @@ YadeNativeBridge::YadeNativeBridge(const std::string& wrapperPath, const std::st
 		for (const auto& m : missing) list += " " + m;
 		throw std::runtime_error("native bridge: missing YADE symbols:" + list);
 	}
+	subdomain = cppObject(subdomainObj, symbols->subdomainType, "Subdomain");
 }
 
 YadeNativeBridge::~YadeNativeBridge() = default;
@@ -120,22 +120,14 @@ std::vector<std::string> YadeNativeBridge::missingSymbols(const std::string& wra
 	return s.load(wrapperPath, libyadePath);
 }
 
-void YadeNativeBridge::bind(bp::object bodiesObj, bp::object forcesObj, bp::object subdomainObj, bp::object sceneObj)
-{
-	bodies = cppObject(bodiesObj, symbols->bodyContainerType, "BodyContainer");
-	forces = cppObject(forcesObj, symbols->forceContainerType, "ForceContainer");
-	subdomain = cppObject(subdomainObj, symbols->subdomainType, "Subdomain");
-	scene = cppObject(sceneObj, symbols->sceneType, "Scene");
-	bodiesObject = bodiesObj;
-	forcesObject = forcesObj;
-	subdomainObject = subdomainObj;
-	sceneObject = sceneObj;
-}
+struct YadeNativeBridge::Handles {
+	void *bodies, *forces, *scene;
+};
 
-bool YadeNativeBridge::boundToCurrentScene() const
+YadeNativeBridge::Handles YadeNativeBridge::handles(const bp::object& bodiesObj, const bp::object& forcesObj) const
 {
-	// The bound scene is kept alive by sceneObject, so a new scene never has its address.
-	return scene && symbols->getScene(symbols->omegaInstance()).get() == scene;
+	return {cppObject(bodiesObj, symbols->bodyContainerType, "BodyContainer"), cppObject(forcesObj, symbols->forceContainerType, "ForceContainer"),
+	        symbols->getScene(symbols->omegaInstance()).get()};
 }
 
 struct PartScratch {
@@ -195,16 +187,15 @@ namespace {
 	}
 }
 
-std::int64_t YadeNativeBridge::markPresent(ParticleSet& ps) const
+std::int64_t YadeNativeBridge::markPresent(ParticleSet& ps, const Handles& h) const
 {
-	if (!bodies) throw std::logic_error("native bridge: step before bind");
-	const long bodyCount = symbols->length(bodies);
+	const long bodyCount = symbols->length(h.bodies);
 	const auto n = std::int64_t(ps.size());
 	std::int64_t missing = 0;
 #pragma omp parallel for reduction(+ : missing) schedule(static)
 	for (std::int64_t p = 0; p < n; ++p) {
 		const int id = ps.ids[p];
-		const bool present = id >= 0 && id < bodyCount && symbols->bodyById(id, scene).get() != nullptr;
+		const bool present = id >= 0 && id < bodyCount && symbols->bodyById(id, h.scene).get() != nullptr;
 		ps.present[p] = present;
 		missing += !present;
 	}
@@ -212,7 +203,7 @@ std::int64_t YadeNativeBridge::markPresent(ParticleSet& ps) const
 }
 
 void YadeNativeBridge::readState(ParticleSet& ps, std::int64_t first, std::int64_t last, bool orientation, bool contactForces,
-                                 PartScratch& scratch) const
+                                 PartScratch& scratch, const Handles& h) const
 {
 	scratch.ids.clear();
 	scratch.slot.clear();
@@ -227,16 +218,21 @@ void YadeNativeBridge::readState(ParticleSet& ps, std::int64_t first, std::int64
 		ps.velocity[p] = Eigen::Vector3d(s[3], s[4], s[5]);
 		if (orientation) ps.orientation[p] = Eigen::Quaterniond(s[12], s[9], s[10], s[11]); // stored as x, y, z, w
 		// Implicit drag: the contact forces of this step; unsynced, so one body's thread sums.
-		if (contactForces) ps.otherForce[p] = symbols->forceGet(forces, ps.ids[p], false);
+		if (contactForces) ps.otherForce[p] = symbols->forceGet(h.forces, ps.ids[p], false);
 	}
 }
 
-LocateReport YadeNativeBridge::gather(FluidModel& model, bool locate) const
+LocateReport YadeNativeBridge::gather(FluidModel& model, bool locate, bp::object bodies, bp::object forces) const
+{
+	return gatherWith(model, locate, handles(bodies, forces));
+}
+
+LocateReport YadeNativeBridge::gatherWith(FluidModel& model, bool locate, const Handles& h) const
 {
 	ParticleSet& ps = model.particles;
 	const auto n = std::int64_t(ps.size());
 	LocateReport report;
-	const std::int64_t missing = markPresent(ps);
+	const std::int64_t missing = markPresent(ps, h);
 	if (!locate) report.missing = missing; // else locateParticle counts them
 	const bool implicit = model.drag.implicit, orientation = model.needsOrientation();
 	if (implicit) ps.otherForce.assign(n, Eigen::Vector3d::Zero());
@@ -248,7 +244,7 @@ LocateReport YadeNativeBridge::gather(FluidModel& model, bool locate) const
 #pragma omp for schedule(static) nowait
 		for (std::int64_t part = 0; part < parts; ++part) {
 			const std::int64_t first = part * partSize, last = std::min(n, first + partSize);
-			readState(ps, first, last, orientation, implicit, scratch);
+			readState(ps, first, last, orientation, implicit, scratch, h);
 			if (locate) model.locateRange(first, last, mine);
 		}
 #pragma omp critical(sfeGather)
@@ -258,18 +254,33 @@ LocateReport YadeNativeBridge::gather(FluidModel& model, bool locate) const
 	return report;
 }
 
-StepReport YadeNativeBridge::step(FluidModel& model, bool updateField, double timeStep) const
+StepReport YadeNativeBridge::step(FluidModel& model, bool updateField, double timeStep, bp::object bodies, bp::object forces)
+{
+	const Handles h = handles(bodies, forces);
+	lastScene = symbols->getScene(symbols->omegaInstance());
+	return run(model, updateField, timeStep, h);
+}
+
+bp::object YadeNativeBridge::steadyStep(FluidModel& model, bool updateField, double timeStep, long bodyCount, bp::object bodies,
+                                        bp::object forces)
+{
+	const Handles h = handles(bodies, forces);
+	if (lastScene.expired() || lastScene.lock().get() != h.scene || symbols->length(h.bodies) != bodyCount) return bp::object();
+	return bp::object(run(model, updateField, timeStep, h));
+}
+
+StepReport YadeNativeBridge::run(FluidModel& model, bool updateField, double timeStep, const Handles& h) const
 {
 	if (!model.hasGrid()) throw std::logic_error("native bridge: step before the grid is built");
 	StepReport r;
 	model.drag.timeStep = timeStep;
 	ParticleSet& ps = model.particles;
 	const auto n = std::int64_t(ps.size());
-	auto applyForces = [&](std::int64_t first, std::int64_t last) { applyRange(model, first, last); };
+	auto applyForces = [&](std::int64_t first, std::int64_t last) { applyRange(model, first, last, h); };
 	if (!model.forcesAreLocal() || updateField) {
 		// Every particle is placed before the field update, and the implicit drag and the pressure
 		// gradient need all the drag before any force.
-		r.located = gather(model, true);
+		r.located = gatherWith(model, true, h);
 		if (r.located.missing) return r;
 		if (updateField) {
 			r.field = model.updateField();
@@ -277,7 +288,7 @@ StepReport YadeNativeBridge::step(FluidModel& model, bool updateField, double ti
 		}
 		if (!model.forcesAreLocal()) {
 			r.drag = model.computeForces();
-			apply(model);
+			applyRange(model, 0, n, h);
 		} else {
 			model.beginForces();
 			r.drag = inParts<DragReport>(n, [&](std::int64_t first, std::int64_t last, DragReport& d) { model.computeForcesOf(first, last, d); },
@@ -285,14 +296,14 @@ StepReport YadeNativeBridge::step(FluidModel& model, bool updateField, double ti
 		}
 	} else {
 		// Between field updates each part is read, placed, given its force and added in one go.
-		r.located.missing = markPresent(ps);
+		r.located.missing = markPresent(ps, h);
 		if (r.located.missing) return r;
 		model.beginForces();
 		const bool orientation = model.needsOrientation();
 		const LocateAndDrag done = inParts<LocateAndDrag>(
 		        n,
 		        [&](std::int64_t first, std::int64_t last, LocateAndDrag& mine) {
-			        readState(ps, first, last, orientation, false, mine.scratch);
+			        readState(ps, first, last, orientation, false, mine.scratch, h);
 			        model.locateRange(first, last, mine.located);
 			        model.computeForcesOf(first, last, mine.drag);
 		        },
@@ -309,32 +320,33 @@ StepReport YadeNativeBridge::step(FluidModel& model, bool updateField, double ti
 	return r;
 }
 
-bp::object YadeNativeBridge::steadyStep(FluidModel& model, bool updateField, double timeStep, long bodyCount) const
+void YadeNativeBridge::apply(const FluidModel& model, bp::object forces) const
 {
-	if (!boundToCurrentScene() || symbols->length(bodies) != bodyCount) return bp::object();
-	return bp::object(step(model, updateField, timeStep));
+	Handles h {};
+	h.forces = cppObject(forces, symbols->forceContainerType, "ForceContainer");
+	applyRange(model, 0, std::int64_t(model.particles.size()), h);
 }
 
-void YadeNativeBridge::apply(const FluidModel& model) const { applyRange(model, 0, std::int64_t(model.particles.size())); }
-
-void YadeNativeBridge::applyRange(const FluidModel& model, std::int64_t first, std::int64_t last) const
+void YadeNativeBridge::applyRange(const FluidModel& model, std::int64_t first, std::int64_t last, const Handles& h) const
 {
 	const ParticleSet& ps = model.particles;
 	const auto& f = model.forces();
 	for (std::int64_t p = first; p < last; ++p)
-		if (ps.inRegion(p)) symbols->forceAdd(forces, ps.ids[p], f[p], false);
+		if (ps.inRegion(p)) symbols->forceAdd(h.forces, ps.ids[p], f[p], false);
 }
 
-void YadeNativeBridge::floorStep(FluidModel& model) const
+void YadeNativeBridge::floorStep(FluidModel& model, bp::object bodies, bp::object forces) const
 {
+	const Handles h = handles(bodies, forces);
 	ParticleSet& ps = model.particles;
-	markPresent(ps);
+	markPresent(ps, h);
 	const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
 	inParts<ReadOnly>(
-	        std::int64_t(ps.size()), [&](std::int64_t first, std::int64_t last, ReadOnly& mine) { readState(ps, first, last, false, false, mine.scratch); },
+	        std::int64_t(ps.size()),
+	        [&](std::int64_t first, std::int64_t last, ReadOnly& mine) { readState(ps, first, last, false, false, mine.scratch, h); },
 	        [&](std::int64_t first, std::int64_t last) {
 		        for (std::int64_t p = first; p < last; ++p)
-			        if (ps.present[p]) symbols->forceAdd(forces, ps.ids[p], zero, false);
+			        if (ps.present[p]) symbols->forceAdd(h.forces, ps.ids[p], zero, false);
 	        });
 }
 

@@ -265,7 +265,7 @@ namespace {
 		const auto reducer = reducerOf(reducerObject);
 		return m.computeForces(reducer ? &*reducer : nullptr);
 	}
-	std::int64_t gatherState(const YadeNativeBridge& b, FluidModel& m) { return b.gather(m, false).missing; }
+	std::int64_t gatherState(const YadeNativeBridge& b, FluidModel& m, bp::object bodies, bp::object forces) { return b.gather(m, false, bodies, forces).missing; }
 	std::int64_t outOfRange(const DragReport& r) { return r.law.outOfRange; }
 	template <class Struct, class Member> void readonly(bp::class_<Struct>& c, const char* name, Member Struct::*member, const char* doc)
 	{
@@ -432,13 +432,13 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	        .def("memberCount", &memberCount)
 	        .def("maxDiameter", &maxDiameter);
 
-	bp::class_<YadeNativeBridge, boost::noncopyable>("YadeNativeBridge", "Direct calls into the loaded YADE libraries.",
-	                                                 bp::init<std::string, std::string>((bp::arg("wrapperPath"), bp::arg("libyadePath"))))
-	        .def("bind", &YadeNativeBridge::bind, (bp::arg("bodies"), bp::arg("forces"), bp::arg("subdomain"), bp::arg("scene")))
-	        .def("boundToCurrentScene", &YadeNativeBridge::boundToCurrentScene)
-	        .def("gather", &gatherState, "Reads the group's state; returns the number of bodies that are gone.")
-	        .def("step", &YadeNativeBridge::step, (bp::arg("model"), bp::arg("updateField"), bp::arg("timeStep")))
-	        .def("steadyStep", &YadeNativeBridge::steadyStep, (bp::arg("model"), bp::arg("updateField"), bp::arg("timeStep"), bp::arg("bodyCount")))
-	        .def("apply", &YadeNativeBridge::apply)
-	        .def("floorStep", &YadeNativeBridge::floorStep);
+	bp::class_<YadeNativeBridge, boost::noncopyable>(
+	        "YadeNativeBridge", "Direct calls into the loaded YADE libraries; bodies and forces are O.bodies and O.forces, for the call only.",
+	        bp::init<std::string, std::string, bp::object>((bp::arg("wrapperPath"), bp::arg("libyadePath"), bp::arg("subdomain"))))
+	        .def("gather", &gatherState, "gather(model, bodies, forces): reads the group's state; returns the number of bodies that are gone.")
+	        .def("step", &YadeNativeBridge::step, (bp::arg("model"), bp::arg("updateField"), bp::arg("timeStep"), bp::arg("bodies"), bp::arg("forces")))
+	        .def("steadyStep", &YadeNativeBridge::steadyStep,
+	             (bp::arg("model"), bp::arg("updateField"), bp::arg("timeStep"), bp::arg("bodyCount"), bp::arg("bodies"), bp::arg("forces")))
+	        .def("apply", &YadeNativeBridge::apply, (bp::arg("model"), bp::arg("forces")))
+	        .def("floorStep", &YadeNativeBridge::floorStep, (bp::arg("model"), bp::arg("bodies"), bp::arg("forces")));
 }

@@ -29,36 +29,31 @@ nativeMissingSymbols = _checkSymbols()
 
 
 class NativeBridge:
+    """O.bodies and O.forces go with every call, never kept: held, they would keep a discarded scene
+    (which holds the engine) alive."""
     name = 'native'
 
     def __init__(self):
-        self._impl = _simplifiedfluid.YadeNativeBridge(wrapper.__file__, libyadePath())
-        self._subdomain = wrapper.Subdomain()  # only its exported member function is used
-        # The step of a steady group (None when the scene or its body count changed), called
-        # without a Python frame of its own: inside the DEM step the interpreter's data is out of
-        # cache, so every Python call there is slow.
-        self.steadyStep = self._impl.steadyStep
-
-    def _bind(self, O):
-        if not self._impl.boundToCurrentScene():  # a new scene (O.reset, O.load): fetch its handles again
-            self._impl.bind(O.bodies, O.forces, self._subdomain, O._sceneObj)
+        # The Subdomain is only for its exported member function.
+        self._impl = _simplifiedfluid.YadeNativeBridge(wrapper.__file__, libyadePath(), wrapper.Subdomain())
 
     def gather(self, model, O):
         """Reads the group's state; returns the number of bodies that are gone."""
-        self._bind(O)
-        return self._impl.gather(model)
+        return self._impl.gather(model, O.bodies, O.forces)
 
     def apply(self, model, O):
-        self._impl.apply(model)
+        self._impl.apply(model, O.forces)
 
     def step(self, model, updateField, timeStep, O):
         """The whole native step: gather and locate, the field when due, the forces and force_add."""
-        self._bind(O)
-        return self._impl.step(model, updateField, timeStep)
+        return self._impl.step(model, updateField, timeStep, O.bodies, O.forces)
+
+    def steadyStep(self, model, updateField, timeStep, bodyCount, O):
+        """step for a steady group; None when the scene is not the last step's or its body count changed."""
+        return self._impl.steadyStep(model, updateField, timeStep, bodyCount, O.bodies, O.forces)
 
     def floorStep(self, model, O):
-        self._bind(O)
-        self._impl.floorStep(model)
+        self._impl.floorStep(model, O.bodies, O.forces)
 
 
 class PythonBridge:

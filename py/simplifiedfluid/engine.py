@@ -408,7 +408,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         due = iteration % self._values['fieldUpdateInterval'] == 0
         if iteration != self._lastIter + 1 or (due and self._updateNeedsPython) or mpiContext(None) is not None:
             return False
-        step = self._bridge.steadyStep(self._model, due, O.dt, self._bodyCount)
+        step = self._bridge.steadyStep(self._model, due, O.dt, self._bodyCount, O)
         if step is None or not step.applied:
             return False
         self._lastIter = iteration

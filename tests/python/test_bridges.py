@@ -1,5 +1,6 @@
 """The native and Python bridges give the same forces; scene changes never crash or misplace a force."""
 import math
+import sys
 import warnings
 
 import numpy as np
@@ -184,18 +185,18 @@ def test_steady_steps_give_the_forces_of_full_steps(O, interval):
 
 
 def test_steady_step_refuses_another_scene_or_body_count(O):
-    """The steady step checks in C++ that the current scene is the bound one and has the body count
-    the group was read from; otherwise it returns None and touches nothing."""
+    """The steady step checks in C++ that the current scene is the one of the last full step and has
+    the body count the group was read from; otherwise it returns None and touches nothing."""
     ids = randomCloud(O, 50, BOX)
     fluid = cloudEngine()
     O.engines = standardEngines(fluid, integrate=False)
     O.run(2, True)
     bridge, model = fluid._bridge, fluid._model
-    assert bridge.steadyStep(model, False, O.dt, len(ids)).applied
-    assert bridge.steadyStep(model, False, O.dt, len(ids) + 1) is None
+    assert bridge.steadyStep(model, False, O.dt, len(ids), O).applied
+    assert bridge.steadyStep(model, False, O.dt, len(ids) + 1, O) is None
     O.reset()
     randomCloud(O, 50, BOX)
-    assert bridge.steadyStep(model, False, O.dt, len(ids)) is None
+    assert bridge.steadyStep(model, False, O.dt, len(ids), O) is None
 
 
 def test_reports_of_steady_steps_still_warn(O):
@@ -217,3 +218,24 @@ def test_reports_of_steady_steps_still_warn(O):
     with pytest.warns(sf.SimplifiedFluidWarning, match='explicit drag oscillates'):
         O.run(1, True)
     assert len(ran) == 4
+
+
+
+def test_the_native_bridge_keeps_no_handle_of_the_scene(O):
+    """O.bodies and O.forces go with each call and are released after it: the scene holds the
+    engine, so a handle kept by the bridge would keep a discarded scene alive for good (it did: each
+    O.loadTmp of a 30 000-sphere bed kept the old scene, 56 MB)."""
+    ids = randomCloud(O, 50, BOX)
+    fluid = cloudEngine()
+    O.engines = standardEngines(fluid)
+    O.run(2, True)
+    impl, model = fluid._bridge._impl, fluid._model
+    bodies, forces = O.bodies, O.forces
+    before = sys.getrefcount(bodies), sys.getrefcount(forces)
+    impl.step(model, True, O.dt, bodies, forces)
+    assert impl.steadyStep(model, False, O.dt, len(ids), bodies, forces).applied
+    impl.gather(model, bodies, forces)
+    impl.apply(model, forces)
+    impl.floorStep(model, bodies, forces)
+    assert (sys.getrefcount(bodies), sys.getrefcount(forces)) == before
+
