@@ -265,7 +265,7 @@ bp::object YadeNativeBridge::steadyStep(FluidModel& model, bool updateField, dou
                                         bp::object forces)
 {
 	const Handles h = handles(bodies, forces);
-	if (lastScene.expired() || lastScene.lock().get() != h.scene || symbols->length(h.bodies) != bodyCount) return bp::object();
+	if (lastScene.lock().get() != h.scene || symbols->length(h.bodies) != bodyCount) return bp::object(); // an expired scene locks to null
 	return bp::object(run(model, updateField, timeStep, h));
 }
 
