@@ -135,6 +135,14 @@ struct PartScratch {
 	std::vector<std::int64_t> slot;
 };
 
+// Whether a group body exists: getStateValuesFromIds aborts the process on an erased id.
+struct BodyExists {
+	BodyByIdFn bodyById;
+	void* scene;
+	long bodyCount;
+	bool operator()(int id) const { return id >= 0 && id < bodyCount && bodyById(id, scene).get() != nullptr; }
+};
+
 namespace {
 	// Particles per part of a step: a part's state is read in one call and stays in cache until its
 	// force_add; up to 512, so that handing a part over costs little, and down to 64 so that a small
@@ -153,19 +161,35 @@ namespace {
 		void merge(const ReadOnly&) { }
 	};
 
-	// Runs work(first, last, local) on every part, each thread taking the next part, and
+	// Marks which group bodies exist (ParticleSet::present; skipped when exists is null) and, if none
+	// is gone, runs work(first, last, local) on every part, each thread taking the next part, and
 	// apply(first, last) on each part once its work is done. Thread 0 alone applies, in part order,
 	// between parts of its own: force_add is slower from two threads at once, and with one thread
-	// adding, YADE's per-thread force sums come out as a serial apply makes them.
-	template <class Local, class Work, class Apply> Local inParts(std::int64_t n, Work work, Apply apply)
+	// adding, YADE's per-thread force sums come out as a serial apply makes them. Both phases share
+	// one OpenMP region, and a group of one part runs without any: a region's fork and join cost
+	// futex calls, more than a small group's whole step (N = 10: 2 us against 14 with two regions).
+	// Returns how many bodies are gone; then no part is worked on, so no force is added.
+	template <class Local, class Work, class Apply>
+	std::int64_t inParts(ParticleSet& ps, const BodyExists* exists, Local& total, Work work, Apply apply)
 	{
+		const auto n = std::int64_t(ps.size());
 		const std::int64_t partSize = partSizeFor(n), parts = (n + partSize - 1) / partSize;
 		const std::unique_ptr<std::atomic<bool>[]> done(new std::atomic<bool>[parts]);
 		for (std::int64_t k = 0; k < parts; ++k) done[k].store(false, std::memory_order_relaxed);
-		std::atomic<std::int64_t> next {0};
-		Local total;
-#pragma omp parallel
-		{
+		std::atomic<std::int64_t> next {0}, missing {0};
+		auto region = [&] {
+			if (exists) {
+				std::int64_t gone = 0;
+#pragma omp for schedule(static) nowait
+				for (std::int64_t p = 0; p < n; ++p) {
+					const bool present = (*exists)(ps.ids[p]);
+					ps.present[p] = present;
+					gone += !present;
+				}
+				missing.fetch_add(gone, std::memory_order_relaxed);
+#pragma omp barrier
+				if (missing.load(std::memory_order_relaxed)) return;
+			}
 			Local mine;
 			const bool applier = omp_get_thread_num() == 0;
 			std::int64_t applied = 0;
@@ -182,25 +206,19 @@ namespace {
 				for (applyDone(); applied < parts; applyDone()) std::this_thread::yield(); // the last parts of the others
 #pragma omp critical(sfeInParts)
 			total.merge(mine);
-		}
-		return total;
+		};
+		if (parts > 1) {
+#pragma omp parallel
+			region();
+		} else
+			region(); // outside a region the worksharing loop, the barrier and the critical section are those of one thread
+		return missing.load();
 	}
+
+	void noApply(std::int64_t, std::int64_t) { }
 }
 
-std::int64_t YadeNativeBridge::markPresent(ParticleSet& ps, const Handles& h) const
-{
-	const long bodyCount = symbols->length(h.bodies);
-	const auto n = std::int64_t(ps.size());
-	std::int64_t missing = 0;
-#pragma omp parallel for reduction(+ : missing) schedule(static)
-	for (std::int64_t p = 0; p < n; ++p) {
-		const int id = ps.ids[p];
-		const bool present = id >= 0 && id < bodyCount && symbols->bodyById(id, h.scene).get() != nullptr;
-		ps.present[p] = present;
-		missing += !present;
-	}
-	return missing;
-}
+BodyExists YadeNativeBridge::bodyExists(const Handles& h) const { return {symbols->bodyById, h.scene, symbols->length(h.bodies)}; }
 
 void YadeNativeBridge::readState(ParticleSet& ps, std::int64_t first, std::int64_t last, bool orientation, bool contactForces,
                                  PartScratch& scratch, const Handles& h) const
@@ -230,28 +248,24 @@ LocateReport YadeNativeBridge::gather(FluidModel& model, bool locate, bp::object
 LocateReport YadeNativeBridge::gatherWith(FluidModel& model, bool locate, const Handles& h) const
 {
 	ParticleSet& ps = model.particles;
-	const auto n = std::int64_t(ps.size());
-	LocateReport report;
-	const std::int64_t missing = markPresent(ps, h);
-	if (!locate) report.missing = missing; // else locateParticle counts them
 	const bool implicit = model.drag.implicit, orientation = model.needsOrientation();
-	if (implicit) ps.otherForce.assign(n, Eigen::Vector3d::Zero());
-	const std::int64_t partSize = partSizeFor(n), parts = (n + partSize - 1) / partSize;
-#pragma omp parallel
-	{
-		LocateReport mine;
-		PartScratch scratch;
-#pragma omp for schedule(static) nowait
-		for (std::int64_t part = 0; part < parts; ++part) {
-			const std::int64_t first = part * partSize, last = std::min(n, first + partSize);
-			readState(ps, first, last, orientation, implicit, scratch, h);
-			if (locate) model.locateRange(first, last, mine);
-		}
-#pragma omp critical(sfeGather)
-		report.merge(mine);
+	if (implicit) ps.otherForce.assign(ps.size(), Eigen::Vector3d::Zero());
+	LocateAndDrag done;
+	const BodyExists exists = bodyExists(h);
+	const std::int64_t missing = inParts(
+	        ps, &exists, done,
+	        [&](std::int64_t first, std::int64_t last, LocateAndDrag& mine) {
+		        readState(ps, first, last, orientation, implicit, mine.scratch, h);
+		        if (locate) model.locateRange(first, last, mine.located);
+	        },
+	        noApply);
+	if (missing) {
+		LocateReport gone;
+		gone.missing = missing;
+		return gone;
 	}
-	if (locate) model.finishLocate(report);
-	return report;
+	if (locate) model.finishLocate(done.located);
+	return done.located;
 }
 
 StepReport YadeNativeBridge::step(FluidModel& model, bool updateField, double timeStep, bp::object bodies, bp::object forces)
@@ -291,23 +305,25 @@ StepReport YadeNativeBridge::run(FluidModel& model, bool updateField, double tim
 			applyRange(model, 0, n, h);
 		} else {
 			model.beginForces();
-			r.drag = inParts<DragReport>(n, [&](std::int64_t first, std::int64_t last, DragReport& d) { model.computeForcesOf(first, last, d); },
-			                             applyForces);
+			inParts(
+			        ps, nullptr, r.drag, [&](std::int64_t first, std::int64_t last, DragReport& d) { model.computeForcesOf(first, last, d); },
+			        applyForces);
 		}
 	} else {
 		// Between field updates each part is read, placed, given its force and added in one go.
-		r.located.missing = markPresent(ps, h);
-		if (r.located.missing) return r;
 		model.beginForces();
 		const bool orientation = model.needsOrientation();
-		const LocateAndDrag done = inParts<LocateAndDrag>(
-		        n,
+		const BodyExists exists = bodyExists(h);
+		LocateAndDrag done;
+		r.located.missing = inParts(
+		        ps, &exists, done,
 		        [&](std::int64_t first, std::int64_t last, LocateAndDrag& mine) {
 			        readState(ps, first, last, orientation, false, mine.scratch, h);
 			        model.locateRange(first, last, mine.located);
 			        model.computeForcesOf(first, last, mine.drag);
 		        },
 		        applyForces);
+		if (r.located.missing) return r;
 		model.finishLocate(done.located);
 		r.located = done.located;
 		r.drag = done.drag;
@@ -339,10 +355,11 @@ void YadeNativeBridge::floorStep(FluidModel& model, bp::object bodies, bp::objec
 {
 	const Handles h = handles(bodies, forces);
 	ParticleSet& ps = model.particles;
-	markPresent(ps, h);
 	const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-	inParts<ReadOnly>(
-	        std::int64_t(ps.size()),
+	const BodyExists exists = bodyExists(h);
+	ReadOnly none;
+	inParts(
+	        ps, &exists, none,
 	        [&](std::int64_t first, std::int64_t last, ReadOnly& mine) { readState(ps, first, last, false, false, mine.scratch, h); },
 	        [&](std::int64_t first, std::int64_t last) {
 		        for (std::int64_t p = first; p < last; ++p)

@@ -26,6 +26,7 @@ namespace sfe::py {
 
 struct YadeSymbols; // resolved function pointers and type names
 struct PartScratch; // one thread's buffers for a state read
+struct BodyExists;  // the existence test of a scene's bodies
 
 struct StepReport {
 	LocateReport located;
@@ -50,9 +51,9 @@ public:
 	static std::vector<std::string> missingSymbols(const std::string& wrapperPath, const std::string& libyadePath);
 
 	// bodies, forces: O.bodies and O.forces of the current scene, for this call only.
-	// Fills present, position, velocity and orientation of every group particle (missing counts the
-	// bodies that are gone). With locate (the grid built) it also places each particle
-	// (FluidModel::locateParticle) right after reading it: one pass instead of two.
+	// Fills present, position, velocity and orientation of every group particle; when bodies are
+	// gone it reads none and only counts them (missing). With locate (the grid built) it also places
+	// each particle (FluidModel::locateParticle) right after reading it: one pass instead of two.
 	LocateReport gather(FluidModel& model, bool locate, boost::python::object bodies, boost::python::object forces) const;
 	// A whole step of the native path in one call: gather and locate, the field when due, the forces
 	// and force_add. When bodies are gone it stops before any force, so the caller drops them first.
@@ -78,8 +79,8 @@ private:
 	boost::weak_ptr<void> lastScene; // of the last step: a weak reference, so it never keeps a scene alive
 	Handles handles(const boost::python::object& bodies, const boost::python::object& forces) const;
 	StepReport run(FluidModel& model, bool updateField, double timeStep, const Handles& h) const;
-	// Sets particles.present (the body exists); returns how many are gone.
-	std::int64_t markPresent(ParticleSet& ps, const Handles& h) const;
+	// Whether a body of the current scene exists, for ParticleSet::present.
+	BodyExists bodyExists(const Handles& h) const;
 	LocateReport gatherWith(FluidModel& model, bool locate, const Handles& h) const;
 	// force_add for the particles [first, last) inside the region.
 	void applyRange(const FluidModel& model, std::int64_t first, std::int64_t last, const Handles& h) const;

@@ -108,6 +108,7 @@ def test_erased_and_added_bodies_are_picked_up(O, bridge, interval):
     fluid = cloudEngine(bridge=bridge, fieldUpdateInterval=interval)
     O.engines = standardEngines(fluid, integrate=False)
     O.step()
+    O.forces.f(0, sync=True)  # syncs, as NewtonIntegrator does: else YADE sums the next step's forces with these
     erased = ids[::7]
     for i in erased:
         O.bodies.erase(i)  # len(O.bodies) is unchanged: found by the existence check
@@ -115,8 +116,12 @@ def test_erased_and_added_bodies_are_picked_up(O, bridge, interval):
     assert fluid.groupSize == len(ids) - len(erased)
     for i in erased:
         assert fluid.dragForce(i).norm() == 0
+    alone = [i for i in set(ids) - set(erased) if not O.bodies[i].intrs()]
+    assert len(alone) > 100
     for i in set(ids) - set(erased):
         assert np.allclose(fluid.dragForce(i), expectedForce(fluid, O, i), rtol=1e-10, atol=0)
+    for i in alone:  # added once: the step that found the erased bodies added no force before it stopped
+        assert np.allclose(O.forces.f(i, sync=True), fluid.dragForce(i), rtol=1e-12, atol=0)
     mat = O.materials[0]
     new = O.bodies.append(utils.sphere((0.1, 0.1, 0.2), 0.005, material=mat))
     O.bodies[new].state.vel = (0, 0, 0.3)
