@@ -1,4 +1,5 @@
 #include "CellStatistics.hpp"
+#include "ParallelLoops.hpp"
 #include "SphereCellOverlap.hpp"
 
 #include <cmath>
@@ -73,17 +74,14 @@ void binParticles(const GridGeometry& grid, const ParticleSet& particles, double
 		}
 	}
 	if (halo) halo->layout.completeCellSums(halo->reducer, field.particleVolume, momentum);
-	std::int64_t clipped = 0;
-#pragma omp parallel for reduction(+ : clipped) schedule(static)
-	for (std::int64_t c = 0; c < nCells; ++c) {
+	field.clippedCells = countOver(nCells, nCells >= parallelLoopFrom, [&](std::int64_t c) {
 		const double V = field.particleVolume[c];
 		// A cell (almost) wholly outside the region or inside a mesh has no room: clip what it holds.
 		const double lambda = V > 0 ? (field.effectiveVolume[c] > 0 ? V / field.effectiveVolume[c] : INFINITY) : 0.0;
-		if (lambda > lambdaMax) ++clipped;
 		field.volumeFraction[c] = std::min(lambda, lambdaMax);
 		field.particleVelocity[c] = V > 0 ? Eigen::Vector3d(momentum[c] / V) : Eigen::Vector3d::Zero();
-	}
-	field.clippedCells = clipped;
+		return lambda > lambdaMax;
+	});
 }
 
 } // namespace sfe

@@ -1,4 +1,5 @@
 #include "FluidModel.hpp"
+#include "ParallelLoops.hpp"
 
 #include <climits>
 #include <stdexcept>
@@ -146,9 +147,9 @@ std::optional<HaloView> FluidModel::haloView(const FieldReducer* reducer) const
 void FluidModel::placeParticles()
 {
 	const auto n = std::int64_t(particles.size());
-#pragma omp parallel for schedule(static)
-	for (std::int64_t p = 0; p < n; ++p)
+	forEachIndex(n, n >= parallelLoopFrom, [&](std::int64_t p) {
 		if (particles.inRegion(p)) particles.cell[p] = blockCell(particles.position[p], particles.level[p]);
+	});
 }
 
 LevelReport FluidModel::updateField(const FieldReducer* reducer)

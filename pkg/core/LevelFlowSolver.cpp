@@ -1,4 +1,5 @@
 #include "LevelFlowSolver.hpp"
+#include "ParallelLoops.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -62,7 +63,6 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 {
 	const int axis = grid.axis, nLevels = f.levelCount();
 	LevelReport report;
-	std::int64_t closedCells = 0;
 	f.emptyCellVelocity.assign(nLevels, 0.0);
 	f.emptyLevelVelocity = flow.inflowVelocity;
 	// Per level, the totals of G_k: prescribed flux, open conductance and region cells. The cell area
@@ -72,8 +72,9 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 	constexpr int perLevel = 4; // prescribed flux, open conductance, region cells, fluid volume
 	std::vector<double> totals(perLevel * nLevels, 0.0);
 	// Threads only pay off on large grids (the micro-benchmark: slower on 2 threads below ~1e5 cells).
-#pragma omp parallel for reduction(+ : closedCells) schedule(static) if (grid.cellCount() > 200000)
-	for (int k = 0; k < nLevels; ++k) {
+	const bool parallel = grid.cellCount() > 200000;
+	const std::int64_t closedCells = countOver(nLevels, parallel, [&](std::int64_t k) {
+		std::int64_t closedOfLevel = 0;
 		double prescribed = 0, openConductance = 0, regionCells = 0, fluidCells = 0;
 		f.forEachCellOfLevel(k, [&](std::int64_t c) {
 			const double lambda = f.volumeFraction[c], vd = f.particleVelocity[c][axis];
@@ -84,13 +85,14 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 			prescribed += f.particleFraction(c) * vd + f.meshFlux(c);
 			if (f.closed[c]) {
 				prescribed += f.fluidFraction(c) * vd;
-				++closedCells;
+				++closedOfLevel;
 			} else
 				openConductance += f.fluidFraction(c) / (1.0 + lambda * flow.resistanceRatio);
 		});
 		double* t = &totals[perLevel * k];
 		t[0] = prescribed, t[1] = openConductance, t[2] = regionCells, t[3] = fluidCells;
-	}
+		return closedOfLevel;
+	});
 	if (halo) halo->sum(totals);
 	f.outsideRegionCells.assign(f.levelRegionCells.empty() ? 0 : nLevels, 0.0);
 	for (std::size_t k = 0; k < f.outsideRegionCells.size(); ++k) {
@@ -102,8 +104,7 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 	f.levelFluidVolume.resize(nLevels);
 	for (int k = 0; k < nLevels; ++k) f.levelFluidVolume[k] = grid.cellVolume() * totals[perLevel * k + 3];
 	std::vector<std::uint8_t> withoutOpen(nLevels, 0);
-#pragma omp parallel for schedule(static) if (grid.cellCount() > 200000)
-	for (int k = 0; k < nLevels; ++k) {
+	forEachIndex(nLevels, parallel, [&](std::int64_t k) {
 		const double prescribed = totals[perLevel * k], openConductance = totals[perLevel * k + 1], regionCells = totals[perLevel * k + 2];
 		if (openConductance > 0) {
 			const double G = (flow.inflowVelocity * regionCells - prescribed) / openConductance;
@@ -111,13 +112,13 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 			f.forEachCellOfLevel(k, [&](std::int64_t c) {
 				f.fluidVelocity[c] = f.closed[c] ? f.particleVelocity[c][axis] : G / (1.0 + f.volumeFraction[c] * flow.resistanceRatio);
 			});
-			continue;
+			return;
 		}
 		// No open cell carries fluid: the level moves with its particles, and the balance may fail.
 		withoutOpen[k] = 1;
 		f.emptyCellVelocity[k] = 0;
 		f.forEachCellOfLevel(k, [&](std::int64_t c) { f.fluidVelocity[c] = f.particleVelocity[c][axis]; });
-	}
+	});
 	report.closedCells = closedCells;
 	for (std::uint8_t w : withoutOpen) report.levelsWithoutOpenCell += w;
 	if (report.levelsWithoutOpenCell) { // every rank knows these levels: the totals are global

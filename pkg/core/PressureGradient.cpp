@@ -1,4 +1,5 @@
 #include "PressureGradient.hpp"
+#include "ParallelLoops.hpp"
 
 namespace sfe {
 
@@ -25,9 +26,9 @@ void addPressureForce(const GridGeometry& grid, const ParticleSet& particles, co
                       std::vector<Eigen::Vector3d>& force)
 {
 	const auto n = std::int64_t(particles.size());
-#pragma omp parallel for schedule(static)
-	for (std::int64_t p = 0; p < n; ++p)
+	forEachIndex(n, n >= parallelLoopFrom, [&](std::int64_t p) {
 		if (particles.inRegion(p)) force[p][grid.axis] -= ParticleSet::volumeOf(particles.radius[p]) * gradient[particles.level[p]];
+	});
 }
 
 } // namespace sfe
