@@ -2,12 +2,13 @@
 # this one run. The bed is a hexagonal packing of touching spheres, so every contact is active.
 # Run with:  yade -n -j2 -x scripts/bench_bed.py [N]      (default N = 50000)
 # "added (wall)" is the difference of whole steps; "engine/bare" is the engine's own Engine.execTime
-# over the bare step, the steadier of the two on a noisy machine.
+# over the bare step, the steadier of the two on a noisy machine. YADE's own HydroForceEngine, on
+# every sphere with the fluid at rest, shows what native YADE code adds to the same step.
 import sys
 import time
 
 from yade import O, pack
-from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, InsertionSortCollider, InteractionLoop,
+from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, HydroForceEngine, InsertionSortCollider, InteractionLoop,
                           Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom_FrictPhys_CundallStrack,
                           NewtonIntegrator)
 
@@ -53,11 +54,22 @@ class Floor(SimplifiedFluidEngine):
 
 
 fluid = lambda **kw: SimplifiedFluidEngine(region=region, fluidDensity=1000, fluidViscosity=1e-6, **kw)
+
+
+def hydro(nCell=50):
+    """YADE's own C++ HydroForceEngine on every sphere, fluid at rest: what native YADE code adds."""
+    count = len(O.bodies)
+    return HydroForceEngine(densFluid=1000, viscoDyn=1e-3, zRef=0, gravity=(0, 0, -9.81), deltaZ=2 * side / nCell, nCell=nCell,
+                            vxFluid=[0.0] * (nCell + 1), phiPart=[0.0] * nCell, vxPart=[0.0] * nCell, ids=list(range(count)),
+                            vFluctX=[0.0] * count, vFluctY=[0.0] * count, vFluctZ=[0.0] * count)
+
+
 configs = [('SchillerNaumann, field every step', lambda: fluid()),
            ('SchillerNaumann, fieldUpdateInterval=10', lambda: fluid(fieldUpdateInterval=10)),
            ('constCd (no Re), every step', lambda: fluid(dragLaw='constCd', Cd=0.44)),
            ('DiFelice (eps interpolation), every step', lambda: fluid(dragLaw='DiFelice')),
-           ('bridge floor: state read + zero force', lambda: Floor(region=region, fluidDensity=1000, fluidViscosity=1e-6))]
+           ('bridge floor: state read + zero force', lambda: Floor(region=region, fluidDensity=1000, fluidViscosity=1e-6)),
+           ("YADE's HydroForceEngine (C++), fluid at rest", hydro)]
 REPEATS = 5  # interleaved; the minimum of each is kept
 bare, wall, own = float('inf'), {}, {}
 for _ in range(REPEATS):

@@ -40,7 +40,7 @@ def buildCloud(n, seed=1):
         b.state.vel = (rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01))
         O.bodies.append(b)
     O.dt = 1e-5
-    O.saveTmp('cloud')
+    O.saveTmp(f'cloud{n}')
     return ((0, 0, 0), (side, side, 4 * side))
 
 
@@ -59,7 +59,7 @@ def hydroEngine(n, region):
 
 def measure(n, extra, background=False):
     """ns per particle-step: (whole step, the extra engine alone)."""
-    O.loadTmp('cloud')
+    O.loadTmp(f'cloud{n}')
     O.engines = demEngines(extra)
     O.run(2, True)  # warm-up: grid build, group, collider
     count = steps(n)
@@ -86,16 +86,18 @@ def floor(engine, n):
 
 only = next((a.split('=', 1)[1] if '=' in a else sys.argv[sys.argv.index(a) + 1] for a in sys.argv[1:] if a.startswith('--only')), None)
 sizes = [int(float(a)) for a in sys.argv[1:] if a[0].isdigit() and a != only] or [1000, 10000, 100000]
-REPEATS = 5  # each configuration is measured this many times, interleaved; the minimum is kept
-rows = []
-for n in sizes:
+REPEATS = 5  # each configuration of each N is measured this many times, interleaved; the minimum is kept
+
+
+def runsFor(n):
+    """The measurements of one N, by column key; each returns ns per particle-step."""
     region = buildCloud(n)
     tallBox = (region[0], (region[1][0], region[1][1], TALL * region[1][2]))
     tenthBox = (region[0], (region[1][0], region[1][1], 0.1 * region[1][2]))
     fluid = lambda bridge, box=region, **kw: SimplifiedFluidEngine(region=box, fluidDensity=1000, fluidViscosity=1e-6, bridge=bridge, **kw)
 
     def builtEngine():
-        O.loadTmp('cloud')
+        O.loadTmp(f'cloud{n}')
         e = fluid('native')
         O.engines = demEngines([e])
         O.run(2, True)  # grid and group
@@ -106,22 +108,29 @@ for n in sizes:
         e._model.setCompactStorage(False)
         return e
 
-    runs = {'bare': lambda: measure(n, [])[0], 'hydro': lambda: measure(n, [hydroEngine(n, region)])[1],
+    return {'bare': lambda: measure(n, [])[0], 'hydro': lambda: measure(n, [hydroEngine(n, region)])[1],
             'native': lambda: measure(n, [fluid('native')])[1],
             'interval10': lambda: measure(n, [fluid('native', fieldUpdateInterval=10)])[1], 'python': lambda: measure(n, [fluid('python')])[1],
             'run': lambda: measure(n, [fluid('native')], background=True)[1],
             'tall': lambda: measure(n, [fluid('native', tallBox)])[1], 'whole': lambda: measure(n, [wholeGrid()])[1],
             'tenth': lambda: measure(n, [fluid('native', tenthBox)])[1], 'floor': lambda: floor(builtEngine(), n)}
-    best = {k: float('inf') for k in runs}
-    for _ in range(REPEATS):
-        for k, run in runs.items():
+
+
+# The sizes are interleaved too: this machine's speed drifts over minutes, and the flatness over N
+# compares sizes that were measured in the same stretch of time.
+runs = {n: runsFor(n) for n in sizes}
+best = {n: {k: float('inf') for k in runs[n]} for n in sizes}
+for _ in range(REPEATS):
+    for n in sizes:
+        for k, run in runs[n].items():
             if only and k not in only.split(',') + ['floor']:  # the floor always
-                best[k] = float('nan')
+                best[n][k] = float('nan')
                 continue
-            if k == 'python' and best[k] < float('inf'):
+            if k == 'python' and best[n][k] < float('inf'):
                 continue  # 100x slower and far from the noise: once is enough
-            best[k] = min(best[k], run())
-    rows.append((n, best['bare'], best['hydro'], best['native'], best['python'], best['floor'], best['run'], best['tall'], best['whole'], best['tenth'], best['interval10']))
+            best[n][k] = min(best[n][k], run())
+rows = [(n,) + tuple(best[n][k] for k in ('bare', 'hydro', 'native', 'python', 'floor', 'run', 'tall', 'whole', 'tenth', 'interval10'))
+        for n in sizes]
 
 print('\nns per particle-step (engine alone, from Engine.execTime; bare = whole DEM step without a fluid engine)')
 header = ('N', 'bare DEM', 'HydroForce', 'SFE native', 'SFE python', 'native floor', 'native/Hydro', 'native/bare',
@@ -131,3 +140,6 @@ print(' | '.join(f'{h:>12}' for h in header))
 for n, bare, hydro, sn, sp, fl, sr, st, sw, s10, si in rows:
     cells = (n, bare, hydro, sn, sp, fl, sn / hydro, sn / bare, sp / sn, sr, st, sw, st / sn, sw / sn, s10, si, si / hydro)
     print(' | '.join(f'{c:>12.2f}' if i in (6, 7, 8, 12, 13, 16) else f'{c:>12.0f}' for i, c in enumerate(cells)))
+spread = lambda column: max(r[column] for r in rows) / min(r[column] for r in rows)
+print(f"\nspread over N (largest / smallest ns per particle-step): SFE native {spread(3):.2f}, interval 10 {spread(10):.2f}, "
+      f"floor {spread(5):.2f}, HydroForce {spread(2):.2f}")
