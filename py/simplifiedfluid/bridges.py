@@ -62,35 +62,40 @@ class PythonBridge:
     def gather(self, model, O):
         ids = model.ids()
         n = len(ids)
-        pos, vel = np.zeros((n, 3)), np.zeros((n, 3))
-        ori = np.zeros((n, 4))
-        ori[:, 3] = 1.0
-        present = np.zeros(n, dtype=np.uint8)
         implicit = model.implicitDrag()
-        other = np.zeros((n, 3)) if implicit else None
         bodies, container = O.bodies, O.forces
         count = len(bodies)
+        # Python floats indexed out of each Vector3, into one flat list: numpy's conversion of a
+        # Vector3 goes through the sequence protocol and took 4.5 us a body against 0.3.
+        values, kept, other = [], [], []
         for k, i in enumerate(ids.tolist()):
             b = bodies[i] if 0 <= i < count else None
             if b is None:
                 continue
             s = b.state
-            pos[k], vel[k] = s.pos, s.vel
-            q = s.ori
-            ori[k] = (q[0], q[1], q[2], q[3])
-            present[k] = 1
+            x, v, q = s.pos, s.vel, s.ori
+            values += (x[0], x[1], x[2], v[0], v[1], v[2], q[0], q[1], q[2], q[3])
+            kept.append(k)
             if implicit:
-                other[k] = container.f(i, False)  # the contact forces of this step, as the native bridge reads them
+                f = container.f(i, False)  # the contact forces of this step, as the native bridge reads them
+                other += (f[0], f[1], f[2])
+        state = np.array(values, dtype=float).reshape(-1, 10)
+        pos, vel, ori = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 4))
+        ori[:, 3] = 1.0
+        present = np.zeros(n, dtype=np.uint8)
+        pos[kept], vel[kept], ori[kept], present[kept] = state[:, :3], state[:, 3:6], state[:, 6:], 1
         model.setState(pos, vel, ori, present)
         if implicit:
-            model.setOtherForces(other)
-        return int(n - present.sum())
+            forces = np.zeros((n, 3))
+            forces[kept] = np.array(other, dtype=float).reshape(-1, 3)
+            model.setOtherForces(forces)
+        return n - len(kept)
 
     def apply(self, model, O):
-        forces, inside, ids = model.forces(), model.inRegion(), model.ids()
+        inside = np.flatnonzero(model.inRegion())
         container = O.forces
-        for k in np.flatnonzero(inside).tolist():
-            container.addF(int(ids[k]), Vector3(*forces[k]))
+        for i, f in zip(model.ids()[inside].tolist(), model.forces()[inside].tolist()):
+            container.addF(i, Vector3(*f))
 
     def floorStep(self, model, O):
         self.gather(model, O)

@@ -30,10 +30,12 @@ def runCloud(O, bridge, steps=5, **kw):
     return history, fluid
 
 
-@pytest.mark.parametrize('law', ['SchillerNaumann', 'DiFelice', 'constCd'])
-def test_native_and_python_paths_give_identical_forces(O, law):
-    native, nf = runCloud(O, 'native', dragLaw=law, Cd=0.5 if law == 'constCd' else None, buoyancy='hydrostatic')
-    python, pf = runCloud(O, 'python', dragLaw=law, Cd=0.5 if law == 'constCd' else None, buoyancy='hydrostatic')
+@pytest.mark.parametrize('law,integration', [('SchillerNaumann', 'explicit'), ('DiFelice', 'explicit'), ('constCd', 'explicit'),
+                                             ('SchillerNaumann', 'implicit')])
+def test_native_and_python_paths_give_identical_forces(O, law, integration):
+    settings = dict(dragLaw=law, Cd=0.5 if law == 'constCd' else None, buoyancy='hydrostatic', dragIntegration=integration)
+    native, nf = runCloud(O, 'native', **settings)
+    python, pf = runCloud(O, 'python', **settings)
     assert (nf.bridgeInUse, pf.bridgeInUse) == ('native', 'python')
     nonzero = 0
     for a, b in zip(native, python):
