@@ -1,8 +1,9 @@
 # The engine's cost on a bed at rest with stock contact laws, next to the bare DEM step, all in
 # this one run. The bed is a hexagonal packing of touching spheres, so every contact is active.
 # Run with:  yade -n -j2 -x scripts/bench_bed.py [N]      (default N = 50000)
-# "added (wall)" is the difference of whole steps; "engine/bare" is the engine's own Engine.execTime
-# over the bare step, the steadier of the two on a noisy machine. YADE's own HydroForceEngine, on
+# "added (wall)" is the smallest over the repeats of a whole step against the bare step of the same
+# repeat; "engine/bare" is the engine's own Engine.execTime over the bare step, the steadier of the
+# two on a noisy machine. YADE's own HydroForceEngine, on
 # every sphere with the fluid at rest, shows what native YADE code adds to the same step.
 import sys
 import time
@@ -71,13 +72,15 @@ configs = [('SchillerNaumann, field every step', lambda: fluid()),
            ('bridge floor: state read + zero force', lambda: Floor(region=region, fluidDensity=1000, fluidViscosity=1e-6)),
            ("YADE's HydroForceEngine (C++), fluid at rest", hydro)]
 REPEATS = 5  # interleaved; the minimum of each is kept
-bare, wall, own = float('inf'), {}, {}
+bare, wall, added, own = float('inf'), {}, {}, {}
 for _ in range(REPEATS):
-    bare = min(bare, measure([])[0])
+    bareNow = measure([])[0]
+    bare = min(bare, bareNow)
     for name, make in configs:
         w, e = measure([make()])
-        wall[name], own[name] = min(wall.get(name, w), w), min(own.get(name, e), e)
+        # against the bare step of the same repeat: minima of different repeats can fall minutes apart
+        wall[name], added[name], own[name] = min(wall.get(name, w), w), min(added.get(name, w / bareNow - 1), w / bareNow - 1), min(own.get(name, e), e)
 print(f'\nbare DEM step: {bare * 1e3:.2f} ms = {bare / len(O.bodies) * 1e9:.0f} ns per particle')
 print(f"{'engine':<44} | {'step [ms]':>9} | {'added (wall)':>12} | {'engine/bare':>11}")
 for name, _ in configs:
-    print(f'{name:<44} | {wall[name] * 1e3:9.2f} | {(wall[name] - bare) / bare * 100:11.1f}% | {own[name] / bare * 100:10.1f}%')
+    print(f'{name:<44} | {wall[name] * 1e3:9.2f} | {added[name] * 100:11.1f}% | {own[name] / bare * 100:10.1f}%')
