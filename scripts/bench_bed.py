@@ -3,8 +3,8 @@
 # Run with:  yade -n -j2 -x scripts/bench_bed.py [N]      (default N = 50000)
 # "added (wall)" is the smallest over the repeats of a whole step against the bare step of the same
 # repeat; "engine/bare" is the engine's own Engine.execTime over the bare step, the steadier of the
-# two on a noisy machine. YADE's own HydroForceEngine, on
-# every sphere with the fluid at rest, shows what native YADE code adds to the same step.
+# two on a noisy machine. YADE's own HydroForceEngine, on every sphere with the fluid at rest, shows
+# what native YADE code adds to the same step.
 import sys
 import time
 
