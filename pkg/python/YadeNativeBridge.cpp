@@ -120,27 +120,29 @@ std::vector<std::string> YadeNativeBridge::missingSymbols(const std::string& wra
 	return s.load(wrapperPath, libyadePath);
 }
 
-struct YadeNativeBridge::Handles {
-	void *bodies, *forces, *scene;
-};
-
-YadeNativeBridge::Handles YadeNativeBridge::handles(const bp::object& bodiesObj, const bp::object& forcesObj) const
-{
-	return {cppObject(bodiesObj, symbols->bodyContainerType, "BodyContainer"), cppObject(forcesObj, symbols->forceContainerType, "ForceContainer"),
-	        symbols->getScene(symbols->omegaInstance()).get()};
-}
-
-struct PartScratch {
-	std::vector<int> ids;
-	std::vector<std::int64_t> slot;
-};
-
 // Whether a group body exists: getStateValuesFromIds aborts the process on an erased id.
 struct BodyExists {
 	BodyByIdFn bodyById;
 	void* scene;
 	long bodyCount;
 	bool operator()(int id) const { return id >= 0 && id < bodyCount && bodyById(id, scene).get() != nullptr; }
+};
+
+struct YadeNativeBridge::Handles {
+	void* forces;
+	BodyExists exists; // of the current scene, with its body count
+};
+
+YadeNativeBridge::Handles YadeNativeBridge::handles(const bp::object& bodiesObj, const bp::object& forcesObj) const
+{
+	void* bodies = cppObject(bodiesObj, symbols->bodyContainerType, "BodyContainer");
+	return {cppObject(forcesObj, symbols->forceContainerType, "ForceContainer"),
+	        {symbols->bodyById, symbols->getScene(symbols->omegaInstance()).get(), symbols->length(bodies)}};
+}
+
+struct PartScratch {
+	std::vector<int> ids;
+	std::vector<std::int64_t> slot;
 };
 
 namespace {
@@ -218,8 +220,6 @@ namespace {
 	void noApply(std::int64_t, std::int64_t) { }
 }
 
-BodyExists YadeNativeBridge::bodyExists(const Handles& h) const { return {symbols->bodyById, h.scene, symbols->length(h.bodies)}; }
-
 void YadeNativeBridge::readState(ParticleSet& ps, std::int64_t first, std::int64_t last, bool orientation, bool contactForces,
                                  PartScratch& scratch, const Handles& h) const
 {
@@ -251,9 +251,8 @@ LocateReport YadeNativeBridge::gatherWith(FluidModel& model, bool locate, const 
 	const bool implicit = model.drag.implicit, orientation = model.needsOrientation();
 	if (implicit) ps.otherForce.assign(ps.size(), Eigen::Vector3d::Zero());
 	LocateAndDrag done;
-	const BodyExists exists = bodyExists(h);
 	const std::int64_t missing = inParts(
-	        ps, &exists, done,
+	        ps, &h.exists, done,
 	        [&](std::int64_t first, std::int64_t last, LocateAndDrag& mine) {
 		        readState(ps, first, last, orientation, implicit, mine.scratch, h);
 		        if (locate) model.locateRange(first, last, mine.located);
@@ -279,7 +278,7 @@ bp::object YadeNativeBridge::steadyStep(FluidModel& model, bool updateField, dou
                                         bp::object forces)
 {
 	const Handles h = handles(bodies, forces);
-	if (lastScene.lock().get() != h.scene || symbols->length(h.bodies) != bodyCount) return bp::object(); // an expired scene locks to null
+	if (lastScene.lock().get() != h.exists.scene || h.exists.bodyCount != bodyCount) return bp::object(); // an expired scene locks to null
 	return bp::object(run(model, updateField, timeStep, h));
 }
 
@@ -313,10 +312,9 @@ StepReport YadeNativeBridge::run(FluidModel& model, bool updateField, double tim
 		// Between field updates each part is read, placed, given its force and added in one go.
 		model.beginForces();
 		const bool orientation = model.needsOrientation();
-		const BodyExists exists = bodyExists(h);
 		LocateAndDrag done;
 		r.located.missing = inParts(
-		        ps, &exists, done,
+		        ps, &h.exists, done,
 		        [&](std::int64_t first, std::int64_t last, LocateAndDrag& mine) {
 			        readState(ps, first, last, orientation, false, mine.scratch, h);
 			        model.locateRange(first, last, mine.located);
@@ -356,10 +354,9 @@ void YadeNativeBridge::floorStep(FluidModel& model, bp::object bodies, bp::objec
 	const Handles h = handles(bodies, forces);
 	ParticleSet& ps = model.particles;
 	const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-	const BodyExists exists = bodyExists(h);
 	ReadOnly none;
 	inParts(
-	        ps, &exists, none,
+	        ps, &h.exists, none,
 	        [&](std::int64_t first, std::int64_t last, ReadOnly& mine) { readState(ps, first, last, false, false, mine.scratch, h); },
 	        [&](std::int64_t first, std::int64_t last) {
 		        for (std::int64_t p = first; p < last; ++p)

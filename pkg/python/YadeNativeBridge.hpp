@@ -26,7 +26,6 @@ namespace sfe::py {
 
 struct YadeSymbols; // resolved function pointers and type names
 struct PartScratch; // one thread's buffers for a state read
-struct BodyExists;  // the existence test of a scene's bodies
 
 struct StepReport {
 	LocateReport located;
@@ -72,15 +71,13 @@ public:
 	void floorStep(FluidModel& model, boost::python::object bodies, boost::python::object forces) const;
 
 private:
-	struct Handles; // the C++ objects behind one call's O.bodies and O.forces, and the current scene
+	struct Handles; // behind one call's O.forces, and the existence test of the current scene's bodies
 	std::unique_ptr<YadeSymbols> symbols;
 	boost::python::object subdomainObject; // keeps the caller's Subdomain alive
 	const void* subdomain {nullptr};
 	boost::weak_ptr<void> lastScene; // of the last step: a weak reference, so it never keeps a scene alive
 	Handles handles(const boost::python::object& bodies, const boost::python::object& forces) const;
 	StepReport run(FluidModel& model, bool updateField, double timeStep, const Handles& h) const;
-	// Whether a body of the current scene exists, for ParticleSet::present.
-	BodyExists bodyExists(const Handles& h) const;
 	LocateReport gatherWith(FluidModel& model, bool locate, const Handles& h) const;
 	// force_add for the particles [first, last) inside the region.
 	void applyRange(const FluidModel& model, std::int64_t first, std::int64_t last, const Handles& h) const;

@@ -227,7 +227,6 @@ def test_reports_of_steady_steps_still_warn(O):
     assert len(ran) == 4
 
 
-
 def test_the_native_bridge_keeps_no_handle_of_the_scene(O):
     """O.bodies and O.forces go with each call and are released after it: the scene holds the
     engine, so a handle kept by the bridge would keep a discarded scene alive for good (it did: each
