@@ -1,8 +1,11 @@
 """Analytic reference results, written from the textbook formulas independently of the C++ core:
-drag coefficients and the terminal velocity of a single sphere (force balance solved by bisection)."""
+drag coefficients, the terminal velocity of a single sphere (force balance solved by bisection),
+its velocity history from rest, and hindered settling (the model's own force balance and
+Richardson-Zaki with Rowe's exponent)."""
 import math
 
-__all__ = ['schillerNaumannCd', 'dallavalleCd', 'diFeliceChi', 'dragForce', 'terminalSlip', 'diameterForReynolds']
+__all__ = ['schillerNaumannCd', 'dallavalleCd', 'diFeliceChi', 'dragForce', 'terminalSlip', 'diameterForReynolds', 'settlingHistory',
+           'hinderedSettlingVelocity', 'roweExponent', 'richardsonZakiRowe']
 
 
 def schillerNaumannCd(Re):
@@ -31,19 +34,65 @@ def dragForce(law, slip, d, rhoF, nu, Cd=None, eps=1.0):
     raise ValueError(f"law: no analytic terminal velocity for {law!r}")
 
 
-def terminalSlip(law, d, rhoP, rhoF, nu, g=9.81, buoyancy=True, Cd=None, eps=1.0):
-    """Slip speed [m/s] at which drag balances the (buoyant, if buoyancy) weight of one sphere."""
-    weight = (rhoP - (rhoF if buoyancy else 0.0)) * g * math.pi * d ** 3 / 6.0
+def _slipWhereDragIs(force, law, d, rhoF, nu, Cd, eps):
     lo, hi = 0.0, 1e-9
-    while dragForce(law, hi, d, rhoF, nu, Cd, eps) < weight:
+    while dragForce(law, hi, d, rhoF, nu, Cd, eps) < force:
         lo, hi = hi, 2.0 * hi
     for _ in range(200):
         mid = 0.5 * (lo + hi)
-        if dragForce(law, mid, d, rhoF, nu, Cd, eps) < weight:
+        if dragForce(law, mid, d, rhoF, nu, Cd, eps) < force:
             lo = mid
         else:
             hi = mid
     return 0.5 * (lo + hi)
+
+
+def _buoyantWeight(d, rhoP, rhoF, g, buoyancy=True):
+    return (rhoP - (rhoF if buoyancy else 0.0)) * g * math.pi * d ** 3 / 6.0
+
+
+def terminalSlip(law, d, rhoP, rhoF, nu, g=9.81, buoyancy=True, Cd=None, eps=1.0):
+    """Slip speed [m/s] at which drag balances the (buoyant, if buoyancy) weight of one sphere."""
+    return _slipWhereDragIs(_buoyantWeight(d, rhoP, rhoF, g, buoyancy), law, d, rhoF, nu, Cd, eps)
+
+
+def settlingHistory(law, d, rhoP, rhoF, nu, times, g=9.81, buoyancy=True, Cd=None, substeps=2000):
+    """Settling speed [m/s] at each of the increasing times [s] of one sphere released from rest in
+    fluid at rest: m dv/dt = buoyant weight - drag(v), integrated with classical Runge-Kutta,
+    substeps steps per interval between two times (and from 0 to the first)."""
+    mass = rhoP * math.pi * d ** 3 / 6.0
+    weight = _buoyantWeight(d, rhoP, rhoF, g, buoyancy)
+    accel = lambda v: (weight - (dragForce(law, v, d, rhoF, nu, Cd) if v > 0 else 0.0)) / mass
+    v, t, speeds = 0.0, 0.0, []
+    for end in times:
+        h = (end - t) / substeps
+        for _ in range(substeps):
+            k1 = accel(v)
+            k2 = accel(v + 0.5 * h * k1)
+            k3 = accel(v + 0.5 * h * k2)
+            k4 = accel(v + h * k3)
+            v += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        t = end
+        speeds.append(v)
+    return speeds
+
+
+def hinderedSettlingVelocity(law, d, phi, rhoP, rhoF, nu, g=9.81):
+    """Settling speed [m/s] of a homogeneous suspension at solid fraction phi in a closed vessel,
+    from the law's own force balance: drag = eps (rho_p - rho_f) g V_p (the mixture's pressure
+    gradient carries the rest), at the slip v / eps that the fluid's return flow gives."""
+    eps = 1.0 - phi
+    return eps * _slipWhereDragIs(eps * _buoyantWeight(d, rhoP, rhoF, g), law, d, rhoF, nu, None, eps)
+
+
+def roweExponent(ret):
+    """Rowe's (1987) Richardson-Zaki exponent n = (4.7 + 0.41 Re_t^0.75) / (1 + 0.175 Re_t^0.75)."""
+    return (4.7 + 0.41 * ret ** 0.75) / (1 + 0.175 * ret ** 0.75)
+
+
+def richardsonZakiRowe(vSingle, d, phi, nu):
+    """Richardson-Zaki hindered settling speed v_t eps^n, Rowe's n at Re_t = v_t d / nu."""
+    return vSingle * (1.0 - phi) ** roweExponent(vSingle * d / nu)
 
 
 def diameterForReynolds(Re, rhoP, rhoF, nu, g=9.81):

@@ -15,7 +15,7 @@ from yade import O, utils
 from yade.wrapper import ForceResetter, FrictMat, NewtonIntegrator
 
 from simplifiedfluid import SimplifiedFluidEngine
-from simplifiedfluid.analytic import terminalSlip
+from simplifiedfluid.analytic import richardsonZakiRowe, roweExponent, terminalSlip
 
 parser = argparse.ArgumentParser(prog='settling_column.py')
 parser.add_argument('--particles', type=int, default=3072, help='number of beads (rounded up to whole lattice layers)')
@@ -70,9 +70,8 @@ for k in np.linspace(0, len(times) - 1, 5).astype(int):
 late = len(times) // 5  # skip the start, while the beads accelerate
 speed = -np.polyfit(times[late:], fronts[late:], 1)[0]
 Ret = uT * d / nu
-n = (4.7 + 0.41 * Ret ** 0.75) / (1 + 0.175 * Ret ** 0.75)  # Rowe's exponent
-predicted = uT * (1 - args.phi) ** n
-print(f"grid {fluid.gridShape}, {len(O.bodies)} beads, u_t {uT:.5f} m/s, Re_t {Ret:.2f}, n {n:.3f}")
+predicted = richardsonZakiRowe(uT, d, args.phi, nu)
+print(f"grid {fluid.gridShape}, {len(O.bodies)} beads, u_t {uT:.5f} m/s, Re_t {Ret:.2f}, n {roweExponent(Ret):.3f}")
 print(f"RESULT frontSpeed {speed:.7g}")
 print(f"RESULT richardsonZaki {predicted:.7g}")
 print(f"RESULT relativeError {(speed - predicted) / predicted:+.4f}")

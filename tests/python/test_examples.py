@@ -7,7 +7,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from simplifiedfluid.analytic import terminalSlip
+from simplifiedfluid.analytic import richardsonZakiRowe, terminalSlip
 from simplifiedfluid.vtkoutput import readImageData
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
@@ -49,9 +49,7 @@ def test_settling_column_front_sinks_at_the_richardson_zaki_speed(phi, steps):
     speed, predicted = r['frontSpeed'][0][0], r['richardsonZaki'][0][0]
     d = 4e-4  # the script's glass bead in water
     uT = terminalSlip('DiFelice', d, 2500.0, 1000.0, 1e-6, 9.81, buoyancy=True)
-    Ret = uT * d / 1e-6
-    n = (4.7 + 0.41 * Ret ** 0.75) / (1 + 0.175 * Ret ** 0.75)
-    assert predicted == pytest.approx(uT * (1 - phi) ** n, rel=1e-5)
+    assert predicted == pytest.approx(richardsonZakiRowe(uT, d, phi, 1e-6), rel=1e-5)
     assert speed == pytest.approx(predicted, rel=0.15)
     (t0, h0), (t1, h1) = r['front'][0], r['front'][-1]
     assert (h0 - h1) / (t1 - t0) == pytest.approx(speed, rel=0.15)  # the printed heights agree with the fit

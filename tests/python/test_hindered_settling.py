@@ -42,25 +42,12 @@ def suspensionVelocity(O, d, phi, cellsPerAxis=(2, 2, 9), sitesPerCell=4, buoyan
     return -v.mean(), vSingle
 
 
-def balanceVelocity(d, phi):
-    """Drag = eps (rho_p - rho_f) g V_p with slip s = v / eps in a closed vessel."""
-    eps = 1 - phi
-    target = eps * (RHO_P - RHO_F) * G * math.pi * d ** 3 / 6
-    lo, hi = 0.0, 1.0
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if analytic.dragForce('DiFelice', mid, d, RHO_F, NU, eps=eps) < target else (lo, mid)
-    return lo * eps
-
-
 @pytest.mark.parametrize('phi', [0.05, 0.1, 0.2, 0.3])
 @pytest.mark.parametrize('d', [1e-4, 4e-4], ids=['ReLow', 'ReModerate'])
 def test_hindered_settling_follows_richardson_zaki(O, d, phi):
     v, vSingle = suspensionVelocity(O, d, phi)
-    Ret = vSingle * d / NU
-    n = (4.7 + 0.41 * Ret ** 0.75) / (1 + 0.175 * Ret ** 0.75)
-    assert v == pytest.approx(balanceVelocity(d, phi), rel=1e-2)
-    assert v == pytest.approx(vSingle * (1 - phi) ** n, rel=0.10)
+    assert v == pytest.approx(analytic.hinderedSettlingVelocity('DiFelice', d, phi, RHO_P, RHO_F, NU, G), rel=1e-2)
+    assert v == pytest.approx(analytic.richardsonZakiRowe(vSingle, d, phi, NU), rel=0.10)
 
 
 def test_without_pressure_gradient_the_suspension_settles_too_fast(O):
