@@ -1,10 +1,22 @@
 # One run of the run-time-against-error sweep; yade-batch gives it one line of sweep.table:
-#   yade-batch -j 2 scripts/bench/sweep.table scripts/bench/sweep.py
+#   yade-batch -j 2 --job-threads 2 scripts/bench/sweep.table scripts/bench/sweep.py   (one job at a time)
 # (alone: yade -n -x scripts/bench/sweep.py uses the defaults below). Appends a JSON line with
-# the parameters, the wall time of the simulation and its error to $SFE_SWEEP_OUT/results.jsonl.
+# the parameters, the wall time of its steps (not of building the scene) and its two errors to
+# $SFE_SWEEP_OUT/results.jsonl:
+#   sphere   (one sphere released from rest, Re_t = 50, Schiller-Naumann): 'terminalError' is the
+#            error of the velocity after 10 relaxation times against the analytic terminal velocity,
+#            'historyError' the largest error of the velocity at each relaxation time against the
+#            equation of motion integrated finely (analytic.settlingHistory), over the terminal one;
+#   hindered (5324 spheres, each at a random place in its site of a lattice, phi = 0.2, DiFelice,
+#            pressure gradient, no contacts): 'richardsonZakiError' is the error of the mean
+#            settling velocity of the middle half against Richardson-Zaki with Rowe's exponent,
+#            'balanceError' against DiFelice's own balance for a homogeneous suspension
+#            (analytic.hinderedSettlingVelocity): the numerical part (cells and binning), since
+#            DiFelice and Rowe differ by about 3% at these Re.
 import json
 import math
 import os
+import random
 import time
 
 from yade import O, utils
@@ -12,19 +24,35 @@ from yade.wrapper import ForceResetter, FrictMat, NewtonIntegrator
 
 from simplifiedfluid import SimplifiedFluidEngine, analytic
 
-utils.readParamsFromTable(problem='sphere', cellSizeRelative=5.0, fieldUpdateInterval=1, dtFraction=0.025,
-                          method='centroid', noTableOk=True)
+utils.readParamsFromTable(problem='sphere', cellSizeRelative=5.0, fieldUpdateInterval=1, dtFraction=0.05, method='centroid',
+                          integration='explicit', noTableOk=True)
 from yade.params import table  # noqa: E402
 
 RHO_P, RHO_F, NU, G = 2500.0, 1000.0, 1e-6, 9.81
+# Lattice sites across the suspension's column: prime, so that the cells (whose number across is
+# an integer) line up with the sites only when a cell is 1 or 11 sites wide.
+SITES, PHI = 11, 0.2
+
+
+def fluidEngine(region, **kw):
+    return SimplifiedFluidEngine(region=region, fluidDensity=RHO_F, fluidViscosity=NU, fieldUpdateInterval=table.fieldUpdateInterval,
+                                 volumeFractionMethod=table.method, dragIntegration=table.integration, **kw)
 
 
 def engines(fluid):
     return [ForceResetter(), fluid, NewtonIntegrator(gravity=(0, 0, -G), damping=0)]
 
 
+def advance(steps):
+    """Wall time [s] of that many steps, by O.step() from this thread: under O.run(n, True) a Python
+    engine waits for the GIL at every step."""
+    start = time.perf_counter()
+    for _ in range(steps):
+        O.step()
+    return time.perf_counter() - start
+
+
 def sphere():
-    """Terminal velocity of one sphere at Re_t = 50 (Schiller-Naumann) against the analytic one."""
     d = analytic.diameterForReynolds(50.0, RHO_P, RHO_F, NU, G)
     slip = analytic.terminalSlip('SchillerNaumann', d, RHO_P, RHO_F, NU, G)
     relaxation = slip / (G * (1 - RHO_F / RHO_P))
@@ -33,45 +61,53 @@ def sphere():
     height = max(4 * h, 14 * slip * relaxation + 2 * h)
     mat = O.materials.append(FrictMat(density=RHO_P))
     O.bodies.append(utils.sphere((width / 2, width / 2, height - h), d / 2, material=mat))
-    O.engines = engines(SimplifiedFluidEngine(region=((0, 0, 0), (width, width, height)), fluidDensity=RHO_F, fluidViscosity=NU,
-                                              buoyancy='hydrostatic', cellSizeRelative=table.cellSizeRelative,
-                                              fieldUpdateInterval=table.fieldUpdateInterval, volumeFractionMethod=table.method))
+    O.engines = engines(fluidEngine(((0, 0, 0), (width, width, height)), buoyancy='hydrostatic', cellSizeRelative=table.cellSizeRelative))
     O.dt = table.dtFraction * relaxation
-    O.run(int(10 / table.dtFraction), True)
-    return abs(-O.bodies[0].state.vel[2] - slip) / slip, 1
+    stepsPerRelaxation = round(1 / table.dtFraction)
+    times, speeds, wall = [], [], 0.0
+    for _ in range(10):
+        wall += advance(stepsPerRelaxation)
+        times.append(O.time)  # the velocity after k steps is forward Euler's v(k dt): drag from the step's first velocity
+        speeds.append(-O.bodies[0].state.vel[2])
+    history = analytic.settlingHistory('SchillerNaumann', d, RHO_P, RHO_F, NU, times, G)
+    return dict(terminalError=abs(speeds[-1] - slip) / slip, historyError=max(abs(v - r) for v, r in zip(speeds, history)) / slip, wallTime=wall,
+                particles=1)
 
 
 def hindered():
-    """A homogeneous suspension at phi = 0.2 (DiFelice, pressure gradient) against Richardson-Zaki (Rowe)."""
-    d, phi = 1e-4, 0.2
-    spacing = d * (math.pi / (6 * phi)) ** (1 / 3)
-    sites = int(round(table.cellSizeRelative * d / spacing)) or 1
-    h, cells = sites * spacing, (2, 2, 9)
+    # One sphere at a random place in each site of a cubic lattice: the solid fraction is PHI on
+    # any scale above the lattice's, so what a cell holds varies only through the spheres near its
+    # faces, which is what the cell size and the binning method act on.
+    d = 1e-4
+    spacing = d * (math.pi / (6 * PHI)) ** (1 / 3)
+    width = SITES * spacing  # a 1 x 1 x 4 column
+    rng = random.Random(1)
     mat = O.materials.append(FrictMat(density=RHO_P))
-    for i in range(cells[0] * sites):
-        for j in range(cells[1] * sites):
-            for k in range(cells[2] * sites):
-                O.bodies.append(utils.sphere(((i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing), d / 2, material=mat))
-    fluid = SimplifiedFluidEngine(region=((0, 0, 0), tuple(n * h for n in cells)), dragLaw='DiFelice', fluidDensity=RHO_F,
-                                  fluidViscosity=NU, buoyancy='pressureGradient', cellSizeRelative=h / d * (1 - 1e-9),
-                                  fieldUpdateInterval=table.fieldUpdateInterval, volumeFractionMethod=table.method)
-    O.engines = engines(fluid)
+    for i in range(SITES):
+        for j in range(SITES):
+            for k in range(4 * SITES):
+                centre = tuple((n + rng.random()) * spacing for n in (i, j, k))
+                O.bodies.append(utils.sphere(centre, d / 2, material=mat))
+    O.engines = engines(fluidEngine(((0, 0, 0), (width, width, 4 * width)), dragLaw='DiFelice', buoyancy='pressureGradient',
+                                    cellSizeRelative=table.cellSizeRelative))
     single = analytic.terminalSlip('DiFelice', d, RHO_P, RHO_F, NU, G)
     O.dt = table.dtFraction * single / G
-    O.run(int(8 / table.dtFraction), True)
-    middle = [b.state.vel[2] for b in O.bodies if 3 * h <= b.state.pos[2] < 6 * h]
+    wall = advance(round(40 / table.dtFraction))  # long enough to time; the suspension's top sinks about a diameter
+    middle = [b.state.vel[2] for b in O.bodies if width <= b.state.pos[2] < 3 * width]
     v = -sum(middle) / len(middle)
-    Ret = single * d / NU
-    n = (4.7 + 0.41 * Ret ** 0.75) / (1 + 0.175 * Ret ** 0.75)
-    reference = single * (1 - phi) ** n
-    return abs(v - reference) / reference, len(O.bodies)
+    rz = analytic.richardsonZakiRowe(single, d, PHI, NU)
+    balance = analytic.hinderedSettlingVelocity('DiFelice', d, PHI, RHO_P, RHO_F, NU, G)
+    return dict(richardsonZakiError=abs(v - rz) / rz, balanceError=abs(v - balance) / balance, wallTime=wall, particles=len(O.bodies))
 
 
-start = time.perf_counter()
-error, particles = {'sphere': sphere, 'hindered': hindered}[table.problem]()
-wall = time.perf_counter() - start
+measured = {'sphere': sphere, 'hindered': hindered}[table.problem]()
+defaults = SimplifiedFluidEngine()
+isDefault = all(getattr(defaults, k) == getattr(table, p) for k, p in
+                (('cellSizeRelative', 'cellSizeRelative'), ('fieldUpdateInterval', 'fieldUpdateInterval'),
+                 ('volumeFractionMethod', 'method'), ('dragIntegration', 'integration')))
 result = dict(problem=table.problem, cellSizeRelative=table.cellSizeRelative, fieldUpdateInterval=table.fieldUpdateInterval,
-              dtFraction=table.dtFraction, method=table.method, steps=O.iter, particles=particles, wallTime=wall, error=error)
+              dtFraction=table.dtFraction, method=table.method, integration=table.integration, defaults=isDefault, steps=O.iter,
+              **measured)
 out = os.environ.get('SFE_SWEEP_OUT', 'sweep-results')
 os.makedirs(out, exist_ok=True)
 with open(os.path.join(out, 'results.jsonl'), 'a') as f:
