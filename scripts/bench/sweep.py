@@ -92,7 +92,7 @@ def hindered():
                                     cellSizeRelative=table.cellSizeRelative))
     single = analytic.terminalSlip('DiFelice', d, RHO_P, RHO_F, NU, G)
     O.dt = table.dtFraction * single / G
-    wall = advance(round(40 / table.dtFraction))  # long enough to time; the suspension's top sinks about a diameter
+    wall = advance(round(40 / table.dtFraction))  # long enough to time; the top sinks about 0.7 diameters
     middle = [b.state.vel[2] for b in O.bodies if width <= b.state.pos[2] < 3 * width]
     v = -sum(middle) / len(middle)
     rz = analytic.richardsonZakiRowe(single, d, PHI, NU)
