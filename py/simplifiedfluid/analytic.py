@@ -62,7 +62,7 @@ def settlingHistory(law, d, rhoP, rhoF, nu, times, g=9.81, buoyancy=True, Cd=Non
     substeps steps per interval between two times (and from 0 to the first)."""
     mass = rhoP * math.pi * d ** 3 / 6.0
     weight = _buoyantWeight(d, rhoP, rhoF, g, buoyancy)
-    accel = lambda v: (weight - (dragForce(law, v, d, rhoF, nu, Cd) if v > 0 else 0.0)) / mass
+    accel = lambda v: (weight - math.copysign(dragForce(law, abs(v), d, rhoF, nu, Cd) if v else 0.0, v)) / mass
     v, t, speeds = 0.0, 0.0, []
     for end in times:
         h = (end - t) / substeps
@@ -77,12 +77,12 @@ def settlingHistory(law, d, rhoP, rhoF, nu, times, g=9.81, buoyancy=True, Cd=Non
     return speeds
 
 
-def hinderedSettlingVelocity(law, d, phi, rhoP, rhoF, nu, g=9.81):
+def hinderedSettlingVelocity(law, d, phi, rhoP, rhoF, nu, g=9.81, Cd=None):
     """Settling speed [m/s] of a homogeneous suspension at solid fraction phi in a closed vessel,
     from the law's own force balance: drag = eps (rho_p - rho_f) g V_p (the mixture's pressure
     gradient carries the rest), at the slip v / eps that the fluid's return flow gives."""
     eps = 1.0 - phi
-    return eps * _slipWhereDragIs(eps * _buoyantWeight(d, rhoP, rhoF, g), law, d, rhoF, nu, None, eps)
+    return eps * _slipWhereDragIs(eps * _buoyantWeight(d, rhoP, rhoF, g), law, d, rhoF, nu, Cd, eps)
 
 
 def roweExponent(ret):

@@ -18,6 +18,7 @@ ERRORS = {'sphere': (('terminalError', 'terminal', 'terminal velocity against th
           'hindered': (('richardsonZakiError', 'against Richardson-Zaki', "settling velocity against Richardson-Zaki (Rowe's n)"),
                        ('balanceError', 'against the balance', "settling velocity against DiFelice's homogeneous balance"))}
 
+COLUMNS = ['cellSizeRelative', 'fieldUpdateInterval', 'dt', 'method', 'integration', 'steps', 'wall time [s]']
 rows = [json.loads(line) for line in open(sys.argv[1] if len(sys.argv) > 1 else 'sweep-results/results.jsonl')]
 doc = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'doc')
 lines = ['# Run time against error', '', 'Made by `scripts/bench/plot_sweep.py` from a `yade-batch` run of',
@@ -47,8 +48,8 @@ for problem in ('sphere', 'hindered'):
     fig.savefig(os.path.join(doc, png), dpi=100)
     lines += [f'## {TITLES[problem]}', '', f'![{problem}]({png})', '',
               'Errors: ' + '; '.join(f'*{short}*, {long}' for _, short, long in ERRORS[problem]) + '.', '',
-              '| cellSizeRelative | fieldUpdateInterval | dt | method | integration | steps | wall time [s] | '
-              + ' | '.join(short for _, short, _ in ERRORS[problem]) + ' |', '|---|---|---|---|---|---|---|---|---|']
+              '| ' + ' | '.join(COLUMNS + [short for _, short, _ in ERRORS[problem]]) + ' |',
+              '|' + '---|' * (len(COLUMNS) + len(ERRORS[problem]))]
     lines += [f"| {r['cellSizeRelative']:g}{' (default)' if r['defaults'] else ''} | {r['fieldUpdateInterval']} | {r['dtFraction']:g} | "
               f"{r['method']} | {r['integration']} | {r['steps']} | {r['wallTime']:.3g} | "
               + ' | '.join(f'{r[key]:.2e}' for key, _, _ in ERRORS[problem]) + ' |' for r in runs]

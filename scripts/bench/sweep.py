@@ -67,7 +67,7 @@ def sphere():
     times, speeds, wall = [], [], 0.0
     for _ in range(10):
         wall += advance(stepsPerRelaxation)
-        times.append(O.time)  # the velocity after k steps is forward Euler's v(k dt): drag from the step's first velocity
+        times.append(O.time)  # after k steps the velocity is that of t = k dt (explicit drag: forward Euler's)
         speeds.append(-O.bodies[0].state.vel[2])
     history = analytic.settlingHistory('SchillerNaumann', d, RHO_P, RHO_F, NU, times, G)
     return dict(terminalError=abs(speeds[-1] - slip) / slip, historyError=max(abs(v - r) for v, r in zip(speeds, history)) / slip, wallTime=wall,
@@ -91,8 +91,8 @@ def hindered():
     O.engines = engines(fluidEngine(((0, 0, 0), (width, width, 4 * width)), dragLaw='DiFelice', buoyancy='pressureGradient',
                                     cellSizeRelative=table.cellSizeRelative))
     single = analytic.terminalSlip('DiFelice', d, RHO_P, RHO_F, NU, G)
-    O.dt = table.dtFraction * single / G
-    wall = advance(round(40 / table.dtFraction))  # long enough to time; the top sinks about 0.7 diameters
+    O.dt = table.dtFraction * single / (G * (1 - RHO_F / RHO_P))  # in the single sphere's relaxation time
+    wall = advance(round(40 / table.dtFraction))  # long enough to time; the top sinks about 1.2 diameters
     middle = [b.state.vel[2] for b in O.bodies if width <= b.state.pos[2] < 3 * width]
     v = -sum(middle) / len(middle)
     rz = analytic.richardsonZakiRowe(single, d, PHI, NU)
@@ -102,9 +102,9 @@ def hindered():
 
 measured = {'sphere': sphere, 'hindered': hindered}[table.problem]()
 defaults = SimplifiedFluidEngine()
-isDefault = all(getattr(defaults, k) == getattr(table, p) for k, p in
-                (('cellSizeRelative', 'cellSizeRelative'), ('fieldUpdateInterval', 'fieldUpdateInterval'),
-                 ('volumeFractionMethod', 'method'), ('dragIntegration', 'integration')))
+tableKeyOf = {'cellSizeRelative': 'cellSizeRelative', 'fieldUpdateInterval': 'fieldUpdateInterval', 'volumeFractionMethod': 'method',
+              'dragIntegration': 'integration'}
+isDefault = all(getattr(defaults, attribute) == getattr(table, key) for attribute, key in tableKeyOf.items())
 result = dict(problem=table.problem, cellSizeRelative=table.cellSizeRelative, fieldUpdateInterval=table.fieldUpdateInterval,
               dtFraction=table.dtFraction, method=table.method, integration=table.integration, defaults=isDefault, steps=O.iter,
               **measured)

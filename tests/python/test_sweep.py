@@ -8,6 +8,8 @@ import subprocess
 
 import pytest
 
+from simplifiedfluid import analytic
+
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 TABLE = """description         problem     cellSizeRelative  fieldUpdateInterval  dtFraction  method      integration
 sphere_dt0.05       'sphere'    5                 1                    0.05        'centroid'  'explicit'
@@ -43,7 +45,11 @@ def test_hindered_settling_matches_the_model_balance_and_richardson_zaki(sweep):
     _, rows = sweep
     r = rows['hindered', 0.2]
     assert r['balanceError'] < 3e-3
-    assert 0.02 < r['richardsonZakiError'] < 0.04  # DiFelice against Rowe's correlation: 3.1% for a homogeneous suspension
+    # DiFelice's own balance lies 3.2% off Rowe's correlation here; the run must show that difference
+    single = analytic.terminalSlip('DiFelice', 1e-4, 2500.0, 1000.0, 1e-6, 9.81)
+    rz = analytic.richardsonZakiRowe(single, 1e-4, 0.2, 1e-6)
+    balance = analytic.hinderedSettlingVelocity('DiFelice', 1e-4, 0.2, 2500.0, 1000.0, 1e-6, 9.81)
+    assert r['richardsonZakiError'] == pytest.approx(abs(balance - rz) / rz, abs=3e-3)
     assert not r['defaults'] and r['steps'] == 200 and r['particles'] == 4 * 11 ** 3
 
 
