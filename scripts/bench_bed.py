@@ -78,8 +78,8 @@ for _ in range(REPEATS):
     bare = min(bare, bareNow)
     for name, make in configs:
         w, e = measure([make()])
-        # against the bare step of the same repeat: minima of different repeats can fall minutes apart
-        wall[name], added[name], own[name] = min(wall.get(name, w), w), min(added.get(name, w / bareNow - 1), w / bareNow - 1), min(own.get(name, e), e)
+        a = w / bareNow - 1  # against the bare step of the same repeat: minima of different repeats can fall minutes apart
+        wall[name], added[name], own[name] = min(wall.get(name, w), w), min(added.get(name, a), a), min(own.get(name, e), e)
 print(f'\nbare DEM step: {bare * 1e3:.2f} ms = {bare / len(O.bodies) * 1e9:.0f} ns per particle')
 print(f"{'engine':<44} | {'step [ms]':>9} | {'added (wall)':>12} | {'engine/bare':>11}")
 for name, _ in configs:

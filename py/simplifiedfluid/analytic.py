@@ -47,8 +47,12 @@ def _slipWhereDragIs(force, law, d, rhoF, nu, Cd, eps):
     return 0.5 * (lo + hi)
 
 
+def _sphereVolume(d):
+    return math.pi * d ** 3 / 6.0
+
+
 def _buoyantWeight(d, rhoP, rhoF, g, buoyancy=True):
-    return (rhoP - (rhoF if buoyancy else 0.0)) * g * math.pi * d ** 3 / 6.0
+    return (rhoP - (rhoF if buoyancy else 0.0)) * g * _sphereVolume(d)
 
 
 def terminalSlip(law, d, rhoP, rhoF, nu, g=9.81, buoyancy=True, Cd=None, eps=1.0):
@@ -60,7 +64,7 @@ def settlingHistory(law, d, rhoP, rhoF, nu, times, g=9.81, buoyancy=True, Cd=Non
     """Settling speed [m/s] at each of the increasing times [s] of one sphere released from rest in
     fluid at rest: m dv/dt = buoyant weight - drag(v), integrated with classical Runge-Kutta,
     substeps steps per interval between two times (and from 0 to the first)."""
-    mass = rhoP * math.pi * d ** 3 / 6.0
+    mass = rhoP * _sphereVolume(d)
     weight = _buoyantWeight(d, rhoP, rhoF, g, buoyancy)
     accel = lambda v: (weight - math.copysign(dragForce(law, abs(v), d, rhoF, nu, Cd) if v else 0.0, v)) / mass
     v, t, speeds = 0.0, 0.0, []

@@ -34,6 +34,11 @@ RHO_P, RHO_F, NU, G = 2500.0, 1000.0, 1e-6, 9.81
 SITES, PHI = 11, 0.2
 
 
+def relaxationTime(slip):
+    """The linear response time [s] of a sphere of that terminal slip: slip / (buoyant g)."""
+    return slip / (G * (1 - RHO_F / RHO_P))
+
+
 def fluidEngine(region, **kw):
     return SimplifiedFluidEngine(region=region, fluidDensity=RHO_F, fluidViscosity=NU, fieldUpdateInterval=table.fieldUpdateInterval,
                                  volumeFractionMethod=table.method, dragIntegration=table.integration, **kw)
@@ -55,7 +60,7 @@ def advance(steps):
 def sphere():
     d = analytic.diameterForReynolds(50.0, RHO_P, RHO_F, NU, G)
     slip = analytic.terminalSlip('SchillerNaumann', d, RHO_P, RHO_F, NU, G)
-    relaxation = slip / (G * (1 - RHO_F / RHO_P))
+    relaxation = relaxationTime(slip)
     h = table.cellSizeRelative * d
     width = 20 * h
     height = max(4 * h, 14 * slip * relaxation + 2 * h)
@@ -91,7 +96,7 @@ def hindered():
     O.engines = engines(fluidEngine(((0, 0, 0), (width, width, 4 * width)), dragLaw='DiFelice', buoyancy='pressureGradient',
                                     cellSizeRelative=table.cellSizeRelative))
     single = analytic.terminalSlip('DiFelice', d, RHO_P, RHO_F, NU, G)
-    O.dt = table.dtFraction * single / (G * (1 - RHO_F / RHO_P))  # in the single sphere's relaxation time
+    O.dt = table.dtFraction * relaxationTime(single)
     wall = advance(round(40 / table.dtFraction))  # long enough to time; the top sinks about 1.2 diameters
     middle = [b.state.vel[2] for b in O.bodies if width <= b.state.pos[2] < 3 * width]
     v = -sum(middle) / len(middle)
