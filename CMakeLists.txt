@@ -39,6 +39,7 @@ add_library(sfcore STATIC
   pkg/core/PressureGradient.cpp
   pkg/core/DragAssembly.cpp
   pkg/core/FluidModel.cpp
+  pkg/core/StepPipeline.cpp
   pkg/core/HaloLayout.cpp
   pkg/core/MeshSource.cpp
   pkg/core/draglaws/DragLaw.cpp)

@@ -17,7 +17,8 @@ struct ParticleSet {
 	std::vector<Eigen::Vector3d> position, velocity;
 	std::vector<Eigen::Quaterniond> orientation; // filled only when the law needs it
 	std::vector<std::uint8_t> present;           // 0: the body is gone from the scene
-	// The force YADE already holds for the body when the engine runs (contacts): implicit drag only.
+	// The force YADE already holds for the body when the engine runs (contacts): implicit drag only;
+	// empty otherwise.
 	std::vector<Eigen::Vector3d> otherForce;
 	// Cell holding the centre, as an index of the stored block; outsideRegion or outsideBlock.
 	std::vector<std::int64_t> cell;
