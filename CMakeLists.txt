@@ -49,7 +49,16 @@ target_compile_options(sfcore PRIVATE -Wall -Wextra)
 
 # Bindings: the Boost.Python module, placed inside the package folder of the build tree.
 set(SFE_PACKAGE_DIR ${CMAKE_BINARY_DIR}/py/simplifiedfluid)
-Python3_add_library(_simplifiedfluid MODULE pkg/python/module.cpp pkg/python/YadeNativeBridge.cpp)
+Python3_add_library(_simplifiedfluid MODULE
+  pkg/python/module.cpp
+  pkg/python/ReportBindings.cpp
+  pkg/python/ModelBindings.cpp
+  pkg/python/BridgeBindings.cpp
+  pkg/python/BenchBindings.cpp
+  pkg/python/PythonBridge.cpp
+  pkg/python/YadeAbi.cpp
+  pkg/python/YadeBridge.cpp
+  pkg/python/NativeStep.cpp)
 target_link_libraries(_simplifiedfluid PRIVATE sfcore
   Boost::python${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR}
   Boost::numpy${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR}

@@ -13,9 +13,8 @@ from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, HydroForceEn
                           Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom_FrictPhys_CundallStrack,
                           NewtonIntegrator)
 
-from yade import wrapper
-
 from simplifiedfluid import SimplifiedFluidEngine
+from simplifiedfluid.benchmarking import floorEngine
 
 n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 50000
 STEPS, RADIUS = 50, 0.001
@@ -47,14 +46,19 @@ def measure(extra):
     return wall, (extra[0].execTime * 1e-9 / STEPS if extra else 0.0)
 
 
-class Floor(SimplifiedFluidEngine):
-    """The bridge floor: reads the group's state and adds a zero force, nothing else."""
-
-    def _step(self):
-        super()._step() if self._bridge is None else self._bridge.floorStep(self._model, wrapper.Omega())
-
-
 fluid = lambda **kw: SimplifiedFluidEngine(region=region, fluidDensity=1000, fluidViscosity=1e-6, **kw)
+floors = []  # what the floor engines need while they step
+
+
+def floor():
+    """The bridge floor, run natively by YADE's loop: reads the group's state and adds a zero force."""
+    O.loadTmp('bed')
+    engine = fluid()
+    O.engines = [ForceResetter(), engine]
+    O.step()
+    runner, kept = floorEngine(engine)
+    floors[:] = [engine, kept]
+    return runner
 
 
 def hydro(nCell=50):
@@ -69,7 +73,7 @@ configs = [('SchillerNaumann, field every step', lambda: fluid()),
            ('SchillerNaumann, fieldUpdateInterval=10', lambda: fluid(fieldUpdateInterval=10)),
            ('constCd (no Re), every step', lambda: fluid(dragLaw='constCd', Cd=0.44)),
            ('DiFelice (eps interpolation), every step', lambda: fluid(dragLaw='DiFelice')),
-           ('bridge floor: state read + zero force', lambda: Floor(region=region, fluidDensity=1000, fluidViscosity=1e-6)),
+           ('bridge floor: state read + zero force', floor),
            ("YADE's HydroForceEngine (C++), fluid at rest", hydro)]
 REPEATS = 5  # interleaved; the minimum of each is kept
 bare, wall, added, own = float('inf'), {}, {}, {}

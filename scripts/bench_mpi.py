@@ -20,6 +20,7 @@ if CHILD:
     from yade import utils, wrapper
 
     import simplifiedfluid as sf
+    from simplifiedfluid.benchmarking import StepTimer, storedBlock
 
     NP, OUT = int(os.environ['SFE_BENCH_MPI_NP']), os.environ['SFE_BENCH_MPI_OUT']
     side = round(N ** (1 / 3))
@@ -49,13 +50,13 @@ if CHILD:
     if reducer:
         reducer.calls = reducer.values = reducer.haloValues = 0
         reducer.seconds = 0.0
-    engine._stepSeconds = 0.0
+    timer = StepTimer(engine)  # under yade.mpy every step of the engine is a full one
     start = time.perf_counter()
     mp.mpirun(STEPS, NP)
     wall = (time.perf_counter() - start) / STEPS
-    engineTime = engine._stepSeconds / STEPS
+    engineTime = timer.seconds / STEPS
     result = {'rank': mp.rank or 0, 'wall': wall, 'engine': engineTime, 'groupSize': engine.groupSize, 'gridCells': int(math.prod(engine.gridShape)),
-              'block': engine._model.storedBlock(), 'levels': engine.gridShape[2],
+              'block': storedBlock(engine), 'levels': engine.gridShape[2],
               'calls': reducer.calls if reducer else 0, 'values': reducer.values if reducer else 0,
               'halo': reducer.haloValues if reducer else 0,
               'seconds': reducer.seconds if reducer else 0.0}

@@ -1,7 +1,14 @@
-"""The engine's attributes: name, default, unit and doc, with the check applied when one is set.
+"""The engine's attributes: name, default, unit and doc, the check applied when one is set, what a
+change makes stale, and where the value goes in the model.
 
 This table is the single source of the engine's defaults (MODEL.md section 9), of the errors for
-bad values and of the attribute docs that ``help(SimplifiedFluidEngine)`` shows.
+bad values, of the attribute docs that ``help(SimplifiedFluidEngine)`` shows, and of configuring
+the model: the engine runs CONFIGURE_STEPS in order on the current values.
+
+What is stale is one ordered level (LEVELS): settings < group < grid < field. A change at one level
+makes that level and every later one stale; the step redoes them in that order. 'settings' makes a
+new bridge; 'group' reads the group from the scene; 'grid' sizes the grid; 'field' updates the field
+at once, not on its schedule. Every change configures the model again.
 """
 import math
 from numbers import Integral, Real
@@ -9,7 +16,7 @@ from numbers import Integral, Real
 from . import _simplifiedfluid
 from .region import normaliseRegion
 
-__all__ = ['Attribute', 'ATTRIBUTES', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS']
+__all__ = ['Attribute', 'ATTRIBUTES', 'LEVELS', 'LEVEL_OF', 'CONFIGURE_STEPS', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS']
 
 DIRECTIONS = ('x', 'y', 'z')
 BUOYANCY_MODES = ('none', 'hydrostatic', 'pressureGradient')
@@ -23,9 +30,19 @@ ZASTAWNY_SHAPES = {
 }
 
 
+LEVELS = ('settings', 'group', 'grid', 'field')
+MAX_CELLS = 8_000_000  # the grid's cell limit
+
+
 class Attribute:
-    def __init__(self, name, default, doc, check):
-        self.name, self.default, self.doc, self.check = name, default, doc, check
+    """level: the first level a change makes stale. configure(model, values): where the value goes in
+    the model (None: the engine reads it where it acts: the group, the grid build, the field update
+    or the step)."""
+
+    def __init__(self, name, default, doc, check, level='field', configure=None):
+        if level not in LEVELS:
+            raise ValueError(f"{name}: level {level!r} is not one of {LEVELS}")
+        self.name, self.default, self.doc, self.check, self.level, self.configure = name, default, doc, check, level, configure
 
 
 def _choice(values):
@@ -139,63 +156,95 @@ def _axis(name, v):
     return a
 
 
+def _setLaw(m, v):
+    if m.dragLaw != v['dragLaw']:
+        m.dragLaw = v['dragLaw']
+
+
+def _setCd(m, v):
+    if v['dragLaw'] == 'constCd':
+        m.setCd(v['Cd'])
+
+
+def _setZastawny(m, v):
+    if v['dragLaw'] == 'Zastawny':
+        a = v['zastawnyCoefficients']
+        m.setZastawnyCoefficients(ZASTAWNY_SHAPES[a] if isinstance(a, str) else a)
+
+
+def _setFluid(m, v):
+    m.setFluid(density=v['fluidDensity'], viscosity=v['fluidViscosity'], attenuate=v['attenuate'])
+
+
+def _setFlow(m, v):
+    m.setFlow(resistanceRatio=v['resistanceRatio'], threshold=v['volumeFractionThreshold'],
+              volumeFractionMax=v['volumeFractionMax'], inflowVelocity=v['inflowVelocity'])
+
+
+def _setGridRequest(m, v):
+    region = v['region']
+    m.setGridRequest(lower=region.lower, upper=region.upper, axis=DIRECTIONS.index(v['direction']),
+                     cellSizeRelative=v['cellSizeRelative'], maxCells=MAX_CELLS)
+    m.setReferenceDiameter(v['referenceDiameter'] or 0.0)
+
+
 ATTRIBUTES = [
     Attribute('dragLaw', 'SchillerNaumann',
-              "Drag law [-]: 'SchillerNaumann', 'DiFelice', 'Zastawny' or 'constCd'. Input.", _dragLaw),
+              "Drag law [-]: 'SchillerNaumann', 'DiFelice', 'Zastawny' or 'constCd'. Input.", _dragLaw, configure=_setLaw),
     Attribute('Cd', None, "Drag coefficient for 'constCd' [-]; required by that law. Input.",
-              _number(0, lowInclusive=False, allowNone=True)),
-    Attribute('fluidDensity', 0.0, "Fluid density rho_f [kg/m^3]. 0 gives zero drag (warned once). Input.", _number(0)),
-    Attribute('fluidViscosity', 0.0, "Kinematic fluid viscosity nu [m^2/s]. Input.", _number(0)),
-    Attribute('attenuate', 1.0, "Factor applied to the drag force [-]. Input.", _number(0)),
+              _number(0, lowInclusive=False, allowNone=True), configure=_setCd),
+    Attribute('fluidDensity', 0.0, "Fluid density rho_f [kg/m^3]. 0 gives zero drag (warned once). Input.", _number(0), configure=_setFluid),
+    Attribute('fluidViscosity', 0.0, "Kinematic fluid viscosity nu [m^2/s]. Input.", _number(0), configure=_setFluid),
+    Attribute('attenuate', 1.0, "Factor applied to the drag force [-]. Input.", _number(0), configure=_setFluid),
     Attribute('mask', 0, "Group by body groupMask [-]: spheres with groupMask & mask != 0; 0 means every sphere. "
-              "Ignored when ids is set. Input.", _integer(0)),
-    Attribute('ids', None, "Explicit list of sphere ids forming the group, or None to use mask. Input.", _ids),
+              "Ignored when ids is set. Input.", _integer(0), level='group'),
+    Attribute('ids', None, "Explicit list of sphere ids forming the group, or None to use mask. Input.", _ids, level='group'),
     Attribute('region', None, "Where the fluid is [m]: a box ((xmin,ymin,zmin),(xmax,ymax,zmax)) or a yade.pack "
               "predicate. The grid fills its bounding box; only particles whose centre is inside get drag. Required. Input.",
-              _region),
+              _region, level='grid', configure=_setGridRequest),
     Attribute('sourceMesh', None, "Facet bodies whose motion along direction drives the flow: a list of ids, or an integer "
               "groupMask; None: no mesh source (and no mesh work). Closed meshes act by their interior, open ones "
-              "by their projected area. Input.", _sourceMesh),
+              "by their projected area. Input.", _sourceMesh, level='group'),
     Attribute('meshSamples', 4, "Sub-samples per axis of each cell a closed sourceMesh cuts (error ~ cell size / meshSamples) [-]. Input.",
               _integer(1)),
     Attribute('referenceDiameter', None, "Diameter D that sizes the cells [m]; None: the group's largest diameter (needed "
               "when the group is empty, e.g. a mesh moving through fluid alone). Input.",
-              _number(0, lowInclusive=False, allowNone=True)),
+              _number(0, lowInclusive=False, allowNone=True), level='grid', configure=_setGridRequest),
     Attribute('regionMotion', None, "How the region (and its grid, rigidly) moves: None, a constant velocity (vx, vy, vz) "
               "[m/s] from O.time = 0, or a callable f(t) returning the offset [m] at time t. Input.", _regionMotion),
     Attribute('cellSizeRelative', 5.0, "Requested cell size in largest particle diameters [-]; raised to 1 if smaller. Input.",
-              _number(0, lowInclusive=False)),
-    Attribute('direction', 'z', "Direction d of the fluid velocity: 'x', 'y' or 'z'. Input.", _choice(DIRECTIONS)),
+              _number(0, lowInclusive=False), level='grid', configure=_setGridRequest),
+    Attribute('direction', 'z', "Direction d of the fluid velocity: 'x', 'y' or 'z'. Input.", _choice(DIRECTIONS), level='grid', configure=_setGridRequest),
     Attribute('resistanceRatio', 10.0, "Resistance gain of a cell per unit volume fraction, R = R0 (1 + lambda ratio) [-]. Input.",
-              _number(0)),
+              _number(0), configure=_setFlow),
     Attribute('volumeFractionThreshold', 1.0, "Volume fraction at or above which a cell moves with its particles [-]; "
-              "1 or more: never. Input.", _number(0, lowInclusive=False)),
+              "1 or more: never. Input.", _number(0, lowInclusive=False), configure=_setFlow),
     Attribute('volumeFractionMax', 0.9, "Upper clip of the volume fraction before it enters any formula [-]; "
-              "clipped cells are counted in clippedCells. Input.", _number(0, lowInclusive=False, below=1)),
+              "clipped cells are counted in clippedCells. Input.", _number(0, lowInclusive=False, below=1), configure=_setFlow),
     Attribute('volumeCorrection', False, "Use the effective cell volume: the part of each cell inside the region and outside "
-              "a closed sourceMesh (computed when the grid is built and when the mesh moves). Input.", _boolean),
+              "a closed sourceMesh (computed when the grid is built and when the mesh moves). Input.", _boolean, level='grid'),
     Attribute('volumeSamples', 4, "Sub-samples per axis of each cell the region's surface cuts, for volumeCorrection [-]. Input.",
-              _integer(1)),
+              _integer(1), level='grid'),
     Attribute('volumeFractionMethod', 'centroid', "'centroid': a particle counts in the cell of its centre; 'overlap': "
               "spread over the cells its sphere overlaps (volume conserved to round-off, slower). Input.",
-              _choice(VOLUME_FRACTION_METHODS)),
+              _choice(VOLUME_FRACTION_METHODS), configure=lambda m, v: m.setBinning(v['volumeFractionMethod'])),
     Attribute('voidfractionCorrection', True, "Interpolate the void fraction trilinearly at the particle (DiFelice only). Input.",
-              _boolean),
+              _boolean, configure=lambda m, v: m.setVoidfractionCorrection(v['voidfractionCorrection'])),
     Attribute('fieldUpdateInterval', 1, "Steps between two updates of the fluid field [-]: the field is rebuilt at the "
               "iterations that are multiples of it, and at once when there is none (first step, new group or settings, "
               "reloaded scene). Input.", _integer(1)),
     Attribute('inflowVelocity', 0.0, "Superficial inflow velocity U along direction [m/s]; 0 for a closed vessel. Input.",
-              _number()),
+              _number(), configure=_setFlow),
     Attribute('buoyancy', 'none', "'none'; 'hydrostatic' (-rho_f V_p g, g from NewtonIntegrator); or 'pressureGradient' "
               "(-V_p dp/dd from each level's momentum balance, needed for hindered settling and fluidisation). Input.",
               _choice(BUOYANCY_MODES)),
     Attribute('dragIntegration', 'explicit', "'explicit': F = beta w, stable for O.dt below about 2 tau_p (warned once when "
               "O.dt > tau_p = m/beta); 'implicit': the exact exponential response over the step, stable for any O.dt, "
-              "with the particle's other acceleration taken from its last step. Input.", _choice(DRAG_INTEGRATIONS)),
+              "with the particle's other acceleration taken from its last step. Input.", _choice(DRAG_INTEGRATIONS), configure=lambda m, v: m.setDragIntegration(v['dragIntegration'])),
     Attribute('zastawnyCoefficients', 'ellipsoid5:4', "Zastawny a0..a8: 'ellipsoid5:4', 'ellipsoid5:2' or 9 numbers [-]. Input.",
-              _zastawnyCoefficients),
+              _zastawnyCoefficients, configure=_setZastawny),
     Attribute('symmetryAxis', None, "Zastawny: the particle's symmetry axis in its own frame, rotated by its orientation; "
-              "None gives phi = 0 (spheres). Input.", _axis),
+              "None gives phi = 0 (spheres). Input.", _axis, configure=lambda m, v: m.setSymmetryAxis(v['symmetryAxis'])),
     Attribute('vtkPeriod', 0, "Write the fields every vtkPeriod steps to vtkPrefix<iter>.vti and vtkPrefix.pvd; 0: never. Input.",
               _integer(0)),
     Attribute('vtkPrefix', 'simplifiedFluid', "Path prefix of the VTK files written every vtkPeriod steps. Input.", _string),
@@ -203,8 +252,21 @@ ATTRIBUTES = [
               "(nbins_comm of the reference command) [-]: each rank keeps the cells of its own particles padded by ghostBins "
               "layers, stores only these, and exchanges the cells where the blocks overlap. A particle that leaves its "
               "rank's block between field updates sees its cell as empty, so keep ghostBins above the cells a "
-              "particle crosses in fieldUpdateInterval steps. No effect in a serial run. Input.", _integer(2)),
+              "particle crosses in fieldUpdateInterval steps. No effect in a serial run. Input.", _integer(1), configure=lambda m, v: m.setGhostBins(v['ghostBins'])),
     Attribute('verbosity', 2, "Model assertions: 2 raises an error, 1 warns, 0 is silent. Input.", _integer(0, (0, 1, 2))),
     Attribute('bridge', 'auto', "How the engine reaches YADE: 'native' (exported YADE functions), 'python' (public "
-              "Python API) or 'auto' (native if available, else python with a warning). Input.", _choice(BRIDGE_MODES)),
+              "Python API) or 'auto' (native if available, else python with a warning). Input.", _choice(BRIDGE_MODES), level='settings'),
 ]
+
+
+def _configureSteps():
+    steps = []
+    for a in ATTRIBUTES:
+        if a.configure is not None and a.configure not in steps:
+            steps.append(a.configure)
+    return tuple(steps)
+
+
+# Configuring the model: each step once, in the table's order (the law before its parameters).
+CONFIGURE_STEPS = _configureSteps()
+LEVEL_OF = {a.name: LEVELS.index(a.level) for a in ATTRIBUTES}

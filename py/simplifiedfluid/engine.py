@@ -1,6 +1,14 @@
-"""SimplifiedFluidEngine: the YADE engine that applies drag from the simplified fluid model."""
+"""SimplifiedFluidEngine: the YADE engine that applies drag from the simplified fluid model.
+
+The engine is a PyRunner to YADE. At its first step, which runs its command, it patches its own
+C++ object so that YADE's loop calls the native step (pkg/python/NativeStep.hpp) in place of the
+command: from then on a step with nothing changed runs wholly in C++, and Python runs only for the
+full step (_step) when something changed, and for the reports that need a warning or an error
+(_afterNativeStep). When the patch is refused every step runs the command (stepMode 'python').
+"""
 import math
-import time
+import sys
+import threading
 import warnings
 
 import numpy as np
@@ -9,7 +17,7 @@ from yade import wrapper
 from yade.minieigenHP import Vector3
 
 from . import _simplifiedfluid
-from .attributes import ATTRIBUTES, DIRECTIONS, ZASTAWNY_SHAPES
+from .attributes import ATTRIBUTES, CONFIGURE_STEPS, DIRECTIONS, LEVEL_OF, LEVELS
 from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
 from .distributed import mpiContext
 from .persistence import UNSAVED, engineCommand, savedSettings
@@ -18,7 +26,11 @@ from .vtkoutput import PvdCollection, writeImageData
 
 __all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning']
 
-MAX_CELLS = 8_000_000
+SETTINGS, GROUP, GRID, FIELD = range(len(LEVELS))
+FRESH = len(LEVELS)  # nothing stale
+# While something reads gravity (buoyancy, implicit drag), a full step reads it again at least this
+# often: native steps cannot read NewtonIntegrator's gravity.
+GRAVITY_REREAD_STEPS = 100
 
 
 class SimplifiedFluidError(RuntimeError):
@@ -30,14 +42,16 @@ class SimplifiedFluidWarning(UserWarning):
 
 
 def _runEngine(token):
-    """The PyRunner command: find this engine in O.engines by identity and run its step."""
+    """The PyRunner command, until the engine is patched: find this engine in O.engines by identity
+    and run its full step."""
     O = wrapper.Omega()
     engines = O.engines
     for engine in engines:
         if id(engine) == token and isinstance(engine, SimplifiedFluidEngine):
-            start = time.perf_counter()
+            # PeriodicEngine skips a step when O.iter did not grow since its last run (a new scene,
+            # O.load of an earlier state); this engine must run at every step.
+            engine.iterLast = -1
             engine._step()
-            engine._stepSeconds += time.perf_counter() - start  # for benchmarks where O.timingEnabled is not at hand (mpy)
             return
     _adoptReloaded(O, engines, token)
 
@@ -66,29 +80,26 @@ def _adoptReloaded(O, engines, token):
 
 _NAMES = tuple(a.name for a in ATTRIBUTES)
 _YADE_KEYWORDS = ('label', 'dead')
-# What a change of each attribute invalidates.
-_GROUP_ATTRIBUTES = {'mask', 'ids'}
-_GRID_ATTRIBUTES = {'region', 'cellSizeRelative', 'direction', 'referenceDiameter', 'volumeCorrection', 'volumeSamples'}
-_MESH_ATTRIBUTES = {'sourceMesh'}
+# Law parameters, and the law they belong to.
+_LAW_PARAMETERS = {'Cd': 'constCd', 'zastawnyCoefficients': 'Zastawny', 'symmetryAxis': 'Zastawny'}
 
 
 def _attributeProperty(attribute):
+    """Set from any thread: the value waits in _pending and takes effect whole at the start of the
+    next step (_applyPending), and the native step is told that the settings changed."""
+    name = attribute.name
+
     def get(self):
-        return self._values[attribute.name]
+        with self._lock:
+            return self._pending[name][0] if name in self._pending else self._values[name]
 
     def set(self, value):
-        self._values[attribute.name] = attribute.check(attribute.name, value)
-        self._given[attribute.name] = value
-        self.command = engineCommand(id(self), self._given)  # what O.save keeps of the engine
-        self._configured = self._steady = False
-        if attribute.name in _GROUP_ATTRIBUTES:
-            self._groupValid = False
-        if attribute.name in _GRID_ATTRIBUTES | _GROUP_ATTRIBUTES:
-            self._gridValid = False
-        if attribute.name in _MESH_ATTRIBUTES:
-            self._groupValid = False
-        if attribute.name == 'bridge':
-            self._bridge = None
+        checked = attribute.check(name, value)
+        with self._lock:
+            self._pending[name] = (checked, value)
+            self._given[name] = value
+            self.command = engineCommand(id(self), self._given)  # what O.save keeps of the engine
+        self._native.invalidate()
     return property(get, set, doc=attribute.doc)
 
 
@@ -111,9 +122,31 @@ def _classDoc():
         "",
         "Outputs (read-only): gridShape, gridOrigin, cellSize, volumeFraction, particleVelocity, fluidVelocity,",
         "effectiveVolume, meshFraction, meshVelocity, meshReport, pressureGradient,",
-        "clippedCells, assertionCounts, bridgeInUse, groupSize; dragForce(id); levelResiduals().",
+        "clippedCells, assertionCounts, bridgeInUse, stepMode, groupSize; dragForce(id); levelResiduals().",
     ]
     return "\n".join(lines)
+
+
+class _PredicateTest:
+    """A yade.pack predicate region on the particles inside its box (StepRequest.regionTest)."""
+
+    def __init__(self, predicate, offset):
+        self.predicate, self.offset = predicate, np.asarray(offset)
+
+    def __call__(self, positions, inRegion):
+        keep = np.ones(len(inRegion), dtype=np.uint8)
+        shifted = positions - self.offset  # the predicate stands where the region was at O.time = 0
+        for k in np.flatnonzero(inRegion).tolist():
+            keep[k] = bool(self.predicate(Vector3(*shifted[k]), 0.0))
+        return keep
+
+
+def _output(name, read, doc):
+    """A read-only output of the model, read while no native step runs (from any thread)."""
+    def get(self):
+        with self._native.reading():
+            return read(self._grid(name))
+    return property(get, doc=doc)
 
 
 class SimplifiedFluidEngine(wrapper.PyRunner):
@@ -128,36 +161,55 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         # The command imports what it runs, so YADE need not copy the caller's locals into __main__
         # before each run (PyRunner('pass') measured 22 against 30 us a step at N = 1e3).
         self.updateGlobals = False
-        self._values = {a.name: a.default for a in ATTRIBUTES}
+        self._lock = threading.Lock()  # guards _pending and _given against the stepping thread
+        self._values = {a.name: a.default for a in ATTRIBUTES}  # read by the step only
+        self._pending = {}  # name -> (checked value, value as given): set since the last step
         self._given = {}
+        self._setNames = set()  # attributes given a value other than None
+        self._native = _simplifiedfluid.NativeStepper(self)
+        self._patchRefusal = None
         self.command = engineCommand(id(self), self._given)
         self._model = _simplifiedfluid.FluidModel()
         self._bridge = None
-        self._configured = self._groupValid = self._gridValid = False
-        self._steady = self._updateNeedsPython = False  # see _steadyStep
-        self._bodyCount = self._lastIter = self._lastFieldIter = None
+        self._staleFrom = SETTINGS  # the first stale level (LEVELS); FRESH: nothing
+        self._bodyCount = self._lastIter = None
         self._sortedIds = np.zeros(0, dtype=np.int32)
         self._meshIds = []
         self._warned = set()
         self._assertions = {}
-        self._clippedCells = 0
         self._pvd = None
         self._offsetStale = True
         self._gravityFree = False  # True: the model holds no gravity term and nothing needs one
         self._mpi = self._groupRank = None  # the MPI context (yade.mpy) and the rank the group was made for
         self._ownIds = None  # under yade.mpy: mpy's list of this rank's bodies when the group was read
-        self._stepSeconds = 0.0  # wall time spent in _step
         for name, value in kw.items():
             setattr(self, name, value)
+        self._applyPending()
         self._checkConsistency(requireRegion=False)
 
     # ---- configuration -----------------------------------------------------------------------
+    def _invalidate(self, level):
+        self._staleFrom = min(self._staleFrom, level)
+
+    def _applyPending(self):
+        """The settings set since the last step, taken whole (from the step's thread)."""
+        with self._lock:
+            pending, self._pending = self._pending, {}
+        for name, (value, given) in pending.items():
+            self._values[name] = value
+            (self._setNames.add if given is not None else self._setNames.discard)(name)
+            self._invalidate(LEVEL_OF[name])
+
     def _checkConsistency(self, requireRegion):
         v = self._values
         if requireRegion and v['region'] is None:
             raise ValueError("region: required; give a box ((xmin,ymin,zmin),(xmax,ymax,zmax)) or a yade.pack predicate")
         if v['dragLaw'] == 'constCd' and v['Cd'] is None:
             raise ValueError("Cd: required when dragLaw='constCd' (a positive drag coefficient)")
+        for name, law in _LAW_PARAMETERS.items():
+            if name in self._setNames and v['dragLaw'] != law:
+                raise ValueError(f"{name}: only dragLaw={law!r} reads it, and dragLaw is {v['dragLaw']!r}; set {name}=None "
+                                 f"or dragLaw={law!r}")
         if v['volumeFractionMax'] < v['volumeFractionThreshold'] < 1:
             raise ValueError(f"volumeFractionThreshold: {v['volumeFractionThreshold']} can never be reached because volume "
                              f"fractions are clipped to volumeFractionMax={v['volumeFractionMax']}; lower it or use 1 (never)")
@@ -165,31 +217,18 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             raise ValueError("ids, mask: give one of them; ids selects the group explicitly, mask by groupMask")
 
     def _configure(self):
+        """The model from the current values (CONFIGURE_STEPS); the levels from _staleFrom on are redone by the step."""
         self._checkConsistency(requireRegion=True)
-        v, m = self._values, self._model
-        if m.dragLaw != v['dragLaw']:
-            m.dragLaw = v['dragLaw']
-        if v['dragLaw'] == 'constCd':
-            m.setCd(v['Cd'])
-        if v['dragLaw'] == 'Zastawny':
-            a = v['zastawnyCoefficients']
-            m.setZastawnyCoefficients(ZASTAWNY_SHAPES[a] if isinstance(a, str) else a)
-        m.setFluid(density=v['fluidDensity'], viscosity=v['fluidViscosity'], attenuate=v['attenuate'])
-        m.setVoidfractionCorrection(v['voidfractionCorrection'])
-        m.setDragIntegration(v['dragIntegration'])
-        m.setBinning(v['volumeFractionMethod'])
-        m.setGhostBins(v['ghostBins'])
-        m.setSymmetryAxis(v['symmetryAxis'])
-        m.setReferenceDiameter(v['referenceDiameter'] or 0.0)
-        m.setFlow(resistanceRatio=v['resistanceRatio'], threshold=v['volumeFractionThreshold'],
-                  volumeFractionMax=v['volumeFractionMax'], inflowVelocity=v['inflowVelocity'])
-        region = v['region']
-        m.setGridRequest(lower=region.lower, upper=region.upper, axis=DIRECTIONS.index(v['direction']),
-                         cellSizeRelative=v['cellSizeRelative'], maxCells=MAX_CELLS)
+        v = self._values
+        for configure in CONFIGURE_STEPS:
+            configure(self._model, v)
         if v['fluidDensity'] == 0:
             self._warnOnce('zeroDensity', 'fluidDensity is 0, so the drag is zero; set fluidDensity [kg/m^3]')
-        self._configured = True
+        if self._staleFrom <= SETTINGS:
+            self._bridge = None
         self._gravityFree = False  # _setBuoyancy sets the gravity terms again
+        self._offsetStale = True
+        self._invalidate(FIELD)  # new settings take effect at once
 
     def _makeBridge(self):
         mode = self._values['bridge']
@@ -218,7 +257,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             raise SimplifiedFluidError(message + ' (set verbosity=1 to warn instead, 0 to ignore)')
         self._warnOnce(kind, message)
 
-    # ---- the step ----------------------------------------------------------------------------
+    # ---- the group ---------------------------------------------------------------------------
     def _refreshGroup(self, O):
         v = self._values
         bodies = O.bodies
@@ -247,9 +286,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._model.setMembers(self._sortedIds, np.asarray(radii, dtype=np.float64)[order], np.asarray(masses, dtype=np.float64)[order])
         self._bodyCount = count
         self._groupRank = rank
-        self._groupValid = True
         if not self._mpi:  # under MPI the field stays on the common schedule; a local refresh must not force an update
-            self._lastFieldIter = None  # the field belongs to the old group
+            self._invalidate(FIELD)  # the field belongs to the old group
 
     def _ownersChanged(self, O):
         """Under migration: whether mpy's list of this rank's bodies changed since the group was read
@@ -282,6 +320,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             vertices[3 * n:3 * n + 3] = world
         self._model.setSourceMesh(vertices, velocity, self._values['meshSamples'])
 
+    # ---- the grid and the inputs of a field update ---------------------------------------------
     def _buildGrid(self, mpi=None):
         """Sizes the grid; False when there is nothing to size it by (under MPI: on no rank)."""
         v, m = self._values, self._model
@@ -299,8 +338,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if sizing['raisedToDiameter']:
             self._warnOnce('cellRaised', f"cellSizeRelative={self._values['cellSizeRelative']} gives cells smaller than the "
                            f"largest diameter; raised to one diameter ({self._model.maxDiameter():g} m)")
-        self._gridValid = True
-        self._lastFieldIter = None
+        self._invalidate(FIELD)
         return True
 
     def _setBuoyancy(self, O):
@@ -334,120 +372,6 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             raise SimplifiedFluidError(f"regionMotion: the callable returned {offset!r} at t={time}; expected 3 finite numbers")
         return offset
 
-    def _step(self):
-        # PeriodicEngine skips a step when O.iter did not grow since its last run (a new scene,
-        # O.load of an earlier state); this engine must run at every step.
-        self.iterLast = -1
-        O = wrapper.Omega()
-        if self._steady and self._steadyStep(O):
-            return
-        self._steady = False  # until a native step finds the settings steady again
-        if not self._configured:
-            self._configure()
-            self._lastFieldIter = None  # new settings take effect at once: field, gravity and offset
-            self._offsetStale = True
-        if self._bridge is None:
-            self._bridge = self._makeBridge()
-        model, bridge, iteration = self._model, self._bridge, O.iter
-        # Under yade.mpy every rank, the master included, takes part in each reduction: no early
-        # return there, and field updates fall on the same iterations everywhere.
-        mpi = self._mpi = mpiContext(self._mpi)
-        rank = mpi.rank if mpi else None
-        hasMesh = self._values['sourceMesh'] is not None
-        fieldDue = iteration % self._values['fieldUpdateInterval'] == 0
-        continuous = self._lastIter is not None and iteration == self._lastIter + 1
-        if rank != self._groupRank:  # split or merged by mpy: every rank sizes the grid and the field again, together
-            self._gridValid = False
-        if not self._groupValid or not continuous or len(O.bodies) != self._bodyCount or rank != self._groupRank \
-                or (mpi and (fieldDue or (mpi.migrating and self._ownersChanged(O)))):  # under MPI bodies change owners
-            self._refreshGroup(O)
-        self._lastIter = iteration
-        if model.memberCount() == 0 and not hasMesh and not mpi:
-            return
-        offset = self._regionOffset(O.time)
-        if self._values['regionMotion'] is not None or self._offsetStale:
-            model.setRegionOffset(offset)  # a static region keeps the offset it was set to
-            self._offsetStale = False
-        # On iterations, never on wall-clock time: multiples of the interval (so a reloaded or
-        # restarted run keeps the schedule), and at once when there is no field yet.
-        predicate = self._values['region'].predicate
-        if bridge.name == 'native' and predicate is None and not mpi:
-            self._nativeStep(O, fieldDue, hasMesh)
-        else:
-            self._stepInParts(O, fieldDue, hasMesh, predicate, offset)
-        period = self._values['vtkPeriod']
-        if period and iteration % period == 0:
-            self._writeSeriesStep(O)
-
-    def _nativeStep(self, O, fieldDue, hasMesh):
-        """The step in one native call (state read and placement fused, no Python per phase)."""
-        model, bridge = self._model, self._bridge
-        if not self._gridValid and not self._buildGrid():
-            return
-        update = self._lastFieldIter is None or fieldDue
-        if update:
-            self._beforeFieldUpdate(O)
-        step = bridge.step(model, update, O.dt, O)
-        if not step.applied:  # bodies were erased: drop them before anything reads them, and step again
-            self._refreshGroup(O)
-            if model.memberCount() == 0 and not hasMesh:
-                return
-            update = True
-            self._beforeFieldUpdate(O)
-            step = bridge.step(model, update, O.dt, O)
-        self._afterNativeStep(step, O.iter, O.dt)
-        v = self._values
-        self._steady = v['regionMotion'] is None and not v['vtkPeriod']
-        self._updateNeedsPython = bool(self._meshIds) or not self._gravityFree  # _beforeFieldUpdate has work
-
-    def _steadyStep(self, O):
-        """The step of an unchanged scene, group, grid and settings, with no Python per phase;
-        False when it does not apply (the scene, its body count or the schedule changed, a field
-        update needs the mesh or gravity read, or yade.mpy split the scene) and the full step must run."""
-        iteration = O.iter
-        due = iteration % self._values['fieldUpdateInterval'] == 0
-        if iteration != self._lastIter + 1 or (due and self._updateNeedsPython) or mpiContext(None) is not None:
-            return False
-        step = self._bridge.steadyStep(self._model, due, O.dt, self._bodyCount, O)
-        if step is None or not step.applied:
-            return False
-        self._lastIter = iteration
-        self._afterNativeStep(step, iteration, O.dt)
-        return True
-
-    def _afterNativeStep(self, step, iteration, dt):
-        if step.fieldUpdated:
-            self._lastFieldIter = iteration
-            self._clippedCells = 0  # unless _checkField counts some
-        if step.attention:  # else nothing in the reports to warn of or count
-            self._checkLocated(step.located)
-            if step.fieldUpdated:
-                self._checkField(step.field)
-            self._checkDrag(step.drag, dt)
-
-    def _stepInParts(self, O, fieldDue, hasMesh, predicate, offset):
-        """The step phase by phase: the Python bridge, a non-box region, or yade.mpy."""
-        model, bridge, mpi = self._model, self._bridge, self._mpi
-        if bridge.gather(model, O):
-            self._refreshGroup(O)  # bodies were erased: drop them before anything reads them
-            if model.memberCount() == 0 and not hasMesh and not mpi:
-                return
-            bridge.gather(model, O)
-        if not self._gridValid:
-            if not self._buildGrid(mpi):
-                return  # no particle on any rank and no referenceDiameter: nothing to size a grid by
-        self._checkLocated(model.locate())
-        if predicate is not None:
-            self._restrictToPredicate(predicate, offset)
-        if self._lastFieldIter is None or fieldDue:
-            self._beforeFieldUpdate(O)
-            self._checkField(model.updateField(mpi.reducer if mpi else None))
-            self._lastFieldIter = O.iter
-        elif mpi:
-            self._checkOwnBlock(mpi.rank)
-        self._checkDrag(model.computeForces(O.dt, mpi.reducer if mpi else None), O.dt)
-        bridge.apply(model, O)
-
     def _beforeFieldUpdate(self, O):
         """Inputs read with the field, not at every step: the source mesh and gravity."""
         if self._meshIds:
@@ -456,20 +380,104 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             self._model.clearSourceMesh()
         self._setBuoyancy(O)
 
-    def _checkLocated(self, located):
-        if located.nonFinite:
-            self._warnOnce('nonFiniteState', f"{located.nonFinite} group particles have a NaN or infinite position or "
-                           "velocity; they get no drag and are not binned")
+    # ---- the step ----------------------------------------------------------------------------
+    def _step(self):
+        """The full step, in Python: it takes the settings set since the last step, redoes what is
+        stale, runs the model's step on the bridge, reports, and arms the native step for the next
+        ones. YADE runs it through the command until the engine is patched, then through the native
+        step whenever that does not apply."""
+        native = self._native
+        if native.armed:
+            self._lastIter = native.lastIteration  # the native steps since the last full one
+        native.disarm()
+        self._applyPending()
+        if self._staleFrom < FRESH:
+            self._configure()
+        if self._bridge is None:
+            self._bridge = self._makeBridge()
+        O = wrapper.Omega()
+        model, iteration = self._model, O.iter
+        # Under yade.mpy every rank, the master included, takes part in each reduction: no early
+        # return there, and field updates fall on the same iterations everywhere.
+        mpi = self._mpi = mpiContext(self._mpi)
+        rank = mpi.rank if mpi else None
+        hasMesh = self._values['sourceMesh'] is not None
+        fieldDue = iteration % self._values['fieldUpdateInterval'] == 0
+        continuous = self._lastIter is not None and iteration == self._lastIter + 1
+        if rank != self._groupRank:  # split or merged by mpy: every rank sizes the grid and the field again, together
+            self._invalidate(GRID)
+        if self._staleFrom <= GROUP or not continuous or len(O.bodies) != self._bodyCount or rank != self._groupRank \
+                or (mpi and (fieldDue or (mpi.migrating and self._ownersChanged(O)))):  # under MPI bodies change owners
+            self._refreshGroup(O)
+        self._lastIter = iteration
+        if model.memberCount() == 0 and not hasMesh and not mpi:
+            return
+        if self._staleFrom <= GRID and not self._buildGrid(mpi):
+            return  # no particle on any rank and no referenceDiameter: nothing to size a grid by
+        offset = self._regionOffset(O.time)
+        if self._values['regionMotion'] is not None or self._offsetStale:
+            model.setRegionOffset(offset)  # a static region keeps the offset it was set to
+            self._offsetStale = False
+        # On iterations, never on wall-clock time: multiples of the interval (so a reloaded or
+        # restarted run keeps the schedule), and at once when there is no field yet.
+        update = self._staleFrom <= FIELD or fieldDue
+        report = self._stepModel(O, update, mpi, offset)
+        if not report.applied:  # bodies were erased: drop them before anything reads them, and step again
+            self._refreshGroup(O)
+            if model.memberCount() == 0 and not hasMesh and not mpi:
+                return
+            report = self._stepModel(O, True, mpi, offset)
+        self._staleFrom = FRESH
+        self._report(report, O.dt)
+        period = self._values['vtkPeriod']
+        if period and iteration % period == 0:
+            self._writeSeriesStep(O)
+        self._armNativeStep(iteration, mpi)
 
-    def _checkOwnBlock(self, rank):
-        off = self._model.particlesOffOwnBlock()
-        if off:
-            self._warnOnce('offOwnBlock', f"rank {rank}: {off} spheres left this rank's block of cells since the last field "
-                           "update, and see their cells as empty until the next one; raise ghostBins "
+    def _stepModel(self, O, update, mpi, offset):
+        if update:
+            self._beforeFieldUpdate(O)
+        predicate = self._values['region'].predicate
+        regionTest = None if predicate is None else _PredicateTest(predicate, offset)
+        return self._bridge.step(self._model, update, O.dt, mpi.reducer if mpi else None, regionTest)
+
+    def _armNativeStep(self, iteration, mpi):
+        """Patches the engine at its first step, then lets the next steps run natively while nothing
+        changes and nothing needs Python: a box region, no region motion, no VTK series, no yade.mpy."""
+        if self._bridge.name != 'native':
+            return
+        native, v = self._native, self._values
+        if not native.patched and self._patchRefusal is None:
+            self._patchRefusal = native.patchEngine(self._bridge.impl) or None
+            if self._patchRefusal:
+                self._warnOnce('stepMode', f"SimplifiedFluidEngine: YADE's loop cannot call the native step ({self._patchRefusal}); "
+                               "every step goes through Python (stepMode = 'python')")
+        if not native.patched or mpi or 'yade.mpy' in sys.modules or v['region'].predicate is not None \
+                or v['regionMotion'] is not None or v['vtkPeriod']:
+            return
+        pythonFrom = iteration + GRAVITY_REREAD_STEPS if not self._gravityFree else sys.maxsize
+        native.arm(self._model, self._bridge.impl, self._bodyCount, iteration, v['fieldUpdateInterval'], bool(self._meshIds), pythonFrom)
+
+    def _afterNativeStep(self):
+        """A native step whose report needs a warning, a count or an error."""
+        self._lastIter = self._native.lastIteration
+        self._report(self._native.lastReport(), wrapper.Omega().dt)
+
+    def _report(self, step, dt):
+        if not step.attention:
+            return  # nothing in the reports to warn of or count
+        if step.located.nonFinite:
+            self._warnOnce('nonFiniteState', f"{step.located.nonFinite} group particles have a NaN or infinite position or "
+                           "velocity; they get no drag and are not binned")
+        if step.offOwnBlock:
+            self._warnOnce('offOwnBlock', f"rank {self._mpi.rank}: {step.offOwnBlock} spheres left this rank's block of cells "
+                           "since the last field update, and see their cells as empty until the next one; raise ghostBins "
                            f"(now {self._values['ghostBins']}) or lower fieldUpdateInterval (now {self._values['fieldUpdateInterval']})")
+        if step.fieldUpdated:
+            self._checkField(step.field)
+        self._checkDrag(step.drag, dt)
 
     def _checkField(self, report):
-        self._clippedCells = report.clippedCells
         if report.clippedCells:
             self._warnOnce('clipped', f"{report.clippedCells} cells had a volume fraction above volumeFractionMax="
                            f"{self._values['volumeFractionMax']} and were clipped (see clippedCells)")
@@ -497,15 +505,11 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
 
     def writeVTK(self, path):
         """Writes the current fields to an ImageData file `path` (.vti) with VTK; ParaView reads it."""
-        m = self._grid('writeVTK')
-        writeImageData(path, tuple(m.gridOrigin()), tuple(m.cellSize()), m.gridShape(), dict(m.outputFields()))
-
-    def _restrictToPredicate(self, predicate, offset):
-        inside, positions = self._model.inRegion(), self._model.positions() - np.asarray(offset)
-        keep = np.ones(len(inside), dtype=np.uint8)
-        for k in np.flatnonzero(inside).tolist():
-            keep[k] = bool(predicate(Vector3(*positions[k]), 0.0))
-        self._model.restrictTo(keep)
+        with self._native.reading():
+            m = self._grid('writeVTK')
+            fields = dict(m.outputFields())
+            origin, size, shape = tuple(m.gridOrigin()), tuple(m.cellSize()), m.gridShape()
+        writeImageData(path, origin, size, shape, fields)
 
     # ---- inspection --------------------------------------------------------------------------
     def _grid(self, what):
@@ -513,43 +517,49 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             raise RuntimeError(f"{what}: the grid is built at the engine's first step; run O.step() first")
         return self._model
 
-    gridShape = property(lambda self: self._grid('gridShape').gridShape(), doc="Cells per axis (nx, ny, nz). Output.")
-    gridOrigin = property(lambda self: Vector3(*self._grid('gridOrigin').gridOrigin()), doc="Lower corner of the grid [m]. Output.")
-    cellSize = property(lambda self: Vector3(*self._grid('cellSize').cellSize()), doc="Cell size (hx, hy, hz) [m]. Output.")
-    volumeFraction = property(lambda self: self._grid('volumeFraction').volumeFraction(),
+    gridShape = _output('gridShape', lambda m: m.gridShape(), doc="Cells per axis (nx, ny, nz). Output.")
+    gridOrigin = _output('gridOrigin', lambda m: Vector3(*m.gridOrigin()), doc="Lower corner of the grid [m]. Output.")
+    cellSize = _output('cellSize', lambda m: Vector3(*m.cellSize()), doc="Cell size (hx, hy, hz) [m]. Output.")
+    volumeFraction = _output('volumeFraction', lambda m: m.volumeFraction(),
                               doc="Particle volume fraction lambda per cell, clipped, numpy (nx, ny, nz) [-]. Output.")
-    particleVelocity = property(lambda self: self._grid('particleVelocity').particleVelocity(),
+    particleVelocity = _output('particleVelocity', lambda m: m.particleVelocity(),
                                 doc="Volume-weighted mean particle velocity per cell, numpy (nx, ny, nz, 3) [m/s]. Output.")
-    fluidVelocity = property(lambda self: self._grid('fluidVelocity').fluidVelocity(),
+    fluidVelocity = _output('fluidVelocity', lambda m: m.fluidVelocity(),
                              doc="Fluid velocity along direction per cell, numpy (nx, ny, nz) [m/s]. Output.")
-    effectiveVolume = property(lambda self: self._grid('effectiveVolume').effectiveVolume(),
+    effectiveVolume = _output('effectiveVolume', lambda m: m.effectiveVolume(),
                                doc="Effective volume V_c^eff of each cell, numpy (nx, ny, nz) [m^3]. Output.")
-    meshFraction = property(lambda self: self._grid('meshFraction').meshFraction(),
+    meshFraction = _output('meshFraction', lambda m: m.meshFraction(),
                             doc="Fraction sigma of each cell the sourceMesh occupies (sweeps, if open), numpy (nx, ny, nz) [-]. Output.")
-    meshVelocity = property(lambda self: self._grid('meshVelocity').meshVelocity(),
+    meshVelocity = _output('meshVelocity', lambda m: m.meshVelocity(),
                             doc="Mesh velocity W along direction in each cell, numpy (nx, ny, nz) [m/s]. Output.")
     meshReport = property(lambda self: self._model.meshReport(),
                           doc="Of the last mesh update: closed (bool), volume [m^3], area [m^2], sampledCells. Output.")
-    pressureGradient = property(lambda self: self._grid('pressureGradient').pressureGradient(),
+    pressureGradient = _output('pressureGradient', lambda m: m.pressureGradient(),
                                 doc="dp/dd of each level at the last step with buoyancy='pressureGradient', numpy (levels,) [Pa/m]. Output.")
-    clippedCells = property(lambda self: self._clippedCells, doc="Cells clipped to volumeFractionMax at the last field update. Output.")
+    clippedCells = property(lambda self: self._model.clippedCells(), doc="Cells clipped to volumeFractionMax at the last field update. Output.")
     assertionCounts = property(lambda self: dict(self._assertions), doc="Model assertions counted so far, by kind. Output.")
     groupSize = property(lambda self: self._model.memberCount(), doc="Number of spheres in the group. Output.")
 
     @property
     def bridgeInUse(self):
-        """'native' or 'python': the path to YADE this engine uses. Output."""
-        if self._bridge is None:
-            self._bridge = self._makeBridge()
-        return self._bridge.name
+        """'native' or 'python': the path to YADE this engine uses (from its first step on; before it, the one it will use). Output."""
+        return self._bridge.name if self._bridge is not None else self._makeBridge().name
+
+    @property
+    def stepMode(self):
+        """'native': YADE's loop calls the engine's C++ step, and Python runs only when something changed;
+        'python': every step runs the engine's command (bridge='python', before the first step, or when
+        YADE's loop could not be patched; the warning says why). Output."""
+        return 'native' if self._native.patched else 'python'
 
     def dragForce(self, id):
         """Force [N] added to body `id` at the last step (drag and buoyancy); zero when it got none."""
-        k = int(np.searchsorted(self._sortedIds, id))
-        if k < len(self._sortedIds) and self._sortedIds[k] == id:
-            forces = self._model.forces()
-            if len(forces) == len(self._sortedIds):
-                return Vector3(*forces[k])
+        with self._native.reading():
+            k = int(np.searchsorted(self._sortedIds, id))
+            if k < len(self._sortedIds) and self._sortedIds[k] == id:
+                forces = self._model.forces()
+                if len(forces) == len(self._sortedIds):
+                    return Vector3(*forces[k])
         return Vector3(0, 0, 0)
 
     @property

@@ -1,11 +1,12 @@
 """The native and Python bridges give the same forces; scene changes never crash or misplace a force."""
+import gc
 import math
-import sys
+import os
 import warnings
 
 import numpy as np
 import pytest
-from yade import utils, wrapper
+from yade import pack, utils, wrapper
 
 import simplifiedfluid as sf
 import simplifiedfluid.engine as engineModule
@@ -147,42 +148,28 @@ def test_engine_follows_the_scene_after_reset(O):
 
 
 
-def countSteadySteps(fluid):
-    """Wraps the engine's steady native step: the returned list grows by one at each step it ran."""
-    bridge, ran = fluid._bridge, []
-    native = bridge.steadyStep
-
-    def counted(*args):
-        step = native(*args)
-        if step is not None and step.applied:
-            ran.append(1)
-        return step
-    bridge.steadyStep = counted
-    return ran
-
-
 def stepHistory(O, steady, interval, steps=6):
-    """Drag and velocities after each step of a 500-sphere cloud, with the steady native step on or
-    off; also how many steps it ran."""
+    """Drag and velocities after each step of a 500-sphere cloud, with the native step on or off
+    (told before each step that the settings changed, with none changed, it runs the full step on
+    the field's schedule); also how many native steps ran."""
     O.reset()
     ids = randomCloud(O, 500, BOX, seed=5)
     fluid = cloudEngine(fieldUpdateInterval=interval)
     O.engines = standardEngines(fluid)
     O.dt = 1e-4
-    history, ran = [], None
+    history = []
     for _ in range(steps):
         if not steady:
-            fluid._steady = False  # as a setting changed before every step
+            fluid._native.invalidate()
         O.step()
-        ran = ran if ran is not None else countSteadySteps(fluid)
         history.append((np.array([fluid.dragForce(i) for i in ids]), np.array([O.bodies[i].state.vel for i in ids])))
-    return history, len(ran)
+    return history, fluid._native.nativeSteps
 
 
 @pytest.mark.parametrize('interval', [1, 3])
-def test_steady_steps_give_the_forces_of_full_steps(O, interval):
-    """Once group, grid and settings are unchanged the engine runs the native step with no Python per
-    phase (_steadyStep). Its forces and velocities equal those of the full step to the last bit."""
+def test_native_steps_give_the_forces_of_full_steps(O, interval):
+    """Once group, grid and settings are unchanged YADE's loop runs the engine's C++ step, with no
+    Python. Its forces and velocities equal those of the full step to the last bit."""
     steady, ran = stepHistory(O, True, interval)
     full, ranFull = stepHistory(O, False, interval)
     assert (ran, ranFull) == (5, 0)  # every step after the first, and none
@@ -191,57 +178,74 @@ def test_steady_steps_give_the_forces_of_full_steps(O, interval):
         assert np.array_equal(fs, ff) and np.array_equal(vs, vf)
 
 
-def test_steady_step_refuses_another_scene_or_body_count(O):
-    """The steady step checks in C++ that the current scene is the one of the last full step and has
-    the body count the group was read from; otherwise it returns None and touches nothing."""
+def test_native_step_leaves_another_scene_or_body_count_to_python(O):
+    """The native step checks in C++ that the current scene is the one of the last full step and has
+    the body count the group was read from; otherwise the full step runs and reads the group again."""
     ids = randomCloud(O, 50, BOX)
     fluid = cloudEngine()
     O.engines = standardEngines(fluid, integrate=False)
-    O.run(2, True)
-    bridge, model = fluid._bridge, fluid._model
-    assert bridge.steadyStep(model, False, O.dt, len(ids), O).applied
-    assert bridge.steadyStep(model, False, O.dt, len(ids) + 1, O) is None
+    O.run(3, True)
+    native = fluid._native
+    assert native.nativeSteps == 2
+    new = O.bodies.append(utils.sphere((0.1, 0.1, 0.2), 0.005))
+    O.step()
+    assert native.nativeSteps == 2 and fluid.groupSize == 51 and fluid.dragForce(new).norm() > 0
+    O.step()
+    assert native.nativeSteps == 3
     O.reset()
-    randomCloud(O, 50, BOX)
-    assert bridge.steadyStep(model, False, O.dt, len(ids), O) is None
+    randomCloud(O, 50, BOX, seed=4)
+    O.engines = standardEngines(fluid, integrate=False)
+    O.step()
+    assert native.nativeSteps == 3 and fluid.groupSize == 50
+    for i in ids:
+        assert np.allclose(fluid.dragForce(i), expectedForce(fluid, O, i), rtol=1e-10, atol=0)
 
 
-def test_reports_of_steady_steps_still_warn(O):
+def test_reports_of_native_steps_still_warn(O):
     """A NaN velocity, and an explicit time step above the response time, that appear once the engine
-    runs steady steps are reported as at a full step (the step's attention flag)."""
+    runs native steps are reported as at a full step (the step's attention flag)."""
     ids = randomCloud(O, 100, BOX)
     fluid = cloudEngine(verbosity=1)
     O.engines = [wrapper.ForceResetter(), fluid]  # nothing integrates: the bad state stays
     O.dt = 1e-6
-    O.run(1, True)
-    ran = countSteadySteps(fluid)
-    O.run(2, True)
+    O.run(3, True)
+    assert fluid._native.nativeSteps == 2
     O.bodies[ids[3]].state.vel = (float('nan'), 0, 0)
     with pytest.warns(sf.SimplifiedFluidWarning, match='NaN or infinite'):
         O.run(1, True)
-    assert len(ran) == 3 and fluid.dragForce(ids[3]).norm() == 0
+    assert fluid._native.nativeSteps == 3 and fluid.dragForce(ids[3]).norm() == 0
     O.bodies[ids[3]].state.vel = (0, 0, 0)
     O.dt = 10.0
     with pytest.warns(sf.SimplifiedFluidWarning, match='explicit drag oscillates'):
         O.run(1, True)
-    assert len(ran) == 4
+    assert fluid._native.nativeSteps == 4
 
 
-def test_the_native_bridge_keeps_no_handle_of_the_scene(O):
-    """O.bodies and O.forces go with each call and are released after it: the scene holds the
-    engine, so a handle kept by the bridge would keep a discarded scene alive for good (it did: each
-    O.loadTmp of a 30 000-sphere bed kept the old scene, 56 MB)."""
-    ids = randomCloud(O, 50, BOX)
-    fluid = cloudEngine()
-    O.engines = standardEngines(fluid)
-    O.run(2, True)
-    impl, model = fluid._bridge._impl, fluid._model
-    bodies, forces = O.bodies, O.forces
-    before = sys.getrefcount(bodies), sys.getrefcount(forces)
-    impl.step(model, True, O.dt, bodies, forces)
-    assert impl.steadyStep(model, False, O.dt, len(ids), bodies, forces).applied
-    impl.gather(model, bodies, forces)
-    impl.apply(model, forces)
-    impl.floorStep(model, bodies, forces)
-    assert (sys.getrefcount(bodies), sys.getrefcount(forces)) == before
+def residentMegabytes():
+    with open('/proc/self/statm') as statm:
+        return int(statm.read().split()[1]) * os.sysconf('SC_PAGE_SIZE') / 1e6
 
+
+def test_the_native_step_keeps_no_scene_alive(O):
+    """The engine holds no handle of a scene between steps: the scene holds the engine, so a handle
+    would keep every discarded scene alive for good. The same engine, stepped natively in scene after
+    scene of 20 000 spheres (each about 20 MB), leaves the memory where it was."""
+    sp = pack.SpherePack()
+    sp.makeCloud((0, 0, 0), (1, 1, 1), rMean=0.01, num=20000, seed=1)
+    sp.toSimulation()
+    O.dt = 1e-6
+    O.saveTmp('manyScenes')
+    fluid = cloudEngine(region=((0, 0, 0), (1, 1, 1)))
+
+    def cycle():
+        O.loadTmp('manyScenes')
+        O.engines = standardEngines(fluid)
+        O.run(4, True)
+    cycle()
+    gc.collect()
+    before, steps = residentMegabytes(), fluid._native.nativeSteps
+    for _ in range(6):
+        cycle()
+    gc.collect()
+    assert fluid._native.nativeSteps == steps + 6 * 3
+    assert (residentMegabytes() - before) / 6 < 3.0

@@ -1,0 +1,75 @@
+// What only the benchmarks call (simplifiedfluid.benchmarking).
+#include "Bindings.hpp"
+#include "YadeBridge.hpp"
+
+#include "../core/PartScheduler.hpp"
+
+namespace sfe::py {
+
+namespace bp = boost::python;
+
+namespace {
+	struct Nothing {
+		ReadScratch scratch;
+		void merge(const Nothing&) { }
+	};
+
+	// The bridge floor: the state read and a zero force on every group particle, in the step's parts
+	// and threads, as the engine's step does them.
+	void floorStep(const YadeNativeBridge& bridge, FluidModel& model)
+	{
+		const YadeScene scene = bridge.abi.currentScene();
+		const YadeStateSource source(bridge.abi, scene);
+		ParticleSet& ps = model.particles;
+		const auto n = std::int64_t(ps.size());
+		const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+		Nothing none;
+		inParts(
+		        n, partSizeFor(n), true, [&](std::int64_t first, std::int64_t last) { return source.markPresent(ps, first, last); }, none,
+		        [&](std::int64_t first, std::int64_t last, Nothing& mine) { source.read(ps, first, last, ReadRequest(), mine.scratch); },
+		        [&](std::int64_t first, std::int64_t last) {
+			        for (std::int64_t p = first; p < last; ++p)
+				        if (ps.present[p]) bridge.abi.addForce(scene, ps.ids[p], zero);
+		        });
+	}
+
+	void setCompactStorage(FluidModel& m, bool on) { m.compactStorage = on; }
+
+	// A PyRunner whose step, called by YADE's loop without Python like the engine's native step, is
+	// the floor of an engine's group. Keeps the bridge and the model alive; the runner must not
+	// outlive it in a scene that steps.
+	class FloorEngine {
+	public:
+		FloorEngine(const bp::object& runner, bp::object bridge, bp::object model)
+		    : bridgeObject(bridge), modelObject(model), bridge(bp::extract<const YadeNativeBridge&>(bridge)), model(bp::extract<FluidModel&>(model))
+		{
+			const PatchResult r = this->bridge.abi.patchEngine(runner, &action, this);
+			if (!r.patch) throw std::runtime_error("FloorEngine: " + r.refusal);
+			patch = r.patch;
+		}
+		~FloorEngine() { YadeAbi::releasePatch(patch); }
+
+	private:
+		bp::object bridgeObject, modelObject;
+		const YadeNativeBridge& bridge;
+		FluidModel& model;
+		EnginePatch* patch {nullptr};
+		static void action(void* owner)
+		{
+			auto* self = static_cast<FloorEngine*>(owner);
+			floorStep(self->bridge, self->model);
+		}
+	};
+}
+
+void registerBench()
+{
+	bp::class_<FloorEngine, boost::noncopyable>("BenchFloorEngine", "Patches a PyRunner so that YADE's loop runs the bridge floor natively.",
+	                                            bp::init<bp::object, bp::object, bp::object>((bp::arg("runner"), bp::arg("bridge"), bp::arg("model"))));
+	bp::def("benchFloorStep", &floorStep, (bp::arg("bridge"), bp::arg("model")),
+	        "The native bridge's floor: read the group's state and add a zero force, in the step's parts.");
+	bp::def("benchSetCompactStorage", &setCompactStorage, (bp::arg("model"), bp::arg("on")),
+	        "False: store the whole grid (the reference the compact block is measured against).");
+}
+
+} // namespace sfe::py

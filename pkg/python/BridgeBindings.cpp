@@ -1,0 +1,104 @@
+// The step on either bridge, the native bridge itself and the native step.
+#include "Bindings.hpp"
+#include "NativeStep.hpp"
+#include "PythonBridge.hpp"
+#include "PythonReducer.hpp"
+
+#include <optional>
+
+namespace sfe::py {
+
+namespace {
+	// The request of a step from Python: reducer (a distributed run) and regionTest (a predicate
+	// region, see PythonRegionTest) may be None.
+	struct PythonRequest {
+		std::optional<PythonReducer> reducer;
+		std::optional<PythonRegionTest> regionTest;
+		StepRequest request;
+		PythonRequest(bool updateField, double timeStep, const bp::object& reducerObject, const bp::object& regionTestObject)
+		    : reducer(reducerOf(reducerObject))
+		{
+			if (!regionTestObject.is_none()) regionTest.emplace(regionTestObject);
+			request.updateField = updateField;
+			request.timeStep = timeStep;
+			request.reducer = reducer ? &*reducer : nullptr;
+			request.regionTest = regionTest ? &*regionTest : nullptr;
+		}
+	};
+
+	StepReport stepNative(const YadeNativeBridge& bridge, FluidModel& model, bool updateField, double timeStep, const bp::object& reducer,
+	                      const bp::object& regionTest)
+	{
+		const PythonRequest r(updateField, timeStep, reducer, regionTest);
+		return bridge.step(model, r.request);
+	}
+
+	StepReport stepWithPython(FluidModel& model, const bp::object& bridge, bool updateField, double timeStep, const bp::object& reducer,
+	                          const bp::object& regionTest)
+	{
+		const PythonRequest r(updateField, timeStep, reducer, regionTest);
+		const PythonStateSource source(bridge);
+		PythonForceSink sink(bridge);
+		return stepModel(model, source, sink, r.request);
+	}
+
+	bp::list missingSymbols(const std::string& wrapperPath, const std::string& libraryFolder)
+	{
+		bp::list l;
+		for (const auto& n : YadeAbi::missingSymbols(wrapperPath, libraryFolder)) l.append(n);
+		return l;
+	}
+
+	// Holds NativeStepper::stepping, released by __exit__, for reading the model from another thread
+	// while YADE steps. It waits without the GIL: a native step never takes the GIL while holding it.
+	struct SteppingLock {
+		NativeStepper* stepper;
+		std::unique_lock<std::mutex> lock;
+		explicit SteppingLock(NativeStepper& s) : stepper(&s) { }
+	};
+	std::shared_ptr<SteppingLock> holdStepping(NativeStepper& s) { return std::make_shared<SteppingLock>(s); }
+	void enterLock(SteppingLock& l)
+	{
+		Py_BEGIN_ALLOW_THREADS;
+		l.lock = std::unique_lock<std::mutex>(l.stepper->stepping);
+		Py_END_ALLOW_THREADS;
+	}
+	void exitLock(SteppingLock& l, const bp::object&, const bp::object&, const bp::object&)
+	{
+		if (l.lock.owns_lock()) l.lock.unlock();
+	}
+}
+
+void registerBridges()
+{
+	const auto stepArgs = (bp::arg("updateField"), bp::arg("timeStep"), bp::arg("reducer") = bp::object(), bp::arg("regionTest") = bp::object());
+	bp::def("stepWithPython", &stepWithPython, (bp::arg("model"), bp::arg("bridge"), stepArgs),
+	        "One step of the model on a Python bridge (readState and addForces); returns a StepReport.");
+	bp::def("missingYadeSymbols", &missingSymbols, (bp::arg("wrapperPath"), bp::arg("libraryFolder")),
+	        "Symbols the native bridge needs that the loaded YADE libraries do not export.");
+
+	bp::class_<YadeNativeBridge, boost::noncopyable>(
+	        "YadeNativeBridge", "Direct calls into the loaded YADE libraries, on the current scene; keeps no handle of any scene.",
+	        bp::init<std::string, std::string, bp::object>((bp::arg("wrapperPath"), bp::arg("libraryFolder"), bp::arg("omega"))))
+	        .def("step", &stepNative, (bp::arg("model"), stepArgs), "One step of the model on the current scene; returns a StepReport.");
+
+	bp::class_<SteppingLock, std::shared_ptr<SteppingLock>, boost::noncopyable>("SteppingLock", bp::no_init)
+	        .def("__enter__", &enterLock)
+	        .def("__exit__", &exitLock);
+	bp::class_<NativeStepper, boost::noncopyable>("NativeStepper", "The engine's step as YADE's loop calls it (NativeStep.hpp).",
+	                                              bp::init<bp::object>(bp::arg("engine")))
+	        .def("patchEngine", &NativeStepper::patchEngine, bp::arg("bridge"), "Patches the owning engine; '' when patched, else why it was refused.")
+	        .add_property("patched", &NativeStepper::patched)
+	        .def("arm", &NativeStepper::arm,
+	             (bp::arg("model"), bp::arg("bridge"), bp::arg("bodyCount"), bp::arg("lastIteration"), bp::arg("interval"), bp::arg("updateNeedsPython"),
+	              bp::arg("pythonFrom")))
+	        .def("disarm", &NativeStepper::disarm)
+	        .add_property("armed", &NativeStepper::armed)
+	        .def("invalidate", &NativeStepper::invalidate)
+	        .def("lastReport", &NativeStepper::lastReport, bp::return_value_policy<bp::copy_const_reference>())
+	        .add_property("lastIteration", &NativeStepper::lastIteration)
+	        .add_property("nativeSteps", &NativeStepper::nativeSteps)
+	        .def("reading", &holdStepping, "A context manager that holds off the native step while the model is read.");
+}
+
+} // namespace sfe::py

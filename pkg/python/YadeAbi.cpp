@@ -1,0 +1,286 @@
+#include "YadeAbi.hpp"
+
+#include <array>
+#include <cstring>
+#include <dlfcn.h>
+#include <link.h>
+#include <stdexcept>
+#include <typeinfo>
+
+namespace sfe::py {
+
+namespace bp = boost::python;
+
+namespace {
+	// The Itanium ABI passes `this` as the first argument, after a hidden result slot for a class
+	// returned by value, so a member function is called through a free-function pointer of this shape.
+	using GetStateFn = std::vector<double> (*)(const void* subdomain, const std::vector<int>& ids);
+	using LengthFn = long (*)(void* bodyContainer);
+	using BodyByIdFn = const boost::shared_ptr<void>& (*)(int id, void* scene); // a reference: no count moves
+	using ForceAddFn = void (*)(void* forceContainer, long id, const Eigen::Vector3d& f, bool permanent);
+	using ForceGetFn = Eigen::Vector3d (*)(void* forceContainer, long id, bool sync);
+	using OmegaInstanceFn = void* (*)();
+	using GetSceneFn = const boost::shared_ptr<void>& (*)(const void* omega);
+	using IterationFn = long (*)(void* pyOmega);
+	using TimeStepFn = double (*)(void* pyOmega);
+	using ContainerGetFn = void (*)(void* result, void* pyOmega); // returns a proxy by value
+
+	struct Symbol {
+		const char* name;
+		enum Where { wrapper, libyade, common } where;
+	};
+	constexpr Symbol getStateName {"_ZNK4yade9Subdomain21getStateValuesFromIdsERKSt6vectorIiSaIiEE", Symbol::libyade};
+	constexpr Symbol lengthName {"_ZN4yade15pyBodyContainer6lengthEv", Symbol::wrapper};
+	constexpr Symbol bodyByIdName {"_ZN4yade4Body4byIdEiPNS_5SceneE", Symbol::libyade};
+	constexpr Symbol forceAddName {"_ZN4yade16pyForceContainer9force_addElRKN5Eigen6MatrixIdLi3ELi1ELi0ELi3ELi1EEEb", Symbol::wrapper};
+	constexpr Symbol forceGetName {"_ZN4yade16pyForceContainer9force_getElb", Symbol::wrapper};
+	constexpr Symbol omegaInstanceName {"_ZN9SingletonIN4yade5OmegaEE8instanceEv", Symbol::libyade};
+	constexpr Symbol getSceneName {"_ZNK4yade5Omega8getSceneEv", Symbol::libyade};
+	constexpr Symbol iterationName {"_ZN4yade7pyOmega4iterEv", Symbol::wrapper};
+	constexpr Symbol timeStepName {"_ZN4yade7pyOmega6dt_getEv", Symbol::wrapper};
+	constexpr Symbol bodiesGetName {"_ZN4yade7pyOmega10bodies_getEv", Symbol::wrapper};
+	constexpr Symbol forcesGetName {"_ZN4yade7pyOmega10forces_getEv", Symbol::wrapper};
+	constexpr Symbol pyRunnerVtableName {"_ZTVN4yade8PyRunnerE", Symbol::common};
+	constexpr const char* pyRunnerActionName = "_ZN4yade8PyRunner6actionEv";
+	constexpr const char* isActivatedName = "_ZN4yade14PeriodicEngine11isActivatedEv";
+	// Boost.Python registers classes under typeid(T).name(); these symbols hold those strings.
+	constexpr Symbol subdomainTypeName {"_ZTSN4yade9SubdomainE", Symbol::libyade};
+	constexpr Symbol pyOmegaTypeName {"_ZTSN4yade7pyOmegaE", Symbol::wrapper};
+	constexpr Symbol pyRunnerTypeName {"_ZTSN4yade8PyRunnerE", Symbol::common};
+
+	// A std::type_info carrying only a name: Boost.Python (BOOST_PYTHON_TYPE_ID_NAME on GCC) keys its
+	// registry by that name, so this finds YADE's registration without YADE's headers.
+	struct NamedType : std::type_info {
+		explicit NamedType(const char* mangled) : std::type_info(mangled) { }
+	};
+
+	struct Library {
+		void* handle {nullptr};
+		explicit Library(const std::string& path) : handle(dlopen(path.c_str(), RTLD_LAZY | RTLD_NOLOAD)) { }
+		~Library()
+		{
+			if (handle) dlclose(handle);
+		}
+		void* find(const char* name) const { return handle ? dlsym(handle, name) : nullptr; }
+	};
+
+	void* cppObject(const bp::object& o, const char* typeName, const char* what)
+	{
+		const NamedType type(typeName);
+		const bp::converter::registration* reg = bp::converter::registry::query(bp::type_info(type));
+		void* p = reg ? bp::converter::get_lvalue_from_python(o.ptr(), *reg) : nullptr;
+		if (!p) throw std::runtime_error(std::string("YADE bridge: the object passed as ") + what + " is not a YADE " + what);
+		return p;
+	}
+
+	// The name of the exported function a vtable slot points to ("" if none).
+	std::string symbolAt(void* address)
+	{
+		Dl_info info;
+		return dladdr(address, &info) && info.dli_sname && info.dli_saddr == address ? info.dli_sname : "";
+	}
+}
+
+struct YadeSymbols {
+	GetStateFn getState {nullptr};
+	LengthFn length {nullptr};
+	BodyByIdFn bodyById {nullptr};
+	ForceAddFn forceAdd {nullptr};
+	ForceGetFn forceGet {nullptr};
+	OmegaInstanceFn omegaInstance {nullptr};
+	GetSceneFn getScene {nullptr};
+	IterationFn iteration {nullptr};
+	TimeStepFn timeStep {nullptr};
+	ContainerGetFn bodiesGet {nullptr}, forcesGet {nullptr};
+	void** pyRunnerVtable {nullptr}; // offset-to-top, RTTI, then the slots
+	const char *subdomainType {nullptr}, *pyOmegaType {nullptr}, *pyRunnerType {nullptr};
+
+	std::vector<std::string> load(const std::string& wrapperPath, const std::string& folder)
+	{
+		const Library wrapper(wrapperPath), libyade(folder + "/libyade.so"), common(folder + "/libpkg_common.so");
+		std::vector<std::string> missing;
+		auto find = [&](const Symbol& s) {
+			const Library& lib = s.where == Symbol::wrapper ? wrapper : s.where == Symbol::libyade ? libyade : common;
+			void* p = lib.find(s.name);
+			if (!p && s.where == Symbol::libyade) p = wrapper.find(s.name);
+			if (!p) missing.push_back(s.name);
+			return p;
+		};
+		getState = reinterpret_cast<GetStateFn>(find(getStateName));
+		length = reinterpret_cast<LengthFn>(find(lengthName));
+		bodyById = reinterpret_cast<BodyByIdFn>(find(bodyByIdName));
+		forceAdd = reinterpret_cast<ForceAddFn>(find(forceAddName));
+		forceGet = reinterpret_cast<ForceGetFn>(find(forceGetName));
+		omegaInstance = reinterpret_cast<OmegaInstanceFn>(find(omegaInstanceName));
+		getScene = reinterpret_cast<GetSceneFn>(find(getSceneName));
+		iteration = reinterpret_cast<IterationFn>(find(iterationName));
+		timeStep = reinterpret_cast<TimeStepFn>(find(timeStepName));
+		bodiesGet = reinterpret_cast<ContainerGetFn>(find(bodiesGetName));
+		forcesGet = reinterpret_cast<ContainerGetFn>(find(forcesGetName));
+		pyRunnerVtable = static_cast<void**>(find(pyRunnerVtableName));
+		subdomainType = static_cast<const char*>(find(subdomainTypeName));
+		pyOmegaType = static_cast<const char*>(find(pyOmegaTypeName));
+		pyRunnerType = static_cast<const char*>(find(pyRunnerTypeName));
+		if (!common.handle) missing.insert(missing.begin(), "library not loaded: " + folder + "/libpkg_common.so");
+		if (!libyade.handle) missing.insert(missing.begin(), "library not loaded: " + folder + "/libyade.so");
+		if (!wrapper.handle) missing.insert(missing.begin(), "library not loaded: " + wrapperPath);
+		return missing; // the libraries stay loaded by YADE; the pointers remain valid
+	}
+};
+
+YadeAbi::YadeAbi(const std::string& wrapperPath, const std::string& folder, bp::object omegaObj) : symbols(new YadeSymbols), omegaObject(omegaObj)
+{
+	const auto missing = symbols->load(wrapperPath, folder);
+	if (!missing.empty()) {
+		std::string list;
+		for (const auto& m : missing) list += " " + m;
+		throw std::runtime_error("YADE bridge: missing YADE symbols:" + list);
+	}
+	omega = cppObject(omegaObj, symbols->pyOmegaType, "Omega");
+	subdomainObject = bp::import("yade.wrapper").attr("Subdomain")();
+	subdomain = cppObject(subdomainObject, symbols->subdomainType, "Subdomain");
+	checkProxyLayouts();
+}
+
+YadeAbi::~YadeAbi() = default;
+
+std::vector<std::string> YadeAbi::missingSymbols(const std::string& wrapperPath, const std::string& folder)
+{
+	YadeSymbols s;
+	return s.load(wrapperPath, folder);
+}
+
+namespace {
+	// A proxy returned by value into a buffer: the bytes it wrote (those that differ from both fills).
+	std::size_t bytesWritten(ContainerGetFn get, void* pyOmega, std::array<unsigned char, 64>& kept)
+	{
+		alignas(16) std::array<unsigned char, 64> a, b;
+		a.fill(0xa5), b.fill(0x5a);
+		get(a.data(), pyOmega);
+		get(b.data(), pyOmega);
+		std::size_t written = 0;
+		for (std::size_t i = 0; i < a.size(); ++i)
+			if (a[i] != 0xa5 || b[i] != 0x5a) written = i + 1;
+		std::memcpy(kept.data(), a.data(), a.size());
+		reinterpret_cast<boost::shared_ptr<void>*>(b.data())->~shared_ptr(); // releases the second copy
+		return written;
+	}
+}
+
+void YadeAbi::checkProxyLayouts() const
+{
+	// The proxies this bridge builds itself are shared_ptrs; YADE's must be exactly that: 16 bytes
+	// written, the first word the scene (pyForceContainer) or a body container of the right length.
+	const boost::shared_ptr<void>& scene = symbols->getScene(symbols->omegaInstance());
+	alignas(16) std::array<unsigned char, 64> forces, bodies;
+	const std::size_t forceBytes = bytesWritten(symbols->forcesGet, omega, forces);
+	auto* forceProxy = reinterpret_cast<boost::shared_ptr<void>*>(forces.data());
+	const bool forcesOk = forceBytes == sizeof(boost::shared_ptr<void>) && forceProxy->get() == scene.get();
+	forceProxy->~shared_ptr();
+	const std::size_t bodyBytes = bytesWritten(symbols->bodiesGet, omega, bodies);
+	auto* bodyProxy = reinterpret_cast<boost::shared_ptr<void>*>(bodies.data());
+	const bool bodiesOk = bodyBytes == sizeof(boost::shared_ptr<void>) && bodyProxy->get() != nullptr;
+	bodyProxy->~shared_ptr();
+	if (!forcesOk || !bodiesOk)
+		throw std::runtime_error("YADE bridge: YADE's pyForceContainer or pyBodyContainer is not one shared_ptr (wrote " + std::to_string(forceBytes)
+		                         + " and " + std::to_string(bodyBytes) + " bytes)");
+}
+
+YadeScene YadeAbi::currentScene() const
+{
+	YadeScene s;
+	const boost::shared_ptr<void>& scene = symbols->getScene(symbols->omegaInstance());
+	s.scene = scene.get();
+	s.weak = scene;
+	s.forceContainer = scene;
+	alignas(16) unsigned char bodies[sizeof(boost::shared_ptr<void>)];
+	symbols->bodiesGet(bodies, omega);
+	auto* proxy = reinterpret_cast<boost::shared_ptr<void>*>(bodies);
+	s.bodyContainer = std::move(*proxy);
+	proxy->~shared_ptr();
+	s.bodyCount = symbols->length(&s.bodyContainer);
+	return s;
+}
+
+long YadeAbi::iteration() const { return symbols->iteration(omega); }
+
+double YadeAbi::timeStep() const { return symbols->timeStep(omega); }
+
+bool YadeAbi::bodyExists(int id, const YadeScene& s) const { return id >= 0 && id < s.bodyCount && symbols->bodyById(id, s.scene).get() != nullptr; }
+
+std::vector<double> YadeAbi::stateOf(const std::vector<int>& ids) const { return symbols->getState(subdomain, ids); }
+
+void YadeAbi::addForce(const YadeScene& s, int id, const Eigen::Vector3d& f) const
+{
+	symbols->forceAdd(const_cast<boost::shared_ptr<void>*>(&s.forceContainer), id, f, false);
+}
+
+Eigen::Vector3d YadeAbi::forceOf(const YadeScene& s, int id) const
+{
+	return symbols->forceGet(const_cast<boost::shared_ptr<void>*>(&s.forceContainer), id, false);
+}
+
+// ---- the patched engine ------------------------------------------------------------------------
+
+namespace {
+	constexpr std::size_t maxVtableEntries = 32;
+}
+
+struct EnginePatch {
+	void* entries[maxVtableEntries]; // offset-to-top, RTTI, slots: the engine's vptr is entries + 2
+	NativeAction action;
+	void* owner; // null once released
+};
+
+namespace {
+	EnginePatch* patchOf(void* engine) { return reinterpret_cast<EnginePatch*>(*static_cast<void***>(engine) - 2); }
+
+	void patchedAction(void* engine)
+	{
+		EnginePatch* patch = patchOf(engine);
+		if (!patch->owner)
+			throw std::runtime_error("SimplifiedFluidEngine: this engine's native state was released; put a new SimplifiedFluidEngine in O.engines");
+		patch->action(patch->owner);
+	}
+
+	bool alwaysActive(void*) { return true; }
+}
+
+PatchResult YadeAbi::patchEngine(const bp::object& engine, NativeAction action, void* owner) const
+{
+	const NamedType type(symbols->pyRunnerType);
+	const bp::converter::registration* reg = bp::converter::registry::query(bp::type_info(type));
+	void* object = reg ? bp::converter::get_lvalue_from_python(engine.ptr(), *reg) : nullptr;
+	if (!object) return {nullptr, "the engine is not a YADE PyRunner"};
+	void** vtable = symbols->pyRunnerVtable;
+	Dl_info info;
+	const ElfW(Sym)* sym = nullptr;
+	const std::size_t entries = dladdr1(vtable, &info, (void**)&sym, RTLD_DL_SYMENT) && sym ? sym->st_size / sizeof(void*) : 0;
+	if (entries < 3 || entries > maxVtableEntries) return {nullptr, "PyRunner's vtable has an unknown size (" + std::to_string(entries) + " entries)"};
+	if (*static_cast<void***>(object) != vtable + 2) return {nullptr, "the engine's C++ object is not exactly a PyRunner (its vtable differs)"};
+	int actionSlot = -1, activatedSlot = -1;
+	for (std::size_t i = 2; i < entries; ++i) {
+		const std::string name = symbolAt(vtable[i]);
+		for (auto [wanted, slot] : {std::pair<const char*, int*> {pyRunnerActionName, &actionSlot}, {isActivatedName, &activatedSlot}})
+			if (name == wanted) {
+				if (*slot >= 0) return {nullptr, std::string(wanted) + " stands in two slots of PyRunner's vtable"};
+				*slot = int(i);
+			}
+	}
+	if (actionSlot < 0 || activatedSlot < 0) return {nullptr, "PyRunner's vtable lacks PyRunner::action or PeriodicEngine::isActivated"};
+	auto* patch = new EnginePatch; // never freed: the object may outlive every owner
+	std::memcpy(patch->entries, vtable, entries * sizeof(void*));
+	patch->entries[actionSlot] = reinterpret_cast<void*>(&patchedAction);
+	patch->entries[activatedSlot] = reinterpret_cast<void*>(&alwaysActive);
+	patch->action = action;
+	patch->owner = owner;
+	*static_cast<void***>(object) = patch->entries + 2;
+	return {patch, ""};
+}
+
+void YadeAbi::releasePatch(EnginePatch* patch)
+{
+	if (patch) patch->owner = nullptr;
+}
+
+} // namespace sfe::py

@@ -1,0 +1,85 @@
+// Everything this project knows of YADE's binary interface, in one place. Debian's yade-double
+// 2023.02a ships no C++ headers, so YADE is reached through:
+//   - functions its libraries export, looked up by their mangled names in the loaded libraries;
+//   - objects found through Boost.Python's converter registry, by the type names YADE exports;
+//   - two facts about YADE's Python proxies, checked at run time before any use: pyForceContainer
+//     and pyBodyContainer each hold exactly one shared_ptr (to the Scene, to its BodyContainer);
+//   - PyRunner's exported vtable, of which a copy with the `action` and `isActivated` slots
+//     replaced lets YADE's engine loop call this project's step directly.
+// Every call here needs no GIL. No other file names a mangled symbol.
+#pragma once
+
+#include <Eigen/Core>
+#include <boost/python.hpp>
+#include <boost/shared_ptr.hpp>
+#include <boost/weak_ptr.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sfe::py {
+
+struct YadeSymbols; // the resolved function pointers and type names
+
+// The current scene, for one call: never kept between calls, so it never keeps a scene alive.
+struct YadeScene {
+	void* scene {nullptr};
+	boost::weak_ptr<void> weak;                // to tell a later call whether the scene is still this one
+	boost::shared_ptr<void> forceContainer;    // laid out as YADE's pyForceContainer (one shared_ptr to the Scene)
+	boost::shared_ptr<void> bodyContainer;     // laid out as YADE's pyBodyContainer (one shared_ptr to the BodyContainer)
+	long bodyCount {0};                        // len(O.bodies): erased bodies included
+};
+
+// What YADE's loop calls, through a patched engine, in place of PyRunner::action; owner is what
+// patchEngine was given. An exception it throws reaches O.step() and O.run() as RuntimeError.
+using NativeAction = void (*)(void* owner);
+// The vtable copy of one patched engine (see YadeAbi::patchEngine).
+struct EnginePatch;
+struct PatchResult {
+	EnginePatch* patch {nullptr}; // null: refused
+	std::string refusal;          // why, when refused
+};
+
+class YadeAbi {
+public:
+	// Resolves the symbols in the loaded libraries: wrapper.so (yade.wrapper's file) and the folder
+	// of libyade.so. Throws std::runtime_error naming every missing one, or the proxy layout that
+	// does not hold. omega: a yade.wrapper.Omega, kept for its exported accessors.
+	YadeAbi(const std::string& wrapperPath, const std::string& libraryFolder, boost::python::object omega);
+	~YadeAbi();
+	YadeAbi(const YadeAbi&) = delete;
+	YadeAbi& operator=(const YadeAbi&) = delete;
+	// The missing symbols (empty: all there), without throwing.
+	static std::vector<std::string> missingSymbols(const std::string& wrapperPath, const std::string& libraryFolder);
+
+	YadeScene currentScene() const;
+	long iteration() const; // O.iter
+	double timeStep() const; // O.dt
+	// Whether body id exists in the scene (getStateValuesFromIds aborts the process on an erased id).
+	bool bodyExists(int id, const YadeScene& s) const;
+	// pos, vel, angVel, ori (x, y, z, w): 13 doubles a body, of the current scene.
+	std::vector<double> stateOf(const std::vector<int>& ids) const;
+	void addForce(const YadeScene& s, int id, const Eigen::Vector3d& f) const;
+	// The force summed so far in this step, unsynced (the contact forces, before the engine's own).
+	Eigen::Vector3d forceOf(const YadeScene& s, int id) const;
+
+	// Makes YADE's loop call action(owner) for the engine's step, and treat the engine as active at
+	// every iteration (its dead flag still holds). Refused, with nothing changed, unless the object is
+	// exactly a PyRunner (its vptr is PyRunner's exported vtable + 2), that vtable's size is known and
+	// each of PyRunner::action and PeriodicEngine::isActivated stands in exactly one slot. The
+	// vtable copy is made for this engine and lives as long as the process, since the object may
+	// outlive its owner; its destructor slots stay YADE's.
+	PatchResult patchEngine(const boost::python::object& engine, NativeAction action, void* owner) const;
+	// The owner is gone: the engine's action then throws, naming the engine.
+	static void releasePatch(EnginePatch* patch);
+
+private:
+	std::unique_ptr<YadeSymbols> symbols;
+	boost::python::object omegaObject; // keeps the pyOmega alive; it holds no scene
+	void* omega {nullptr};
+	boost::python::object subdomainObject; // a Subdomain of this process's own, for its exported state read
+	const void* subdomain {nullptr};
+	void checkProxyLayouts() const;
+};
+
+} // namespace sfe::py
