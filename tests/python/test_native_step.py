@@ -1,0 +1,273 @@
+"""The native step inside YADE's loop: patching and its refusal, several engines, removal, reset and
+load, exceptions, plain PyRunners beside it, and settings set from another thread while it runs."""
+import gc
+import itertools
+import sys
+import threading
+import time
+import warnings
+
+import numpy as np
+import pytest
+from yade import utils, wrapper
+
+import simplifiedfluid as sf
+from simplifiedfluid import _simplifiedfluid
+
+from scenes import cloudEngine, randomCloud, standardEngines
+
+BOX = ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39))
+
+
+def forcesOf(O, ids):
+    return np.array([O.forces.f(i, True) for i in ids])
+
+
+def still(*engines):
+    """Engines for bodies that do not move: nothing integrates, and a last PyRunner syncs YADE's force
+    container as NewtonIntegrator would (unsynced, ForceResetter leaves the forces of earlier steps
+    in it)."""
+    sync = wrapper.PyRunner(command='import yade.wrapper; yade.wrapper.Omega().forces.f(0, True)', iterPeriod=1, initRun=True)
+    return [wrapper.ForceResetter(), *engines, sync]
+
+
+def run(O, n):
+    O.run(n, True)
+
+
+def test_the_engine_patches_itself_at_its_first_step(O):
+    randomCloud(O, 50, BOX)
+    fluid = cloudEngine(label='water')
+    O.engines = standardEngines(fluid)
+    assert fluid.stepMode == 'python'  # nothing patched before the first step
+    O.run(4, True)
+    assert fluid.stepMode == 'native' and fluid._native.nativeSteps == 3
+    # label, identity and class are YADE's as before
+    assert O.engines[1] is fluid and isinstance(fluid, wrapper.PyRunner) and type(fluid) is sf.SimplifiedFluidEngine
+    import builtins
+    assert builtins.water is fluid  # YADE maps labelled engines to names, as before
+
+
+def test_python_bridge_never_patches(O):
+    ids = randomCloud(O, 50, BOX)
+    fluid = cloudEngine(bridge='python')
+    O.engines = still(fluid)
+    O.run(3, True)
+    assert fluid.stepMode == 'python' and fluid._native.nativeSteps == 0
+    assert forcesOf(O, ids).any()
+
+
+def test_a_refused_patch_warns_once_and_keeps_the_python_step(O):
+    """A PyRunner whose C++ object another stepper already patched is not exactly a PyRunner any
+    more: the engine names the failed check once and steps through Python, with the same forces."""
+    ids = randomCloud(O, 80, BOX)
+    reference = cloudEngine(verbosity=1)
+    O.engines = still(reference)
+    O.step()
+    expected = forcesOf(O, ids)
+
+    fluid = cloudEngine(verbosity=1)
+    foreign = _simplifiedfluid.NativeStepper(fluid)  # patches fluid's object first; its steps call fluid._step
+    assert foreign.patchEngine(sf.bridges.NativeBridge().impl) == ''
+    O.engines = still(fluid)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter('always')
+        run(O, 4)
+    refusals = [w for w in caught if "cannot call the native step" in str(w.message)]
+    assert len(refusals) == 1 and 'not exactly a PyRunner' in str(refusals[0].message)
+    assert "stepMode = 'python'" in str(refusals[0].message)
+    assert fluid.stepMode == 'python' and fluid._native.nativeSteps == 0
+    assert np.array_equal(forcesOf(O, ids), expected)
+    del foreign
+
+
+def test_two_engines_in_one_scene_each_drag_their_own_group(O):
+    first = randomCloud(O, 60, BOX, seed=1, groupMask=1)
+    second = randomCloud(O, 60, BOX, seed=2, groupMask=2)
+    alone = {}
+    for mask, ids in ((1, first), (2, second)):
+        fluid = cloudEngine(mask=mask)
+        O.engines = still(fluid)
+        O.step()
+        alone[mask] = forcesOf(O, ids)
+    a, b = cloudEngine(mask=1), cloudEngine(mask=2, fluidDensity=1200.0)
+    O.engines = still(a, b)
+    run(O, 5)
+    assert (a.stepMode, b.stepMode) == ('native', 'native')
+    assert (a._native.nativeSteps, b._native.nativeSteps) == (4, 4)
+    assert np.array_equal(forcesOf(O, first), alone[1])
+    assert np.allclose(forcesOf(O, second), 1.2 * alone[2], rtol=1e-12, atol=0)  # drag goes with rho_f
+
+
+def test_a_removed_engine_stops_and_can_come_back(O):
+    """Out of O.engines the engine adds nothing; put back, its next step is a full one (the
+    iterations did not follow on) and it steps natively again. YADE itself keeps a reference to every
+    engine once put in O.engines, so the engine's object outlives its removal."""
+    ids = randomCloud(O, 50, BOX)
+    fluid = cloudEngine()
+    O.engines = still(fluid)
+    run(O, 3)
+    expected = forcesOf(O, ids)
+    assert fluid._native.nativeSteps == 2 and expected.any()
+    O.engines = still()
+    run(O, 3)
+    assert not forcesOf(O, ids).any() and fluid._native.nativeSteps == 2
+    O.engines = still(fluid)
+    run(O, 3)
+    assert fluid._native.nativeSteps == 4
+    assert np.array_equal(forcesOf(O, ids), expected)
+
+
+def test_reset_and_load_while_patched(O, tmp_path):
+    """O.reset() and O.load() replace the scene under a patched engine: its next step is a full one
+    on the new scene; a loaded scene's engine is patched in turn and steps natively."""
+    ids = randomCloud(O, 50, BOX)
+    fluid = cloudEngine()
+    O.engines = still(fluid)
+    O.run(3, True)
+    expected = forcesOf(O, ids)
+    path = str(tmp_path / 'scene.yade.gz')
+    O.save(path)
+    O.reset()
+    randomCloud(O, 30, BOX, seed=9)
+    O.engines = still(fluid)
+    steps = fluid._native.nativeSteps
+    O.step()
+    assert fluid._native.nativeSteps == steps and fluid.groupSize == 30
+    O.load(path)
+    run(O, 4)
+    loaded = O.engines[1]
+    assert isinstance(loaded, sf.SimplifiedFluidEngine) and loaded is not fluid
+    assert loaded.stepMode == 'native' and loaded._native.nativeSteps > 0
+    assert np.array_equal(forcesOf(O, ids), expected)
+
+
+def zastawnyScene(O):
+    ids = randomCloud(O, 20, BOX, speed=0.001)  # Re well inside the validity range
+    for i in ids:
+        O.bodies[i].shape.radius = 0.001
+    fluid = cloudEngine(dragLaw='Zastawny', verbosity=2)
+    O.engines = [wrapper.ForceResetter(), fluid]
+    return ids, fluid
+
+
+@pytest.mark.parametrize('drive', ['step', 'run'])
+def test_an_error_in_a_native_step_reaches_the_caller_and_the_scene_goes_on(O, drive):
+    ids, fluid = zastawnyScene(O)
+    O.run(3, True)
+    assert fluid._native.nativeSteps == 2
+    O.bodies[ids[0]].state.vel = (30.0, 0, 0)  # Re above 300: an assertion at verbosity 2
+    with pytest.raises(RuntimeError, match=r'SimplifiedFluidError: Zastawny: 1 particles outside the law'):
+        O.step() if drive == 'step' else O.run(5, True)
+    O.bodies[ids[0]].state.vel = (0, 0, 0)
+    run(O, 3)
+    assert fluid.assertionCounts['zastawnyRange'] == 1
+    assert np.isfinite(forcesOf(O, ids)).all() and forcesOf(O, ids).any()
+
+
+def test_plain_pyrunners_beside_it_keep_running(O):
+    """Only the engine's own object gets the patched table; YADE's PyRunners keep their command and
+    their period."""
+    randomCloud(O, 30, BOX)
+    sys._sfeRuns = []
+    command = 'import sys, yade.wrapper; sys._sfeRuns.append(({!r}, yade.wrapper.Omega().iter))'
+    every = wrapper.PyRunner(command=command.format('every'), iterPeriod=1, initRun=True)
+    second = wrapper.PyRunner(command=command.format('second'), iterPeriod=2)  # initRun False: not at iteration 0
+    fluid = cloudEngine()
+    O.engines = [wrapper.ForceResetter(), every, fluid, second]
+    O.run(6, True)
+    assert fluid._native.nativeSteps == 5
+    runs = sys._sfeRuns
+    assert [it for name, it in runs if name == 'every'] == list(range(6))
+    assert [it for name, it in runs if name == 'second'] == [2, 4]
+    del sys._sfeRuns
+
+
+DENSITIES = (1000.0, 1300.0)
+LAWS = ('SchillerNaumann', 'DiFelice')
+REGIONS = (((0, 0, 0), (0.2, 0.2, 0.4)), ((0, 0, 0.1), (0.2, 0.2, 0.3)))
+
+
+def test_settings_set_from_another_thread_take_effect_whole(O):
+    """A thread sets fluidDensity, dragLaw and region in a loop while O.run(2000) steps. Bodies do
+    not move, so each step's forces must be exactly those of one of the 8 combinations."""
+    ids = randomCloud(O, 200, BOX, seed=3)
+    sample = ids[::10]
+    combos = list(itertools.product(DENSITIES, LAWS, range(len(REGIONS))))
+    expected = {}
+    for combo in combos:
+        density, law, region = combo
+        fluid = cloudEngine(fluidDensity=density, dragLaw=law, region=REGIONS[region])
+        O.engines = still(fluid)
+        O.step()
+        expected[combo] = forcesOf(O, sample)
+    assert len({e.tobytes() for e in expected.values()}) == len(combos)
+
+    fluid = cloudEngine(fluidDensity=DENSITIES[0], dragLaw=LAWS[0], region=REGIONS[0])
+    sys._sfeForces = []
+    recorder = wrapper.PyRunner(command='import sys; sys._sfeForces.append(sys._sfeRead())', iterPeriod=1)
+    sys._sfeRead = lambda: forcesOf(wrapper.Omega(), sample)
+    O.engines = [wrapper.ForceResetter(), fluid, recorder]
+    stop = threading.Event()
+
+    def setter():
+        rng = np.random.default_rng(1)
+        while not stop.is_set():
+            fluid.fluidDensity = DENSITIES[rng.integers(2)]
+            fluid.dragLaw = LAWS[rng.integers(2)]
+            fluid.region = REGIONS[rng.integers(2)]
+            time.sleep(0.0002)
+    thread = threading.Thread(target=setter)
+    thread.start()
+    try:
+        O.run(2000, True)
+    finally:
+        stop.set()
+        thread.join()
+    recorded = sys._sfeForces
+    del sys._sfeForces, sys._sfeRead
+    assert len(recorded) == 2000
+    seen = []
+    for forces in recorded:
+        match = [c for c in combos if np.array_equal(forces, expected[c])]
+        assert len(match) == 1, 'a step ran with torn settings'
+        seen.append(match[0])
+    assert len(set(seen)) >= 4  # the settings did change during the run
+    assert fluid._native.nativeSteps > 0  # steps between changes ran natively
+
+
+def test_law_parameters_belong_to_their_law(O):
+    with pytest.raises(ValueError, match=r"Cd: only dragLaw='constCd' reads it, and dragLaw is 'SchillerNaumann'"):
+        sf.SimplifiedFluidEngine(Cd=0.4)
+    with pytest.raises(ValueError, match=r"symmetryAxis: only dragLaw='Zastawny' reads it"):
+        sf.SimplifiedFluidEngine(dragLaw='DiFelice', symmetryAxis=(0, 0, 1))
+    fluid = sf.SimplifiedFluidEngine(Cd=0.4, dragLaw='constCd', fluidDensity=1000.0)  # any order in the constructor
+    randomCloud(O, 10, BOX)
+    fluid.region = ((0, 0, 0), (0.2, 0.2, 0.4))
+    O.engines = standardEngines(fluid)
+    O.step()
+    fluid.dragLaw = 'DiFelice'  # Cd is still set: the next step refuses the pair
+    with pytest.raises(RuntimeError, match=r"ValueError: Cd: only dragLaw='constCd' reads it"):
+        O.step()
+    fluid.Cd = None
+    O.step()
+    assert fluid.stepMode == 'native'
+
+
+def test_bench_floor_engine_adds_nothing(O):
+    """The benchmark's floor (simplifiedfluid.benchmarking) reads and adds zero forces natively."""
+    from simplifiedfluid.benchmarking import floorEngine
+    ids = randomCloud(O, 40, BOX)
+    fluid = cloudEngine()
+    O.engines = still(fluid)
+    O.step()
+    runner, floor = floorEngine(fluid)
+    O.engines = still(runner)
+    run(O, 5)
+    assert not forcesOf(O, ids).any()
+    del floor
+    gc.collect()
+    with pytest.raises(RuntimeError, match='native state was released'):
+        O.step()  # the runner outlived what it stepped: a clear error, never a call into freed memory
+    O.engines = [wrapper.ForceResetter()]
+    O.step()
