@@ -122,13 +122,15 @@ CellBlock FluidModel::occupiedBlock(int padding) const
 	if (!compactStorage) return CellBlock(geometry);
 	std::array<int, 3> lo = located.lo, hi = located.hi; // of the particles, from locate
 	if (sourceMesh)
-		for (const Eigen::Vector3d& v : sourceMesh->vertices)
+		for (const Eigen::Vector3d& v : sourceMesh->vertices) {
+			if (!v.allFinite()) continue; // left out of the measurement too
 			for (int a = 0; a < 3; ++a) {
 				const double s = std::floor((v[a] - geometry.origin[a]) / geometry.cellSize[a]);
 				const int i = int(std::clamp(s, 0.0, double(geometry.shape[a] - 1)));
 				lo[a] = std::min(lo[a], i);
 				hi[a] = std::max(hi[a], i);
 			}
+		}
 	if (hi[0] < 0) return CellBlock(geometry, {{0, 0, 0}}, {{0, 0, 0}}); // nothing to store
 	for (int a = 0; a < 3; ++a) {
 		lo[a] = std::max(0, lo[a] - padding);

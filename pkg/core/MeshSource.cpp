@@ -14,6 +14,7 @@
 #include <CGAL/intersections.h>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -34,29 +35,59 @@ namespace {
 	Point toPoint(const Eigen::Vector3d& v) { return Point(v[0], v[1], v[2]); }
 
 	// Facet bodies carry their own copies of shared vertices, equal only to round-off: merge them
-	// on a grid of tolerance 1e-9 of the mesh size so that a closed mesh is recognised.
+	// on a grid of tolerance 1e-9 of the mesh size so that a closed mesh is recognised. A triangle
+	// the merge could collapse is left out, and none of its points enters the soup: an isolated
+	// point would make the surface's volume components undefined.
 	struct Soup {
 		std::vector<Point> points;
 		std::vector<std::array<std::size_t, 3>> triangles;
 		std::vector<std::size_t> sourceTriangle; // which input triangle each soup triangle is
 	};
-	Soup mergeVertices(const SourceMesh& mesh)
+	constexpr double mergeTolerance = 1e-9, smallestSize = 10 * mergeTolerance; // of the mesh's diagonal
+
+	bool finiteTriangle(const SourceMesh& mesh, std::size_t t)
+	{
+		return std::isfinite(mesh.velocity[t]) && mesh.vertices[3 * t].allFinite() && mesh.vertices[3 * t + 1].allFinite()
+		        && mesh.vertices[3 * t + 2].allFinite();
+	}
+
+	// Its shortest edge and its height on the longest one are both above `size`.
+	bool measurable(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double size)
+	{
+		const double ab = (b - a).norm(), bc = (c - b).norm(), ca = (a - c).norm();
+		const double longest = std::max({ab, bc, ca});
+		return std::min({ab, bc, ca}) > size && (b - a).cross(c - a).norm() / longest > size;
+	}
+
+	Soup mergeVertices(const SourceMesh& mesh, MeshSourceReport& report)
 	{
 		Eigen::AlignedBox3d box;
-		for (const auto& v : mesh.vertices) box.extend(v);
-		const double tolerance = 1e-9 * std::max(box.diagonal().norm(), 1e-300);
+		for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
+			if (finiteTriangle(mesh, t))
+				for (int k = 0; k < 3; ++k) box.extend(mesh.vertices[3 * t + k]);
+		const double diagonal = box.isEmpty() ? 0.0 : box.diagonal().norm();
+		const double tolerance = mergeTolerance * std::max(diagonal, 1e-300);
 		std::map<std::array<long long, 3>, std::size_t> index;
 		Soup soup;
 		for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+			if (!finiteTriangle(mesh, t)) {
+				report.nonFiniteTriangles.push_back(t);
+				continue;
+			}
+			const Eigen::Vector3d* v = &mesh.vertices[3 * t];
+			std::array<std::array<long long, 3>, 3> keys;
+			for (int k = 0; k < 3; ++k)
+				for (int a = 0; a < 3; ++a) keys[k][a] = std::llround(v[k][a] / tolerance);
+			if (!measurable(v[0], v[1], v[2], smallestSize * diagonal) || keys[0] == keys[1] || keys[1] == keys[2] || keys[0] == keys[2]) {
+				report.degenerateTriangles.push_back(t);
+				continue;
+			}
 			std::array<std::size_t, 3> tri;
 			for (int k = 0; k < 3; ++k) {
-				const Eigen::Vector3d& v = mesh.vertices[3 * t + k];
-				const std::array<long long, 3> key {std::llround(v[0] / tolerance), std::llround(v[1] / tolerance), std::llround(v[2] / tolerance)};
-				auto [it, added] = index.emplace(key, soup.points.size());
-				if (added) soup.points.push_back(toPoint(v));
+				auto [it, added] = index.emplace(keys[k], soup.points.size());
+				if (added) soup.points.push_back(toPoint(v[k]));
 				tri[k] = it->second;
 			}
-			if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) continue; // degenerate
 			soup.triangles.push_back(tri);
 			soup.sourceTriangle.push_back(t);
 		}
@@ -109,7 +140,7 @@ MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int s
 	MeshGeometry result;
 	result.fraction.assign(nCells, 0.0);
 	result.triangleArea.assign(mesh.triangleCount(), 0.0);
-	const Soup soup = mergeVertices(mesh);
+	const Soup soup = mergeVertices(mesh, result.report);
 	if (soup.triangles.empty()) return result;
 
 	std::vector<double> projected(nCells, 0.0);
@@ -197,6 +228,7 @@ void applyMeshVelocity(const MeshGeometry& geometry, const SourceMesh& mesh, Flu
 		if (area[c] > 0) field.meshVelocity[c] /= area[c];
 	double totalArea = 0, totalAreaVelocity = 0;
 	for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+		if (geometry.triangleArea[t] == 0) continue; // left out (its velocity may be NaN)
 		totalArea += geometry.triangleArea[t];
 		totalAreaVelocity += geometry.triangleArea[t] * mesh.velocity[t];
 	}

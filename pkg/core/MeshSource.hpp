@@ -29,6 +29,10 @@ struct MeshSourceReport {
 	double volume {0};           // enclosed volume of a closed mesh [m^3]
 	double area {0};             // total facet area [m^2]
 	std::int64_t sampledCells {0};
+	// Triangles left out, as indices of SourceMesh: a non-finite vertex or velocity; or degenerate,
+	// an edge or a height below 1e-8 of the diagonal of the mesh's finite vertices (coincident or
+	// collinear vertices, or a triangle too small to tell apart from round-off at the mesh's extent).
+	std::vector<std::size_t> nonFiniteTriangles, degenerateTriangles;
 };
 
 // The geometric part, which depends on the mesh's position only: it is kept while the mesh and

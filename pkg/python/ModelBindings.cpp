@@ -101,6 +101,11 @@ namespace {
 		d["volume"] = r.volume;
 		d["area"] = r.area;
 		d["sampledCells"] = r.sampledCells;
+		for (auto [name, indices] : {std::pair {"nonFiniteTriangles", &r.nonFiniteTriangles}, {"degenerateTriangles", &r.degenerateTriangles}}) {
+			bp::list l;
+			for (std::size_t t : *indices) l.append(t);
+			d[name] = l;
+		}
 		return d;
 	}
 	// A whole-grid field: the stored block expanded, the cells off it filled in as empty ones.

@@ -103,6 +103,10 @@ def _ids(name, v):
         raise ValueError(f"{name}: expected a list of body ids or None, got {v!r}")
     if any(i < 0 for i in ids) or any(float(i) != float(j) for i, j in zip(ids, v)):
         raise ValueError(f"{name}: body ids must be non-negative integers, got {v!r}")
+    if len(set(ids)) != len(ids):  # a body listed twice would get its force twice
+        seen = set()
+        first = next(i for i in ids if i in seen or seen.add(i))
+        raise ValueError(f"{name}: body {first} is listed twice; list each body once")
     return tuple(ids)
 
 

@@ -78,6 +78,12 @@ def _adoptReloaded(O, engines, token):
                                'create a new SimplifiedFluidEngine')
 
 
+def _someIds(ids, shown=10):
+    """'3, 7, 12' or, for a long list, its first ids and how many more."""
+    text = ', '.join(map(str, ids[:shown]))
+    return text if len(ids) <= shown else f"{text} and {len(ids) - shown} more"
+
+
 _NAMES = tuple(a.name for a in ATTRIBUTES)
 _YADE_KEYWORDS = ('label', 'dead')
 # Law parameters, and the law they belong to.
@@ -174,7 +180,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._staleFrom = SETTINGS  # the first stale level (LEVELS); FRESH: nothing
         self._bodyCount = self._lastIter = None
         self._sortedIds = np.zeros(0, dtype=np.int32)
-        self._meshIds = []
+        self._meshIds = self._meshFacetIds = []
         self._warned = set()
         self._assertions = {}
         self._pvd = None
@@ -311,6 +317,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         bodies = O.bodies
         facets = [bodies[i] for i in self._meshIds]
         facets = [b for b in facets if b is not None]  # facets erased since the last refresh drop out
+        self._meshFacetIds = [b.id for b in facets]  # the bodies of the triangles the mesh report names
         vertices, velocity = np.empty((3 * len(facets), 3)), np.empty(len(facets))
         for n, b in enumerate(facets):
             s = b.state
@@ -428,6 +435,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                 return
             report = self._stepModel(O, True, mpi, offset)
         self._staleFrom = FRESH
+        if report.fieldUpdated and self._meshIds:
+            self._checkMesh()
         self._report(report, O.dt)
         period = self._values['vtkPeriod']
         if period and iteration % period == 0:
@@ -484,6 +493,17 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._assert('unbalancedLevel', report.unbalancedLevels,
                      f"{report.unbalancedLevels} levels have no open cell carrying fluid and cannot conserve mass "
                      f"(first: level {report.firstUnbalancedLevel}, relative residual {report.worstRelativeResidual:.3g})")
+
+    def _checkMesh(self):
+        """The facets the mesh measurement left out, named by body id."""
+        report, ids = self._model.meshReport(), self._meshFacetIds
+        nonFinite = [ids[t] for t in report['nonFiniteTriangles']]
+        degenerate = [ids[t] for t in report['degenerateTriangles']]
+        if nonFinite:
+            self._warnOnce('nonFiniteFacet', f"sourceMesh: facets {_someIds(nonFinite)} have a NaN or infinite vertex or velocity; "
+                           "they are left out of the mesh until they are finite again")
+        self._assert('degenerateFacet', len(degenerate), f"sourceMesh: facets {_someIds(degenerate)} have coincident or collinear "
+                     "vertices, or are smaller than 1e-8 of the mesh's extent; they are left out of the mesh")
 
     def _checkDrag(self, report, dt):
         if self._values['dragIntegration'] == 'explicit' and dt > report.minResponseTime:
