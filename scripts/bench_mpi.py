@@ -45,7 +45,7 @@ if CHILD:
                  fluid, wrapper.NewtonIntegrator(gravity=(0, 0, -9.81), damping=0, label='newton')]
     O.dt = 1e-5
     mp.mpirun(5, NP)  # warm-up: split, grid, first collision
-    engine = next(e for e in O.engines if isinstance(e, sf.SimplifiedFluidEngine))
+    engine = next(sf.engineOf(e) for e in O.engines if sf.engineOf(e))
     reducer = engine._mpi.reducer if engine._mpi else None
     if reducer:
         reducer.calls = reducer.values = reducer.haloValues = 0

@@ -87,7 +87,8 @@ void registerBridges()
 	        .def("__exit__", &exitLock);
 	bp::class_<NativeStepper, boost::noncopyable>("NativeStepper", "The engine's step as YADE's loop calls it (NativeStep.hpp).",
 	                                              bp::init<bp::object>(bp::arg("engine")))
-	        .def("patchEngine", &NativeStepper::patchEngine, bp::arg("bridge"), "Patches the owning engine; '' when patched, else why it was refused.")
+	        .def("patchEngine", &NativeStepper::patchEngine, (bp::arg("bridge"), bp::arg("host") = bp::object()),
+	             "Patches the owning engine, or the PyRunner host YADE calls in its place; '' when patched, else why it was refused.")
 	        .add_property("patched", &NativeStepper::patched)
 	        .def("arm", &NativeStepper::arm,
 	             (bp::arg("model"), bp::arg("bridge"), bp::arg("bodyCount"), bp::arg("lastIteration"), bp::arg("interval"), bp::arg("updateNeedsPython"),

@@ -30,14 +30,17 @@ namespace {
 	}
 }
 
-std::string NativeStepper::patchEngine(bp::object bridgeObject)
+std::string NativeStepper::patchEngine(bp::object bridgeObject, bp::object host)
 {
 	if (patch) return "";
 	const YadeNativeBridge& bridge = bp::extract<const YadeNativeBridge&>(bridgeObject);
-	const PatchResult r = bridge.abi.patchEngine(bp::object(bp::handle<>(bp::borrowed(engine))), &actionOf, this);
+	const bp::object self(bp::handle<>(bp::borrowed(engine)));
+	const bool hosted = !host.is_none() && host.ptr() != engine;
+	const PatchResult r = bridge.abi.patchEngine(hosted ? host : self, &actionOf, this);
 	if (!r.patch) return r.refusal;
 	patch = r.patch;
 	patchedWith = bridgeObject;
+	if (hosted) keptEngine = self;
 	return "";
 }
 

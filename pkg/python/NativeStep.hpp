@@ -28,7 +28,11 @@ public:
 	NativeStepper& operator=(const NativeStepper&) = delete;
 
 	// Patches the owning engine, once; "" when patched (or already), else why it was refused.
-	std::string patchEngine(boost::python::object bridge);
+	// host: the PyRunner whose C++ object YADE's loop calls, when not the engine itself (the plain
+	// PyRunner of a reloaded scene, which the engine was rebuilt from). Then the stepper keeps its
+	// engine alive for good: the host's lifetime is the scene's, which nothing here can observe, and
+	// a released stepper would turn the host's steps into errors.
+	std::string patchEngine(boost::python::object bridge, boost::python::object host);
 	bool patched() const { return patch != nullptr; }
 
 	// From the full step (with the GIL): the next steps may run natively on model and bridge while
@@ -54,6 +58,7 @@ private:
 	PyObject* engine;
 	EnginePatch* patch {nullptr};
 	boost::python::object patchedWith; // the bridge whose YadeAbi patched the engine
+	boost::python::object keptEngine;  // the engine, while it steps for a host other than itself
 	struct Plan {
 		bool armed {false};
 		boost::python::object modelObject, bridgeObject; // keep the two alive (touched with the GIL only)

@@ -7,9 +7,9 @@ import yade  # noqa: F401  (YADE's converters must be registered before the exte
 
 from ._simplifiedfluid import dragLawNames
 from .attributes import ATTRIBUTES, ZASTAWNY_SHAPES
-from .engine import SimplifiedFluidEngine, SimplifiedFluidError, SimplifiedFluidWarning
+from .engine import SimplifiedFluidEngine, SimplifiedFluidError, SimplifiedFluidWarning, engineOf
 from .bridges import nativeMissingSymbols
 from .command import SimplifiedFluidCommandError, enable_simplified_fluid_model
 
-__all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning', 'dragLawNames', 'ATTRIBUTES',
+__all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning', 'engineOf', 'dragLawNames', 'ATTRIBUTES',
            'ZASTAWNY_SHAPES', 'nativeMissingSymbols', 'enable_simplified_fluid_model', 'SimplifiedFluidCommandError']

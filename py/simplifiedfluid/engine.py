@@ -6,10 +6,12 @@ command: from then on a step with nothing changed runs wholly in C++, and Python
 full step (_step) when something changed, and for the reports that need a warning or an error
 (_afterNativeStep). When the patch is refused every step runs the command (stepMode 'python').
 """
+import builtins
 import math
 import sys
 import threading
 import warnings
+import weakref
 
 import numpy as np
 
@@ -20,17 +22,20 @@ from . import _simplifiedfluid
 from .attributes import ATTRIBUTES, CONFIGURE_STEPS, DIRECTIONS, LEVEL_OF, LEVELS
 from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
 from .distributed import mpiContext
-from .persistence import UNSAVED, engineCommand, savedSettings
+from .persistence import UNSAVED, commandToken, engineCommand, savedSettings
 from .volumecorrection import regionFractions
 from .vtkoutput import PvdCollection, writeImageData
 
-__all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning']
+__all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning', 'engineOf']
 
 SETTINGS, GROUP, GRID, FIELD = range(len(LEVELS))
 FRESH = len(LEVELS)  # nothing stale
 # While something reads gravity (buoyancy, implicit drag), a full step reads it again at least this
 # often: native steps cannot read NewtonIntegrator's gravity.
 GRAVITY_REREAD_STEPS = 100
+# Engines rebuilt for a reloaded scene's PyRunner, by the token in that PyRunner's command: engineOf
+# finds them from O.engines. Weak: the stepper that patched the PyRunner keeps its engine alive.
+_HOSTED = weakref.WeakValueDictionary()
 
 
 class SimplifiedFluidError(RuntimeError):
@@ -53,13 +58,15 @@ def _runEngine(token):
             engine.iterLast = -1
             engine._step()
             return
-    _adoptReloaded(O, engines, token)
+    _rebuildReloaded(O, engines, token)
 
 
-def _adoptReloaded(O, engines, token):
-    """A reloaded scene holds a plain PyRunner with this command: put an engine with its saved
-    settings in its place (from the next step on, as YADE defers engine changes made inside a step)
-    and run this step with it."""
+def _rebuildReloaded(O, engines, token):
+    """A reloaded scene holds a plain PyRunner with this command (YADE saves a PyRunner as its
+    command): rebuild the engine from the settings the command carries and run this step with it.
+    With the native bridge the engine patches that PyRunner in place, so O.engines stays what the
+    script makes it. Otherwise the engine takes the PyRunner's place in O.engines, from the next step
+    on (YADE defers engine changes made inside a step)."""
     for k, runner in enumerate(engines):
         settings = savedSettings(runner.command, token) if isinstance(runner, wrapper.PyRunner) else None
         if settings is None:
@@ -70,12 +77,34 @@ def _adoptReloaded(O, engines, token):
                                        f"yade.pack predicate or a Python callable); after loading, replace O.engines[{k}] "
                                        "with a new SimplifiedFluidEngine")
         engine = SimplifiedFluidEngine(**settings, label=runner.label, dead=runner.dead)
-        engines[k] = engine
-        O.engines = engines
+        engine._warnIfBetweenUpdates(O.iter, "the scene was loaded (O.load, or yade.mpy's copy to a worker)")
+        if not engine._hostIn(runner):
+            engines[k] = engine
+            O.engines = engines
         engine._step()
         return
     raise SimplifiedFluidError('SimplifiedFluidEngine: the engine that owns this command is no longer in O.engines; '
                                'create a new SimplifiedFluidEngine')
+
+
+def _boxesOverlap(a, b):
+    """Whether the bounding boxes of two regions overlap (regions not yet set are taken to)."""
+    if a is None or b is None:
+        return True
+    return all(a.lower[i] < b.upper[i] and b.lower[i] < a.upper[i] for i in range(3))
+
+
+def engineOf(entry):
+    """The SimplifiedFluidEngine behind an entry of O.engines: the entry itself, or, for the PyRunner
+    of a reloaded scene, the engine rebuilt from it at its first step; None for any other engine."""
+    if isinstance(entry, SimplifiedFluidEngine):
+        return entry
+    if isinstance(entry, wrapper.PyRunner):
+        token = commandToken(entry.command)
+        engine = _HOSTED.get(token) if token is not None else None
+        if engine is not None and engine._host is not None and engine._host.command == entry.command:
+            return engine
+    return None
 
 
 def _someIds(ids, shown=10):
@@ -104,7 +133,7 @@ def _attributeProperty(attribute):
         with self._lock:
             self._pending[name] = (checked, value)
             self._given[name] = value
-            self.command = engineCommand(id(self), self._given)  # what O.save keeps of the engine
+            self._saveCommand()
         self._native.invalidate()
     return property(get, set, doc=attribute.doc)
 
@@ -174,7 +203,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._setNames = set()  # attributes given a value other than None
         self._native = _simplifiedfluid.NativeStepper(self)
         self._patchRefusal = None
-        self.command = engineCommand(id(self), self._given)
+        self._host = None  # the reloaded scene's PyRunner that YADE calls in this engine's place
+        self._saveCommand()
         self._model = _simplifiedfluid.FluidModel()
         self._bridge = None
         self._staleFrom = SETTINGS  # the first stale level (LEVELS); FRESH: nothing
@@ -192,6 +222,24 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             setattr(self, name, value)
         self._applyPending()
         self._checkConsistency(requireRegion=False)
+
+    # ---- the PyRunner YADE calls ---------------------------------------------------------------
+    def _saveCommand(self):
+        """The command O.save keeps of the engine: its settings, on the PyRunner YADE calls."""
+        (self._host if self._host is not None else self).command = engineCommand(id(self), self._given)
+
+    def _hostIn(self, runner):
+        """Patches a reloaded scene's PyRunner so that YADE's loop calls this engine's step through
+        it; False when that cannot be done (no native bridge)."""
+        self._bridge = self._makeBridge()
+        if self._bridge.name != 'native' or self._native.patchEngine(self._bridge.impl, runner):
+            return False
+        self._host = runner
+        self._saveCommand()
+        _HOSTED[id(self)] = self
+        if runner.label:
+            setattr(builtins, runner.label, self)  # the label names the engine, as YADE maps labels
+        return True
 
     # ---- configuration -----------------------------------------------------------------------
     def _invalidate(self, level):
@@ -263,6 +311,17 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             raise SimplifiedFluidError(message + ' (set verbosity=1 to warn instead, 0 to ignore)')
         self._warnOnce(kind, message)
 
+    def _warnIfBetweenUpdates(self, iteration, what):
+        """A field rebuilt between two scheduled updates is built from a later state than the one it
+        replaces: the drag differs from an uninterrupted run's until the next update."""
+        interval = self._values['fieldUpdateInterval']
+        if iteration % interval:
+            nextUpdate = iteration + interval - iteration % interval
+            self._warnOnce('betweenUpdates', f"SimplifiedFluidEngine: {what} at iteration {iteration}, between two field updates "
+                           f"(fieldUpdateInterval={interval}); the field is rebuilt from the current state, so until the update "
+                           f"at iteration {nextUpdate} the drag differs from an uninterrupted run's. Save (or start yade.mpy) "
+                           f"at a multiple of fieldUpdateInterval to continue exactly")
+
     # ---- the group ---------------------------------------------------------------------------
     def _refreshGroup(self, O):
         v = self._values
@@ -292,8 +351,33 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._model.setMembers(self._sortedIds, np.asarray(radii, dtype=np.float64)[order], np.asarray(masses, dtype=np.float64)[order])
         self._bodyCount = count
         self._groupRank = rank
+        self._checkSharedBodies(O, count)
         if not self._mpi:  # under MPI the field stays on the common schedule; a local refresh must not force an update
             self._invalidate(FIELD)  # the field belongs to the old group
+
+    def _steppedThrough(self):
+        """The last iteration this engine stepped (natively or not)."""
+        return self._native.lastIteration if self._native.armed else self._lastIter
+
+    def _checkSharedBodies(self, O, count):
+        """No body may get the drag of two fluid engines: checked whenever the group is read, against
+        every other engine in O.engines whose group is current (it stepped this scene up to now)."""
+        mine = self._sortedIds
+        if not len(mine):
+            return
+        for entry in O.engines:
+            other = engineOf(entry)
+            if other is None or other is self or entry.dead or not len(other._sortedIds) or other._bodyCount != count \
+                    or other._steppedThrough() not in (O.iter, O.iter - 1):
+                continue
+            shared = np.intersect1d(mine, other._sortedIds, assume_unique=True)
+            if shared.size and _boxesOverlap(self._values['region'], other._values['region']):
+                raise SimplifiedFluidError(f"{self._name()}: body {shared[0]} ({shared.size} in all) is also in the group of "
+                                           f"{other._name()}, inside both regions, so both would add their drag to it; give each "
+                                           "body to one engine (mask, ids or region) or take one of them out of O.engines")
+
+    def _name(self):
+        return f"SimplifiedFluidEngine {self.label!r}" if self.label else 'SimplifiedFluidEngine'
 
     def _ownersChanged(self, O):
         """Under migration: whether mpy's list of this rank's bodies changed since the group was read
@@ -412,6 +496,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         fieldDue = iteration % self._values['fieldUpdateInterval'] == 0
         continuous = self._lastIter is not None and iteration == self._lastIter + 1
         if rank != self._groupRank:  # split or merged by mpy: every rank sizes the grid and the field again, together
+            if self._lastIter is not None:
+                self._warnIfBetweenUpdates(iteration, 'yade.mpy split or merged the scene')
             self._invalidate(GRID)
         if self._staleFrom <= GROUP or not continuous or len(O.bodies) != self._bodyCount or rank != self._groupRank \
                 or (mpi and (fieldDue or (mpi.migrating and self._ownersChanged(O)))):  # under MPI bodies change owners

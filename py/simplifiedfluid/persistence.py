@@ -9,7 +9,7 @@ listed, and the reloaded engine stops with an error that says what to set again.
 import ast
 from numbers import Integral, Real
 
-__all__ = ['engineCommand', 'savedSettings', 'UNSAVED']
+__all__ = ['engineCommand', 'savedSettings', 'commandToken', 'UNSAVED']
 
 _CALL = "__import__('simplifiedfluid.engine').engine._runEngine({token})"
 _MARK = '  # simplifiedfluid settings: '
@@ -47,6 +47,16 @@ def engineCommand(token, given):
     if unsaved:
         settings[UNSAVED] = tuple(unsaved)
     return _CALL.format(token=token) + _MARK + repr(settings)
+
+
+def commandToken(command):
+    """The engine token of a command made by engineCommand; None if it is not one."""
+    head, mark, _ = command.partition(_MARK)
+    prefix, _, rest = _CALL.partition('{token}')
+    if not mark or not head.startswith(prefix) or not head.endswith(rest):
+        return None
+    token = head[len(prefix):len(head) - len(rest)]
+    return int(token) if token.isdigit() else None
 
 
 def savedSettings(command, token):

@@ -119,3 +119,88 @@ def test_the_command_refuses_a_group_listed_twice(O):
     with pytest.raises(ValueError, match='ids: body 1 is listed twice'):
         sf.enable_simplified_fluid_model('particle_group grains Schiller_Naumann fluid_viscosity 1e-6 fluid_density 1000 region water',
                                          regions={'water': ((0, 0, 0), (1, 1, 1))}, groups={'grains': [1, 2, 1]})
+
+
+def still(*engines):
+    """Nothing integrates; a last PyRunner syncs YADE's force container, as NewtonIntegrator would."""
+    sync = wrapper.PyRunner(command='import yade.wrapper; yade.wrapper.Omega().forces.f(0, True)', iterPeriod=1, initRun=True)
+    return [wrapper.ForceResetter(), *engines, sync]
+
+
+def reloadedScene(O, tmp_path):
+    """A cloud and an engine labelled 'reloadedFluid', stepped, saved and loaded: (ids, one step's forces)."""
+    ids = randomCloud(O, 60, ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39)))
+    fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.2, 0.2, 0.4)), fluidDensity=1000.0, fluidViscosity=1e-6, cellSizeRelative=2,
+                                     label='reloadedFluid')
+    O.engines = still(fluid)
+    O.run(3, True)
+    forces = np.array([O.forces.f(i, True) for i in ids])
+    path = str(tmp_path / 'scene.yade.gz')
+    O.save(path)
+    O.load(path)
+    return ids, forces
+
+
+def test_a_reloaded_engine_stays_where_the_script_puts_it(O, tmp_path):
+    """The reloaded scene's PyRunner is patched in place, never swapped: O.engines stays what the
+    script makes it. Before, the swap made inside the first step came back after the script took
+    the engine out (drag still applied), and doubled the drag when the script put it back."""
+    ids, expected = reloadedScene(O, tmp_path)
+    O.step()
+    runner = O.engines[1]
+    engine = sf.engineOf(runner)
+    assert type(runner) is wrapper.PyRunner and engine.stepMode == 'native'
+    import builtins
+    assert builtins.reloadedFluid is engine  # the label names the engine
+    assert np.array_equal([O.forces.f(i, True) for i in ids], expected)
+    O.engines = [e for e in O.engines if e.label != 'reloadedFluid']  # taken out before the next step
+    O.run(3, True)
+    assert len(O.engines) == 2 and not np.any([O.forces.f(i, True) for i in ids])
+    O.engines = O.engines[:1] + [runner] + O.engines[1:]  # and put back
+    O.run(3, True)
+    assert len(O.engines) == 3
+    assert np.array_equal([O.forces.f(i, True) for i in ids], expected)
+
+
+def test_two_engines_on_the_same_bodies_are_refused(O, tmp_path):
+    ids, _ = reloadedScene(O, tmp_path)
+    second = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.2, 0.2, 0.4)), fluidDensity=1000.0, fluidViscosity=1e-6, label='second')
+    O.engines = O.engines[:2] + [second] + O.engines[2:]
+    with pytest.raises(RuntimeError, match=r"SimplifiedFluidEngine 'second': body 0 \(60 in all\) is also in the group of "
+                                           r"SimplifiedFluidEngine 'reloadedFluid', inside both regions"):
+        O.step()
+    second.region = ((0, 0, 0.5), (0.2, 0.2, 0.9))  # apart: each body in one region only
+    O.run(2, True)
+    assert O.iter >= 1
+
+
+@pytest.mark.parametrize('savedAt', [10, 12])
+def test_a_reload_between_field_updates_says_how_it_differs(O, savedAt):
+    """Saved at an update iteration, the reloaded run continues bit for bit and says nothing. Saved
+    between updates, the field is rebuilt from the state at the reload, not the one of the last
+    update: the engine says so once and names the iteration from which the runs agree again."""
+    ids = randomCloud(O, 200, ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39)), speed=0.2)
+    fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.2, 0.2, 0.4)), fluidDensity=1000.0, fluidViscosity=1e-6, cellSizeRelative=2,
+                                     fieldUpdateInterval=5, verbosity=1)
+    O.engines = [wrapper.ForceResetter(), fluid, wrapper.NewtonIntegrator(gravity=(0, 0, -9.81), damping=0)]
+    O.dt = 1e-3
+    O.run(savedAt, True)
+    O.saveTmp('between')
+    reference = []
+    for _ in range(6):
+        O.run(1, True)
+        reference.append([tuple(O.forces.f(i, True)) for i in ids])
+    O.loadTmp('between')
+    reloaded = []
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter('always')
+        for _ in range(6):
+            O.run(1, True)
+            reloaded.append([tuple(O.forces.f(i, True)) for i in ids])
+    said = [str(w.message) for w in caught if 'between two field updates' in str(w.message)]
+    reference, reloaded = np.array(reference), np.array(reloaded)
+    if savedAt % 5 == 0:
+        assert said == [] and np.array_equal(reference, reloaded)
+        return
+    assert len(said) == 1 and f'at iteration {savedAt}' in said[0] and 'until the update at iteration 15' in said[0]
+    assert not np.array_equal(reference[0], reloaded[0])  # the field of iteration 12, not of iteration 10

@@ -11,9 +11,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.path.join(HERE, 'mpi', 'settling_column.py')
 
 
-def runColumn(tmp_path, np_, interval=1, mode='owners', integration='explicit', steps=50, mesh='none'):
+def runColumn(tmp_path, np_, interval=1, mode='owners', integration='explicit', steps=50, mesh='none', presteps=0):
     env = dict(os.environ, SFE_MPI_OUT=str(tmp_path), SFE_MPI_NP=str(np_), SFE_MPI_STEPS=str(steps), SFE_MPI_INTERVAL=str(interval),
-               SFE_MPI_MODE=mode, SFE_MPI_INTEGRATION=integration, SFE_MPI_MESH=mesh,
+               SFE_MPI_MODE=mode, SFE_MPI_INTEGRATION=integration, SFE_MPI_MESH=mesh, SFE_MPI_PRESTEPS=str(presteps),
                PYTHONPATH=os.environ['SFE_PYTHONPATH'],
                # OpenMPI as root, and more ranks than the 2 cores of CI
                OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1', OMPI_MCA_rmaps_base_oversubscribe='1')
@@ -86,3 +86,17 @@ def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, i
         assert abs(F[:, 2].sum() - Fs[:, 2].sum()) < 1e-10 * np.abs(Fs[:, 2]).sum()  # no drag counted twice
     moved = sum(ownerAt[0][body] != ownerAt[-1][body] for body in ownerAt[0])
     assert moved > 20 if mode == 'migration' else moved == 0  # in the migration run bodies did change ranks
+
+
+@pytest.mark.parametrize('presteps', [5, 3])
+def test_a_split_between_field_updates_says_how_it_differs(tmp_path, presteps):
+    """mpy splits the scene after serial steps: at an update iteration nothing is said; between two
+    updates every rank rebuilds its field from the state at the split and says so once."""
+    runColumn(tmp_path, 3, interval=5, steps=4, presteps=presteps)
+    said = [json.load(open(tmp_path / f'warnings{r}.json')) for r in range(3)]
+    between = [[w for w in ws if 'between two field updates' in w] for ws in said]
+    if presteps == 5:
+        assert between == [[], [], []], said
+        return
+    for ws in between:
+        assert len(ws) == 1 and 'at iteration 3' in ws[0] and 'until the update at iteration 5' in ws[0], said

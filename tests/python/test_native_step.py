@@ -136,7 +136,7 @@ def test_reset_and_load_while_patched(O, tmp_path):
     assert fluid._native.nativeSteps == steps and fluid.groupSize == 30
     O.load(path)
     run(O, 4)
-    loaded = O.engines[1]
+    loaded = sf.engineOf(O.engines[1])
     assert isinstance(loaded, sf.SimplifiedFluidEngine) and loaded is not fluid
     assert loaded.stepMode == 'native' and loaded._native.nativeSteps > 0
     assert np.array_equal(forcesOf(O, ids), expected)

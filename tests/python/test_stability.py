@@ -74,7 +74,7 @@ def _saveLoadScene(O, interval, integration):
 
 def _forces(ids):
     O = wrapper.Omega()
-    fluid = next(e for e in O.engines if isinstance(e, sf.SimplifiedFluidEngine))
+    fluid = next(sf.engineOf(e) for e in O.engines if sf.engineOf(e))
     return np.array([tuple(fluid.dragForce(i)) for i in ids])
 
 
@@ -100,8 +100,9 @@ def test_save_and_load_keep_the_engine_and_its_forces(O, tmp_path, how, interval
     for _ in range(12):
         O.run(1, True)
         reloaded.append(_forces(ids))
-    engine = next(e for e in O.engines if e.label == 'fluidToSave')
-    assert isinstance(engine, sf.SimplifiedFluidEngine)
+    runner = next(e for e in O.engines if e.label == 'fluidToSave')
+    engine = sf.engineOf(runner)  # the PyRunner the scene was loaded with, patched in place
+    assert isinstance(engine, sf.SimplifiedFluidEngine) and engine.stepMode == 'native' and engine.label == 'fluidToSave'
     assert all(O.forces.f(i, True) == engine.dragForce(i) for i in ids)  # the forces reach the loaded scene
     assert (engine.dragLaw, engine.fieldUpdateInterval, engine.resistanceRatio, engine.buoyancy, engine.dragIntegration) == \
         ('DiFelice', interval, 3.5, 'pressureGradient', integration)

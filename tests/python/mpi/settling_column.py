@@ -2,9 +2,11 @@
 # written so the two runs can be compared (tests/python/test_mpi.py runs it). Every rank runs this
 # script: yade.mpy spawns the workers with the same command line.
 #   SFE_MPI_OUT=dir SFE_MPI_NP=3 yade -n -x tests/python/mpi/settling_column.py
-# (optional: SFE_MPI_STEPS, SFE_MPI_INTERVAL, SFE_MPI_MODE, SFE_MPI_INTEGRATION, SFE_MPI_MESH)
+# (optional: SFE_MPI_STEPS, SFE_MPI_INTERVAL, SFE_MPI_MODE, SFE_MPI_INTEGRATION, SFE_MPI_MESH,
+#  SFE_MPI_PRESTEPS: serial steps before mpy splits the scene)
 import json
 import os
+import warnings
 
 import numpy as np
 
@@ -15,6 +17,7 @@ import simplifiedfluid as sf
 
 OUT, NP, STEPS = os.environ['SFE_MPI_OUT'], int(os.environ.get('SFE_MPI_NP', '3')), int(os.environ.get('SFE_MPI_STEPS', '50'))
 INTERVAL = int(os.environ.get('SFE_MPI_INTERVAL', '1'))
+PRESTEPS = int(os.environ.get('SFE_MPI_PRESTEPS', '0'))
 INTEGRATION = os.environ.get('SFE_MPI_INTEGRATION', 'explicit')
 # 'owners': set here by x; 'decomposition': mpy's DOMAIN_DECOMPOSITION; 'migration': owners by x,
 # bodies crossing between ranks and mpy reallocating them (REALLOCATE_FREQUENCY = 1).
@@ -31,7 +34,7 @@ def record():
     the level residuals (summed over the ranks, so every rank asks for them)."""
     rank = mp.rank or 0
     O = wrapper.Omega()
-    fluid = next(e for e in O.engines if isinstance(e, sf.SimplifiedFluidEngine))
+    fluid = next(sf.engineOf(e) for e in O.engines if sf.engineOf(e))
     step = {'iter': O.iter, 'forces': {b.id: tuple(fluid.dragForce(b.id)) for b in O.bodies
                                         if b is not None and isinstance(b.shape, wrapper.Sphere) and (not mp.O.splitted or b.subdomain == rank)}}
     step['volumeFraction'] = fluid.volumeFraction.ravel().tolist()
@@ -102,9 +105,15 @@ else:
 if MODE == 'migration':
     mp.REALLOCATE_FREQUENCY = 1
     collider.verletDist = 0.0005  # the collider runs often, and each run may move bodies between ranks
-mp.mpirun(STEPS, NP)
+if PRESTEPS:
+    O.run(PRESTEPS, True)
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter('always')
+    mp.mpirun(STEPS, NP)
 with open(os.path.join(OUT, f'rank{mp.rank}.json'), 'w') as f:
     json.dump(records, f)
+with open(os.path.join(OUT, f'warnings{mp.rank}.json'), 'w') as f:
+    json.dump([str(w.message) for w in caught if issubclass(w.category, sf.SimplifiedFluidWarning)], f)
 mp.comm.Barrier()
 if mp.rank == 0:
     mp.disconnect()
