@@ -3,6 +3,8 @@
 // particle state and applies the forces.
 #pragma once
 
+#include <algorithm>
+
 #include "CellStatistics.hpp"
 #include "DragAssembly.hpp"
 #include "LevelFlowSolver.hpp"
@@ -114,6 +116,12 @@ public:
 	// acceleration from drag.gravity, particles.otherForce and the engine's own non-drag forces.
 	DragReport computeForces(const FieldReducer* reducer = nullptr);
 	const std::vector<Eigen::Vector3d>& forces() const { return lastForce; }
+	// The last step's forces were taken back (withdrawForces): none was applied.
+	void clearForces()
+	{
+		std::fill(lastForce.begin(), lastForce.end(), Eigen::Vector3d::Zero());
+		std::fill(lastDrag.begin(), lastDrag.end(), Eigen::Vector3d::Zero());
+	}
 	// Whether each particle's force depends on its own state and the field alone (explicit drag, no
 	// pressure gradient, which sums the drag of all particles): then a bridge may compute and apply
 	// the forces part by part, with beginForces once and computeForcesOf on each part.

@@ -91,4 +91,14 @@ StepReport stepModel(FluidModel& model, const StateSource& source, ForceSink& si
 	return r;
 }
 
+void withdrawForces(FluidModel& model, ForceSink& sink)
+{
+	const ParticleSet& ps = model.particles;
+	if (model.forces().size() != ps.size()) return; // no forces handed on since the group was read
+	std::vector<Eigen::Vector3d> negated(ps.size());
+	for (std::size_t p = 0; p < ps.size(); ++p) negated[p] = ps.present[p] ? Eigen::Vector3d(-model.forces()[p]) : Eigen::Vector3d::Zero();
+	sink.add(ps, negated, 0, std::int64_t(ps.size()));
+	model.clearForces();
+}
+
 } // namespace sfe

@@ -81,4 +81,9 @@ struct StepReport {
 //   force is handed on (implicit drag and the pressure gradient sum over the group).
 StepReport stepModel(FluidModel& model, const StateSource& source, ForceSink& sink, const StepRequest& request);
 
+// Takes back the forces of the last step (a step that must fail after it handed them on): hands on
+// their negatives, to the same bodies, so the sink's sums are as before to round-off. The model's
+// forces become zero.
+void withdrawForces(FluidModel& model, ForceSink& sink);
+
 } // namespace sfe

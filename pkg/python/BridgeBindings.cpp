@@ -42,6 +42,19 @@ namespace {
 		return stepModel(model, source, sink, r.request);
 	}
 
+	void withdrawNative(const YadeNativeBridge& bridge, FluidModel& model)
+	{
+		const YadeScene scene = bridge.abi.currentScene();
+		YadeForceSink sink(bridge.abi, scene);
+		withdrawForces(model, sink);
+	}
+
+	void withdrawWithPython(FluidModel& model, const bp::object& bridge)
+	{
+		PythonForceSink sink(bridge);
+		withdrawForces(model, sink);
+	}
+
 	bp::list missingSymbols(const std::string& wrapperPath, const std::string& libraryFolder)
 	{
 		bp::list l;
@@ -74,13 +87,16 @@ void registerBridges()
 	const auto stepArgs = (bp::arg("updateField"), bp::arg("timeStep"), bp::arg("reducer") = bp::object(), bp::arg("regionTest") = bp::object());
 	bp::def("stepWithPython", &stepWithPython, (bp::arg("model"), bp::arg("bridge"), stepArgs),
 	        "One step of the model on a Python bridge (readState and addForces); returns a StepReport.");
+	bp::def("withdrawWithPython", &withdrawWithPython, (bp::arg("model"), bp::arg("bridge")),
+	        "Takes back the forces of the model's last step through a Python bridge (addForces of their negatives).");
 	bp::def("missingYadeSymbols", &missingSymbols, (bp::arg("wrapperPath"), bp::arg("libraryFolder")),
 	        "Symbols the native bridge needs that the loaded YADE libraries do not export.");
 
 	bp::class_<YadeNativeBridge, boost::noncopyable>(
 	        "YadeNativeBridge", "Direct calls into the loaded YADE libraries, on the current scene; keeps no handle of any scene.",
 	        bp::init<std::string, std::string, bp::object>((bp::arg("wrapperPath"), bp::arg("libraryFolder"), bp::arg("omega"))))
-	        .def("step", &stepNative, (bp::arg("model"), stepArgs), "One step of the model on the current scene; returns a StepReport.");
+	        .def("step", &stepNative, (bp::arg("model"), stepArgs), "One step of the model on the current scene; returns a StepReport.")
+	        .def("withdraw", &withdrawNative, bp::arg("model"), "Takes back the forces of the model's last step from the current scene.");
 
 	bp::class_<SteppingLock, std::shared_ptr<SteppingLock>, boost::noncopyable>("SteppingLock", bp::no_init)
 	        .def("__enter__", &enterLock)

@@ -38,12 +38,19 @@ class NativeBridge:
     def step(self, model, updateField, timeStep, reducer=None, regionTest=None):
         return self.impl.step(model, updateField, timeStep, reducer, regionTest)
 
+    def withdraw(self, model):
+        """Takes back the forces of the model's last step (a step that fails after adding them)."""
+        self.impl.withdraw(model)
+
 
 class PythonBridge:
     name = 'python'
 
     def step(self, model, updateField, timeStep, reducer=None, regionTest=None):
         return _simplifiedfluid.stepWithPython(model, self, updateField, timeStep, reducer, regionTest)
+
+    def withdraw(self, model):
+        _simplifiedfluid.withdrawWithPython(model, self)
 
     @staticmethod
     def readState(ids, contactForces):

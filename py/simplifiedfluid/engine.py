@@ -7,6 +7,7 @@ full step (_step) when something changed, and for the reports that need a warnin
 (_afterNativeStep). When the patch is refused every step runs the command (stepMode 'python').
 """
 import builtins
+import contextlib
 import math
 import sys
 import threading
@@ -521,12 +522,13 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                 return
             report = self._stepModel(O, True, mpi, offset)
         self._staleFrom = FRESH
-        if report.fieldUpdated and self._meshIds:
-            self._checkMesh()
-        self._report(report, O.dt)
-        period = self._values['vtkPeriod']
-        if period and iteration % period == 0:
-            self._writeSeriesStep(O)
+        with self._forcesTakenBackOnError():
+            if report.fieldUpdated and self._meshIds:
+                self._checkMesh()
+            self._report(report, O.dt)
+            period = self._values['vtkPeriod']
+            if period and iteration % period == 0:
+                self._writeSeriesStep(O)
         self._armNativeStep(iteration, mpi)
 
     def _stepModel(self, O, update, mpi, offset):
@@ -556,7 +558,19 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
     def _afterNativeStep(self):
         """A native step whose report needs a warning, a count or an error."""
         self._lastIter = self._native.lastIteration
-        self._report(self._native.lastReport(), wrapper.Omega().dt)
+        with self._forcesTakenBackOnError():
+            self._report(self._native.lastReport(), wrapper.Omega().dt)
+
+    @contextlib.contextmanager
+    def _forcesTakenBackOnError(self):
+        """A step that fails after its forces were added takes them back: YADE does not advance the
+        iteration of a failed step, so ForceResetter would leave them in the force container, and the
+        next step would apply them again."""
+        try:
+            yield
+        except BaseException:
+            self._bridge.withdraw(self._model)
+            raise
 
     def _report(self, step, dt):
         if not step.attention:
