@@ -12,6 +12,14 @@ def standardEngines(fluid, gravity=(0, 0, -9.81), integrate=True):
     return engines + [wrapper.NewtonIntegrator(gravity=gravity, damping=0)] if integrate else engines
 
 
+def stillEngines(*engines):
+    """Engines for bodies that do not move: nothing integrates, and a last PyRunner syncs YADE's force
+    container as NewtonIntegrator would (unsynced, ForceResetter leaves the forces of earlier steps
+    in it)."""
+    sync = wrapper.PyRunner(command='import yade.wrapper; yade.wrapper.Omega().forces.f(0, True)', iterPeriod=1, initRun=True)
+    return [wrapper.ForceResetter(), *engines, sync]
+
+
 def randomCloud(O, n, box, radius=(0.004, 0.006), speed=0.05, seed=1, density=2500, groupMask=1):
     """n spheres with uniform random centres in box and random velocities; returns their ids."""
     rng = random.Random(seed)

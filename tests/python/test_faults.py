@@ -14,7 +14,7 @@ from yade import geom, utils, wrapper
 
 import simplifiedfluid as sf
 
-from scenes import randomCloud
+from scenes import randomCloud, stillEngines
 
 REGION = ((0, 0, 0), (1, 1, 2))
 BOX_CENTRE, BOX_HALF = (0.5, 0.5, 0.75), (0.2, 0.2, 0.25)  # on the faces of 0.1 m cells: volume 0.08
@@ -121,18 +121,12 @@ def test_the_command_refuses_a_group_listed_twice(O):
                                          regions={'water': ((0, 0, 0), (1, 1, 1))}, groups={'grains': [1, 2, 1]})
 
 
-def still(*engines):
-    """Nothing integrates; a last PyRunner syncs YADE's force container, as NewtonIntegrator would."""
-    sync = wrapper.PyRunner(command='import yade.wrapper; yade.wrapper.Omega().forces.f(0, True)', iterPeriod=1, initRun=True)
-    return [wrapper.ForceResetter(), *engines, sync]
-
-
 def reloadedScene(O, tmp_path):
     """A cloud and an engine labelled 'reloadedFluid', stepped, saved and loaded: (ids, one step's forces)."""
     ids = randomCloud(O, 60, ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39)))
     fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.2, 0.2, 0.4)), fluidDensity=1000.0, fluidViscosity=1e-6, cellSizeRelative=2,
                                      label='reloadedFluid')
-    O.engines = still(fluid)
+    O.engines = stillEngines(fluid)
     O.run(3, True)
     forces = np.array([O.forces.f(i, True) for i in ids])
     path = str(tmp_path / 'scene.yade.gz')
@@ -204,3 +198,28 @@ def test_a_reload_between_field_updates_says_how_it_differs(O, savedAt):
         return
     assert len(said) == 1 and f'at iteration {savedAt}' in said[0] and 'until the update at iteration 15' in said[0]
     assert not np.array_equal(reference[0], reloaded[0])  # the field of iteration 12, not of iteration 10
+
+
+@pytest.mark.parametrize('when', ['first step', 'native step'])
+@pytest.mark.parametrize('drive', ['step', 'run'])
+def test_a_failed_step_leaves_no_force_behind(O, when, drive):
+    """A step that raises after adding its forces takes them back. YADE does not advance the
+    iteration of a failed step, and ForceResetter does not reset the container twice at one
+    iteration: before, the next step applied the forces of every failed step once more."""
+    ids = randomCloud(O, 20, ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39)), speed=0.001)
+    fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.2, 0.2, 0.4)), fluidDensity=1000.0, fluidViscosity=1e-6, cellSizeRelative=2,
+                                     dragLaw='Zastawny', verbosity=2)
+    O.engines = [wrapper.ForceResetter(), fluid, wrapper.NewtonIntegrator(gravity=(0, 0, -9.81), damping=0)]
+    O.dt = 1e-4
+    if when == 'native step':
+        O.run(3, True)
+        assert fluid._native.nativeSteps == 2
+    for i in ids:
+        O.bodies[i].state.vel = (3.0, 0, 0)  # Re above 300: the step raises at verbosity 2
+    for _ in range(3):
+        with pytest.raises(RuntimeError, match='Zastawny'):
+            O.step() if drive == 'step' else O.run(1, True)
+    fluid.verbosity = 0
+    O.step()
+    for i in ids:
+        assert O.forces.f(i, True) == fluid.dragForce(i) and fluid.dragForce(i).norm() > 0

@@ -9,30 +9,18 @@ import warnings
 
 import numpy as np
 import pytest
-from yade import utils, wrapper
+from yade import wrapper
 
 import simplifiedfluid as sf
 from simplifiedfluid import _simplifiedfluid
 
-from scenes import cloudEngine, randomCloud, standardEngines
+from scenes import cloudEngine, randomCloud, standardEngines, stillEngines
 
 BOX = ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39))
 
 
 def forcesOf(O, ids):
     return np.array([O.forces.f(i, True) for i in ids])
-
-
-def still(*engines):
-    """Engines for bodies that do not move: nothing integrates, and a last PyRunner syncs YADE's force
-    container as NewtonIntegrator would (unsynced, ForceResetter leaves the forces of earlier steps
-    in it)."""
-    sync = wrapper.PyRunner(command='import yade.wrapper; yade.wrapper.Omega().forces.f(0, True)', iterPeriod=1, initRun=True)
-    return [wrapper.ForceResetter(), *engines, sync]
-
-
-def run(O, n):
-    O.run(n, True)
 
 
 def test_the_engine_patches_itself_at_its_first_step(O):
@@ -51,7 +39,7 @@ def test_the_engine_patches_itself_at_its_first_step(O):
 def test_python_bridge_never_patches(O):
     ids = randomCloud(O, 50, BOX)
     fluid = cloudEngine(bridge='python')
-    O.engines = still(fluid)
+    O.engines = stillEngines(fluid)
     O.run(3, True)
     assert fluid.stepMode == 'python' and fluid._native.nativeSteps == 0
     assert forcesOf(O, ids).any()
@@ -62,17 +50,17 @@ def test_a_refused_patch_warns_once_and_keeps_the_python_step(O):
     more: the engine names the failed check once and steps through Python, with the same forces."""
     ids = randomCloud(O, 80, BOX)
     reference = cloudEngine(verbosity=1)
-    O.engines = still(reference)
+    O.engines = stillEngines(reference)
     O.step()
     expected = forcesOf(O, ids)
 
     fluid = cloudEngine(verbosity=1)
     foreign = _simplifiedfluid.NativeStepper(fluid)  # patches fluid's object first; its steps call fluid._step
     assert foreign.patchEngine(sf.bridges.NativeBridge().impl) == ''
-    O.engines = still(fluid)
+    O.engines = stillEngines(fluid)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always')
-        run(O, 4)
+        O.run(4, True)
     refusals = [w for w in caught if "cannot call the native step" in str(w.message)]
     assert len(refusals) == 1 and 'not exactly a PyRunner' in str(refusals[0].message)
     assert "stepMode = 'python'" in str(refusals[0].message)
@@ -87,12 +75,12 @@ def test_two_engines_in_one_scene_each_drag_their_own_group(O):
     alone = {}
     for mask, ids in ((1, first), (2, second)):
         fluid = cloudEngine(mask=mask)
-        O.engines = still(fluid)
+        O.engines = stillEngines(fluid)
         O.step()
         alone[mask] = forcesOf(O, ids)
     a, b = cloudEngine(mask=1), cloudEngine(mask=2, fluidDensity=1200.0)
-    O.engines = still(a, b)
-    run(O, 5)
+    O.engines = stillEngines(a, b)
+    O.run(5, True)
     assert (a.stepMode, b.stepMode) == ('native', 'native')
     assert (a._native.nativeSteps, b._native.nativeSteps) == (4, 4)
     assert np.array_equal(forcesOf(O, first), alone[1])
@@ -105,15 +93,15 @@ def test_a_removed_engine_stops_and_can_come_back(O):
     engine once put in O.engines, so the engine's object outlives its removal."""
     ids = randomCloud(O, 50, BOX)
     fluid = cloudEngine()
-    O.engines = still(fluid)
-    run(O, 3)
+    O.engines = stillEngines(fluid)
+    O.run(3, True)
     expected = forcesOf(O, ids)
     assert fluid._native.nativeSteps == 2 and expected.any()
-    O.engines = still()
-    run(O, 3)
+    O.engines = stillEngines()
+    O.run(3, True)
     assert not forcesOf(O, ids).any() and fluid._native.nativeSteps == 2
-    O.engines = still(fluid)
-    run(O, 3)
+    O.engines = stillEngines(fluid)
+    O.run(3, True)
     assert fluid._native.nativeSteps == 4
     assert np.array_equal(forcesOf(O, ids), expected)
 
@@ -123,19 +111,19 @@ def test_reset_and_load_while_patched(O, tmp_path):
     on the new scene; a loaded scene's engine is patched in turn and steps natively."""
     ids = randomCloud(O, 50, BOX)
     fluid = cloudEngine()
-    O.engines = still(fluid)
+    O.engines = stillEngines(fluid)
     O.run(3, True)
     expected = forcesOf(O, ids)
     path = str(tmp_path / 'scene.yade.gz')
     O.save(path)
     O.reset()
     randomCloud(O, 30, BOX, seed=9)
-    O.engines = still(fluid)
+    O.engines = stillEngines(fluid)
     steps = fluid._native.nativeSteps
     O.step()
     assert fluid._native.nativeSteps == steps and fluid.groupSize == 30
     O.load(path)
-    run(O, 4)
+    O.run(4, True)
     loaded = sf.engineOf(O.engines[1])
     assert isinstance(loaded, sf.SimplifiedFluidEngine) and loaded is not fluid
     assert loaded.stepMode == 'native' and loaded._native.nativeSteps > 0
@@ -160,7 +148,7 @@ def test_an_error_in_a_native_step_reaches_the_caller_and_the_scene_goes_on(O, d
     with pytest.raises(RuntimeError, match=r'SimplifiedFluidError: Zastawny: 1 particles outside the law'):
         O.step() if drive == 'step' else O.run(5, True)
     O.bodies[ids[0]].state.vel = (0, 0, 0)
-    run(O, 3)
+    O.run(3, True)
     assert fluid.assertionCounts['zastawnyRange'] == 1
     assert np.isfinite(forcesOf(O, ids)).all() and forcesOf(O, ids).any()
 
@@ -198,7 +186,7 @@ def test_settings_set_from_another_thread_take_effect_whole(O):
     for combo in combos:
         density, law, region = combo
         fluid = cloudEngine(fluidDensity=density, dragLaw=law, region=REGIONS[region])
-        O.engines = still(fluid)
+        O.engines = stillEngines(fluid)
         O.step()
         expected[combo] = forcesOf(O, sample)
     assert len({e.tobytes() for e in expected.values()}) == len(combos)
@@ -259,11 +247,11 @@ def test_bench_floor_engine_adds_nothing(O):
     from simplifiedfluid.benchmarking import floorEngine
     ids = randomCloud(O, 40, BOX)
     fluid = cloudEngine()
-    O.engines = still(fluid)
+    O.engines = stillEngines(fluid)
     O.step()
     runner, floor = floorEngine(fluid)
-    O.engines = still(runner)
-    run(O, 5)
+    O.engines = stillEngines(runner)
+    O.run(5, True)
     assert not forcesOf(O, ids).any()
     del floor
     gc.collect()
