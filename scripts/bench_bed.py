@@ -9,12 +9,12 @@ import sys
 import time
 
 from yade import O, pack
-from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, HydroForceEngine, InsertionSortCollider, InteractionLoop,
+from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, InsertionSortCollider, InteractionLoop,
                           Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom_FrictPhys_CundallStrack,
                           NewtonIntegrator)
 
 from simplifiedfluid import SimplifiedFluidEngine
-from simplifiedfluid.benchmarking import floorEngine
+from simplifiedfluid.benchmarking import floorEngine, hydroEngine
 
 n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 50000
 STEPS, RADIUS = 50, 0.001
@@ -61,20 +61,12 @@ def floor():
     return runner
 
 
-def hydro(nCell=50):
-    """YADE's own C++ HydroForceEngine on every sphere, fluid at rest: what native YADE code adds."""
-    count = len(O.bodies)
-    return HydroForceEngine(densFluid=1000, viscoDyn=1e-3, zRef=0, gravity=(0, 0, -9.81), deltaZ=2 * side / nCell, nCell=nCell,
-                            vxFluid=[0.0] * (nCell + 1), phiPart=[0.0] * nCell, vxPart=[0.0] * nCell, ids=list(range(count)),
-                            vFluctX=[0.0] * count, vFluctY=[0.0] * count, vFluctZ=[0.0] * count)
-
-
 configs = [('SchillerNaumann, field every step', lambda: fluid()),
            ('SchillerNaumann, fieldUpdateInterval=10', lambda: fluid(fieldUpdateInterval=10)),
            ('constCd (no Re), every step', lambda: fluid(dragLaw='constCd', Cd=0.44)),
            ('DiFelice (eps interpolation), every step', lambda: fluid(dragLaw='DiFelice')),
            ('bridge floor: state read + zero force', floor),
-           ("YADE's HydroForceEngine (C++), fluid at rest", hydro)]
+           ("YADE's HydroForceEngine (C++), fluid at rest", lambda: hydroEngine(len(O.bodies), region))]
 REPEATS = 5  # interleaved; the minimum of each is kept
 bare, wall, added, own = float('inf'), {}, {}, {}
 for _ in range(REPEATS):

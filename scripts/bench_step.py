@@ -4,59 +4,37 @@
 #            yade -n -j1 -x scripts/bench_step.py --only native,hydro 100000   (some columns only;
 #            run with -j1 and -j2 for the OpenMP speed-up; the others print as nan)
 # Two figures for each engine, both the minimum over interleaved repeats:
-#   - wall: the wall time an engine adds to a step, against the bare step of the same repeat, with
+#   - wall: the wall time an engine adds to a step, the engine's minimum less the bare step's, with
 #     the steps driven by a loop of O.step() ("step") and by O.run(n, True) ("run"). Under O.run a
-#     Python engine also pays for a new Python thread state at every GIL acquisition.
+#     Python engine also pays for a new Python thread state at every GIL acquisition. YADE's own
+#     ForceEngine adding a zero force to every body shows what any engine that adds forces costs
+#     YADE (its force container is summed over the threads once any force was added).
 #   - own: the engine's Engine.execTime per particle-step (O.timingEnabled), loop of O.step().
 # Configurations: "native" is the engine with its defaults; "interval 10" has fieldUpdateInterval=10;
 # "python" the Python bridge; "floor" the native bridge alone (state read and a zero force, run by
 # YADE's loop natively); "tall" the same particles in a region 20 times taller, stored on the
 # occupied block and on the whole grid ("tall whole"); "1/10 inside" a region holding the bottom
 # tenth of the cloud.
-import random
 import sys
 import time
 
-from yade import O, utils
-from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, HydroForceEngine, InsertionSortCollider,
-                          InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
-                          Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator)
+from yade import O
+from yade.wrapper import ForceEngine, ForceResetter
 
 from simplifiedfluid import SimplifiedFluidEngine
-from simplifiedfluid.benchmarking import floorEngine, setWholeGrid
+from simplifiedfluid.benchmarking import demEngines, floorEngine, hydroEngine, looseCloud, setWholeGrid
 
-RADIUS, SOLID_FRACTION, TALL = 0.001, 0.05, 20
+TALL = 20
 REPEATS = 5  # each configuration of each N is measured this many times, interleaved; the minimum is kept
 # Steps per measurement: about 2e6 particle-steps, so that a small N is timed over as long as a large
 # one, between 20 and 20 000 steps.
 steps = lambda n: max(20, min(20000, int(2e6 / n)))
 
 
-def buildCloud(n, seed=1):
-    O.reset()
-    rng = random.Random(seed)
-    side = (n * 4.0 / 3.0 * 3.14159 * RADIUS ** 3 / SOLID_FRACTION / 4.0) ** (1.0 / 3.0)  # a 1 x 1 x 4 column
-    mat = O.materials.append(FrictMat(density=2500, young=1e7))
-    for _ in range(n):
-        b = utils.sphere((rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, 4 * side)), RADIUS, material=mat)
-        b.state.vel = (rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01))
-        O.bodies.append(b)
-    O.dt = 1e-5
+def buildCloud(n):
+    region = looseCloud(O, n)
     O.saveTmp(f'cloud{n}')
-    return ((0, 0, 0), (side, side, 4 * side))
-
-
-def demEngines(extra):
-    return [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()]),
-            InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()])] \
-        + extra + [NewtonIntegrator(gravity=(0, 0, -9.81), damping=0)]
-
-
-def hydroEngine(n, region):
-    nCell = 50
-    return HydroForceEngine(densFluid=1000, viscoDyn=1e-3, zRef=0, gravity=(0, 0, -9.81), deltaZ=region[1][2] / nCell,
-                            nCell=nCell, vxFluid=[0.0] * (nCell + 1), phiPart=[0.0] * nCell, vxPart=[0.0] * nCell,
-                            ids=list(range(n)), vFluctX=[0.0] * n, vFluctY=[0.0] * n, vFluctZ=[0.0] * n)
+    return region
 
 
 def measure(n, extra, drive):
@@ -108,7 +86,8 @@ def runsFor(n):
         return [e]
 
     both, step = ('step', 'run'), ('step',)
-    return {'hydro': (lambda: [hydroEngine(n, region)], both), 'native': (lambda: [fluid()], both),
+    return {'hydro': (lambda: [hydroEngine(n, region)], both), 'forceEngine': (lambda: [ForceEngine(ids=list(range(n)), force=(0, 0, 0))], both),
+            'native': (lambda: [fluid()], both),
             'interval10': (lambda: [fluid(fieldUpdateInterval=10)], both), 'python': (lambda: [fluid('python')], step),
             'floor': (floor, step), 'tall': (lambda: [fluid(box=tallBox)], step), 'whole': (wholeGrid, step),
             'tenth': (lambda: [fluid(box=tenthBox)], step)}
@@ -117,35 +96,40 @@ def runsFor(n):
 # The sizes are interleaved too: this machine's speed drifts over minutes, and the flatness over N
 # compares sizes that were measured in the same stretch of time.
 runs = {n: runsFor(n) for n in sizes}
-nan = float('nan')
-bare = {(n, d): float('inf') for n in sizes for d in ('step', 'run')}
-added = {(n, k, d): nan for n in sizes for k, (_, drives) in runs[n].items() for d in ('step', 'run')}
-own = {(n, k): nan for n in sizes for k in runs[n]}
+inf, nan = float('inf'), float('nan')
+wall = {(n, k, d): inf for n in sizes for k in list(runs[n]) + ['bare'] for d in ('step', 'run')}
+own = {(n, k): inf for n in sizes for k in runs[n]}
+started = time.perf_counter()
 for repeat in range(REPEATS):
     for n in sizes:
         for drive in ('step', 'run'):
-            bareNow = measure(n, [], drive)[0]
-            bare[n, drive] = min(bare[n, drive], bareNow)
-            for k, (make, drives) in runs[n].items():
-                if drive not in drives or (only and k not in only.split(',') + ['floor']):  # the floor always
+            for k, (make, drives) in [('bare', (lambda: [], ('step', 'run')))] + list(runs[n].items()):
+                if drive not in drives or (only and k not in only.split(',') + ['floor', 'bare']):  # the floor always
                     continue
                 if k == 'python' and repeat:
                     continue  # far slower, and far from the noise: once is enough
-                wall, mine = measure(n, make(), drive)
-                # Against the bare step of the same repeat: minima of different repeats can fall minutes apart.
-                added[n, k, drive] = min(added[n, k, drive], wall - bareNow) if added[n, k, drive] == added[n, k, drive] else wall - bareNow
-                if drive == 'step':
-                    own[n, k] = min(own[n, k], mine) if own[n, k] == own[n, k] else mine
+                w, mine = measure(n, make(), drive)
+                wall[n, k, drive] = min(wall[n, k, drive], w)
+                if drive == 'step' and k != 'bare':
+                    own[n, k] = min(own[n, k], mine)
+    elapsed = time.perf_counter() - started
+    print(f'repeat {repeat + 1}/{REPEATS} done, {elapsed:.0f} s, about {elapsed / (repeat + 1) * (REPEATS - repeat - 1):.0f} s left', flush=True)
+# The added cost is the difference of the minima: each minimum is the least disturbed of its repeats.
+added = {key: (w - wall[key[0], 'bare', key[2]] if w < inf else nan) for key, w in wall.items()}
+bare = {(n, d): wall[n, 'bare', d] for n in sizes for d in ('step', 'run')}
+own = {key: (v if v < inf else nan) for key, v in own.items()}
 
-print('\nWall time added to a step [us] (min of interleaved repeats, against the bare step of the same repeat)')
-header = ('N', 'drive', 'bare step', 'HydroForce', 'SFE native', 'native/Hydro', 'interval 10', 'int10/Hydro', 'floor', 'python')
+print('\nWall time added to a step [us] (the minimum over interleaved repeats less the bare step\'s minimum)')
+header = ('N', 'drive', 'bare step', 'ForceEngine', 'HydroForce', 'SFE native', 'native/Hydro', 'interval 10', 'int10/Hydro', 'floor',
+          'python')
 print(' | '.join(f'{h:>12}' for h in header))
 for n in sizes:
     for drive in ('step', 'run'):
         h, e, i = added[n, 'hydro', drive], added[n, 'native', drive], added[n, 'interval10', drive]
         ratio = lambda a: a / h if h > 0 else nan
-        cells = (n, drive, bare[n, drive], h, e, ratio(e), i, ratio(i), added[n, 'floor', drive], added[n, 'python', drive])
-        print(' | '.join(f'{c:>12}' if isinstance(c, str) else f'{c:>12.2f}' if j in (5, 7) else f'{c:>12.1f}' for j, c in enumerate(cells)))
+        cells = (n, drive, bare[n, drive], added[n, 'forceEngine', drive], h, e, ratio(e), i, ratio(i), added[n, 'floor', drive],
+                 added[n, 'python', drive])
+        print(' | '.join(f'{c:>12}' if isinstance(c, str) else f'{c:>12.2f}' if j in (6, 8) else f'{c:>12.1f}' for j, c in enumerate(cells)))
 
 print('\nOwn time per particle-step [ns] (Engine.execTime, loop of O.step())')
 header = ('N', 'HydroForce', 'SFE native', 'native/Hydro', 'python', 'python/native', 'floor', 'tall', 'tall whole', 'tall/compact',

@@ -1,12 +1,46 @@
 """What only the benchmarks use (scripts/bench_*.py): hooks into an engine's model and bridge that
 are no part of the engine's interface."""
+import random
 import time
 
-from yade import wrapper
+from yade import utils, wrapper
 
 from . import _simplifiedfluid
 
-__all__ = ['floorEngine', 'setWholeGrid', 'storedBlock', 'StepTimer']
+__all__ = ['looseCloud', 'demEngines', 'hydroEngine', 'floorEngine', 'setWholeGrid', 'storedBlock', 'StepTimer']
+
+CLOUD_RADIUS, CLOUD_SOLID_FRACTION = 0.001, 0.05
+
+
+def looseCloud(O, n, seed=1):
+    """n spheres of radius 1 mm, uniform in a 1 x 1 x 4 column at a solid fraction of 0.05, with small
+    random velocities, in a fresh scene; returns the column's box."""
+    O.reset()
+    rng = random.Random(seed)
+    r = CLOUD_RADIUS
+    side = (n * 4.0 / 3.0 * 3.14159 * r ** 3 / CLOUD_SOLID_FRACTION / 4.0) ** (1.0 / 3.0)
+    mat = O.materials.append(wrapper.FrictMat(density=2500, young=1e7))
+    for _ in range(n):
+        b = utils.sphere((rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, 4 * side)), r, material=mat)
+        b.state.vel = (rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01))
+        O.bodies.append(b)
+    O.dt = 1e-5
+    return ((0, 0, 0), (side, side, 4 * side))
+
+
+def demEngines(extra):
+    """A stock DEM step (collider, contacts, NewtonIntegrator with gravity) with `extra` before the integrator."""
+    return [wrapper.ForceResetter(), wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb()]),
+            wrapper.InteractionLoop([wrapper.Ig2_Sphere_Sphere_ScGeom()], [wrapper.Ip2_FrictMat_FrictMat_FrictPhys()],
+                                    [wrapper.Law2_ScGeom_FrictPhys_CundallStrack()])] \
+        + list(extra) + [wrapper.NewtonIntegrator(gravity=(0, 0, -9.81), damping=0)]
+
+
+def hydroEngine(n, region, nCell=50):
+    """YADE's HydroForceEngine on bodies 0..n-1 with the fluid at rest: native YADE code to compare with."""
+    return wrapper.HydroForceEngine(densFluid=1000, viscoDyn=1e-3, zRef=0, gravity=(0, 0, -9.81), deltaZ=region[1][2] / nCell,
+                                    nCell=nCell, vxFluid=[0.0] * (nCell + 1), phiPart=[0.0] * nCell, vxPart=[0.0] * nCell,
+                                    ids=list(range(n)), vFluctX=[0.0] * n, vFluctY=[0.0] * n, vFluctZ=[0.0] * n)
 
 
 def floorEngine(engine):

@@ -1,0 +1,87 @@
+"""Steps per second of interactive `O.run()` in a real `yade` shell, with SimplifiedFluidEngine and,
+in its place, YADE's HydroForceEngine, on the same loose cloud (as scripts/bench_step.py builds it).
+
+Run with plain Python (it drives yade itself):
+    /usr/bin/python3 scripts/bench_interactive.py [N] [seconds] [repeats]    (default 3000 10 3)
+
+For each repeat and each engine, interleaved, it starts `yade -j2` in a detached tmux session with
+scripts/bench/interactive_scene.py, types `go()` (which calls O.run() and returns to the prompt),
+lets the shell sit at its prompt for `seconds`, types `stop()`, and reads the rate the scene wrote.
+The best repeat of each engine is kept, and the ratio engine / HydroForceEngine printed.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCENE = os.path.join(HERE, 'bench', 'interactive_scene.py')
+ENGINES = ('bare', 'hydro', 'fluid')
+
+
+def tmux(*args):
+    return subprocess.run(['tmux', *args], check=True, capture_output=True, text=True).stdout
+
+
+def waitFor(path, seconds):
+    end = time.time() + seconds
+    while time.time() < end:
+        if os.path.exists(path):
+            return True
+        time.sleep(0.2)
+    return False
+
+
+def rate(engine, n, seconds, folder):
+    ready, result = os.path.join(folder, f'{engine}.ready'), os.path.join(folder, f'{engine}.json')
+    for path in (ready, result):
+        if os.path.exists(path):
+            os.remove(path)
+    session = f'sfe-bench-{os.getpid()}-{engine}-{time.monotonic_ns()}'  # a session still closing keeps its name a moment
+    env = dict(os.environ, SFE_BENCH_ENGINE=engine, SFE_BENCH_N=str(n), SFE_BENCH_READY=ready, SFE_BENCH_RESULT=result)
+    command = ' '.join(f'{k}={v}' for k, v in env.items() if k.startswith('SFE_') or k == 'PYTHONPATH') + f' yade -j2 {SCENE}'
+    tmux('new-session', '-d', '-s', session, '-x', '200', '-y', '50', command)
+    try:
+        if not waitFor(ready, 120):
+            raise RuntimeError(f'{engine}: the yade shell did not come up:\n' + tmux('capture-pane', '-p', '-t', session))
+        time.sleep(1.0)  # the prompt is drawn
+        tmux('send-keys', '-t', session, 'go()', 'Enter')
+        time.sleep(seconds)
+        tmux('send-keys', '-t', session, 'stop()', 'Enter')
+        if not waitFor(result, 60):
+            raise RuntimeError(f'{engine}: no result:\n' + tmux('capture-pane', '-p', '-t', session))
+        time.sleep(0.2)
+        with open(result) as f:
+            return json.load(f)
+    finally:
+        subprocess.run(['tmux', 'kill-session', '-t', session], capture_output=True)
+
+
+def main():
+    n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 3000
+    seconds = float(sys.argv[2]) if len(sys.argv) > 2 else 10.0
+    repeats = int(sys.argv[3]) if len(sys.argv) > 3 else 3
+    if not shutil.which('tmux') or not shutil.which('yade'):
+        sys.exit('bench_interactive: needs tmux and yade on PATH')
+    folder = tempfile.mkdtemp(prefix='sfe-interactive-')
+    best = {e: None for e in ENGINES}
+    print(f'N = {n}, {seconds:g} s of O.run() at the yade prompt, {repeats} interleaved repeats', flush=True)
+    for k in range(repeats):
+        for engine in ENGINES:
+            r = rate(engine, n, seconds, folder)
+            print(f'  repeat {k + 1}/{repeats} {engine:>5}: {r["stepsPerSecond"]:9.1f} steps/s ({r["steps"]} steps, stepMode {r["stepMode"]})',
+                  flush=True)
+            if best[engine] is None or r['stepsPerSecond'] > best[engine]['stepsPerSecond']:
+                best[engine] = r
+    shutil.rmtree(folder, ignore_errors=True)
+    bare, hydro, fluid = (best[e]['stepsPerSecond'] for e in ENGINES)
+    print('| N | bare steps/s | HydroForceEngine steps/s | SimplifiedFluidEngine steps/s | engine / HydroForceEngine |')
+    print('|---|---|---|---|---|')
+    print(f'| {n} | {bare:.1f} | {hydro:.1f} | {fluid:.1f} | {fluid / hydro:.3f} |')
+
+
+if __name__ == '__main__':
+    main()
