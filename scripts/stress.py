@@ -1,4 +1,4 @@
-# The stress matrix of issue 6 at full size, as a pass/fail table with its figures. The test suite
+# The stress matrix at full size, as a pass/fail table with its figures. The test suite
 # runs the same checks reduced (tests/python/test_stability.py, tests/cpp/test_stability.cpp).
 # Run with:  yade -n -j2 -x scripts/stress.py [soakSteps]      (default 100000; about 10 minutes)
 import math

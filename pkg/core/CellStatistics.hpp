@@ -1,4 +1,4 @@
-// Particle statistics per cell (MODEL.md section 2). Centroid binning: a particle counts with
+// Particle statistics per cell (doc/model.md section 2). Centroid binning: a particle counts with
 // weight 1 in the cell that holds its centre. Overlap binning: it is spread over the cells its
 // sphere overlaps, in proportion to the overlap volume (SphereCellOverlap), normalised so that the
 // whole particle volume is binned. Only particles whose centre is in the region count.

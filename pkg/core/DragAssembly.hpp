@@ -1,4 +1,4 @@
-// The one particle loop (MODEL.md sections 5 and 6): fluid state at the particle, slip, the law's
+// The one particle loop (doc/model.md sections 5 and 6): fluid state at the particle, slip, the law's
 // coefficient, attenuation and buoyancy. The loop is compiled once per law, so each law pays only
 // for what it uses (no Re for constCd, no void-fraction interpolation without DiFelice, no
 // orientation without Zastawny).

@@ -1,4 +1,4 @@
-// Regular Eulerian grid over the bounding box of the region (MODEL.md section 1).
+// Regular Eulerian grid over the bounding box of the region (doc/model.md section 1).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-// Where the ranks of a distributed run hold particles, and what they exchange (issue: scale-out).
+// Where the ranks of a distributed run hold particles, and what they exchange.
 // Each rank stores only its own block, the cells of its particles padded by ghostBins layers (a
 // rank with nothing stores one cell), so memory and the field update grow with what
 // a rank holds, not with the grid. Only the own block gets complete per-cell sums:

@@ -1,4 +1,4 @@
-// The one-dimensional fluid model (MODEL.md section 4). Each level (cells with the same index
+// The one-dimensional fluid model (doc/model.md section 4). Each level (cells with the same index
 // along the flow direction d) carries the mixture flux Q_k = inflowVelocity * level area:
 //   sum_c A [ eps_c u_c + lambda_c vbar_c.d + sigma_c W_c ] = Q_k.
 // Closed cells (lambda_c >= volumeFractionThreshold, when the threshold is below 1) move with the

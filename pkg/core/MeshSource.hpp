@@ -1,4 +1,4 @@
-// Mesh source term (MODEL.md section 3): the fraction sigma_c of each cell that a moving facet
+// Mesh source term (doc/model.md section 3): the fraction sigma_c of each cell that a moving facet
 // mesh occupies, and the mesh velocity W_c along d there. The geometry is CGAL's, kept behind
 // this interface (MeshSource.cpp is the only file that includes CGAL).
 //   closed (watertight) mesh: sigma_c = interior volume inside the cell / V_c, estimated on an

@@ -1,4 +1,4 @@
-// Per-level fluid pressure gradient along d (MODEL.md section 7, buoyancy='pressureGradient'):
+// Per-level fluid pressure gradient along d (doc/model.md section 7, buoyancy='pressureGradient'):
 //   eps_k dp/dd = eps_k rho_f g.e_d - (sum of the drag on the level's particles).e_d / V_k,
 // with eps_k the level's mean fluid fraction and V_k its volume, applied to each particle as
 // -V_p dp/dd e_d. It carries the hydrostatic buoyancy and the weight the drag hands to the fluid;

@@ -1,4 +1,4 @@
-// Volume of a sphere inside an axis-aligned box, for overlap binning (MODEL.md section 2).
+// Volume of a sphere inside an axis-aligned box, for overlap binning (doc/model.md section 2).
 // Method: the section of the sphere at height z is a disk, whose area inside the box's x-y
 // rectangle is exact (closed form, diskRectangleArea). The z integral uses z = c_z + r sin(theta),
 // which removes the square-root behaviour at the poles, split at every theta where the disk radius

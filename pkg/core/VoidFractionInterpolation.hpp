@@ -1,4 +1,4 @@
-// Trilinear interpolation of eps = 1 - lambda between cell centres (MODEL.md section 5,
+// Trilinear interpolation of eps = 1 - lambda between cell centres (doc/model.md section 5,
 // voidfractionCorrection). Outside the outermost centres the nearest centre value is held, and the
 // result stays in [1 - volumeFractionMax, 1] because every input does.
 #pragma once

@@ -141,7 +141,7 @@ def _attributeProperty(attribute):
 
 def _classDoc():
     lines = [
-        "Drag on particles from a simplified, one-dimensional fluid field (see doc/ and MODEL.md).",
+        "Drag on particles from a simplified, one-dimensional fluid field (doc/model.md).",
         "",
         "Put it in O.engines before NewtonIntegrator, e.g.",
         "    SimplifiedFluidEngine(region=((0,0,0),(1,1,1)), fluidDensity=1000, fluidViscosity=1e-6, label='fluid')",
@@ -153,7 +153,7 @@ def _classDoc():
         "Attributes (set in the constructor or later; checked when set):",
     ]
     for a in ATTRIBUTES:
-        lines.append(f"  {a.name} (default {a.default!r}): {a.doc}")
+        lines.append('  ' + a.describe())
     lines += [
         "",
         "Outputs (read-only): gridShape, gridOrigin, cellSize, volumeFraction, particleVelocity, fluidVelocity,",

@@ -1,4 +1,4 @@
-// Drag laws (MODEL.md section 6), table-driven as LAMMPS unittest/force-styles: one driver runs
+// Drag laws (doc/model.md section 6), table-driven as LAMMPS unittest/force-styles: one driver runs
 // every law over a table of setups, and the reference forces are written here from the textbook
 // formulas, never taken from the library. Every law returns beta with F = beta w, so the force
 // magnitude is beta |w| and C_d = 8 beta / (pi rho d^2 |w|).

@@ -1,4 +1,4 @@
-// End to end through sfe::FluidModel (MODEL.md sections 2, 4, 5, 6): buildGrid, locate,
+// End to end through sfe::FluidModel (doc/model.md sections 2, 4, 5, 6): buildGrid, locate,
 // updateField, computeForces. Cell statistics are re-binned here by hand, forces are recomputed
 // from the textbook formulas with the fluid velocity solved by hand for one-particle levels.
 #include "FluidModel.hpp"

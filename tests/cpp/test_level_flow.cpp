@@ -1,4 +1,4 @@
-// The one-dimensional level flow (MODEL.md section 4). The mass balance of every level,
+// The one-dimensional level flow (doc/model.md section 4). The mass balance of every level,
 //   sum_c A [eps_c u_c + lambda_c vbar_c.d + sigma_c W_c] = Q_k = U * level area,
 // is recomputed here from the cell values with our own loops over (i, j, k), not through the
 // library's level enumeration or levelFluxResidual.

@@ -1,4 +1,4 @@
-"""Stability and robustness inside YADE (issue 6): implicit drag for any dt/tau_p, the explicit-step
+"""Stability and robustness inside YADE: implicit drag for any dt/tau_p, the explicit-step
 warning, saving and loading, scenes that change mid-run, and error paths that leave YADE usable."""
 import math
 import os
