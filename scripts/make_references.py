@@ -1,13 +1,16 @@
-# Writes doc/command-reference.md from the command's keyword table.
-# Run with:  PYTHONPATH=build/py /usr/bin/python3 scripts/make_command_reference.py
+# Writes the generated reference pages: doc/command-reference.md from the command's keyword table,
+# and doc/attributes.md from the attribute table. Tests compare both with their generators.
+# Run with:  PYTHONPATH=build/py /usr/bin/python3 scripts/make_references.py
 import glob
 import os
 import sys
 
 sys.path[1:1] = glob.glob('/usr/lib/*-linux-gnu/yade-double/py')
-from simplifiedfluid.command import referenceTable  # noqa: E402
+from simplifiedfluid import attributes, command  # noqa: E402
 
-path = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'doc', 'command-reference.md')
-with open(path, 'w') as f:
-    f.write(referenceTable())
-print('wrote', os.path.normpath(path))
+doc = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'doc')
+for name, table in (('command-reference.md', command.referenceTable), ('attributes.md', attributes.referenceTable)):
+    path = os.path.normpath(os.path.join(doc, name))
+    with open(path, 'w') as f:
+        f.write(table())
+    print('wrote', path)

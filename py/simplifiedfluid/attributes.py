@@ -1,7 +1,7 @@
 """The engine's attributes: name, default, unit and doc, the check applied when one is set, what a
 change makes stale, and where the value goes in the model.
 
-This table is the single source of the engine's defaults (MODEL.md section 9), of the errors for
+This table is the single source of the engine's defaults (doc/model.md section 9), of the errors for
 bad values, of the attribute docs that ``help(SimplifiedFluidEngine)`` shows, and of configuring
 the model: the engine runs CONFIGURE_STEPS in order on the current values.
 
@@ -16,14 +16,14 @@ from numbers import Integral, Real
 from . import _simplifiedfluid
 from .region import normaliseRegion
 
-__all__ = ['Attribute', 'ATTRIBUTES', 'LEVELS', 'LEVEL_OF', 'CONFIGURE_STEPS', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS']
+__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'LEVELS', 'LEVEL_OF', 'CONFIGURE_STEPS', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS']
 
 DIRECTIONS = ('x', 'y', 'z')
 BUOYANCY_MODES = ('none', 'hydrostatic', 'pressureGradient')
 VOLUME_FRACTION_METHODS = ('centroid', 'overlap')
 BRIDGE_MODES = ('auto', 'native', 'python')
 DRAG_INTEGRATIONS = ('explicit', 'implicit')
-# Published coefficient sets a0..a8 (MODEL.md section 6).
+# Published coefficient sets a0..a8 (doc/model.md section 6).
 ZASTAWNY_SHAPES = {
     'ellipsoid5:4': (1.95, 18.12, 1.023, 4.26, 0.384, 21.52, 0.990, 2.86, 0.260),
     'ellipsoid5:2': (2.0, 5.1, 0.48, 15.52, 1.05, 24.68, 0.98, 3.19, 0.21),
@@ -37,15 +37,48 @@ MAX_CELLS = 8_000_000  # the grid's cell limit
 class Attribute:
     """level: the first level a change makes stale. configure(model, values): where the value goes in
     the model (None: the engine reads it where it acts: the group, the grid build, the field update
-    or the step)."""
+    or the step). check(name, value) returns the checked value or raises ValueError; its `accepts`
+    says in words what it accepts."""
 
     def __init__(self, name, default, doc, check, level='field', configure=None):
         if level not in LEVELS:
             raise ValueError(f"{name}: level {level!r} is not one of {LEVELS}")
         self.name, self.default, self.doc, self.check, self.level, self.configure = name, default, doc, check, level, configure
 
+    @property
+    def unit(self):
+        """The unit the doc gives in brackets, '-' for none."""
+        start, end = self.doc.find('['), self.doc.find(']')
+        return self.doc[start + 1:end] if 0 <= start < end else '-'
+
+    @property
+    def accepts(self):
+        return self.check.accepts
+
+    @property
+    def stale(self):
+        """What a change makes stale, in order."""
+        return LEVELS[LEVELS.index(self.level):]
+
+    def describe(self):
+        """The attribute in one line, as help(SimplifiedFluidEngine) shows it."""
+        return f"{self.name} (default {self.default!r}; {self.accepts}; a change redoes: {', '.join(self.stale)}): {self.doc}"
+
+
+def _accepting(text):
+    """Gives a check its `accepts` text."""
+    def mark(check):
+        check.accepts = text
+        return check
+    return mark
+
+
+def _words(values):
+    return 'one of ' + ', '.join(repr(v) for v in values)
+
 
 def _choice(values):
+    @_accepting(_words(values))
     def check(name, v):
         if v not in values:
             raise ValueError(f"{name}: unknown {v!r}; valid: {', '.join(map(str, values))}")
@@ -54,6 +87,10 @@ def _choice(values):
 
 
 def _number(low=None, lowInclusive=True, allowNone=False, below=None):
+    bounds = ([f"{'>=' if lowInclusive else '>'} {low:g}"] if low is not None else []) + ([f'below {below:g}'] if below is not None else [])
+    words = 'a number' + (' ' + ' and '.join(bounds) if bounds else '') + (', or None' if allowNone else '')
+
+    @_accepting(words)
     def check(name, v):
         if v is None and allowNone:
             return None
@@ -68,6 +105,7 @@ def _number(low=None, lowInclusive=True, allowNone=False, below=None):
 
 
 def _integer(low, allowed=None):
+    @_accepting(_words(allowed) if allowed is not None else f'an integer >= {low}')
     def check(name, v):
         if isinstance(v, bool) or not isinstance(v, Integral):
             raise ValueError(f"{name}: expected an integer, got {v!r}")
@@ -78,22 +116,26 @@ def _integer(low, allowed=None):
     return check
 
 
+@_accepting('True or False')
 def _boolean(name, v):
     if not isinstance(v, (bool, Integral)) or v not in (0, 1):
         raise ValueError(f"{name}: expected True or False, got {v!r}")
     return bool(v)
 
 
+@_accepting('a non-empty string')
 def _string(name, v):
     if not isinstance(v, str) or not v:
         raise ValueError(f"{name}: expected a non-empty string, got {v!r}")
     return v
 
 
+@_accepting(_words(_simplifiedfluid.dragLawNames()))
 def _dragLaw(name, v):
     return _choice(tuple(_simplifiedfluid.dragLawNames()))(name, v)
 
 
+@_accepting('None, or a list of distinct non-negative body ids')
 def _ids(name, v):
     if v is None:
         return None
@@ -110,6 +152,7 @@ def _ids(name, v):
     return tuple(ids)
 
 
+@_accepting('None, a groupMask >= 1, or a list of distinct facet ids')
 def _sourceMesh(name, v):
     if v is None:
         return None
@@ -120,10 +163,12 @@ def _sourceMesh(name, v):
     return _ids(name, v)
 
 
+@_accepting('a box ((xmin, ymin, zmin), (xmax, ymax, zmax)) or a yade.pack predicate')
 def _region(name, v):
     return None if v is None else normaliseRegion(v)
 
 
+@_accepting('None, a velocity (vx, vy, vz), or a callable f(t) giving the offset')
 def _regionMotion(name, v):
     if v is None or callable(v):
         return v
@@ -136,6 +181,7 @@ def _regionMotion(name, v):
     return velocity
 
 
+@_accepting("'ellipsoid5:4', 'ellipsoid5:2', or 9 numbers a0..a8")
 def _zastawnyCoefficients(name, v):
     if isinstance(v, str):
         return _choice(tuple(ZASTAWNY_SHAPES))(name, v)
@@ -148,6 +194,7 @@ def _zastawnyCoefficients(name, v):
     return a
 
 
+@_accepting('None, or a non-zero vector (x, y, z)')
 def _axis(name, v):
     if v is None:
         return None
@@ -274,3 +321,19 @@ def _configureSteps():
 # Configuring the model: each step once, in the table's order (the law before its parameters).
 CONFIGURE_STEPS = _configureSteps()
 LEVEL_OF = {a.name: LEVELS.index(a.level) for a in ATTRIBUTES}
+
+
+def referenceTable():
+    """doc/attributes.md: every attribute with its unit, default, accepted values and what a change
+    makes stale (scripts/make_references.py writes it; a test compares)."""
+    lines = ['# The attributes of `SimplifiedFluidEngine`', '',
+             'Generated by `scripts/make_references.py` from `py/simplifiedfluid/attributes.py`; a test checks',
+             'that it is up to date. `help(SimplifiedFluidEngine)` shows the same text.', '',
+             'A value is checked when it is set, and takes effect whole at the start of the next step. "Redoes"',
+             'lists what the next step rebuilds: settings (the bridge to YADE), group (the group read from the',
+             'scene), grid (the grid sized again), field (the field updated at once, not on its schedule).', '',
+             '| attribute | unit | default | accepts | a change redoes | what it is |', '|---|---|---|---|---|---|']
+    for a in ATTRIBUTES:
+        cells = (f'`{a.name}`', a.unit, f'`{a.default!r}`', a.accepts, ', '.join(a.stale), a.doc)
+        lines.append('| ' + ' | '.join(str(c).replace('|', '\\|') for c in cells) + ' |')
+    return '\n'.join(lines) + '\n'

@@ -150,4 +150,4 @@ def test_the_reference_table_in_doc_is_up_to_date():
     from simplifiedfluid.command import referenceTable
     path = os.path.join(os.path.dirname(__file__), '..', '..', 'doc', 'command-reference.md')
     with open(path) as f:
-        assert f.read() == referenceTable(), 'run scripts/make_command_reference.py'
+        assert f.read() == referenceTable(), 'run scripts/make_references.py'

@@ -99,7 +99,7 @@ def test_label_and_help(O):
     assert O.engines[1] is fluid and isinstance(fluid, wrapper.PyRunner)
     doc = sf.SimplifiedFluidEngine.__doc__
     for a in sf.ATTRIBUTES:
-        assert f'{a.name} (default {a.default!r})' in doc
+        assert f'{a.name} (default {a.default!r}; {a.accepts}; a change redoes: ' in doc
     assert 'Kinematic fluid viscosity nu [m^2/s]' in sf.SimplifiedFluidEngine.fluidViscosity.__doc__
 
 
