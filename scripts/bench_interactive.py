@@ -23,7 +23,10 @@ ENGINES = ('bare', 'hydro', 'fluid')
 
 
 def tmux(*args):
-    return subprocess.run(['tmux', *args], check=True, capture_output=True, text=True).stdout
+    out = subprocess.run(['tmux', *args], capture_output=True, text=True)
+    if out.returncode:
+        raise RuntimeError(f"tmux {' '.join(args[:3])}: {out.stderr.strip()}")
+    return out.stdout
 
 
 def waitFor(path, seconds):
@@ -67,6 +70,10 @@ def main():
     if not shutil.which('tmux') or not shutil.which('yade'):
         sys.exit('bench_interactive: needs tmux and yade on PATH')
     folder = tempfile.mkdtemp(prefix='sfe-interactive-')
+    # One idle session for the whole run keeps the tmux server up between the measured ones: a
+    # server that exits with its last session refuses the next one while it shuts down.
+    anchor = f'sfe-bench-{os.getpid()}-anchor'
+    tmux('new-session', '-d', '-s', anchor, 'sleep 86400')
     best = {e: None for e in ENGINES}
     print(f'N = {n}, {seconds:g} s of O.run() at the yade prompt, {repeats} interleaved repeats', flush=True)
     for k in range(repeats):
@@ -76,6 +83,7 @@ def main():
                   flush=True)
             if best[engine] is None or r['stepsPerSecond'] > best[engine]['stepsPerSecond']:
                 best[engine] = r
+    subprocess.run(['tmux', 'kill-session', '-t', anchor], capture_output=True)
     shutil.rmtree(folder, ignore_errors=True)
     bare, hydro, fluid = (best[e]['stepsPerSecond'] for e in ENGINES)
     print('| N | bare steps/s | HydroForceEngine steps/s | SimplifiedFluidEngine steps/s | engine / HydroForceEngine |')

@@ -1,0 +1,68 @@
+"""The documentation holds together: the files speak of the project, not of its history; relative
+links resolve; every section of doc/model.md that the code cites exists."""
+import os
+import re
+import subprocess
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
+
+
+def trackedTextFiles():
+    names = subprocess.run(['git', 'ls-files'], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
+    for name in names:
+        path = os.path.join(ROOT, name)
+        if not os.path.isfile(path):
+            continue
+        with open(path, 'rb') as f:
+            data = f.read()
+        if b'\0' not in data:
+            yield name, data.decode('utf-8', errors='replace')
+
+
+def test_no_file_names_a_session_or_an_issue():
+    history = re.compile(r'\b(sessions?|issues?)\s+\d+', re.IGNORECASE)
+    found = [f'{name}:{text.count(chr(10), 0, m.start()) + 1}: {m.group(0)}'
+             for name, text in trackedTextFiles() for m in history.finditer(text)]
+    assert found == [], 'history belongs in git log:\n' + '\n'.join(found)
+
+
+def test_relative_links_resolve():
+    pages = ['README.md'] + sorted(os.path.join('doc', n) for n in os.listdir(os.path.join(ROOT, 'doc')) if n.endswith('.md'))
+    broken = []
+    for page in pages:
+        with open(os.path.join(ROOT, page)) as f:
+            text = f.read()
+        for target in re.findall(r'\]\(([^)\s]+)\)', text):
+            if re.match(r'[a-z]+:', target) or target.startswith('#'):
+                continue
+            path = os.path.normpath(os.path.join(ROOT, os.path.dirname(page), target.split('#')[0]))
+            if not path.startswith(ROOT) or not os.path.exists(path):
+                broken.append(f'{page}: {target}')
+    assert broken == []
+
+
+def test_every_cited_section_of_the_model_exists():
+    with open(os.path.join(ROOT, 'doc', 'model.md')) as f:
+        sections = {int(n) for n in re.findall(r'^## (\d+)\.', f.read(), re.MULTILINE)}
+    cited = {}
+    for name, text in trackedTextFiles():
+        for m in re.finditer(r'doc/model\.md sections? ((?:\d+(?:, | and |-)?)+)', text):
+            for n in re.findall(r'\d+', m.group(1)):
+                cited.setdefault(int(n), name)
+    assert cited, 'the code cites doc/model.md'
+    missing = {n: name for n, name in cited.items() if n not in sections}
+    assert missing == {}
+
+
+def test_the_attribute_reference_is_up_to_date_and_help_shows_it():
+    from simplifiedfluid import SimplifiedFluidEngine, attributes
+    with open(os.path.join(ROOT, 'doc', 'attributes.md')) as f:
+        assert f.read() == attributes.referenceTable(), 'run scripts/make_references.py'
+    text = SimplifiedFluidEngine.__doc__
+    for a in attributes.ATTRIBUTES:
+        assert a.describe() in text
+        assert a.accepts and a.stale[-1] == 'field'
+    region = next(a for a in attributes.ATTRIBUTES if a.name == 'region')
+    assert (region.unit, region.stale) == ('m', ('grid', 'field'))
+    verbosity = next(a for a in attributes.ATTRIBUTES if a.name == 'verbosity')
+    assert verbosity.accepts == 'one of 0, 1, 2'
