@@ -66,3 +66,17 @@ def test_the_attribute_reference_is_up_to_date_and_help_shows_it():
     assert (region.unit, region.stale) == ('m', ('grid', 'field'))
     verbosity = next(a for a in attributes.ATTRIBUTES if a.name == 'verbosity')
     assert verbosity.accepts == 'one of 0, 1, 2'
+
+
+def test_the_guide_has_no_paragraph_over_600_characters():
+    """Tables aside; a list item counts as its own paragraph."""
+    with open(os.path.join(ROOT, 'doc', 'user-guide.md')) as f:
+        text = f.read()
+    long = []
+    for block in re.split(r'\n\s*\n', text):
+        if block.lstrip().startswith('|') or block.lstrip().startswith('## ') and '\n|' in block:
+            continue
+        for item in re.split(r'\n(?=\s*(?:- |\d+\. ))', block):
+            if len(item) > 600 and not item.lstrip().startswith('|'):
+                long.append(item[:80])
+    assert long == []
