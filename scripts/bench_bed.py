@@ -1,6 +1,6 @@
 # The engine's cost on a bed at rest with stock contact laws, next to the bare DEM step, all in
 # this one run. The bed is a hexagonal packing of touching spheres, so every contact is active.
-# Run with:  yade -n -j2 -x scripts/bench_bed.py [N]      (default N = 50000)
+# Run with:  yade -n -j2 -x scripts/bench_bed.py [N] [--table doc/perf/bench_bed.md]      (default N = 50000)
 # "added (wall)" is the smallest over the repeats of a whole step against the bare step of the same
 # repeat; "engine/bare" is the engine's own Engine.execTime over the bare step, the steadier of the
 # two on a noisy machine. YADE's own HydroForceEngine, on every sphere with the fluid at rest, shows
@@ -14,9 +14,9 @@ from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, InsertionSor
                           NewtonIntegrator)
 
 from simplifiedfluid import SimplifiedFluidEngine
-from simplifiedfluid.benchmarking import floorEngine, hydroEngine
+from simplifiedfluid.benchmarking import Table, floorEngine, hydroEngine, tableOption, writeFragment
 
-n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 50000
+n = int(float(sys.argv[1])) if len(sys.argv) > 1 and sys.argv[1][0].isdigit() else 50000
 STEPS, RADIUS = 50, 0.001
 side = (n * (2 * RADIUS) ** 3 / 0.74 / 2) ** (1 / 3)  # a 1 x 1 x 2 column of touching spheres
 O.materials.append(FrictMat(density=2500, young=1e7))
@@ -76,7 +76,14 @@ for _ in range(REPEATS):
         w, e = measure([make()])
         a = w / bareNow - 1  # against the bare step of the same repeat: minima of different repeats can fall minutes apart
         wall[name], added[name], own[name] = min(wall.get(name, w), w), min(added.get(name, a), a), min(own.get(name, e), e)
-print(f'\nbare DEM step: {bare * 1e3:.2f} ms = {bare / len(O.bodies) * 1e9:.0f} ns per particle')
-print(f"{'engine':<44} | {'step [ms]':>9} | {'added (wall)':>12} | {'engine/bare':>11}")
+table = Table(f'Settled bed of {len(O.bodies)} spheres: bare step {bare * 1e3:.2f} ms ({bare / len(O.bodies) * 1e9:.0f} ns per particle)',
+              ('engine', 'step [ms]', 'added (wall)', 'engine/bare'))
 for name, _ in configs:
-    print(f'{name:<44} | {wall[name] * 1e3:9.2f} | {added[name] * 100:11.1f}% | {own[name] / bare * 100:10.1f}%')
+    table.add(name, f'{wall[name] * 1e3:.2f}', f'{added[name] * 100:.1f}%', f'{own[name] / bare * 100:.1f}%')
+print(table.text())
+floorShare = own['bridge floor: state read + zero force'] / bare * 100
+note = (f"With fieldUpdateInterval=10 the engine's own time above the floor is "
+        f"{own['SchillerNaumann, fieldUpdateInterval=10'] / bare * 100 - floorShare:.1f}% of the bare step (floor {floorShare:.1f}%).")
+print(note)
+if tableOption(sys.argv):
+    writeFragment(tableOption(sys.argv), 'yade -n -j2 -x scripts/bench_bed.py' + (f' {n}' if n != 50000 else ''), [table], [note])

@@ -2,13 +2,15 @@
 in its place, YADE's HydroForceEngine, on the same loose cloud (as scripts/bench_step.py builds it).
 
 Run with plain Python (it drives yade itself):
-    /usr/bin/python3 scripts/bench_interactive.py [N] [seconds] [repeats]    (default 3000 10 3)
+    /usr/bin/python3 scripts/bench_interactive.py [N] [seconds] [repeats] [--table doc/perf/bench_interactive.md]
+    (default 3000 10 3; --table also writes the table for doc/performance.md)
 
 For each repeat and each engine, interleaved, it starts `yade -j2` in a detached tmux session with
 scripts/bench/interactive_scene.py, types `go()` (which calls O.run() and returns to the prompt),
 lets the shell sit at its prompt for `seconds`, types `stop()`, and reads the rate the scene wrote.
 The best repeat of each engine is kept, and the ratio engine / HydroForceEngine printed.
 """
+import glob
 import json
 import os
 import shutil
@@ -18,6 +20,7 @@ import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path[1:1] = glob.glob('/usr/lib/*-linux-gnu/yade-double/py')  # for the table helpers (plain Python drives yade)
 SCENE = os.path.join(HERE, 'bench', 'interactive_scene.py')
 ENGINES = ('bare', 'hydro', 'fluid')
 
@@ -64,9 +67,12 @@ def rate(engine, n, seconds, folder):
 
 
 def main():
-    n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 3000
-    seconds = float(sys.argv[2]) if len(sys.argv) > 2 else 10.0
-    repeats = int(sys.argv[3]) if len(sys.argv) > 3 else 3
+    from simplifiedfluid.benchmarking import Table, tableOption, writeFragment
+    table = tableOption(sys.argv)
+    args = [a for a in sys.argv[1:] if a not in ('--table', table)]
+    n = int(float(args[0])) if len(args) > 0 else 3000
+    seconds = float(args[1]) if len(args) > 1 else 10.0
+    repeats = int(args[2]) if len(args) > 2 else 3
     if not shutil.which('tmux') or not shutil.which('yade'):
         sys.exit('bench_interactive: needs tmux and yade on PATH')
     folder = tempfile.mkdtemp(prefix='sfe-interactive-')
@@ -74,21 +80,31 @@ def main():
     # server that exits with its last session refuses the next one while it shuts down.
     anchor = f'sfe-bench-{os.getpid()}-anchor'
     tmux('new-session', '-d', '-s', anchor, 'sleep 86400')
-    best = {e: None for e in ENGINES}
+    best, ratios = {e: None for e in ENGINES}, []
     print(f'N = {n}, {seconds:g} s of O.run() at the yade prompt, {repeats} interleaved repeats', flush=True)
     for k in range(repeats):
+        rates = {}
         for engine in ENGINES:
             r = rate(engine, n, seconds, folder)
             print(f'  repeat {k + 1}/{repeats} {engine:>5}: {r["stepsPerSecond"]:9.1f} steps/s ({r["steps"]} steps, stepMode {r["stepMode"]})',
                   flush=True)
             if best[engine] is None or r['stepsPerSecond'] > best[engine]['stepsPerSecond']:
                 best[engine] = r
+            rates[engine] = r['stepsPerSecond']
+        ratios.append(rates['fluid'] / rates['hydro'])
     subprocess.run(['tmux', 'kill-session', '-t', anchor], capture_output=True)
     shutil.rmtree(folder, ignore_errors=True)
     bare, hydro, fluid = (best[e]['stepsPerSecond'] for e in ENGINES)
-    print('| N | bare steps/s | HydroForceEngine steps/s | SimplifiedFluidEngine steps/s | engine / HydroForceEngine |')
-    print('|---|---|---|---|---|')
-    print(f'| {n} | {bare:.1f} | {hydro:.1f} | {fluid:.1f} | {fluid / hydro:.3f} |')
+    # The machine's speed drifts over a run: the ratio is taken within each repeat, whose engines run
+    # back to back, and the median of the repeats' ratios is kept.
+    median = sorted(ratios)[len(ratios) // 2]
+    result = Table(f'Steps per second of O.run() at a yade prompt, {n} spheres (the best of {repeats} interleaved repeats; the '
+                   'ratio is the median of the ratios within each repeat)',
+                   ('N', 'bare', 'HydroForceEngine', 'engine', 'engine / HydroForceEngine', 'ratios of the repeats'))
+    result.add(str(n), f'{bare:.0f}', f'{hydro:.0f}', f'{fluid:.0f}', f'{median:.3f}', ', '.join(f'{r:.2f}' for r in ratios))
+    print(result.text())
+    if table:
+        writeFragment(table, f'/usr/bin/python3 scripts/bench_interactive.py {n} {seconds:g} {repeats}', [result])
 
 
 if __name__ == '__main__':

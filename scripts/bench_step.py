@@ -1,6 +1,7 @@
 # Cost of SimplifiedFluidEngine next to the bare DEM step and YADE's own HydroForceEngine, on the
 # same loose cloud of spheres, all measured side by side in this one run.
-# Run with:  yade -n -j2 -x scripts/bench_step.py [N ...]      (default N = 10 1000 10000 100000)
+# Run with:  yade -n -j2 -x scripts/bench_step.py [N ...] [--table doc/perf/bench_step.md]   (default N = 10 1000 10000 100000;
+#            --table also writes the tables for doc/performance.md, see scripts/make_performance.py)
 #            yade -n -j1 -x scripts/bench_step.py --only native,hydro 100000   (some columns only;
 #            run with -j1 and -j2 for the OpenMP speed-up; the others print as nan)
 # Two figures for each engine, both the minimum over interleaved repeats:
@@ -22,7 +23,7 @@ from yade import O
 from yade.wrapper import ForceEngine, ForceResetter
 
 from simplifiedfluid import SimplifiedFluidEngine
-from simplifiedfluid.benchmarking import demEngines, floorEngine, hydroEngine, looseCloud, setWholeGrid
+from simplifiedfluid.benchmarking import Table, demEngines, floorEngine, hydroEngine, looseCloud, setWholeGrid, tableOption, writeFragment
 
 TALL = 20
 REPEATS = 5  # each configuration of each N is measured this many times, interleaved; the minimum is kept
@@ -59,7 +60,8 @@ def measure(n, extra, drive):
 
 
 only = next((a.split('=', 1)[1] if '=' in a else sys.argv[sys.argv.index(a) + 1] for a in sys.argv[1:] if a.startswith('--only')), None)
-sizes = [int(float(a)) for a in sys.argv[1:] if a[0].isdigit() and a != only] or [10, 1000, 10000, 100000]
+table = tableOption(sys.argv)
+sizes = [int(float(a)) for a in sys.argv[1:] if a[0].isdigit() and a != only and a != table] or [10, 1000, 10000, 100000]
 floors = []  # what the floor engines need while they step
 
 
@@ -119,29 +121,33 @@ added = {key: (w - wall[key[0], 'bare', key[2]] if w < inf else nan) for key, w 
 bare = {(n, d): wall[n, 'bare', d] for n in sizes for d in ('step', 'run')}
 own = {key: (v if v < inf else nan) for key, v in own.items()}
 
-print('\nWall time added to a step [us] (the minimum over interleaved repeats less the bare step\'s minimum)')
-header = ('N', 'drive', 'bare step', 'ForceEngine', 'HydroForce', 'SFE native', 'native/Hydro', 'interval 10', 'int10/Hydro', 'floor',
-          'python')
-print(' | '.join(f'{h:>12}' for h in header))
+fmt = lambda v, digits=1: f'{v:.{digits}f}' if v == v else 'nan'
+wallTable = Table('Wall time added to a step [us] (the minimum over interleaved repeats less the bare step\'s minimum)',
+                  ('N', 'drive', 'bare step', 'ForceEngine', 'HydroForce', 'SFE native', 'native/Hydro', 'interval 10', 'int10/Hydro',
+                   'floor', 'python'))
 for n in sizes:
     for drive in ('step', 'run'):
         h, e, i = added[n, 'hydro', drive], added[n, 'native', drive], added[n, 'interval10', drive]
         ratio = lambda a: a / h if h > 0 else nan
-        cells = (n, drive, bare[n, drive], added[n, 'forceEngine', drive], h, e, ratio(e), i, ratio(i), added[n, 'floor', drive],
-                 added[n, 'python', drive])
-        print(' | '.join(f'{c:>12}' if isinstance(c, str) else f'{c:>12.2f}' if j in (6, 8) else f'{c:>12.1f}' for j, c in enumerate(cells)))
-
-print('\nOwn time per particle-step [ns] (Engine.execTime, loop of O.step())')
-header = ('N', 'HydroForce', 'SFE native', 'native/Hydro', 'python', 'python/native', 'floor', 'tall', 'tall whole', 'tall/compact',
-          'whole/compact', '1/10 inside', 'interval 10', 'int10/Hydro')
-print(' | '.join(f'{h:>12}' for h in header))
+        wallTable.add(str(n), drive, fmt(bare[n, drive]), fmt(added[n, 'forceEngine', drive]), fmt(h), fmt(e), fmt(ratio(e), 2), fmt(i),
+                      fmt(ratio(i), 2), fmt(added[n, 'floor', drive]), fmt(added[n, 'python', drive]))
+ownTable = Table('Own time per particle-step [ns] (Engine.execTime, loop of O.step())',
+                 ('N', 'HydroForce', 'SFE native', 'native/Hydro', 'python', 'python/native', 'floor', 'tall', 'tall whole',
+                  'tall/compact', 'whole/compact', '1/10 inside', 'interval 10', 'int10/Hydro'))
 for n in sizes:
     o = lambda k: own[n, k]
-    cells = (n, o('hydro'), o('native'), o('native') / o('hydro'), o('python'), o('python') / o('native'), o('floor'), o('tall'),
-             o('whole'), o('tall') / o('native'), o('whole') / o('native'), o('tenth'), o('interval10'), o('interval10') / o('hydro'))
-    print(' | '.join(f'{c:>12.2f}' if j in (3, 5, 9, 10, 13) else f'{c:>12.0f}' for j, c in enumerate(cells)))
+    ownTable.add(str(n), fmt(o('hydro'), 0), fmt(o('native'), 0), fmt(o('native') / o('hydro'), 2), fmt(o('python'), 0),
+                 fmt(o('python') / o('native'), 2), fmt(o('floor'), 0), fmt(o('tall'), 0), fmt(o('whole'), 0),
+                 fmt(o('tall') / o('native'), 2), fmt(o('whole') / o('native'), 2), fmt(o('tenth'), 0), fmt(o('interval10'), 0),
+                 fmt(o('interval10') / o('hydro'), 2))
+print(wallTable.text())
+print(ownTable.text())
+notes = []
 large = [n for n in sizes if n >= 1000]
 if len(large) > 1:
     spread = lambda k: max(own[n, k] for n in large) / min(own[n, k] for n in large)
-    print(f"\nspread over N >= 1000 (largest / smallest own ns per particle-step): SFE native {spread('native'):.2f}, "
-          f"interval 10 {spread('interval10'):.2f}, floor {spread('floor'):.2f}, HydroForce {spread('hydro'):.2f}")
+    notes.append(f"Spread over N >= 1000 (largest / smallest own ns per particle-step): SFE native {spread('native'):.2f}, "
+                 f"interval 10 {spread('interval10'):.2f}, floor {spread('floor'):.2f}, HydroForce {spread('hydro'):.2f}.")
+    print('\n' + notes[-1])
+if tableOption(sys.argv):
+    writeFragment(tableOption(sys.argv), 'yade -n -j2 -x scripts/bench_step.py ' + ' '.join(map(str, sizes)), [ownTable, wallTable], notes)

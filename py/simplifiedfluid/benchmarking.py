@@ -1,5 +1,7 @@
 """What only the benchmarks use (scripts/bench_*.py): hooks into an engine's model and bridge that
 are no part of the engine's interface."""
+import datetime
+import os
 import random
 import time
 
@@ -7,7 +9,8 @@ from yade import utils, wrapper
 
 from . import _simplifiedfluid
 
-__all__ = ['looseCloud', 'demEngines', 'hydroEngine', 'floorEngine', 'setWholeGrid', 'storedBlock', 'StepTimer']
+__all__ = ['looseCloud', 'demEngines', 'hydroEngine', 'floorEngine', 'setWholeGrid', 'storedBlock', 'StepTimer', 'Table', 'writeFragment',
+           'tableOption']
 
 CLOUD_RADIUS, CLOUD_SOLID_FRACTION = 0.001, 0.05
 
@@ -77,3 +80,49 @@ class StepTimer:
             full()
             self.seconds += time.perf_counter() - start
         engine._step = timed
+
+
+class Table:
+    """A benchmark's result table, printed as text and written as markdown (writeFragment). Cells
+    are strings as they should appear."""
+
+    def __init__(self, title, header):
+        self.title, self.header, self.rows = title, tuple(header), []
+
+    def add(self, *cells):
+        self.rows.append(tuple(cells))
+
+    def text(self):
+        widths = [max(len(c) for c in column) for column in zip(self.header, *self.rows)]
+        line = lambda cells: ' | '.join(f'{c:>{w}}' for c, w in zip(cells, widths))
+        return '\n'.join(['', self.title, line(self.header)] + [line(row) for row in self.rows])
+
+    def markdown(self):
+        lines = [self.title, '', '| ' + ' | '.join(self.header) + ' |', '|' + '---|' * len(self.header)]
+        lines += ['| ' + ' | '.join(row) + ' |' for row in self.rows]
+        return '\n'.join(lines)
+
+
+def machine():
+    """'2 cores, <CPU model>': what the figures were measured on."""
+    model = 'unknown CPU'
+    try:
+        with open('/proc/cpuinfo') as f:
+            model = next((l.split(':', 1)[1].strip() for l in f if l.startswith('model name')), model)
+    except OSError:
+        pass
+    return f'{os.cpu_count()} cores, {model}'
+
+
+def writeFragment(path, command, tables, notes=()):
+    """Writes the tables as a markdown fragment that doc/performance.md includes
+    (scripts/make_performance.py), with the command and the machine that produced them."""
+    parts = [t.markdown() for t in tables] + list(notes)
+    parts.append(f'Produced by `{command}` on {datetime.date.today().isoformat()}, {machine()}.')
+    with open(path, 'w') as f:
+        f.write('\n\n'.join(parts) + '\n')
+
+
+def tableOption(argv):
+    """The path after --table in argv, or None."""
+    return argv[argv.index('--table') + 1] if '--table' in argv else None

@@ -80,3 +80,15 @@ def test_the_guide_has_no_paragraph_over_600_characters():
             if len(item) > 600 and not item.lstrip().startswith('|'):
                 long.append(item[:80])
     assert long == []
+
+
+def test_the_performance_page_holds_the_benchmarks_tables():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location('make_performance', os.path.join(ROOT, 'scripts', 'make_performance.py'))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    with open(module.PAGE) as f:
+        page = f.read()
+    included = module.BLOCK.findall(page)
+    assert {name for _, name, _, _ in included} >= {'doc/perf/bench_step.md', 'doc/perf/bench_bed.md', 'doc/perf/bench_interactive.md'}
+    assert page == module.assembled(page), 'run scripts/make_performance.py'
