@@ -10,13 +10,14 @@ makes that level and every later one stale; the step redoes them in that order. 
 new bridge; 'group' reads the group from the scene; 'grid' sizes the grid; 'field' updates the field
 at once, not on its schedule. Every change configures the model again.
 """
+import keyword
 import math
 from numbers import Integral, Real
 
 from . import _simplifiedfluid
 from .region import normaliseRegion
 
-__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'LEVELS', 'LEVEL_OF', 'CONFIGURE_STEPS', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS']
+__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'CONFIGURE_STEPS', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS']
 
 DIRECTIONS = ('x', 'y', 'z')
 BUOYANCY_MODES = ('none', 'hydrostatic', 'pressureGradient')
@@ -75,6 +76,11 @@ def _accepting(text):
 
 def _words(values):
     return 'one of ' + ', '.join(repr(v) for v in values)
+
+
+def isPythonName(word):
+    """Whether YADE can map `word` to a name, as it does every engine label."""
+    return isinstance(word, str) and word.isidentifier() and not keyword.iskeyword(word)
 
 
 def _choice(values):

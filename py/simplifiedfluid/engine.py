@@ -20,7 +20,7 @@ from yade import wrapper
 from yade.minieigenHP import Vector3
 
 from . import _simplifiedfluid
-from .attributes import ATTRIBUTES, CONFIGURE_STEPS, DIRECTIONS, LEVEL_OF, LEVELS
+from .attributes import ATTRIBUTES, CONFIGURE_STEPS, DIRECTIONS, LEVEL_OF, LEVELS, isPythonName
 from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
 from .distributed import mpiContext
 from .persistence import UNSAVED, commandToken, engineCommand, savedSettings
@@ -192,6 +192,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         unknown = [k for k in kw if k not in _NAMES + _YADE_KEYWORDS]
         if unknown:
             raise TypeError(f"SimplifiedFluidEngine: unknown attribute {unknown[0]!r}; valid: {', '.join(_NAMES + _YADE_KEYWORDS)}")
+        label = kw.get('label', '')
+        if label and not isPythonName(label):
+            raise ValueError(f"label: {label!r} is not a Python name (letters, digits and _, not starting with a digit, not a "
+                             "Python keyword); YADE maps every engine label to a name")
         wrapper.PyRunner.__init__(self, **{k: kw.pop(k) for k in _YADE_KEYWORDS if k in kw})
         self.iterPeriod, self.initRun = 1, True
         # The command imports what it runs, so YADE need not copy the caller's locals into __main__

@@ -1,7 +1,9 @@
 """The reference command, enable_simplified_fluid_model, parsed into a SimplifiedFluidEngine."""
+import re
+
 import numpy as np
 import pytest
-from yade import wrapper
+from yade import utils, wrapper
 
 import simplifiedfluid as sf
 from simplifiedfluid.command import COMMAND_KEYWORDS, parseCommand
@@ -151,3 +153,34 @@ def test_the_reference_table_in_doc_is_up_to_date():
     path = os.path.join(os.path.dirname(__file__), '..', '..', 'doc', 'command-reference.md')
     with open(path) as f:
         assert f.read() == referenceTable(), 'run scripts/make_references.py'
+
+
+@pytest.mark.parametrize('commandId', ['my-fluid', '1st', 'for', 'a.b'])
+def test_an_id_that_cannot_be_a_label_is_refused_at_the_command(O, commandId):
+    """The ID becomes the engine's YADE label, which YADE maps to a Python name: any other ID is a
+    clear error at the command, never a SyntaxError later inside YADE."""
+    with pytest.raises(sf.SimplifiedFluidCommandError, match=f"word 2 '{re.escape(commandId)}': expected a command-ID that is a Python name"):
+        sf.enable_simplified_fluid_model(f'id {commandId} Schiller_Naumann fluid_viscosity 1e-6 fluid_density 1000 region water',
+                                         regions={'water': ((0, 0, 0), (1, 1, 1))})
+    with pytest.raises(ValueError, match=f"label: '{re.escape(commandId)}' is not a Python name"):
+        sf.SimplifiedFluidEngine(label=commandId)
+
+
+def test_a_valid_id_names_the_engine(O):
+    import builtins
+    O.bodies.append(utils.sphere((0.5, 0.5, 0.5), 0.01))
+    O.engines = [wrapper.ForceResetter(), wrapper.NewtonIntegrator(gravity=(0, 0, -9.81))]
+    fluid = sf.enable_simplified_fluid_model('id fluid_2 Schiller_Naumann fluid_viscosity 1e-6 fluid_density 1000 region water',
+                                             regions={'water': ((0, 0, 0), (1, 1, 1))}, insert=True)
+    O.step()
+    assert fluid.label == 'fluid_2' and builtins.fluid_2 is fluid
+
+
+@pytest.mark.parametrize('threshold', [0.05, 0.5, 0.9, 0.95, 0.999, 1.0])
+def test_any_threshold_up_to_1_works_from_the_command(O, threshold):
+    """Above the default clip of 0.9 the command raises the clip to the threshold, so that a cell can
+    reach it; the engine alone refuses a threshold its clip can never reach."""
+    fluid = sf.enable_simplified_fluid_model(f'Schiller_Naumann fluid_viscosity 1e-6 fluid_density 1000 region water '
+                                             f'volumefraction_threshold {threshold}', regions={'water': ((0, 0, 0), (1, 1, 1))})
+    assert fluid.volumeFractionThreshold == threshold
+    assert fluid.volumeFractionMax == (threshold if 0.9 < threshold < 1 else 0.9)
