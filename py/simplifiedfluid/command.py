@@ -45,6 +45,7 @@ COMMAND_KEYWORDS = {
     'verbosity_level': ('verbosity', 'integer'),
     'field_update_timestep': ('fieldUpdateInterval', 'integer'),
     'source_mesh': ('sourceMesh', 'mesh'),
+    'reference_diameter': ('referenceDiameter', 'number'),  # this project's extension
 }
 _BEFORE_STYLE = ('id', 'particle_group')
 _KIND_EXPECTED = {'number': 'a number', 'integer': 'an integer', 'direction': 'x, y or z', 'yesno': 'yes or no',
@@ -193,7 +194,9 @@ BEYOND_THE_PAGE = [
     ('regionMotion', 'a moving region as a velocity or a callable of time (the reference code: dynamic regions)'),
     ('volumeFractionMax', 'the clip of the volume fraction, counted in clippedCells'),
     ('zastawnyCoefficients, symmetryAxis', "Zastawny's coefficient set and the particle axis"),
-    ('referenceDiameter, meshSamples, volumeSamples', 'grid sizing without particles; sampling of meshes and regions'),
+    ('referenceDiameter (command: reference_diameter)', "the cell size without particles: this project's extension, also a "
+     'command keyword; without it a group with no particle yet waits, and the grid is sized at the first step with particles'),
+    ('meshSamples, volumeSamples', 'sampling of meshes and regions'),
     ('vtkPeriod, vtkPrefix, writeVTK', 'VTK ImageData and a .pvd series (the reference code writes its own .pvd)'),
     ('bridge', "'native' or 'python' path to YADE"),
 ]

@@ -508,7 +508,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                 or (mpi and (fieldDue or (mpi.migrating and self._ownersChanged(O)))):  # under MPI bodies change owners
             self._refreshGroup(O)
         self._lastIter = iteration
-        if model.memberCount() == 0 and not hasMesh and not mpi:
+        if self._nothingToStep(hasMesh, mpi):
             return
         if self._staleFrom <= GRID and not self._buildGrid(mpi):
             return  # no particle on any rank and no referenceDiameter: nothing to size a grid by
@@ -522,7 +522,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         report = self._stepModel(O, update, mpi, offset)
         if not report.applied:  # bodies were erased: drop them before anything reads them, and step again
             self._refreshGroup(O)
-            if model.memberCount() == 0 and not hasMesh and not mpi:
+            if self._nothingToStep(hasMesh, mpi):
                 return
             report = self._stepModel(O, True, mpi, offset)
         self._staleFrom = FRESH
@@ -534,6 +534,21 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             if period and iteration % period == 0:
                 self._writeSeriesStep(O)
         self._armNativeStep(iteration, mpi)
+
+    def _nothingToStep(self, hasMesh, mpi):
+        """No particle, and no mesh, or a mesh but nothing yet to size a grid by (the fluid may be
+        enabled before the particles are inserted): the step does nothing. Under yade.mpy every rank
+        still takes part in the step's collectives."""
+        m = self._model
+        if mpi or m.memberCount():
+            return False
+        if not hasMesh:
+            return True
+        if self._values['referenceDiameter'] or (m.hasGrid and self._staleFrom > GRID):
+            return False  # the mesh moves the fluid of a grid sized without particles
+        self._warnOnce('waitingForParticles', "SimplifiedFluidEngine: the group has no particle yet and no referenceDiameter "
+                       "sizes the grid; the engine waits, and sizes the grid at the first step that has particles")
+        return True
 
     def _stepModel(self, O, update, mpi, offset):
         if update:

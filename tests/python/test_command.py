@@ -1,9 +1,10 @@
 """The reference command, enable_simplified_fluid_model, parsed into a SimplifiedFluidEngine."""
 import re
+import warnings
 
 import numpy as np
 import pytest
-from yade import utils, wrapper
+from yade import geom, utils, wrapper
 
 import simplifiedfluid as sf
 from simplifiedfluid.command import COMMAND_KEYWORDS, parseCommand
@@ -47,6 +48,7 @@ ROUND_TRIP = {
     'verbosity_level': ('1', 'verbosity', 1),
     'field_update_timestep': ('7', 'fieldUpdateInterval', 7),
     'source_mesh': ('myMesh', 'sourceMesh', (1, 2, 3)),
+    'reference_diameter': ('0.004', 'referenceDiameter', 0.004),
 }
 
 
@@ -184,3 +186,32 @@ def test_any_threshold_up_to_1_works_from_the_command(O, threshold):
                                              f'volumefraction_threshold {threshold}', regions={'water': ((0, 0, 0), (1, 1, 1))})
     assert fluid.volumeFractionThreshold == threshold
     assert fluid.volumeFractionMax == (threshold if 0.9 < threshold < 1 else 0.9)
+
+
+@pytest.mark.parametrize('referenceDiameter', [None, 0.02])
+def test_the_fluid_can_come_before_the_particles(O, referenceDiameter):
+    """As in the reference code, the model is enabled before any particle is inserted. With a source
+    mesh and no particle the engine waits (and says so once), or with reference_diameter moves the
+    mesh's fluid at once; the grid follows the particles once they come."""
+    box = O.bodies.append(geom.facetBox((0.1, 0.1, 0.1), (0.03, 0.03, 0.03), wire=False))
+    for i in box:
+        O.bodies[i].state.vel = (0, 0, 0.01)
+    O.engines = [wrapper.ForceResetter(), wrapper.NewtonIntegrator(gravity=(0, 0, -9.81))]
+    O.dt = 1e-4
+    extra = f' reference_diameter {referenceDiameter}' if referenceDiameter else ''
+    fluid = sf.enable_simplified_fluid_model('Schiller_Naumann fluid_viscosity 1e-6 fluid_density 1000 region water '
+                                             f'source_mesh box verbosity_level 1{extra}', regions={'water': WATER},
+                                             meshes={'box': box}, insert=True)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter('always')
+        O.run(3, True)
+    waiting = [w for w in caught if 'has no particle yet' in str(w.message)]
+    if referenceDiameter is None:
+        assert len(waiting) == 1 and not fluid._model.hasGrid
+    else:
+        assert waiting == [] and fluid.cellSize[0] == pytest.approx(0.02 * 5, rel=0.5)
+        assert np.abs(fluid.fluidVelocity).max() > 0  # the rising box pushes the fluid
+    ids = randomCloud(O, 30, ((0.01, 0.01, 0.2), (0.19, 0.19, 0.39)))
+    O.run(3, True)
+    assert fluid._model.hasGrid and fluid.groupSize == 30
+    assert all(np.isfinite(fluid.dragForce(i)).all() for i in ids) and any(fluid.dragForce(i).norm() > 0 for i in ids)
