@@ -17,6 +17,7 @@ from simplifiedfluid import SimplifiedFluidEngine
 from simplifiedfluid.benchmarking import Table, floorEngine, hydroEngine, tableOption, writeFragment
 
 n = int(float(sys.argv[1])) if len(sys.argv) > 1 and sys.argv[1][0].isdigit() else 50000
+tablePath = tableOption(sys.argv)
 STEPS, RADIUS = 50, 0.001
 side = (n * (2 * RADIUS) ** 3 / 0.74 / 2) ** (1 / 3)  # a 1 x 1 x 2 column of touching spheres
 O.materials.append(FrictMat(density=2500, young=1e7))
@@ -85,5 +86,5 @@ floorShare = own['bridge floor: state read + zero force'] / bare * 100
 note = (f"With fieldUpdateInterval=10 the engine's own time above the floor is "
         f"{own['SchillerNaumann, fieldUpdateInterval=10'] / bare * 100 - floorShare:.1f}% of the bare step (floor {floorShare:.1f}%).")
 print(note)
-if tableOption(sys.argv):
-    writeFragment(tableOption(sys.argv), 'yade -n -j2 -x scripts/bench_bed.py' + (f' {n}' if n != 50000 else ''), [table], [note])
+if tablePath:
+    writeFragment(tablePath, 'yade -n -j2 -x scripts/bench_bed.py' + (f' {n}' if n != 50000 else ''), [table], [note])

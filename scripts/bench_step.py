@@ -149,5 +149,5 @@ if len(large) > 1:
     notes.append(f"Spread over N >= 1000 (largest / smallest own ns per particle-step): SFE native {spread('native'):.2f}, "
                  f"interval 10 {spread('interval10'):.2f}, floor {spread('floor'):.2f}, HydroForce {spread('hydro'):.2f}.")
     print('\n' + notes[-1])
-if tableOption(sys.argv):
-    writeFragment(tableOption(sys.argv), 'yade -n -j2 -x scripts/bench_step.py ' + ' '.join(map(str, sizes)), [ownTable, wallTable], notes)
+if table:
+    writeFragment(table, 'yade -n -j2 -x scripts/bench_step.py ' + ' '.join(map(str, sizes)), [ownTable, wallTable], notes)

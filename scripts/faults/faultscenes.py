@@ -171,10 +171,10 @@ def _checkForces(O, engine, nonFiniteBefore):
 
 
 def _documented(error):
-    text = str(error)
-    return isinstance(error, (RuntimeError, ValueError, sf.SimplifiedFluidError)) and (
-        any(text.startswith(d) for d in DOCUMENTED) or 'PyRunner error' in text and any(d in text for d in DOCUMENTED)
-        or isinstance(error, (ValueError, sf.SimplifiedFluidError)))
+    if isinstance(error, (ValueError, sf.SimplifiedFluidError)):
+        return True
+    text = str(error)  # a Python error re-raised by YADE: as the native step words it, or inside PyRunner's report
+    return isinstance(error, RuntimeError) and (text.startswith(DOCUMENTED) or 'PyRunner error' in text and any(d in text for d in DOCUMENTED))
 
 
 def _kindOf(error):

@@ -1,6 +1,8 @@
 """Small scenes shared by the tests."""
 import random
 
+import numpy as np
+
 from yade import utils, wrapper
 
 import simplifiedfluid as sf
@@ -10,6 +12,11 @@ def standardEngines(fluid, gravity=(0, 0, -9.81), integrate=True):
     """Without integrate, bodies keep the state the engine saw, so its forces can be recomputed."""
     engines = [wrapper.ForceResetter(), fluid]
     return engines + [wrapper.NewtonIntegrator(gravity=gravity, damping=0)] if integrate else engines
+
+
+def forcesOf(O, ids):
+    """The forces in YADE's container on bodies ids, synced, as an (n, 3) array."""
+    return np.array([O.forces.f(i, True) for i in ids])
 
 
 def stillEngines(*engines):

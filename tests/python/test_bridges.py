@@ -12,7 +12,7 @@ import simplifiedfluid as sf
 import simplifiedfluid.engine as engineModule
 from simplifiedfluid import analytic
 
-from scenes import cloudEngine, randomCloud, standardEngines
+from scenes import cloudEngine, forcesOf, randomCloud, standardEngines
 
 BOX = ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39))
 
@@ -64,7 +64,7 @@ def test_native_parts_give_each_body_its_force_once(O, interval):
         for _ in range(5):
             O.step()
             steps.append((np.array([fluid.dragForce(i) for i in ids]), np.array([O.bodies[i].state.vel for i in ids]),
-                          np.array([O.forces.f(i, True) for i in ids])))
+                          forcesOf(O, ids)))
         runs[bridge] = steps
     for (fn, vn, on), (fp, vp, op) in zip(runs['native'], runs['python']):
         assert np.count_nonzero(np.linalg.norm(fn, axis=1)) > 2900

@@ -14,7 +14,7 @@ from yade import geom, utils, wrapper
 
 import simplifiedfluid as sf
 
-from scenes import randomCloud, stillEngines
+from scenes import forcesOf, randomCloud, stillEngines
 
 REGION = ((0, 0, 0), (1, 1, 2))
 BOX_CENTRE, BOX_HALF = (0.5, 0.5, 0.75), (0.2, 0.2, 0.25)  # on the faces of 0.1 m cells: volume 0.08
@@ -128,7 +128,7 @@ def reloadedScene(O, tmp_path):
                                      label='reloadedFluid')
     O.engines = stillEngines(fluid)
     O.run(3, True)
-    forces = np.array([O.forces.f(i, True) for i in ids])
+    forces = forcesOf(O, ids)
     path = str(tmp_path / 'scene.yade.gz')
     O.save(path)
     O.load(path)
@@ -146,14 +146,14 @@ def test_a_reloaded_engine_stays_where_the_script_puts_it(O, tmp_path):
     assert type(runner) is wrapper.PyRunner and engine.stepMode == 'native'
     import builtins
     assert builtins.reloadedFluid is engine  # the label names the engine
-    assert np.array_equal([O.forces.f(i, True) for i in ids], expected)
+    assert np.array_equal(forcesOf(O, ids), expected)
     O.engines = [e for e in O.engines if e.label != 'reloadedFluid']  # taken out before the next step
     O.run(3, True)
-    assert len(O.engines) == 2 and not np.any([O.forces.f(i, True) for i in ids])
+    assert len(O.engines) == 2 and not np.any(forcesOf(O, ids))
     O.engines = O.engines[:1] + [runner] + O.engines[1:]  # and put back
     O.run(3, True)
     assert len(O.engines) == 3
-    assert np.array_equal([O.forces.f(i, True) for i in ids], expected)
+    assert np.array_equal(forcesOf(O, ids), expected)
 
 
 def test_two_engines_on_the_same_bodies_are_refused(O, tmp_path):

@@ -14,13 +14,9 @@ from yade import wrapper
 import simplifiedfluid as sf
 from simplifiedfluid import _simplifiedfluid
 
-from scenes import cloudEngine, randomCloud, standardEngines, stillEngines
+from scenes import cloudEngine, forcesOf, randomCloud, standardEngines, stillEngines
 
 BOX = ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39))
-
-
-def forcesOf(O, ids):
-    return np.array([O.forces.f(i, True) for i in ids])
 
 
 def test_the_engine_patches_itself_at_its_first_step(O):
