@@ -113,6 +113,29 @@ def _value(words, keyword, kind, regions, meshes, groups):
     return table[word]
 
 
+MOVING_REGION_KEYS = ('box', 'predicate', 'velocity', 'offset')
+
+
+def _regionAttributes(name, value):
+    """{'region': ..., 'regionMotion': ...} of a region given in `regions`: a box or predicate, or a
+    moving region {'box' or 'predicate': ..., 'velocity': (vx, vy, vz) or 'offset': f(t)}."""
+    if not isinstance(value, dict):
+        return {'region': value}
+    unknown = sorted(set(value) - set(MOVING_REGION_KEYS))
+    shapes = [k for k in ('box', 'predicate') if k in value]
+    motions = [k for k in ('velocity', 'offset') if k in value]
+    if unknown or len(shapes) != 1 or len(motions) > 1:
+        problem = f"unknown key {unknown[0]!r}" if unknown else 'give exactly one of box, predicate' if len(shapes) != 1 \
+            else 'give at most one of velocity, offset'
+        raise SimplifiedFluidCommandError(f"{COMMAND_NAME}: region {name!r}: {problem}; a moving region is a dict with 'box' "
+                                          "((xmin,ymin,zmin),(xmax,ymax,zmax)) or 'predicate' (a yade.pack predicate), and "
+                                          "'velocity' (vx, vy, vz) [m/s] or 'offset' (a callable of time giving the offset [m])")
+    if 'offset' in value and not callable(value['offset']):
+        raise SimplifiedFluidCommandError(f"{COMMAND_NAME}: region {name!r}: 'offset' must be a callable f(t) giving the offset [m], "
+                                          f"got {value['offset']!r}")
+    return {'region': value[shapes[0]], 'regionMotion': value[motions[0]] if motions else None}
+
+
 def parseCommand(command, regions=None, meshes=None, groups=None):
     """The engine attributes a command sets, as a dict (no engine is built)."""
     regions, meshes, groups = regions or {}, meshes or {}, groups or {}
@@ -127,7 +150,10 @@ def parseCommand(command, regions=None, meshes=None, groups=None):
         value = _value(words, name, kind, regions, meshes, groups)
         if attribute == 'mask' and not isinstance(value, int):  # a group given as ids
             attribute = 'ids'
-        attributes[attribute] = value
+        if attribute == 'region':
+            attributes.update(_regionAttributes(words.words[words.position - 1], value))
+        else:
+            attributes[attribute] = value
 
     while words.peek() in _BEFORE_STYLE:
         keyword(words.take(''))
@@ -159,7 +185,8 @@ def enable_simplified_fluid_model(command, regions=None, meshes=None, groups=Non
     """Builds a SimplifiedFluidEngine from a command line of the reference DEM code.
 
     regions, meshes, groups: dicts from the names used in the command to a region (box or
-    yade.pack predicate), a source mesh (facet ids or a groupMask) and a particle group (a
+    yade.pack predicate, or a moving region: a dict with 'box' or 'predicate', and 'velocity'
+    (vx, vy, vz) or 'offset', a callable of time giving the offset), a source mesh (facet ids or a groupMask) and a particle group (a
     groupMask or a list of ids); the group name 'all' means every sphere. With insert=True the
     engine is also put into O.engines just before NewtonIntegrator. A malformed command raises
     SimplifiedFluidCommandError and leaves O.engines as it was."""
@@ -186,12 +213,12 @@ def enable_simplified_fluid_model(command, regions=None, meshes=None, groups=Non
 
 
 _TYPES = {'number': 'float', 'integer': 'int', 'direction': "'x', 'y' or 'z'", 'yesno': 'bool (yes/no)', 'label': 'str',
-          'group': 'groupMask or ids', 'region': 'box or predicate', 'mesh': 'facet ids or groupMask'}
+          'group': 'groupMask or ids', 'region': 'box, predicate or moving region (dict)', 'mesh': 'facet ids or groupMask'}
 BEYOND_THE_PAGE = [
     ('buoyancy', "'none' (the reference code), 'hydrostatic' or 'pressureGradient' (needed for hindered settling and fluidisation)"),
     ('inflowVelocity', 'superficial inflow through every level, for fluidised beds'),
     ('volumeFractionMethod', "'overlap' binning, volume-conserving to round-off"),
-    ('regionMotion', 'a moving region as a velocity or a callable of time (the reference code: dynamic regions)'),
+    ('regionMotion', 'a moving region as a velocity or a callable of time (the reference code: dynamic regions); from the command, a dict in `regions`'),
     ('volumeFractionMax', 'the clip of the volume fraction, counted in clippedCells'),
     ('zastawnyCoefficients, symmetryAxis', "Zastawny's coefficient set and the particle axis"),
     ('referenceDiameter (command: reference_diameter)', "the cell size without particles: this project's extension, also a "
@@ -223,6 +250,10 @@ def referenceTable():
         lines.append(f"| `{keyword}` | `{attribute}` | {_TYPES[kind]} | {default} | {doc} |")
     lines += ['', "`particle_group all` means every sphere. A group name from `groups` maps to `mask` (an integer)",
               "or to `ids` (a list). Region and mesh names are looked up in `regions` and `meshes`.", '',
+              'A region may move, as the reference code\'s dynamic regions do: in `regions` it is then a dict',
+              "with `'box'` (or `'predicate'`) and `'velocity'`, a constant velocity (vx, vy, vz) [m/s] from",
+              "O.time = 0, or `'offset'`, a callable f(t) giving the offset [m] at time t. This sets `region` and",
+              "`regionMotion`: for example `regions={'water': {'box': ((0, 0, 0), (1, 1, 1)), 'velocity': (0, 0, 0.1)}}`.", '',
               '## Where the YADE engine goes beyond the reference code', '', '| attribute | what |', '|---|---|']
     lines += [f'| `{name}` | {what} |' for name, what in BEYOND_THE_PAGE]
     lines += ['', 'The command-ID after `id` becomes the engine\'s YADE label, so it must be a Python name: letters,',

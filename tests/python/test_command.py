@@ -4,7 +4,7 @@ import warnings
 
 import numpy as np
 import pytest
-from yade import geom, utils, wrapper
+from yade import geom, pack, utils, wrapper
 
 import simplifiedfluid as sf
 from simplifiedfluid.command import COMMAND_KEYWORDS, parseCommand
@@ -215,3 +215,51 @@ def test_the_fluid_can_come_before_the_particles(O, referenceDiameter):
     O.run(3, True)
     assert fluid._model.hasGrid and fluid.groupSize == 30
     assert all(np.isfinite(fluid.dragForce(i)).all() for i in ids) and any(fluid.dragForce(i).norm() > 0 for i in ids)
+
+
+MOVING = {'box': WATER, 'velocity': (0, 0, 0.5)}
+
+
+@pytest.mark.parametrize('region, motion', [(MOVING, (0, 0, 0.5)),
+                                            ({'box': WATER, 'offset': lambda t: (0, 0, 0.5 * t)}, lambda t: (0, 0, 0.5 * t)),
+                                            ({'predicate': pack.inAlignedBox(*WATER),
+                                              'velocity': (0, 0, 0.5)}, (0, 0, 0.5))],
+                         ids=['velocity', 'offset', 'predicate'])
+def test_a_moving_region_from_the_command_is_region_and_regionMotion(O, region, motion):
+    """The reference code's regions may be dynamic: a dict in `regions` gives the region and its
+    motion, with the same drag as the engine given region and regionMotion."""
+    forces = []
+    for how in ('command', 'keywords'):
+        O.reset()
+        ids = randomCloud(O, 200, ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39)), seed=5, speed=0.05)
+        if how == 'command':
+            O.engines = standardEngines(wrapper.PyRunner(command='pass'))
+            fluid = sf.enable_simplified_fluid_model('Schiller_Naumann fluid_viscosity 1e-6 fluid_density 1000 region water',
+                                                     regions={'water': region}, insert=True)
+            assert fluid.regionMotion is not None
+        else:
+            fluid = sf.SimplifiedFluidEngine(fluidViscosity=1e-6, fluidDensity=1000, region=WATER, regionMotion=motion)
+            O.engines = standardEngines(fluid)
+        O.dt = 1e-3
+        history = []
+        for _ in range(60):  # the region rises 3 cm, past part of the cloud
+            O.step()
+            history.append([tuple(fluid.dragForce(i)) for i in ids])
+        forces.append(np.array(history))
+        assert fluid.gridOrigin[2] == pytest.approx(0.5 * (O.time - O.dt), rel=1e-9)  # the grid moved with it, to the last step
+    assert np.any(forces[0][-1] == 0) and np.any(forces[0][-1] != 0)  # spheres below the risen region have no drag
+    assert np.allclose(forces[0], forces[1], rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize('region, message', [
+    ({'box': WATER, 'speed': 1}, "region 'water': unknown key 'speed'"),
+    ({'velocity': (0, 0, 1)}, "region 'water': give exactly one of box, predicate"),
+    ({'box': WATER, 'velocity': (0, 0, 1), 'offset': lambda t: (0, 0, t)}, "give at most one of velocity, offset"),
+    ({'box': WATER, 'offset': (0, 0, 1)}, "'offset' must be a callable f(t)"),
+    ({'box': WATER, 'velocity': (0, 1)}, "regionMotion: expected None, a velocity (vx, vy, vz)"),
+])
+def test_a_malformed_moving_region_is_refused_at_the_command(O, region, message):
+    with pytest.raises(sf.SimplifiedFluidCommandError) as error:
+        sf.enable_simplified_fluid_model('Schiller_Naumann fluid_viscosity 1e-6 fluid_density 1000 region water',
+                                         regions={'water': region})
+    assert message in str(error.value) and str(error.value).count('\n') == 0
