@@ -50,6 +50,15 @@ GridSizing sizeGrid(const GridRequest& request)
 		throw std::invalid_argument("cellSizeRelative: must be a positive number");
 	if (request.axis < 0 || request.axis > 2) throw std::invalid_argument("direction: must be 0, 1 or 2 (x, y or z)");
 
+	static const char* axisNames[] = {"x", "y", "z"};
+	for (int a = 0; a < 3; ++a)
+		if (length[a] < request.maxDiameter) {
+			std::ostringstream msg;
+			msg << "region: " << length[a] << " m along " << axisNames[a] << " is less than the largest particle diameter, "
+			    << request.maxDiameter << " m, so it holds no cell (a cell is at least one diameter); enlarge the region along "
+			    << axisNames[a];
+			throw std::invalid_argument(msg.str());
+		}
 	GridSizing sizing;
 	sizing.requestedSize = request.cellSizeRelative * request.maxDiameter;
 	double h0 = sizing.requestedSize;

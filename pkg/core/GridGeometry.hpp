@@ -107,7 +107,8 @@ struct GridSizing {
 };
 
 // Applies the sizing rules: h0 raised to D if smaller, n_i = max(1, floor(L_i / h0)), h_i = L_i / n_i.
-// Throws std::invalid_argument for an empty or inverted box or a non-positive D, and
+// Throws std::invalid_argument for an empty or inverted box, a box thinner than D along an axis
+// (it holds no cell of at least one diameter) or a non-positive D, and
 // std::length_error, naming the counts and the fix, when the grid has more than maxCells cells.
 GridSizing sizeGrid(const GridRequest& request);
 

@@ -305,6 +305,9 @@ ATTRIBUTES = [
     Attribute('vtkPeriod', 0, "Write the fields every vtkPeriod steps to vtkPrefix<iter>.vti and vtkPrefix.pvd; 0: never. Input.",
               _integer(0)),
     Attribute('vtkPrefix', 'simplifiedFluid', "Path prefix of the VTK files written every vtkPeriod steps. Input.", _string),
+    Attribute('followRecorder', True, "At each output of a VTKRecorder in O.engines, write the fields beside its files, as "
+              "<fileName>fluid.<iter>.vti, and <fileName>series.pvd, one time series of the recorder's files and the fields "
+              "for ParaView. Not under yade.mpy. Input.", _boolean),
     Attribute('ghostBins', 2, "Layers of cells kept and exchanged around a rank's subdomain under YADE's MPI mode "
               "(nbins_comm of the reference command) [-]: each rank keeps the cells of its own particles padded by ghostBins "
               "layers, stores only these, and exchanges the cells where the blocks overlap. A particle that leaves its "

@@ -189,21 +189,25 @@ def enable_simplified_fluid_model(command, regions=None, meshes=None, groups=Non
     (vx, vy, vz) or 'offset', a callable of time giving the offset), a source mesh (facet ids or a groupMask) and a particle group (a
     groupMask or a list of ids); the group name 'all' means every sphere. With insert=True the
     engine is also put into O.engines just before NewtonIntegrator. A malformed command raises
-    SimplifiedFluidCommandError and leaves O.engines as it was."""
+    SimplifiedFluidCommandError and leaves O.engines as it was; so does, when the scene already has
+    bodies, anything the engine's first step would refuse in it (engine.checkScene()): a grid of
+    too many cells, a region thinner than a particle, a source mesh with no facet."""
     from yade import wrapper
 
-    from .engine import SimplifiedFluidEngine
+    from .engine import SimplifiedFluidEngine, SimplifiedFluidError
 
     attributes = parseCommand(command, regions, meshes, groups)
     threshold = attributes.get('volumeFractionThreshold', 1.0)
     if DEFAULT_VOLUME_FRACTION_MAX < threshold < 1:
         attributes['volumeFractionMax'] = threshold  # the clip must let the threshold be reached
+    O = wrapper.Omega()
     try:
         engine = SimplifiedFluidEngine(**attributes)
-    except ValueError as error:
+        if len(O.bodies):  # what the first step would refuse in this scene is refused here
+            engine.checkScene()
+    except (ValueError, SimplifiedFluidError) as error:
         raise SimplifiedFluidCommandError(f"{COMMAND_NAME}: {error}") from None
     if insert:
-        O = wrapper.Omega()
         engines = list(O.engines)
         newton = [k for k, e in enumerate(engines) if isinstance(e, wrapper.NewtonIntegrator)]
         if not newton:
@@ -224,7 +228,9 @@ BEYOND_THE_PAGE = [
     ('referenceDiameter (command: reference_diameter)', "the cell size without particles: this project's extension, also a "
      'command keyword; without it a group with no particle yet waits, and the grid is sized at the first step with particles'),
     ('meshSamples, volumeSamples', 'sampling of meshes and regions'),
-    ('vtkPeriod, vtkPrefix, writeVTK', 'VTK ImageData and a .pvd series (the reference code writes its own .pvd)'),
+    ('followRecorder', "the fields join a VTKRecorder's output and a .pvd of both (the reference code: the fields in the "
+     "simulation's .pvd); with no recorder and no vtkPeriod nothing is written"),
+    ('vtkPeriod, vtkPrefix, writeVTK', 'VTK ImageData and a .pvd series of the fields alone'),
     ('bridge', "'native' or 'python' path to YADE"),
 ]
 

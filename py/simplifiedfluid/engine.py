@@ -25,6 +25,7 @@ from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
 from .distributed import mpiContext
 from .persistence import UNSAVED, commandToken, engineCommand, savedSettings
 from .volumecorrection import regionFractions
+from .recorderseries import RecorderSeries, nextPythonStep
 from .vtkoutput import PvdCollection, writeImageData
 
 __all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning', 'engineOf']
@@ -159,6 +160,7 @@ def _classDoc():
         "Outputs (read-only): gridShape, gridOrigin, cellSize, volumeFraction, particleVelocity, fluidVelocity,",
         "effectiveVolume, meshFraction, meshVelocity, meshReport, pressureGradient,",
         "clippedCells, assertionCounts, bridgeInUse, stepMode, groupSize; dragForce(id); levelResiduals().",
+        "Methods: writeVTK(path); checkScene(), the first step's checks against the current scene, at once.",
     ]
     return "\n".join(lines)
 
@@ -218,7 +220,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._meshIds = self._meshFacetIds = []
         self._warned = set()
         self._assertions = {}
+        self._offOwnBlock = 0  # under yade.mpy: the most spheres off this rank's block at a step since the last field update
         self._pvd = None
+        self._series = {}  # VTKRecorder.fileName -> RecorderSeries
         self._offsetStale = True
         self._gravityFree = False  # True: the model holds no gravity term and nothing needs one
         self._mpi = self._groupRank = None  # the MPI context (yade.mpy) and the rank the group was made for
@@ -307,14 +311,19 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             self._warned.add(kind)
             warnings.warn(message, SimplifiedFluidWarning, stacklevel=3)
 
-    def _assert(self, kind, count, message):
-        """The verbosity rule for model assertions: 2 raises, 1 warns once, 0 counts silently."""
-        if not count:
+    def _assert(self, kind, count, message, total=None):
+        """The verbosity rule for model assertions: 2 raises, 1 warns once, 0 counts silently.
+        total: under yade.mpy, the count summed over the ranks, for an assertion decided on every rank
+        at once; then at verbosity 2 every rank raises, those with no count of their own included."""
+        total = count if total is None else total
+        if not total:
             return
-        self._assertions[kind] = self._assertions.get(kind, 0) + int(count)
+        if count:
+            self._assertions[kind] = self._assertions.get(kind, 0) + int(count)
         if self._values['verbosity'] == 2:
             raise SimplifiedFluidError(message + ' (set verbosity=1 to warn instead, 0 to ignore)')
-        self._warnOnce(kind, message)
+        if count:
+            self._warnOnce(kind, message)
 
     def _warnIfBetweenUpdates(self, iteration, what):
         """A field rebuilt between two scheduled updates is built from a later state than the one it
@@ -350,6 +359,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             radii.append(b.shape.radius)
             masses.append(b.state.mass)
         self._meshIds = self._collectMesh(bodies, count)
+        if v['sourceMesh'] is not None and not self._meshIds and not (self._mpi and self._mpi.rank != 0):
+            raise SimplifiedFluidError(f"sourceMesh: {v['sourceMesh']!r} selects no facet in the scene; give the ids or the "
+                                       "groupMask of Facet bodies, or set sourceMesh=None for no mesh")
         self._ownIds = self._mpi.ownIds(O) if self._mpi else None
         order = np.argsort(ids, kind='stable')
         self._sortedIds = np.asarray(ids, dtype=np.int32)[order]
@@ -533,7 +545,19 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             period = self._values['vtkPeriod']
             if period and iteration % period == 0:
                 self._writeSeriesStep(O)
+            self._followRecorders(O)
         self._armNativeStep(iteration, mpi)
+
+    def checkScene(self):
+        """Makes at once the checks of the engine's first step that the current scene allows: the
+        settings, the group, the source mesh and, when the group has particles (or referenceDiameter
+        is set), the grid's size. Raises ValueError or SimplifiedFluidError saying what to change.
+        Nothing is stepped and no force is added; the first step reads the scene again."""
+        self._applyPending()
+        self._configure()
+        self._refreshGroup(wrapper.Omega())
+        if self._model.memberCount() or self._values['referenceDiameter']:
+            self._buildGrid()
 
     def _nothingToStep(self, hasMesh, mpi):
         """No particle, and no mesh, or a mesh but nothing yet to size a grid by (the fluid may be
@@ -572,6 +596,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                 or v['regionMotion'] is not None or v['vtkPeriod']:
             return
         pythonFrom = iteration + GRAVITY_REREAD_STEPS if not self._gravityFree else sys.maxsize
+        if v['followRecorder']:
+            pythonFrom = min(pythonFrom, nextPythonStep(self._recorders(wrapper.Omega()), iteration) or sys.maxsize)
         native.arm(self._model, self._bridge.impl, self._bodyCount, iteration, v['fieldUpdateInterval'], bool(self._meshIds), pythonFrom)
 
     def _afterNativeStep(self):
@@ -592,18 +618,30 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             raise
 
     def _report(self, step, dt):
+        if self._mpi and step.fieldUpdated:
+            self._checkOwnBlocks()  # a collective: on every rank at every field update
         if not step.attention:
             return  # nothing in the reports to warn of or count
         if step.located.nonFinite:
             self._warnOnce('nonFiniteState', f"{step.located.nonFinite} group particles have a NaN or infinite position or "
                            "velocity; they get no drag and are not binned")
-        if step.offOwnBlock:
-            self._warnOnce('offOwnBlock', f"rank {self._mpi.rank}: {step.offOwnBlock} spheres left this rank's block of cells "
-                           "since the last field update, and see their cells as empty until the next one; raise ghostBins "
-                           f"(now {self._values['ghostBins']}) or lower fieldUpdateInterval (now {self._values['fieldUpdateInterval']})")
+        self._offOwnBlock = max(self._offOwnBlock, step.offOwnBlock)
         if step.fieldUpdated:
             self._checkField(step.field)
         self._checkDrag(step.drag, dt)
+
+    def _checkOwnBlocks(self):
+        """The binning assertion under yade.mpy: no sphere left its rank's block of cells between two
+        field updates (it then saw its cell as empty). Decided at each field update from one sum over
+        the ranks, so that at verbosity 2 every rank raises at the same step and none waits alone in
+        a collective."""
+        local, self._offOwnBlock = self._offOwnBlock, 0
+        total = np.array([float(local)])
+        self._mpi.reducer.sum(total)
+        v = self._values
+        self._assert('offOwnBlock', local, f"rank {self._mpi.rank}: {int(total[0])} spheres ({local} of this rank's) left their "
+                     "rank's block of cells between two field updates, and saw their cells as empty; raise ghostBins (now "
+                     f"{v['ghostBins']}) or lower fieldUpdateInterval (now {v['fieldUpdateInterval']})", total=int(total[0]))
 
     def _checkField(self, report):
         if report.clippedCells:
@@ -641,6 +679,24 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         path = f"{prefix}{O.iter:08d}.vti"
         self.writeVTK(path)
         self._pvd.add(O.time, path)
+
+    def _recorders(self, O):
+        return [e for e in O.engines if isinstance(e, wrapper.VTKRecorder)]
+
+    def _followRecorders(self, O):
+        """At each new output of a VTKRecorder: the fields of this step, computed from the positions the
+        recorder wrote (it runs after NewtonIntegrator, in the step before), beside its files."""
+        if not self._values['followRecorder'] or self._mpi:
+            return
+        for recorder in self._recorders(O):
+            series = self._series.get(recorder.fileName)
+            if series is None:
+                series = self._series[recorder.fileName] = RecorderSeries(recorder, O.iter, O.time)
+            iteration = series.newOutput(recorder)
+            if iteration is not None:
+                path = series.fieldPath(iteration)
+                self.writeVTK(path)
+                series.add(recorder, iteration, path)
 
     def writeVTK(self, path):
         """Writes the current fields to an ImageData file `path` (.vti) with VTK; ParaView reads it."""

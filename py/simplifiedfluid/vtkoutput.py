@@ -54,15 +54,33 @@ def readImageData(path):
 
 
 class PvdCollection:
-    """A ParaView collection file listing (time, file) pairs; rewritten after every addition."""
+    """A ParaView collection file: per time, one or more files (parts of that time). It is rewritten
+    after every addition. An existing file's entries before `since` are kept, so that a run continued
+    from a saved scene extends the series it started; later ones are replaced."""
 
-    def __init__(self, path):
+    def __init__(self, path, since=None):
         self.path, self.entries = path, []
+        if since is not None and os.path.exists(path):
+            try:
+                kept = ET.parse(path).getroot().iter('DataSet')
+                self.entries = [(float(d.get('timestep')), d.get('file')) for d in kept if float(d.get('timestep')) < since]
+            except (ET.ParseError, TypeError, ValueError):
+                self.entries = []  # not a collection this engine can extend: started anew
 
-    def add(self, time, datasetPath):
-        self.entries.append((time, os.path.relpath(datasetPath, os.path.dirname(os.path.abspath(self.path)))))
+    def add(self, time, *datasetPaths):
+        folder = os.path.dirname(os.path.abspath(self.path))
+        self.entries += [(time, os.path.relpath(p, folder)) for p in datasetPaths]
         root = ET.Element('VTKFile', type='Collection', version='0.1')
         collection = ET.SubElement(root, 'Collection')
+        parts = {}
         for t, f in self.entries:
-            ET.SubElement(collection, 'DataSet', timestep=repr(t), group='', part='0', file=f)
+            part = parts[t] = parts.get(t, -1) + 1
+            ET.SubElement(collection, 'DataSet', timestep=repr(t), group='', part=str(part), file=f)
         ET.ElementTree(root).write(self.path, xml_declaration=True, encoding='utf-8')
+
+    def files(self):
+        """[(time, [absolute paths of its parts])] in time order."""
+        folder, times = os.path.dirname(os.path.abspath(self.path)), {}
+        for t, f in self.entries:
+            times.setdefault(t, []).append(os.path.join(folder, f))
+        return sorted(times.items())

@@ -90,6 +90,10 @@ TEST(GridSizing, RandomBoxesFollowTheRule)
 		const Vector3 hi = lo + Vector3(length(rng), length(rng), length(rng));
 		const Vector3 L = hi - lo; // the lengths the library sees
 		const double D = diameter(rng), c = csr(rng), h0 = c * D;
+		if (L.minCoeff() < D) { // holds no cell of one diameter
+			EXPECT_THROW(sfe::sizeGrid(request(lo, hi, D, c)), std::invalid_argument) << "trial " << trial;
+			continue;
+		}
 		const auto s = sfe::sizeGrid(request(lo, hi, D, c));
 		for (int a = 0; a < 3; ++a) {
 			const int n = std::max(1, int(std::floor(L[a] / h0)));
@@ -120,16 +124,25 @@ TEST(GridSizing, RaisedToOneDiameter)
 	EXPECT_TRUE(sfe::sizeGrid(request(Vector3(0, 0, 0), Vector3(1.05, 1.05, 1.05), D, 0.999)).raisedToDiameter);
 }
 
-// A box thinner than h0 along an axis still gets one cell, as thin as the box.
+// A box thinner than h0 along an axis, but not thinner than D, still gets one cell, as thin as the box.
 TEST(GridSizing, ThinBoxGetsOneCell)
 {
-	const auto s = sfe::sizeGrid(request(Vector3(0, 0, 0), Vector3(1, 1, 0.01), 0.03, 5));
+	const auto s = sfe::sizeGrid(request(Vector3(0, 0, 0), Vector3(1, 1, 0.04), 0.03, 5));
 	EXPECT_EQ(s.geometry.shape[0], 6);
 	EXPECT_EQ(s.geometry.shape[2], 1);
-	EXPECT_DOUBLE_EQ(s.geometry.cellSize[2], 0.01);
+	EXPECT_DOUBLE_EQ(s.geometry.cellSize[2], 0.04);
 	EXPECT_EQ(s.geometry.levelCount(), 1);
 	const auto tiny = sfe::sizeGrid(request(Vector3(0, 0, 0), Vector3(0.1, 0.1, 0.1), 0.03, 5));
 	EXPECT_EQ(tiny.geometry.cellCount(), 1);
+}
+
+// A box thinner than one diameter holds no cell: refused, naming the axis, both lengths and the fix.
+TEST(GridSizing, BoxThinnerThanADiameterIsRefused)
+{
+	const std::string msg = messageOf<std::invalid_argument>([] { sfe::sizeGrid(request(Vector3(0, 0, 0), Vector3(1, 0.02, 1), 0.03, 5)); });
+	EXPECT_TRUE(contains(msg, "0.02 m along y is less than the largest particle diameter, 0.03 m")) << msg;
+	EXPECT_TRUE(contains(msg, "enlarge the region along y")) << msg;
+	EXPECT_NO_THROW(sfe::sizeGrid(request(Vector3(0, 0, 0), Vector3(1, 0.03, 1), 0.03, 5))); // exactly one diameter: one cell
 }
 
 // ---- the cell limit -----------------------------------------------------------------------------

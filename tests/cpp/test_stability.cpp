@@ -285,10 +285,11 @@ TEST(Stability, ExtremeGrids)
 	EXPECT_EQ(one.grid().cellCount(), 1);
 	const FluidModel level = run(Vector3d(1, 1, 0.05), 0.01, 2, 2);
 	EXPECT_EQ(level.grid().levelCount(), 1);
-	// Thinner than a particle: h = L < D along z, and the volume fraction is clipped, not infinite.
-	const FluidModel thin = run(Vector3d(1, 1, 0.01), 0.05, 1, 2);
-	EXPECT_EQ(thin.grid().cellSize[2], 0.01);
-	EXPECT_GT(thin.field.clippedCells, 0);
+	// Thinner than a particle: no cell of one diameter fits, refused before any field is made.
+	EXPECT_THROW(run(Vector3d(1, 1, 0.01), 0.05, 1, 2), std::invalid_argument);
+	// One diameter thin: one level of cells as thin as a particle, the volume fraction clipped, not infinite.
+	const FluidModel thin = run(Vector3d(1, 1, 0.1), 0.05, 1, 2);
+	EXPECT_EQ(thin.grid().levelCount(), 1);
 	// 8e6 - 1 = 7 x 199 x 5743 cells of 0.125 (exact in binary): accepted, and only the occupied
 	// block is stored; 8 x 1000 x 1001 is refused.
 	const FluidModel big = run(Vector3d(7, 199, 5743) * 0.125, 0.0625, 1, 2, Vector3d(0.8, 2, 3));

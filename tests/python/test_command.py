@@ -263,3 +263,47 @@ def test_a_malformed_moving_region_is_refused_at_the_command(O, region, message)
         sf.enable_simplified_fluid_model('Schiller_Naumann fluid_viscosity 1e-6 fluid_density 1000 region water',
                                          regions={'water': region})
     assert message in str(error.value) and str(error.value).count('\n') == 0
+
+
+@pytest.mark.parametrize('case, message', [
+    ('grid', "grid: 200 x 200 x 250 = 10000000 cells exceeds the limit of 8000000; raise cellSizeRelative (now 1)"),
+    ('thin', "region: 0.005 m along x is less than the largest particle diameter, 0.01 m, so it holds no cell"),
+    ('mesh', "sourceMesh: (4, 5) selects no facet in the scene; give the ids or the groupMask of Facet bodies"),
+])
+def test_what_the_first_step_would_refuse_is_refused_at_the_command(O, case, message):
+    """With particles in the scene, a grid of too many cells, a region thinner than a particle and a
+    mesh ID with no facet are errors of the command itself, in one line; O.engines is left as it
+    was. With no body yet the same command is accepted (the fluid may come first)."""
+    command = {'grid': 'Schiller_Naumann fluid_viscosity 1e-6 fluid_density 1000 region tank cell_size_relative 1',
+               'thin': 'Schiller_Naumann fluid_viscosity 1e-6 fluid_density 1000 region slab',
+               'mesh': 'Schiller_Naumann fluid_viscosity 1e-6 fluid_density 1000 region water source_mesh spheres'}[case]
+    regions = {'water': WATER, 'slab': ((0.1, 0, 0), (0.105, 0.2, 0.4)), 'tank': ((0, 0, 0), (2, 2, 2.5))}
+    O.engines = standardEngines(wrapper.PyRunner(command='pass'))
+    sf.enable_simplified_fluid_model(command, regions=regions, meshes={'spheres': [4, 5]})  # no body yet: accepted
+    before = list(O.engines)
+    for k in range(6):
+        O.bodies.append(utils.sphere((0.1, 0.1, 0.05 + 0.05 * k), 0.005))
+    with pytest.raises(sf.SimplifiedFluidCommandError) as error:
+        sf.enable_simplified_fluid_model(command, regions=regions, meshes={'spheres': [4, 5]}, insert=True)
+    text = str(error.value)
+    assert text.startswith('enable_simplified_fluid_model: ') and message in text and '\n' not in text, text
+    assert list(O.engines) == before
+
+
+def test_the_checks_at_the_command_leave_the_first_step_as_it_was(O):
+    """checkScene reads the scene but steps nothing: the run after a checked command gives the drag
+    of a run whose engine was never checked."""
+    forces = []
+    for checked in (True, False):
+        O.reset()
+        ids = randomCloud(O, 200, ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39)), seed=6, speed=0.05)
+        O.engines = standardEngines(wrapper.PyRunner(command='pass'))
+        fluid = build('DiFelice fluid_viscosity 1e-6 fluid_density 1000 region water', insert=True) if checked else \
+            sf.SimplifiedFluidEngine(dragLaw='DiFelice', fluidViscosity=1e-6, fluidDensity=1000, region=WATER)
+        if not checked:
+            O.engines = standardEngines(fluid)
+        assert np.array_equal(O.forces.f(ids[0]), (0, 0, 0))
+        O.dt = 1e-4
+        O.run(20, True)
+        forces.append(np.array([tuple(fluid.dragForce(i)) for i in ids]))
+    assert np.any(forces[0] != 0) and np.array_equal(forces[0], forces[1])

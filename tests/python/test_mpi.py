@@ -100,3 +100,35 @@ def test_a_split_between_field_updates_says_how_it_differs(tmp_path, presteps):
         return
     for ws in between:
         assert len(ws) == 1 and 'at iteration 3' in ws[0] and 'until the update at iteration 5' in ws[0], said
+
+
+SHOT = os.path.join(HERE, 'mpi', 'shot_sphere.py')
+
+
+@pytest.mark.parametrize('verbosity, speed', [(2, 100), (1, 100), (0, 100), (2, 0)])
+def test_a_sphere_shot_across_its_block_follows_the_verbosity(tmp_path, verbosity, speed):
+    """The binning assertion under yade.mpy (2 workers, ghostBins 2): a sphere that leaves its rank's
+    block between field updates is found at the next update, from one sum over the ranks. At
+    verbosity 2 every rank raises at that step (none is left waiting in a collective), at 1 the
+    sphere's rank warns once, at 0 it counts; a sphere that stays is never reported."""
+    env = dict(os.environ, SFE_MPI_OUT=str(tmp_path), SFE_MPI_VERBOSITY=str(verbosity), SFE_MPI_SHOT_SPEED=str(speed),
+               PYTHONPATH=os.environ['SFE_PYTHONPATH'], OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1',
+               OMPI_MCA_rmaps_base_oversubscribe='1')
+    run = subprocess.run(['yade', '-n', '-j1', '-x', SHOT], env=env, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
+    ranks = [json.load(open(tmp_path / f'shot{r}.json')) for r in range(3)]
+    shotX = ranks[1]['shotX']
+    if not speed:
+        assert shotX == 0.01 and all(r['error'] is None and r['counts'] == {} and r['warnings'] == [] for r in ranks)
+        return
+    left = "1 spheres (1 of this rank's) left their rank's block of cells between two field updates"
+    if verbosity == 2:  # all stop at the field update of iteration 20, where it is found
+        assert [r['iter'] for r in ranks] == [20, 20, 20] and shotX > 0.2
+        assert all(r['error'].startswith(f"SimplifiedFluidError: rank {k}: 1 spheres") and 'raise ghostBins (now 2)' in r['error']
+                   for k, r in enumerate(ranks)), ranks
+        assert left in ranks[1]['error']
+    else:
+        assert [r['iter'] for r in ranks] == [30, 30, 30] and all(r['error'] is None for r in ranks)
+        assert [r['warnings'] for r in ranks] == [[], [f'rank 1: {left}, and saw their cells as empty; raise ghostBins '
+                                                        '(now 2) or lower fieldUpdateInterval (now 20)'] if verbosity == 1 else [], []]
+    assert [r['counts'] for r in ranks] == [{}, {'offOwnBlock': 1}, {}]
