@@ -1,6 +1,6 @@
 # A sphere shot across its rank's block of cells under yade.mpy (master + 2 workers, ghostBins 2):
 # between two field updates it leaves the block its rank stores, which the binning assertion
-# reports at the next field update, by SFE_MPI_VERBOSITY (2 raises on every rank, 1 warns on the
+# reports at the next field update, by the command's verbosity_level (SFE_MPI_VERBOSITY: 2 raises on every rank, 1 warns on the
 # sphere's rank, 0 counts). tests/python/test_mpi.py runs it; every rank runs this script.
 #   SFE_MPI_OUT=dir SFE_MPI_VERBOSITY=2 yade -n -x tests/python/mpi/shot_sphere.py
 import json
@@ -27,13 +27,14 @@ shot = utils.sphere((0.01, 0.05, 0.07), 0.004, material=mat)  # above the layer,
 shot.subdomain = 1
 shot.state.vel = (SHOT_SPEED, 0, 0)
 shotId = O.bodies.append(shot)
-fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.32, 0.1, 0.1)), fluidDensity=1.2, fluidViscosity=1.5e-5, cellSizeRelative=2,
-                                 fieldUpdateInterval=INTERVAL, ghostBins=2, verbosity=VERBOSITY, label='fluid')
 O.engines = [wrapper.ForceResetter(),
              wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb(), wrapper.Bo1_Wall_Aabb()], label='collider'),
              wrapper.InteractionLoop([wrapper.Ig2_Sphere_Sphere_ScGeom(), wrapper.Ig2_Wall_Sphere_ScGeom()],
                                      [wrapper.Ip2_FrictMat_FrictMat_FrictPhys()], [wrapper.Law2_ScGeom_FrictPhys_CundallStrack()]),
-             fluid, wrapper.NewtonIntegrator(gravity=(0, 0, 0), damping=0, label='newton')]
+             wrapper.NewtonIntegrator(gravity=(0, 0, 0), damping=0, label='newton')]
+sf.enable_simplified_fluid_model(f'id fluid Schiller_Naumann fluid_viscosity 1.5e-5 fluid_density 1.2 region air cell_size_relative 2 '
+                                 f'field_update_timestep {INTERVAL} nbins_comm 2 verbosity_level {VERBOSITY}',
+                                 regions={'air': ((0, 0, 0), (0.32, 0.1, 0.1))}, insert=True)
 O.dt = 1e-4
 error = None
 with warnings.catch_warnings(record=True) as caught:
