@@ -82,6 +82,34 @@ set(SFE_PY_INSTALL_DIR ${SFE_PY_INSTALL_DEFAULT} CACHE PATH "Where the simplifie
 install(TARGETS _simplifiedfluid LIBRARY DESTINATION ${SFE_PY_INSTALL_DIR}/simplifiedfluid)
 install(FILES ${SFE_PY_SOURCES} DESTINATION ${SFE_PY_INSTALL_DIR}/simplifiedfluid)
 
+# The regression checks go into YADE's checks folder, where `yade --check` runs every script.
+file(GLOB SFE_YADE_CHECKS_FOUND /usr/lib/*/yade-double/py/yade/tests/checks)
+list(GET SFE_YADE_CHECKS_FOUND 0 SFE_YADE_CHECKS_DEFAULT)
+set(SFE_YADE_CHECKS_DIR ${SFE_YADE_CHECKS_DEFAULT} CACHE PATH "YADE's checks folder, which yade --check runs")
+if(NOT SFE_YADE_CHECKS_DIR)
+  message(FATAL_ERROR "YADE's checks folder was not found; install yade, or give -DSFE_YADE_CHECKS_DIR=...")
+endif()
+file(GLOB SFE_CHECKS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/checks/check*.py)
+install(FILES ${SFE_CHECKS} DESTINATION ${SFE_YADE_CHECKS_DIR})
+
+# The Debian package (cpack -G DEB in build/): yade-simplifiedfluid_<version>_<arch>.deb, depending
+# on YADE, numpy and VTK's Python bindings, and on the shared libraries the module links to, as
+# dpkg-shlibdeps finds them for this build.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME yade-simplifiedfluid)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_CONTACT "SimplifiedFluidEngine developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Fast simplified fluid model for YADE: drag from a per-level flow field")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "yade, python3-numpy, python3-vtk9")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${CMAKE_SOURCE_DIR}/pkg/debian/postinst ${CMAKE_SOURCE_DIR}/pkg/debian/prerm)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_SET_DESTDIR OFF)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)
+
 # Micro-benchmarks of the kernels (Google Benchmark), run by hand.
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
