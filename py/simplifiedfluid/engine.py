@@ -25,6 +25,7 @@ from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
 from .distributed import mpiContext
 from .persistence import UNSAVED, commandToken, engineCommand, savedSettings
 from .volumecorrection import regionFractions
+from .monitoring import levelProfile, plotScalars
 from .recorderseries import RecorderSeries, nextPythonStep
 from .vtkoutput import PvdCollection, writeImageData
 
@@ -160,7 +161,8 @@ def _classDoc():
         "Outputs (read-only): gridShape, gridOrigin, cellSize, volumeFraction, particleVelocity, fluidVelocity,",
         "effectiveVolume, meshFraction, meshVelocity, meshReport, pressureGradient,",
         "clippedCells, assertionCounts, bridgeInUse, stepMode, groupSize; dragForce(id); levelResiduals().",
-        "Methods: writeVTK(path); checkScene(), the first step's checks against the current scene, at once.",
+        "Methods: writeVTK(path); checkScene(), the first step's checks against the current scene, at once;",
+        "plotData(prefix=''), scalars for yade.plot; profile(), level profiles along direction.",
     ]
     return "\n".join(lines)
 
@@ -769,6 +771,23 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         yade.mpy it sums over the ranks, so call it on every rank (as a PyRunner does). Output."""
         mpi = mpiContext(self._mpi)
         return self._grid('levelResiduals').levelResiduals(mpi.reducer if mpi else None)
+
+    def profile(self):
+        """Level profiles along direction, a dict of numpy arrays (levels,): 'coordinate' [m], the mean
+        'volumeFraction' [-], the fluid-weighted 'fluidVelocity' [m/s] and 'pressureGradient' dp/dd
+        [Pa/m] (NaN unless buoyancy='pressureGradient'). Under yade.mpy call it on every rank. Output."""
+        mpi = mpiContext(self._mpi)
+        return levelProfile(self, mpi.reducer if mpi else None)
+
+    def plotData(self, prefix=''):
+        """Scalars for yade.plot, e.g. plot.addData(t=O.time, **fluid.plotData()): meanFluidVelocity [m/s],
+        pressureDrop [Pa] (the pressure less hydrostatic, across the region; NaN unless
+        buoyancy='pressureGradient'), maxLevelResidual [-], groupSize and clippedCells. prefix goes
+        before each key (for two engines in one plot). Under yade.mpy call it on every rank. Output."""
+        O = wrapper.Omega()
+        gravity = next((tuple(e.gravity) for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), (0.0, 0.0, 0.0))
+        mpi = mpiContext(self._mpi)
+        return plotScalars(self, gravity, mpi.reducer if mpi else None, prefix)
 
     def __repr__(self):
         try:

@@ -104,3 +104,14 @@ def test_piston_tank_plate_drives_the_flux_and_writes_vtk_and_png(tmp_path):
     assert head[:8] == PNG_SIGNATURE and head[12:16] == b'IHDR'
     width, height = int.from_bytes(head[16:20], 'big'), int.from_bytes(head[20:24], 'big')
     assert width > 100 and height > 100
+
+
+def test_live_plot_writes_the_history_and_the_profile(tmp_path):
+    """Headless, the live-plot example records plotData() every 25 steps with yade.plot and draws
+    the history and the level profile to PNG files; the balance holds in every level."""
+    results = runExample('live_plot.py', '--steps', 1500, '--out', tmp_path)
+    assert results['samples'] == [[60.0]]
+    assert results['maxLevelResidual'][0][0] < 1e-12
+    assert results['pressureDrop'][0][0] > 0  # the beads still in the water hang on it
+    for name in ('history.png', 'profile.png'):
+        assert (tmp_path / name).read_bytes()[:8] == PNG_SIGNATURE, name

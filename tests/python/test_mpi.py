@@ -50,6 +50,11 @@ def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, i
             assert relativeDifference(merged, s[name]) < 1e-10, (name, s['iter'])
         for r in ranks:  # every level balances mass in the MPI run, summed over the ranks (so the same on each)
             assert np.abs(r[k]['levelResiduals']).max() < 1e-10
+            # profile() and plotData() sum over the ranks: every rank has the serial run's
+            for name, values in s['profile'].items():
+                assert relativeDifference(r[k]['profile'][name], values) < 1e-10, (name, s['iter'])
+            for name in ('meanFluidVelocity', 'pressureDrop'):
+                assert r[k]['plotData'][name] == pytest.approx(s['plotData'][name], rel=1e-10), (name, s['iter'])
         for r in (1, 2):
             # Each worker stores its own block only, less than the serial run's block of all the spheres
             # (as much, once migrating spheres have spread a worker's over the column).

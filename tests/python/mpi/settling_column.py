@@ -44,6 +44,8 @@ def record():
     step['effectiveVolume'] = fluid.effectiveVolume.ravel().tolist()
     step['owned'] = fluid.ownedCells.ravel().tolist()
     step['levelResiduals'] = fluid.levelResiduals().tolist()
+    step['profile'] = {k: v.tolist() for k, v in fluid.profile().items()}
+    step['plotData'] = fluid.plotData()
     lo, hi = fluid._model.storedBlock()
     step['halo'] = (fluid._model.haloValues(), 4 * int(np.prod(np.array(hi) - lo + 1)))  # sent, and 4 per stored cell
     records.append(step)

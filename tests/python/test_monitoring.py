@@ -1,0 +1,100 @@
+"""engine.plotData() and engine.profile(): the keys, the shapes, and the values against the fields,
+computed here level by level; the pressure drop of a fixed bed against the force on its spheres;
+and yade.plot drawing them headless (matplotlib's Agg)."""
+import math
+
+import numpy as np
+import pytest
+from yade import utils, wrapper
+
+import simplifiedfluid as sf
+
+from scenes import randomCloud, standardEngines
+
+KEYS = {'meanFluidVelocity', 'pressureDrop', 'maxLevelResidual', 'groupSize', 'clippedCells'}
+
+
+def cloud(O, direction='z', **kw):
+    ids = randomCloud(O, 600, ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39)), speed=0.1, seed=9)
+    fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.2, 0.2, 0.4)), fluidDensity=1000, fluidViscosity=1e-6, cellSizeRelative=3,
+                                     direction=direction, **kw)
+    O.engines = standardEngines(fluid)
+    O.dt = 1e-4
+    O.run(5, True)
+    return ids, fluid
+
+
+@pytest.mark.parametrize('direction', ['z', 'x'])
+def test_profile_is_the_level_means_of_the_fields(O, direction):
+    ids, fluid = cloud(O, direction, buoyancy='pressureGradient', inflowVelocity=0.003)
+    p = fluid.profile()
+    axis = 'xyz'.index(direction)
+    levels = fluid.gridShape[axis]
+    assert sorted(p) == ['coordinate', 'fluidVelocity', 'pressureGradient', 'volumeFraction']
+    assert all(a.shape == (levels,) for a in p.values())
+    h = fluid.cellSize[axis]
+    assert np.allclose(p['coordinate'], [fluid.gridOrigin[axis] + (k + 0.5) * h for k in range(levels)], rtol=1e-14, atol=0)
+    V, lam, sigma, u = fluid.effectiveVolume, fluid.volumeFraction, fluid.meshFraction, fluid.fluidVelocity
+    for k in range(levels):
+        cells = [slice(None)] * 3
+        cells[axis] = k
+        Vk, lk, uk = V[tuple(cells)], lam[tuple(cells)], u[tuple(cells)]
+        epsV = np.clip(1 - lk - sigma[tuple(cells)], 0, None) * Vk
+        assert p['volumeFraction'][k] == pytest.approx((lk * Vk).sum() / Vk.sum(), rel=1e-12, abs=1e-15)
+        assert p['fluidVelocity'][k] == pytest.approx((epsV * uk).sum() / epsV.sum(), rel=1e-12, abs=1e-15)
+    assert np.array_equal(p['pressureGradient'], fluid.pressureGradient)
+    assert p['volumeFraction'].max() > 0.01 and np.ptp(p['fluidVelocity']) > 0
+
+
+def test_plot_data_keys_and_values(O):
+    ids, fluid = cloud(O)
+    data = fluid.plotData()
+    assert set(data) == KEYS
+    assert data['groupSize'] == len(ids) and data['clippedCells'] == fluid.clippedCells == 0
+    assert math.isnan(data['pressureDrop'])  # no pressure gradient without buoyancy='pressureGradient'
+    assert data['maxLevelResidual'] == np.abs(fluid.levelResiduals()).max() and data['maxLevelResidual'] < 1e-12
+    epsV = (1 - fluid.volumeFraction - fluid.meshFraction) * fluid.effectiveVolume
+    assert data['meanFluidVelocity'] == pytest.approx((epsV * fluid.fluidVelocity).sum() / epsV.sum(), rel=1e-12)
+    # a closed vessel: the fluid's net flux balances the particles' in every level, so its mean is
+    # minus the particles' volume flux over the fluid's volume
+    lamV = fluid.volumeFraction * fluid.effectiveVolume
+    vbar = fluid.particleVelocity[..., 2]
+    assert data['meanFluidVelocity'] == pytest.approx(-(lamV * vbar).sum() / epsV.sum(), rel=1e-9)
+    assert set(fluid.plotData(prefix='water_')) == {'water_' + k for k in KEYS}
+
+
+def test_pressure_drop_of_a_fixed_bed_carries_the_force_on_it(O):
+    """A fixed lattice with upward inflow, under gravity: the pressure drop beyond hydrostatic times
+    the area equals the fluid's force on the spheres less their hydrostatic buoyancy, to round-off."""
+    d, n = 2e-3, (6, 6, 20)
+    mat = O.materials.append(wrapper.FrictMat(density=2500))
+    O.bodies.append([utils.sphere(((i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d), d / 2, material=mat, fixed=True)
+                     for i in range(n[0]) for j in range(n[1]) for k in range(n[2])])
+    size = tuple(c * d for c in n)
+    fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), size), dragLaw='DiFelice', fluidDensity=1000, fluidViscosity=1e-6,
+                                     inflowVelocity=0.01, buoyancy='pressureGradient', volumeFractionMethod='overlap', cellSizeRelative=2)
+    O.engines = standardEngines(fluid)
+    O.dt = 1e-5
+    O.run(2, True)
+    drop = fluid.plotData()['pressureDrop']
+    onSpheres = sum(O.forces.f(b.id)[2] for b in O.bodies)
+    archimedes = 1000 * 9.81 * len(O.bodies) * math.pi * d ** 3 / 6
+    assert drop * size[0] * size[1] == pytest.approx(onSpheres - archimedes, rel=1e-10)
+    assert drop > 0 and onSpheres > archimedes
+
+
+def test_yade_plot_draws_them_headless(O, tmp_path):
+    import matplotlib
+    matplotlib.use('Agg')
+    from yade import plot
+    ids, fluid = cloud(O, buoyancy='pressureGradient')
+    plot.reset()
+    for _ in range(5):
+        O.run(2, True)
+        plot.addData(t=O.time, **fluid.plotData())
+    assert set(plot.data) == KEYS | {'t'} and all(len(v) == 5 for v in plot.data.values())
+    plot.plots = {'t': ('meanFluidVelocity', None, 'pressureDrop')}
+    figure = plot.plot(noShow=True, subPlots=True)
+    path = tmp_path / 'plot.png'
+    figure.savefig(path)
+    assert path.stat().st_size > 5000
