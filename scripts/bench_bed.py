@@ -14,6 +14,7 @@ from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, InsertionSor
                           NewtonIntegrator)
 
 from simplifiedfluid import SimplifiedFluidEngine
+from simplifiedfluid.progress import Progress
 from simplifiedfluid.benchmarking import Table, floorEngine, hydroEngine, tableOption, writeFragment
 
 n = int(float(sys.argv[1])) if len(sys.argv) > 1 and sys.argv[1][0].isdigit() else 50000
@@ -70,13 +71,15 @@ configs = [('SchillerNaumann, field every step', lambda: fluid()),
            ("YADE's HydroForceEngine (C++), fluid at rest", lambda: hydroEngine(len(O.bodies), region))]
 REPEATS = 5  # interleaved; the minimum of each is kept
 bare, wall, added, own = float('inf'), {}, {}, {}
-for _ in range(REPEATS):
+progress = Progress('bench_bed', REPEATS)
+for repeat in range(REPEATS):
     bareNow = measure([])[0]
     bare = min(bare, bareNow)
     for name, make in configs:
         w, e = measure([make()])
         a = w / bareNow - 1  # against the bare step of the same repeat: minima of different repeats can fall minutes apart
         wall[name], added[name], own[name] = min(wall.get(name, w), w), min(added.get(name, a), a), min(own.get(name, e), e)
+    progress.done(f'repeat {repeat + 1}, {len(configs) + 1} configurations')
 table = Table(f'Settled bed of {len(O.bodies)} spheres: bare step {bare * 1e3:.2f} ms ({bare / len(O.bodies) * 1e9:.0f} ns per particle)',
               ('engine', 'step [ms]', 'added (wall)', 'engine/bare'))
 for name, _ in configs:

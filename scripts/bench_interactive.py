@@ -68,6 +68,7 @@ def rate(engine, n, seconds, folder):
 
 def main():
     from simplifiedfluid.benchmarking import Table, tableOption, writeFragment
+    from simplifiedfluid.progress import Progress
     table = tableOption(sys.argv)
     args = [a for a in sys.argv[1:] if a not in ('--table', table)]
     n = int(float(args[0])) if len(args) > 0 else 3000
@@ -82,12 +83,12 @@ def main():
     tmux('new-session', '-d', '-s', anchor, 'sleep 86400')
     best, ratios = {e: None for e in ENGINES}, []
     print(f'N = {n}, {seconds:g} s of O.run() at the yade prompt, {repeats} interleaved repeats', flush=True)
+    progress = Progress('bench_interactive', repeats * len(ENGINES))
     for k in range(repeats):
         rates = {}
         for engine in ENGINES:
             r = rate(engine, n, seconds, folder)
-            print(f'  repeat {k + 1}/{repeats} {engine:>5}: {r["stepsPerSecond"]:9.1f} steps/s ({r["steps"]} steps, stepMode {r["stepMode"]})',
-                  flush=True)
+            progress.done(f'repeat {k + 1} {engine:>5}: {r["stepsPerSecond"]:9.1f} steps/s ({r["steps"]} steps, stepMode {r["stepMode"]})')
             if best[engine] is None or r['stepsPerSecond'] > best[engine]['stepsPerSecond']:
                 best[engine] = r
             rates[engine] = r['stepsPerSecond']

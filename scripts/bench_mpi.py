@@ -67,16 +67,20 @@ if CHILD:
         if mp.rank == 0:
             mp.disconnect()
 else:
+    from simplifiedfluid.progress import Progress
+
     out = tempfile.mkdtemp(prefix='sfe-bench-mpi-')
     env = dict(os.environ, SFE_BENCH_MPI_CHILD='1', SFE_BENCH_MPI_OUT=out, OMPI_ALLOW_RUN_AS_ROOT='1',
                OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1', OMPI_MCA_rmaps_base_oversubscribe='1')
     rows = {}
+    progress = Progress('bench_mpi', 3, weights=[1, 2, 3])  # a run costs about its rank count on 2 cores
     for np_ in (1, 2, 3):
         run = subprocess.run(['yade', '-n', '-j1', '-x', os.path.abspath(sys.argv[0]), str(N)], env=dict(env, SFE_BENCH_MPI_NP=str(np_)),
                              capture_output=True, text=True, timeout=1200)
         if run.returncode or not os.path.exists(os.path.join(out, f'np{np_}_rank0.json')):
             sys.exit(f'np={np_} failed:\n{run.stdout[-2000:]}{run.stderr[-2000:]}')
         rows[np_] = [json.load(open(os.path.join(out, f'np{np_}_rank{r}.json'))) for r in range(np_)]
+        progress.done(f'np = {np_}')
     print(f'\n{N} spheres, {STEPS} steps, field update every step (fieldUpdateInterval=1), buoyancy=pressureGradient')
     print(f"{'np':>3} | {'wall/step [ms]':>14} | {'engine/step [ms]':>16} | {'messages/step':>13} | {'halo doubles/step':>17} | "
           f"{'collective doubles/step':>23} | {'comm/step [ms]':>14} | {'comm share':>10}")

@@ -23,6 +23,7 @@ from yade import O
 from yade.wrapper import ForceEngine, ForceResetter
 
 from simplifiedfluid import SimplifiedFluidEngine
+from simplifiedfluid.progress import Progress
 from simplifiedfluid.benchmarking import Table, demEngines, floorEngine, hydroEngine, looseCloud, setWholeGrid, tableOption, writeFragment
 
 TALL = 20
@@ -101,7 +102,7 @@ runs = {n: runsFor(n) for n in sizes}
 inf, nan = float('inf'), float('nan')
 wall = {(n, k, d): inf for n in sizes for k in list(runs[n]) + ['bare'] for d in ('step', 'run')}
 own = {(n, k): inf for n in sizes for k in runs[n]}
-started = time.perf_counter()
+progress = Progress('bench_step', REPEATS * len(sizes), weights=[len(runs[n]) + 1 for _ in range(REPEATS) for n in sizes])
 for repeat in range(REPEATS):
     for n in sizes:
         for drive in ('step', 'run'):
@@ -114,8 +115,7 @@ for repeat in range(REPEATS):
                 wall[n, k, drive] = min(wall[n, k, drive], w)
                 if drive == 'step' and k != 'bare':
                     own[n, k] = min(own[n, k], mine)
-    elapsed = time.perf_counter() - started
-    print(f'repeat {repeat + 1}/{REPEATS} done, {elapsed:.0f} s, about {elapsed / (repeat + 1) * (REPEATS - repeat - 1):.0f} s left', flush=True)
+        progress.done(f'repeat {repeat + 1}, N = {n}')
 # The added cost is the difference of the minima: each minimum is the least disturbed of its repeats.
 added = {key: (w - wall[key[0], 'bare', key[2]] if w < inf else nan) for key, w in wall.items()}
 bare = {(n, d): wall[n, 'bare', d] for n in sizes for d in ('step', 'run')}

@@ -63,8 +63,9 @@ def drive(seconds, first, chunk):
             seed += chunk
         else:
             seed += chunk
+        elapsed = time.perf_counter() - started
         print(f'  seeds {first}..{seed - 1}: {scenes} scenes, {len(faults)} faults, {len(crashes)} crashes, '
-              f'{time.perf_counter() - started:.0f} s', flush=True)
+              f'{elapsed:.0f} s, about {max(0.0, seconds - elapsed):.0f} s left', file=sys.stderr, flush=True)
     if '--kinds' in sys.argv:
         for kind, count in sorted(kinds.items(), key=lambda kv: -kv[1]):
             print(f'  {count:6d}  {kind}')

@@ -12,6 +12,7 @@ from yade import O, pack, utils, wrapper
 
 import simplifiedfluid as sf
 from simplifiedfluid import analytic
+from simplifiedfluid.progress import Progress
 
 RHO_P, RHO_F, NU, G = 2500.0, 1000.0, 1e-6, 9.81
 SOAK_STEPS = int(float(sys.argv[1])) if len(sys.argv) > 1 else 100000
@@ -213,12 +214,13 @@ def soak(steps):
     report('soak: memory (RSS) after the first 5%', f'grew {growth} KiB; {time.perf_counter() - start:.0f} s', growth < 4096)
 
 
-timeStepMatrix()
-reynoldsMatrix()
-packedBed()
-extremeGrids()
-randomScenes()
-soak(SOAK_STEPS)
+stages = [('time-step matrix', timeStepMatrix), ('Reynolds matrix', reynoldsMatrix), ('packed bed', packedBed),
+          ('extreme grids', extremeGrids), ('random scenes', randomScenes), (f'soak of {SOAK_STEPS} steps', lambda: soak(SOAK_STEPS))]
+# Expected seconds a stage: the random scenes take about 45 s, the soak about 5 ms a step, the others about 1 s.
+progress = Progress('stress', len(stages), weights=[1, 1, 1, 1, 45, max(1, SOAK_STEPS * 0.005)])
+for name, run in stages:
+    run()
+    progress.done(name)
 failed = [r for r in rows if r[2] != 'pass']
 print(f'\n{"check":<58} {"figure":<44} result')
 for check, figure, result in rows:

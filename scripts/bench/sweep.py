@@ -23,6 +23,7 @@ from yade import O, utils
 from yade.wrapper import ForceResetter, FrictMat, NewtonIntegrator
 
 from simplifiedfluid import SimplifiedFluidEngine, analytic
+from simplifiedfluid.progress import Progress
 
 utils.readParamsFromTable(problem='sphere', cellSizeRelative=5.0, fieldUpdateInterval=1, dtFraction=0.05, method='centroid',
                           integration='explicit', noTableOk=True)
@@ -70,8 +71,10 @@ def sphere():
     O.dt = table.dtFraction * relaxation
     stepsPerRelaxation = round(1 / table.dtFraction)
     times, speeds, wall = [], [], 0.0
-    for _ in range(10):
+    progress = Progress('sweep sphere', 10)
+    for k in range(10):
         wall += advance(stepsPerRelaxation)
+        progress.done(f'{k + 1} relaxation times')
         times.append(O.time)  # after k steps the velocity is that of t = k dt (explicit drag: forward Euler's)
         speeds.append(-O.bodies[0].state.vel[2])
     history = analytic.settlingHistory('SchillerNaumann', d, RHO_P, RHO_F, NU, times, G)
@@ -97,7 +100,11 @@ def hindered():
                                     cellSizeRelative=table.cellSizeRelative))
     single = analytic.terminalSlip('DiFelice', d, RHO_P, RHO_F, NU, G)
     O.dt = table.dtFraction * relaxationTime(single)
-    wall = advance(round(40 / table.dtFraction))  # long enough to time; the top sinks about 1.2 diameters
+    steps, stages = round(40 / table.dtFraction), 10  # long enough to time; the top sinks about 1.2 diameters
+    progress, wall = Progress('sweep hindered', stages), 0.0
+    for k in range(stages):
+        wall += advance(steps * (k + 1) // stages - steps * k // stages)
+        progress.done(f'iteration {O.iter} of {steps}')
     middle = [b.state.vel[2] for b in O.bodies if width <= b.state.pos[2] < 3 * width]
     v = -sum(middle) / len(middle)
     rz = analytic.richardsonZakiRowe(single, d, PHI, NU)

@@ -20,6 +20,7 @@ from yade.wrapper import (Bo1_Sphere_Aabb, Bo1_Wall_Aabb, ForceResetter, FrictMa
 
 from simplifiedfluid import SimplifiedFluidEngine
 from simplifiedfluid.analytic import dragForce
+from simplifiedfluid.progress import Progress
 
 parser = argparse.ArgumentParser(prog='fluidised_bed.py')
 parser.add_argument('--particles', type=int, default=800)
@@ -76,10 +77,12 @@ def modelUmf(eps):
     return U
 
 
+progress = Progress('fluidised_bed', 1 + len(args.ratios))
 fluid.dead = True  # settle without fluid first
 for _ in range(args.steps):
     O.step()
 fluid.dead = False
+progress.done('settled without fluid')
 voidage = 1 - bedSolid / bedHeight()
 print(f"RESULT settled {bedHeight():.6f} {voidage:.4f} {modelUmf(voidage):.6f}   "
       "(bed height [m], voidage, U_mf of DiFelice drag at that voidage [m/s])")
@@ -96,3 +99,4 @@ for ratio in args.ratios:
     print(f"RESULT stage {fluid.inflowVelocity:.6f} {np.mean(heights):.6f} {np.mean(drops):.4f} {weight:.4f}"
           f"   (U [m/s], bed height [m], pressure drop [Pa], buoyant weight per area [Pa]; "
           f"drop/weight {np.mean(drops) / weight:.4f})")
+    progress.done(f'inflow {ratio:g} U_mf')

@@ -22,6 +22,7 @@ from yade.wrapper import (Bo1_Facet_Aabb, Bo1_Sphere_Aabb, ForceResetter, FrictM
                           Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator)
 
 from simplifiedfluid import SimplifiedFluidEngine
+from simplifiedfluid.progress import Progress
 
 import matplotlib
 matplotlib.use('Agg')  # draws to files, no display needed
@@ -74,10 +75,13 @@ def levelProfiles():
 
 
 snapshots = []
+progress = Progress('piston_tank', 10)
 for n in range(1, args.steps + 1):
     O.step()
     if n % max(1, args.steps // 4) == 0 or n == args.steps:
         snapshots.append((O.time, *levelProfiles()))
+    if n * 10 // args.steps > (n - 1) * 10 // args.steps:
+        progress.done(f'step {n} of {args.steps}')
 
 # The plate's level at the last step, and the fluxes through it [m^3/s].
 A = fluid.cellSize[0] * fluid.cellSize[1]

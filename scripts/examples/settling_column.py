@@ -16,6 +16,7 @@ from yade.wrapper import ForceResetter, FrictMat, NewtonIntegrator
 
 from simplifiedfluid import SimplifiedFluidEngine
 from simplifiedfluid.analytic import richardsonZakiRowe, roweExponent, terminalSlip
+from simplifiedfluid.progress import Progress
 
 parser = argparse.ArgumentParser(prog='settling_column.py')
 parser.add_argument('--particles', type=int, default=3072, help='number of beads (rounded up to whole lattice layers)')
@@ -59,11 +60,14 @@ def frontHeight():
 
 
 times, fronts = [], []
+progress = Progress('settling_column', 10)
 for step in range(args.steps):
     O.step()
     if step % fluid.fieldUpdateInterval == 0:  # the field was updated in this step
         times.append(O.time)
         fronts.append(frontHeight())
+    if (step + 1) * 10 // args.steps > step * 10 // args.steps:
+        progress.done(f'step {step + 1} of {args.steps}')
 for k in np.linspace(0, len(times) - 1, 5).astype(int):
     print(f"RESULT front {times[k]:.4f} {fronts[k]:.6f}   (time [s], height [m])")
 
