@@ -13,18 +13,20 @@
 #   - own: the engine's Engine.execTime per particle-step (O.timingEnabled), loop of O.step().
 # Configurations: "native" is the engine with its defaults; "interval 10" has fieldUpdateInterval=10;
 # "python" the Python bridge; "floor" the native bridge alone (state read and a zero force, run by
-# YADE's loop natively); "tall" the same particles in a region 20 times taller, stored on the
+# YADE's loop natively); "function" the same with the state read through getStateValuesFromIds
+# instead of the learned layout (the A/B of the layout read); "tall" the same particles in a region 20 times taller, stored on the
 # occupied block and on the whole grid ("tall whole"); "1/10 inside" a region holding the bottom
 # tenth of the cloud.
 import sys
 import time
 
 from yade import O
-from yade.wrapper import ForceEngine, ForceResetter
+from yade.wrapper import ForceEngine, ForceResetter, NewtonIntegrator
 
 from simplifiedfluid import SimplifiedFluidEngine
 from simplifiedfluid.progress import Progress
-from simplifiedfluid.benchmarking import Table, demEngines, floorEngine, hydroEngine, looseCloud, setWholeGrid, tableOption, writeFragment
+from simplifiedfluid.benchmarking import (Table, demEngines, floorEngine, hydroEngine, looseCloud, readStateThroughFunction, setWholeGrid,
+                                          tableOption, writeFragment)
 
 TALL = 20
 REPEATS = 5  # each configuration of each N is measured this many times, interleaved; the minimum is kept
@@ -43,7 +45,7 @@ def measure(n, extra, drive):
     """(wall us per step, the extra engine's own ns per particle-step) with the steps driven by drive."""
     O.loadTmp(f'cloud{n}')
     O.engines = demEngines(extra)
-    O.run(2, True)  # warm-up: grid build, group, collider, the engine's patch
+    O.run(12, True)  # warm-up: grid build, group, collider, the engine's patch, the state layout learned once the bodies moved
     count = steps(n)
     timed = drive == 'step'
     O.timingEnabled = timed
@@ -74,11 +76,18 @@ def runsFor(n):
     fluid = lambda bridge='native', box=region, **kw: SimplifiedFluidEngine(region=box, fluidDensity=1000, fluidViscosity=1e-6,
                                                                               bridge=bridge, **kw)
 
-    def floor():
+    def stepped(engine, throughLayout):
+        """engine after 12 steps of its own on the cloud (grid, group, and the layout learned once
+        the bodies moved), its state read through the layout or through the function."""
         O.loadTmp(f'cloud{n}')
-        engine = fluid()
-        O.engines = [ForceResetter(), engine]
-        O.step()  # grid and group
+        O.engines = [ForceResetter(), engine, NewtonIntegrator(damping=0)]
+        O.run(12, True)
+        if not throughLayout:
+            readStateThroughFunction(engine)
+        return engine
+
+    def floor(throughLayout=True):
+        engine = stepped(fluid(), throughLayout)
         runner, kept = floorEngine(engine)
         floors[:] = [engine, kept]
         return [runner]
@@ -92,7 +101,8 @@ def runsFor(n):
     return {'hydro': (lambda: [hydroEngine(n, region)], both), 'forceEngine': (lambda: [ForceEngine(ids=list(range(n)), force=(0, 0, 0))], both),
             'native': (lambda: [fluid()], both),
             'interval10': (lambda: [fluid(fieldUpdateInterval=10)], both), 'python': (lambda: [fluid('python')], step),
-            'floor': (floor, step), 'tall': (lambda: [fluid(box=tallBox)], step), 'whole': (wholeGrid, step),
+            'floor': (floor, step), 'floorFunction': (lambda: floor(False), step),
+            'nativeFunction': (lambda: [stepped(fluid(), False)], step), 'tall': (lambda: [fluid(box=tallBox)], step), 'whole': (wholeGrid, step),
             'tenth': (lambda: [fluid(box=tenthBox)], step)}
 
 
@@ -132,12 +142,14 @@ for n in sizes:
         wallTable.add(str(n), drive, fmt(bare[n, drive]), fmt(added[n, 'forceEngine', drive]), fmt(h), fmt(e), fmt(ratio(e), 2), fmt(i),
                       fmt(ratio(i), 2), fmt(added[n, 'floor', drive]), fmt(added[n, 'python', drive]))
 ownTable = Table('Own time per particle-step [ns] (Engine.execTime, loop of O.step())',
-                 ('N', 'HydroForce', 'SFE native', 'native/Hydro', 'python', 'python/native', 'floor', 'tall', 'tall whole',
+                 ('N', 'HydroForce', 'SFE native', 'native/Hydro', 'python', 'python/native', 'floor', 'floor, function', 'floor/function',
+                  'native, function', 'native/function', 'tall', 'tall whole',
                   'tall/compact', 'whole/compact', '1/10 inside', 'interval 10', 'int10/Hydro'))
 for n in sizes:
     o = lambda k: own[n, k]
     ownTable.add(str(n), fmt(o('hydro'), 0), fmt(o('native'), 0), fmt(o('native') / o('hydro'), 2), fmt(o('python'), 0),
-                 fmt(o('python') / o('native'), 2), fmt(o('floor'), 0), fmt(o('tall'), 0), fmt(o('whole'), 0),
+                 fmt(o('python') / o('native'), 2), fmt(o('floor'), 0), fmt(o('floorFunction'), 0), fmt(o('floor') / o('floorFunction'), 2),
+                 fmt(o('nativeFunction'), 0), fmt(o('native') / o('nativeFunction'), 2), fmt(o('tall'), 0), fmt(o('whole'), 0),
                  fmt(o('tall') / o('native'), 2), fmt(o('whole') / o('native'), 2), fmt(o('tenth'), 0), fmt(o('interval10'), 0),
                  fmt(o('interval10') / o('hydro'), 2))
 print(wallTable.text())

@@ -29,8 +29,12 @@ struct ParticleSet {
 	std::size_t size() const { return ids.size(); }
 	bool inRegion(std::size_t p) const { return cell[p] != outsideRegion; }
 
+	// Counts the groups set: what a state source learned of the group's bodies holds for one count.
+	std::uint64_t generation {0};
+
 	void setMembers(std::vector<int> newIds, std::vector<double> newRadius, std::vector<double> newMass = {})
 	{
+		++generation;
 		ids = std::move(newIds);
 		radius = std::move(newRadius);
 		mass = std::move(newMass);

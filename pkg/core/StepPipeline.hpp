@@ -66,6 +66,7 @@ struct StepReport {
 	bool applied {false}; // forces computed and handed on (false: bodies were gone, nothing handed on)
 	DragReport drag;      // when applied
 	std::int64_t offOwnBlock {0}; // a distributed run between field updates: FluidModel::particlesOffOwnBlock
+	bool sourceFellBack {false};  // the state source fell back to a slower read at this step (its bridge says why)
 	// Something the caller must report or count: a non-finite state or force, clipped cells, an
 	// unbalanced level, a drag law out of range, a particle off its rank's block, or an explicit
 	// step above the response time. False at almost every step, so the caller reads nothing else.

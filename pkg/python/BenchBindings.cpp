@@ -19,7 +19,8 @@ namespace {
 	void floorStep(const YadeNativeBridge& bridge, FluidModel& model)
 	{
 		const YadeScene scene = bridge.abi.currentScene();
-		const YadeStateSource source(bridge.abi, scene);
+		const StateReading& reading = bridge.reading;
+		const YadeStateSource source(bridge.abi, scene, reading.enabled && reading.layout.valid() ? &reading.layout : nullptr);
 		ParticleSet& ps = model.particles;
 		const auto n = std::int64_t(ps.size());
 		const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
@@ -34,6 +35,21 @@ namespace {
 	}
 
 	void setCompactStorage(FluidModel& m, bool on) { m.compactStorage = on; }
+
+	// Off: the state is read through getStateValuesFromIds only (the reference the layout is measured
+	// against); on: learned again at the next step.
+	void setStateLayout(const YadeNativeBridge& b, bool on)
+	{
+		b.reading = StateReading();
+		b.reading.enabled = on;
+	}
+
+	// Moves the learned pos offset by `bytes`, so that the next check finds a mismatch (a test of the fallback).
+	void shiftStateLayout(const YadeNativeBridge& b, int bytes)
+	{
+		if (!b.reading.layout.valid()) throw std::runtime_error("benchShiftStateLayout: no layout is learned");
+		b.reading.layout.pos += bytes;
+	}
 
 	// A PyRunner whose step, called by YADE's loop without Python like the engine's native step, is
 	// the floor of an engine's group. Keeps the bridge and the model alive; the runner must not
@@ -70,6 +86,10 @@ void registerBench()
 	        "The native bridge's floor: read the group's state and add a zero force, in the step's parts.");
 	bp::def("benchSetCompactStorage", &setCompactStorage, (bp::arg("model"), bp::arg("on")),
 	        "False: store the whole grid (the reference the compact block is measured against).");
+	bp::def("benchSetStateLayout", &setStateLayout, (bp::arg("bridge"), bp::arg("on")),
+	        "False: read the state through getStateValuesFromIds only; True: learn the layout again.");
+	bp::def("benchShiftStateLayout", &shiftStateLayout, (bp::arg("bridge"), bp::arg("bytes")),
+	        "Moves the learned pos offset, so that the next check of the layout fails.");
 }
 
 } // namespace sfe::py

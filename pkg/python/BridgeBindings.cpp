@@ -62,6 +62,9 @@ namespace {
 		return l;
 	}
 
+	std::string stateReadMode(const YadeNativeBridge& b) { return b.reading.mode(); }
+	std::string stateReadNote(const YadeNativeBridge& b) { return b.reading.note; }
+
 	// Holds NativeStepper::stepping, released by __exit__, for reading the model from another thread
 	// while YADE steps. It waits without the GIL: a native step never takes the GIL while holding it.
 	struct SteppingLock {
@@ -96,7 +99,9 @@ void registerBridges()
 	        "YadeNativeBridge", "Direct calls into the loaded YADE libraries, on the current scene; keeps no handle of any scene.",
 	        bp::init<std::string, std::string, bp::object>((bp::arg("wrapperPath"), bp::arg("libraryFolder"), bp::arg("omega"))))
 	        .def("step", &stepNative, (bp::arg("model"), stepArgs), "One step of the model on the current scene; returns a StepReport.")
-	        .def("withdraw", &withdrawNative, bp::arg("model"), "Takes back the forces of the model's last step from the current scene.");
+	        .def("withdraw", &withdrawNative, bp::arg("model"), "Takes back the forces of the model's last step from the current scene.")
+	        .add_property("stateRead", &stateReadMode, "'layout': pos and vel are read through YADE's memory layout; 'function': through getStateValuesFromIds.")
+	        .add_property("stateReadNote", &stateReadNote, "Why the function is in use, when it is ('' before the first attempt).");
 
 	bp::class_<SteppingLock, std::shared_ptr<SteppingLock>, boost::noncopyable>("SteppingLock", bp::no_init)
 	        .def("__enter__", &enterLock)

@@ -289,7 +289,8 @@ void registerModel()
 	        .def("cellSize", &cellSize)
 	        .def("memberCount", &memberCount)
 	        .def("clippedCells", &clippedCells)
-	        .def("maxDiameter", &maxDiameter);
+	        .def("maxDiameter", &maxDiameter)
+	        .def("needsOrientation", &FluidModel::needsOrientation);
 }
 
 } // namespace sfe::py

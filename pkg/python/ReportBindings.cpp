@@ -39,6 +39,7 @@ void registerReports()
 	readonly(step, "applied", &StepReport::applied, "forces added (False: bodies were gone, nothing added)");
 	readonly(step, "drag", &StepReport::drag, "DragReport, when applied");
 	readonly(step, "offOwnBlock", &StepReport::offOwnBlock, "a distributed run between field updates: particles off this rank's block");
+	readonly(step, "sourceFellBack", &StepReport::sourceFellBack, "the state source fell back to a slower read at this step (its bridge says why)");
 	readonly(step, "attention", &StepReport::attention, "something in the reports to warn of or count (else nothing to read)");
 
 }

@@ -1,9 +1,12 @@
 #include "YadeAbi.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <dlfcn.h>
 #include <link.h>
+#include <sys/uio.h>
+#include <unistd.h>
 #include <stdexcept>
 #include <typeinfo>
 
@@ -41,6 +44,7 @@ namespace {
 	constexpr Symbol bodiesGetName {"_ZN4yade7pyOmega10bodies_getEv", Symbol::wrapper};
 	constexpr Symbol forcesGetName {"_ZN4yade7pyOmega10forces_getEv", Symbol::wrapper};
 	constexpr Symbol pyRunnerVtableName {"_ZTVN4yade8PyRunnerE", Symbol::common};
+	constexpr Symbol stateVtableName {"_ZTVN4yade5StateE", Symbol::libyade};
 	constexpr const char* pyRunnerActionName = "_ZN4yade8PyRunner6actionEv";
 	constexpr const char* isActivatedName = "_ZN4yade14PeriodicEngine11isActivatedEv";
 	// Boost.Python registers classes under typeid(T).name(); these symbols hold those strings.
@@ -93,6 +97,7 @@ struct YadeSymbols {
 	TimeStepFn timeStep {nullptr};
 	ContainerGetFn bodiesGet {nullptr}, forcesGet {nullptr};
 	void** pyRunnerVtable {nullptr}; // offset-to-top, RTTI, then the slots
+	void** stateVtable {nullptr};    // a yade::State's vptr is stateVtable + 2
 	const char *subdomainType {nullptr}, *pyOmegaType {nullptr}, *pyRunnerType {nullptr};
 
 	std::vector<std::string> load(const std::string& wrapperPath, const std::string& folder)
@@ -118,6 +123,7 @@ struct YadeSymbols {
 		bodiesGet = reinterpret_cast<ContainerGetFn>(find(bodiesGetName));
 		forcesGet = reinterpret_cast<ContainerGetFn>(find(forcesGetName));
 		pyRunnerVtable = static_cast<void**>(find(pyRunnerVtableName));
+		stateVtable = static_cast<void**>(find(stateVtableName));
 		subdomainType = static_cast<const char*>(find(subdomainTypeName));
 		pyOmegaType = static_cast<const char*>(find(pyOmegaTypeName));
 		pyRunnerType = static_cast<const char*>(find(pyRunnerTypeName));
@@ -218,6 +224,98 @@ void YadeAbi::addForce(const YadeScene& s, int id, const Eigen::Vector3d& f) con
 Eigen::Vector3d YadeAbi::forceOf(const YadeScene& s, int id) const
 {
 	return symbols->forceGet(const_cast<boost::shared_ptr<void>*>(&s.forceContainer), id, false);
+}
+
+// ---- the state layout ---------------------------------------------------------------------------
+
+namespace {
+	constexpr std::size_t bodyProbe = 512, stateProbe = 1024; // bytes searched in a Body and in its State
+
+	// Up to `bytes` bytes at address into out (a shorter read where the memory ends); the count read.
+	std::size_t probe(const void* address, void* out, std::size_t bytes)
+	{
+		if (!address) return 0;
+		iovec local {out, bytes}, remote {const_cast<void*>(address), bytes};
+		const ssize_t got = process_vm_readv(getpid(), &local, 1, &remote, 1, 0);
+		return got > 0 ? std::size_t(got) : 0;
+	}
+
+	// The offsets (multiples of 8) in `bytes` at which three doubles equal v exactly.
+	std::vector<std::ptrdiff_t> offsetsOf(const std::vector<unsigned char>& bytes, std::size_t valid, const double* v)
+	{
+		std::vector<std::ptrdiff_t> found;
+		for (std::size_t o = 0; o + 3 * sizeof(double) <= valid; o += sizeof(double))
+			if (std::memcmp(bytes.data() + o, v, 3 * sizeof(double)) == 0) found.push_back(std::ptrdiff_t(o));
+		return found;
+	}
+
+	const char* stateIn(const void* body, std::ptrdiff_t offset) { return *reinterpret_cast<const char* const*>(static_cast<const char*>(body) + offset); }
+}
+
+StateLayout YadeAbi::learnStateLayout(const std::vector<int>& sample, std::string& why) const
+{
+	if (sample.empty()) return why = "no body to learn the layout on", StateLayout();
+	const std::vector<double> values = stateOf(sample);
+	const void* const stateVptr = symbols->stateVtable + 2;
+	const YadeScene scene = currentScene();
+	std::vector<StateLayout> candidates; // those that hold on the bodies seen so far
+	std::vector<std::size_t> stateOffsets; // where the first body holds a pointer to a yade::State
+	for (std::size_t k = 0; k < sample.size(); ++k) {
+		const void* body = symbols->bodyById(sample[k], scene.scene).get();
+		std::vector<unsigned char> bodyBytes(bodyProbe), stateBytes(stateProbe);
+		const std::size_t bodyValid = probe(body, bodyBytes.data(), bodyProbe);
+		if (k == 0) // every word of the first body; the others only where it held a State
+			for (std::size_t o = 0; o + sizeof(void*) <= bodyValid; o += sizeof(void*)) stateOffsets.push_back(o);
+		std::vector<StateLayout> holding;
+		for (std::size_t o : stateOffsets) {
+			if (o + sizeof(void*) > bodyValid) continue;
+			const void* state = *reinterpret_cast<const void* const*>(bodyBytes.data() + o);
+			const void* vptr = nullptr;
+			if (probe(state, &vptr, sizeof vptr) != sizeof vptr || vptr != stateVptr) continue; // not exactly a yade::State
+			const std::size_t stateValid = probe(state, stateBytes.data(), stateProbe);
+			for (std::ptrdiff_t pos : offsetsOf(stateBytes, stateValid, &values[13 * k]))
+				for (std::ptrdiff_t vel : offsetsOf(stateBytes, stateValid, &values[13 * k + 3]))
+					if (vel != pos) holding.push_back({std::ptrdiff_t(o), pos, vel});
+		}
+		if (k == 0) {
+			stateOffsets.clear();
+			for (const StateLayout& h : holding)
+				if (std::find(stateOffsets.begin(), stateOffsets.end(), std::size_t(h.state)) == stateOffsets.end()) stateOffsets.push_back(std::size_t(h.state));
+		}
+		if (k == 0)
+			candidates = holding;
+		else
+			candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
+			                                [&](const StateLayout& c) {
+				                                return std::none_of(holding.begin(), holding.end(), [&](const StateLayout& h) {
+					                                return h.state == c.state && h.pos == c.pos && h.vel == c.vel;
+				                                });
+			                                }),
+			                 candidates.end());
+		if (candidates.empty()) return why = "no offsets hold for body " + std::to_string(sample[k]), StateLayout();
+	}
+	if (candidates.size() > 1) return why = std::to_string(candidates.size()) + " sets of offsets fit the bodies", StateLayout();
+	why.clear();
+	return candidates.front();
+}
+
+int YadeAbi::layoutMismatch(const StateLayout& layout, const YadeScene& s, const std::vector<int>& sample) const
+{
+	if (!layout.valid()) return sample.empty() ? -1 : sample.front();
+	const std::vector<double> values = stateOf(sample);
+	for (std::size_t k = 0; k < sample.size(); ++k) {
+		Eigen::Vector3d pos, vel;
+		readThroughLayout(layout, s, sample[k], pos, vel);
+		if (std::memcmp(pos.data(), &values[13 * k], sizeof pos) || std::memcmp(vel.data(), &values[13 * k + 3], sizeof vel)) return sample[k];
+	}
+	return -1;
+}
+
+void YadeAbi::readThroughLayout(const StateLayout& layout, const YadeScene& s, int id, Eigen::Vector3d& pos, Eigen::Vector3d& vel) const
+{
+	const char* state = stateIn(symbols->bodyById(id, s.scene).get(), layout.state);
+	std::memcpy(pos.data(), state + layout.pos, sizeof pos);
+	std::memcpy(vel.data(), state + layout.vel, sizeof vel);
 }
 
 // ---- the patched engine ------------------------------------------------------------------------

@@ -5,7 +5,10 @@
 //   - two facts about YADE's Python proxies, checked at run time before any use: pyForceContainer
 //     and pyBodyContainer each hold exactly one shared_ptr (to the Scene, to its BodyContainer);
 //   - PyRunner's exported vtable, of which a copy with the `action` and `isActivated` slots
-//     replaced lets YADE's engine loop call this project's step directly.
+//     replaced lets YADE's engine loop call this project's step directly;
+//   - where a body's position and velocity lie in memory (StateLayout), found at run time on the
+//     scene's own bodies by matching what getStateValuesFromIds returns, checked against it again
+//     and only ever read.
 // Every call here needs no GIL. No other file names a mangled symbol.
 #pragma once
 
@@ -28,6 +31,13 @@ struct YadeScene {
 	boost::shared_ptr<void> forceContainer;    // laid out as YADE's pyForceContainer (one shared_ptr to the Scene)
 	boost::shared_ptr<void> bodyContainer;     // laid out as YADE's pyBodyContainer (one shared_ptr to the BodyContainer)
 	long bodyCount {0};                        // len(O.bodies): erased bodies included
+};
+
+// Offsets in bytes: Body::state (a shared_ptr<State>) in the Body, State::pos and State::vel in the
+// State. Valid only when all three were found.
+struct StateLayout {
+	std::ptrdiff_t state {-1}, pos {-1}, vel {-1};
+	bool valid() const { return state >= 0 && pos >= 0 && vel >= 0; }
 };
 
 // What YADE's loop calls, through a patched engine, in place of PyRunner::action; owner is what
@@ -60,6 +70,18 @@ public:
 	// pos, vel, angVel, ori (x, y, z, w): 13 doubles a body, of the current scene.
 	std::vector<double> stateOf(const std::vector<int>& ids) const;
 	void addForce(const YadeScene& s, int id, const Eigen::Vector3d& f) const;
+
+	// The layout that holds on every body of `sample` (existing bodies of the current scene): the one
+	// set of offsets at which each body's State, exactly a yade::State, holds the pos and vel that
+	// getStateValuesFromIds returns. Memory is probed with process_vm_readv, which fails instead of
+	// faulting. Invalid, with why set, when no single set of offsets fits (bodies at rest may leave
+	// the velocity ambiguous: learning again once they move settles it).
+	StateLayout learnStateLayout(const std::vector<int>& sample, std::string& why) const;
+	// The first body of sample for which the layout does not read exactly what getStateValuesFromIds
+	// returns, or -1.
+	int layoutMismatch(const StateLayout& layout, const YadeScene& s, const std::vector<int>& sample) const;
+	// pos and vel of the existing body id, read through the layout.
+	void readThroughLayout(const StateLayout& layout, const YadeScene& s, int id, Eigen::Vector3d& pos, Eigen::Vector3d& vel) const;
 	// The force summed so far in this step, unsynced (the contact forces, before the engine's own).
 	Eigen::Vector3d forceOf(const YadeScene& s, int id) const;
 

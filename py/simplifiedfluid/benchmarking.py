@@ -62,6 +62,14 @@ def setWholeGrid(engine):
     _simplifiedfluid.benchSetCompactStorage(engine._model, False)
 
 
+def readStateThroughFunction(engine):
+    """The native bridge of a stepped engine reads the state through getStateValuesFromIds only,
+    never through the learned layout (the reference the layout read is measured against)."""
+    if engine._bridge is None or engine._bridge.name != 'native':
+        raise RuntimeError('readStateThroughFunction: step the engine first, with the native bridge')
+    _simplifiedfluid.benchSetStateLayout(engine._bridge.impl, False)
+
+
 def storedBlock(engine):
     """(lower cell, upper cell) of the block of cells the engine stores."""
     return engine._model.storedBlock()

@@ -160,7 +160,7 @@ def _classDoc():
         "",
         "Outputs (read-only): gridShape, gridOrigin, cellSize, volumeFraction, particleVelocity, fluidVelocity,",
         "effectiveVolume, meshFraction, meshVelocity, meshReport, pressureGradient,",
-        "clippedCells, assertionCounts, bridgeInUse, stepMode, groupSize; dragForce(id); levelResiduals().",
+        "clippedCells, assertionCounts, bridgeInUse, stepMode, stateRead, groupSize; dragForce(id); levelResiduals().",
         "Methods: writeVTK(path); checkScene(), the first step's checks against the current scene, at once;",
         "plotData(prefix=''), scalars for yade.plot; profile(), level profiles along direction.",
     ]
@@ -624,6 +624,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             self._checkOwnBlocks()  # a collective: on every rank at every field update
         if not step.attention:
             return  # nothing in the reports to warn of or count
+        if step.sourceFellBack:
+            self._warnOnce('stateLayout', f"SimplifiedFluidEngine: {self._bridge.impl.stateReadNote}; the state is read through "
+                           "getStateValuesFromIds from now on (stateRead = 'function'), with the same forces")
         if step.located.nonFinite:
             self._warnOnce('nonFiniteState', f"{step.located.nonFinite} group particles have a NaN or infinite position or "
                            "velocity; they get no drag and are not binned")
@@ -741,6 +744,17 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
     def bridgeInUse(self):
         """'native' or 'python': the path to YADE this engine uses (from its first step on; before it, the one it will use). Output."""
         return self._bridge.name if self._bridge is not None else self._makeBridge().name
+
+    @property
+    def stateRead(self):
+        """How the native bridge reads positions and velocities: 'layout' (directly in YADE's memory, at
+        offsets learned on the group and checked against getStateValuesFromIds) or 'function' (through
+        getStateValuesFromIds: before the layout is learned, when the law needs orientations, or after a
+        mismatch); 'python' with the Python bridge. Output."""
+        bridge = self._bridge
+        if bridge is None or bridge.name != 'native':
+            return 'python' if bridge is not None else self.bridgeInUse
+        return 'function' if self._model.needsOrientation() else bridge.impl.stateRead
 
     @property
     def stepMode(self):

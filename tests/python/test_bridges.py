@@ -249,3 +249,32 @@ def test_the_native_step_keeps_no_scene_alive(O):
     gc.collect()
     assert fluid._native.nativeSteps == steps + 6 * 3
     assert (residentMegabytes() - before) / 6 < 3.0
+
+
+@pytest.mark.parametrize('integration', ['explicit', 'implicit'])
+def test_the_state_read_through_the_layout_gives_the_python_bridges_forces(O, integration):
+    """Once the bodies have moved, the native bridge reads pos and vel directly through the layout it
+    learned on them (the reference position equals the position until then, so two layouts fit), and
+    the forces stay those of the Python bridge, bit for bit, over 150 steps."""
+    native, nf = runCloud(O, 'native', steps=150, dragIntegration=integration, buoyancy='hydrostatic')
+    python, pf = runCloud(O, 'python', steps=150, dragIntegration=integration, buoyancy='hydrostatic')
+    assert (nf.stateRead, pf.stateRead) == ('layout', 'python') and nf.stepMode == 'native'
+    assert native == python
+    assert all(any(f != (0, 0, 0) for f in step.values()) for step in native)
+
+
+def test_a_layout_that_stops_matching_is_dropped_with_a_warning(O):
+    """A layout found wrong at a field update's check is dropped before that read: a warning once,
+    stateRead 'function', and the forces of the Python bridge from then on."""
+    native, nf = runCloud(O, 'native', steps=150, verbosity=1)
+    assert nf.stateRead == 'layout'
+    sf._simplifiedfluid.benchShiftStateLayout(nf._bridge.impl, 8)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter('always')
+        O.run(3, True)
+    said = [str(w.message) for w in caught if 'state layout stopped matching' in str(w.message)]
+    assert len(said) == 1 and "stateRead = 'function'" in said[0] and nf.stateRead == 'function'
+    after = {i: tuple(nf.dragForce(i)) for i in native[0]}
+    O.reset()
+    python, pf = runCloud(O, 'python', steps=153, verbosity=1)
+    assert after == python[-1]
