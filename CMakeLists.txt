@@ -36,6 +36,7 @@ add_library(sfcore STATIC
   pkg/core/CellStatistics.cpp
   pkg/core/SphereCellOverlap.cpp
   pkg/core/LevelFlowSolver.cpp
+  pkg/core/PressureFlowSolver.cpp
   pkg/core/PressureGradient.cpp
   pkg/core/DragAssembly.cpp
   pkg/core/FluidModel.cpp
@@ -46,6 +47,9 @@ add_library(sfcore STATIC
 target_include_directories(sfcore PUBLIC pkg/core)
 target_link_libraries(sfcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE CGAL::CGAL)
 target_compile_options(sfcore PRIVATE -Wall -Wextra)
+# Eigen's incomplete Cholesky, vectorised with AVX-512, trips GCC 12's may-be-uninitialised analysis
+# inside Eigen's own packet code, where it is inlined into this file.
+set_source_files_properties(pkg/core/PressureFlowSolver.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
 # Bindings: the Boost.Python module, placed inside the package folder of the build tree.
 set(SFE_PACKAGE_DIR ${CMAKE_BINARY_DIR}/py/simplifiedfluid)

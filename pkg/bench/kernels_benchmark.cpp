@@ -5,6 +5,7 @@
 #include "DragAssembly.hpp"
 #include "FluidModel.hpp"
 #include "LevelFlowSolver.hpp"
+#include "PressureFlowSolver.hpp"
 
 #include <benchmark/benchmark.h>
 #include <random>
@@ -53,6 +54,49 @@ void levelSolve(benchmark::State& state)
 	sfe::FlowParameters flow;
 	for (auto _ : state) benchmark::DoNotOptimize(sfe::solveLevels(s.grid, flow, s.field));
 	state.counters["ns/cell"] = benchmark::Counter(double(state.iterations() * s.grid.cellCount()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// The pressure model's solve on a cube of `cells` cells with random volume fractions (0 to 0.5) and
+// particle velocities; warm: from the last phi of a slightly different field, cold: from phi = 0.
+void pressureSolve(benchmark::State& state, bool warm)
+{
+	const int side = int(std::lround(std::cbrt(double(state.range(0)))));
+	sfe::GridGeometry g;
+	g.shape = {{side, side, side}};
+	g.cellSize = Eigen::Vector3d::Constant(0.01);
+	const auto n = std::size_t(g.cellCount());
+	sfe::PressureCells cells;
+	cells.fluidFraction.resize(n);
+	cells.resistance.resize(n);
+	cells.closed.assign(n, 0);
+	cells.particleVelocity.resize(n);
+	cells.sourceFlux.resize(n);
+	std::mt19937 rng(2);
+	std::uniform_real_distribution<double> lambda(0.0, 0.5), v(-0.01, 0.01);
+	auto fill = [&] {
+		for (std::size_t c = 0; c < n; ++c) {
+			const double l = lambda(rng);
+			cells.fluidFraction[c] = 1 - l;
+			cells.resistance[c] = 1 + 10 * l;
+			cells.particleVelocity[c] = Eigen::Vector3d(v(rng), v(rng), v(rng));
+			cells.sourceFlux[c] = l * cells.particleVelocity[c];
+		}
+	};
+	fill();
+	sfe::PressureFlowSolver solver;
+	std::vector<Eigen::Vector3d> u;
+	solver.solve(g, 0.01, cells, u);
+	double iterations = 0;
+	for (auto _ : state) {
+		state.PauseTiming();
+		for (std::size_t c = 0; c < n; c += 7) cells.sourceFlux[c] *= 1.01; // the next update's field
+		sfe::PressureFlowSolver cold;
+		state.ResumeTiming();
+		iterations += (warm ? solver : cold).solve(g, 0.01, cells, u).iterations;
+	}
+	state.counters["cells"] = double(n);
+	state.counters["iterations"] = iterations / double(state.iterations());
+	state.counters["us/solve"] = benchmark::Counter(double(state.iterations()) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void drag(benchmark::State& state, const std::string& lawName)
@@ -121,6 +165,8 @@ BENCHMARK(betweenUpdates)->Arg(10000)->Arg(100000);
 BENCHMARK_CAPTURE(binning, centroid, sfe::BinningMethod::centroid)->Arg(10000)->Arg(100000);
 BENCHMARK_CAPTURE(binning, overlap, sfe::BinningMethod::overlap)->Arg(10000);
 BENCHMARK(levelSolve)->Arg(10000)->Arg(100000);
+BENCHMARK_CAPTURE(pressureSolve, warm, true)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pressureSolve, cold, false)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(drag, constCd, std::string("constCd"))->Arg(100000);
 BENCHMARK_CAPTURE(drag, SchillerNaumann, std::string("SchillerNaumann"))->Arg(100000);
 BENCHMARK_CAPTURE(drag, DiFelice, std::string("DiFelice"))->Arg(100000);

@@ -4,6 +4,8 @@
 // library's level enumeration or levelFluxResidual.
 #include "LevelFlowSolver.hpp"
 
+#include "TestGrid.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,15 +18,6 @@ using sfe::FluidField;
 using sfe::GridGeometry;
 using Eigen::Vector3d;
 
-GridGeometry makeGrid(std::array<int, 3> shape, Vector3d h, int axis)
-{
-	GridGeometry g;
-	g.origin = Vector3d(0.1, -0.2, 0.3);
-	g.cellSize = h;
-	g.shape = shape;
-	g.axis = axis;
-	return g;
-}
 std::int64_t cellIndex(const GridGeometry& g, int i, int j, int k) { return (std::int64_t(i) * g.shape[1] + j) * g.shape[2] + k; }
 
 // Calls fn(c) for every cell of level `level`, by direct (i, j, k) loops.
@@ -98,7 +91,7 @@ const RandomCase randomCases[] = {
 TEST(LevelFlow, RandomLevelsBalanceMass)
 {
 	for (const auto& rc : randomCases) {
-		const GridGeometry g = makeGrid(rc.shape, rc.h, rc.axis);
+		const GridGeometry g = makeTestGrid(rc.shape, rc.h, rc.axis);
 		std::mt19937 rng(rc.seed);
 		FluidField f;
 		fillRandom(g, f, rng);
@@ -122,7 +115,7 @@ TEST(LevelFlow, RandomLevelsBalanceMass)
 // levelFluxResidual itself, on an arbitrary (unsolved) field: signed net over magnitudes.
 TEST(LevelFlow, FluxResidualMatchesIndependentBalance)
 {
-	const GridGeometry g = makeGrid({{4, 3, 5}}, Vector3d(0.1, 0.2, 0.3), 1);
+	const GridGeometry g = makeTestGrid({{4, 3, 5}}, Vector3d(0.1, 0.2, 0.3), 1);
 	std::mt19937 rng(99);
 	FluidField f;
 	fillRandom(g, f, rng);
@@ -143,7 +136,7 @@ TEST(LevelFlow, FluxResidualMatchesIndependentBalance)
 // A level with no particles carries the inflow: u = Q_k / level area = U (0 in a closed vessel).
 TEST(LevelFlow, EmptyLevelCarriesInflow)
 {
-	const GridGeometry g = makeGrid({{3, 2, 4}}, Vector3d(0.1, 0.2, 0.05), 2);
+	const GridGeometry g = makeTestGrid({{3, 2, 4}}, Vector3d(0.1, 0.2, 0.05), 2);
 	for (double U : {0.0, 0.45, -2.0}) {
 		FluidField f;
 		f.resize(g);
@@ -163,7 +156,7 @@ TEST(LevelFlow, UniformLevelGivesBackFlow)
 	};
 	const Row rows[] = {{0.3, -0.2, 0}, {0.55, 0.7, 0}, {0.05, -1.3, 0}, {0.3, -0.2, 0.15}, {0.45, 0.25, -0.6}};
 	for (int axis = 0; axis < 3; ++axis) {
-		const GridGeometry g = makeGrid({{3, 4, 5}}, Vector3d(0.1, 0.15, 0.2), axis);
+		const GridGeometry g = makeTestGrid({{3, 4, 5}}, Vector3d(0.1, 0.15, 0.2), axis);
 		for (const Row& row : rows) {
 			FluidField f;
 			f.resize(g);
@@ -187,7 +180,7 @@ TEST(LevelFlow, UniformLevelGivesBackFlow)
 // u1 / u2 = (1 + lambda2 ratio) / (1 + lambda1 ratio).
 TEST(LevelFlow, ResistanceRule)
 {
-	const GridGeometry g = makeGrid({{2, 1, 3}}, Vector3d(0.1, 0.1, 0.1), 2);
+	const GridGeometry g = makeTestGrid({{2, 1, 3}}, Vector3d(0.1, 0.1, 0.1), 2);
 	const double lambda1 = 0.1, lambda2 = 0.45;
 	for (double ratio : {0.0, 1.0, 10.0, 100.0}) {
 		FluidField f;
@@ -220,7 +213,7 @@ TEST(LevelFlow, ResistanceRule)
 // threshold < 1: cells with lambda >= threshold move with their particles, the open ones balance.
 TEST(LevelFlow, ThresholdClosesDenseCells)
 {
-	const GridGeometry g = makeGrid({{4, 5, 12}}, Vector3d(0.1, 0.1, 0.05), 2);
+	const GridGeometry g = makeTestGrid({{4, 5, 12}}, Vector3d(0.1, 0.1, 0.05), 2);
 	std::mt19937 rng(2024);
 	FluidField f;
 	fillRandom(g, f, rng);
@@ -246,7 +239,7 @@ TEST(LevelFlow, ThresholdClosesDenseCells)
 // The default threshold 1 (and anything above) closes nothing, however dense the cell.
 TEST(LevelFlow, ThresholdOneClosesNothing)
 {
-	const GridGeometry g = makeGrid({{2, 2, 3}}, Vector3d(0.1, 0.1, 0.1), 2);
+	const GridGeometry g = makeTestGrid({{2, 2, 3}}, Vector3d(0.1, 0.1, 0.1), 2);
 	for (double threshold : {1.0, 1.5}) {
 		FluidField f;
 		f.resize(g);
@@ -267,7 +260,7 @@ TEST(LevelFlow, ThresholdOneClosesNothing)
 // moves with them and is reported. All closed and at rest (or with zero net flux) is balanced.
 TEST(LevelFlow, FullyClosedLevels)
 {
-	const GridGeometry g = makeGrid({{2, 2, 6}}, Vector3d(0.1, 0.1, 0.1), 2);
+	const GridGeometry g = makeTestGrid({{2, 2, 6}}, Vector3d(0.1, 0.1, 0.1), 2);
 	FluidField f;
 	f.resize(g);
 	auto closeLevel = [&](int k, double vz0, double vz1) {
@@ -315,7 +308,7 @@ TEST(LevelFlow, FullyClosedLevels)
 TEST(LevelFlow, MeshSourceTermBalances)
 {
 	for (const auto& rc : randomCases) {
-		const GridGeometry g = makeGrid(rc.shape, rc.h, rc.axis);
+		const GridGeometry g = makeTestGrid(rc.shape, rc.h, rc.axis);
 		std::mt19937 rng(rc.seed + 100);
 		FluidField f;
 		fillRandom(g, f, rng);
@@ -342,7 +335,7 @@ TEST(LevelFlow, MeshSourceTermBalances)
 // u = (U - sigma W) / (1 - sigma).
 TEST(LevelFlow, UniformMeshLevel)
 {
-	const GridGeometry g = makeGrid({{3, 3, 2}}, Vector3d(0.1, 0.1, 0.1), 2);
+	const GridGeometry g = makeTestGrid({{3, 3, 2}}, Vector3d(0.1, 0.1, 0.1), 2);
 	FluidField f;
 	f.resize(g);
 	f.meshFraction.assign(g.cellCount(), 0.25);

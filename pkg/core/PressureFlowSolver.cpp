@@ -1,0 +1,197 @@
+#include "PressureFlowSolver.hpp"
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/Sparse>
+
+#include <stdexcept>
+
+namespace sfe {
+
+namespace {
+	constexpr int faceCount = 6; // -x, +x, -y, +y, -z, +z
+
+	void checkCells(const GridGeometry& grid, const PressureCells& cells)
+	{
+		const auto n = std::size_t(grid.cellCount());
+		if (cells.fluidFraction.size() != n || cells.resistance.size() != n || cells.closed.size() != n || cells.particleVelocity.size() != n
+		    || cells.sourceFlux.size() != n)
+			throw std::invalid_argument("PressureFlowSolver: every per-cell input needs one value per cell of the grid");
+		if (!cells.inflowMask.empty() && cells.inflowMask.size() != std::size_t(grid.cellsPerLevel()))
+			throw std::invalid_argument("PressureFlowSolver: inflowMask needs one value per cell of a level");
+	}
+
+	std::array<int, 3> indicesOfCell(const GridGeometry& grid, std::int64_t c)
+	{
+		const std::int64_t k = c % grid.shape[2], ij = c / grid.shape[2];
+		return {{int(ij / grid.shape[1]), int(ij % grid.shape[1]), int(k)}};
+	}
+
+	// The neighbour across face (axis, side) of the cell at ijk, or -1 on the region's boundary.
+	std::int64_t neighbourOf(const GridGeometry& grid, std::array<int, 3> ijk, int axis, int side)
+	{
+		ijk[axis] += side ? 1 : -1;
+		if (ijk[axis] < 0 || ijk[axis] >= grid.shape[axis]) return -1;
+		return grid.index(ijk);
+	}
+
+	// The position of a lowest-level cell in levelCell order (the inflow mask's order).
+	int positionInLevel(const GridGeometry& grid, const std::array<int, 3>& ijk)
+	{
+		const int a = (grid.axis + 1) % 3, b = (grid.axis + 2) % 3;
+		return ijk[a] * grid.shape[b] + ijk[b];
+	}
+
+	bool canConduct(const PressureCells& cells, std::int64_t c) { return !cells.closed[c] && cells.fluidFraction[c] > 0.0; }
+	double conductance(const PressureCells& cells, std::int64_t c) { return cells.fluidFraction[c] / cells.resistance[c]; }
+	double harmonicMean(double a, double b) { return a + b > 0.0 ? 2.0 * a * b / (a + b) : 0.0; }
+
+	// What the faces of a cell carry besides the conducted fluid: s, and where the fluid moves with
+	// the particles (not solved) also eps vbar.
+	Eigen::Vector3d carried(const PressureCells& cells, const std::vector<std::uint8_t>& solved, std::int64_t c)
+	{
+		return solved[c] ? cells.sourceFlux[c] : Eigen::Vector3d(cells.sourceFlux[c] + cells.fluidFraction[c] * cells.particleVelocity[c]);
+	}
+
+	// The cells that can conduct and reach the upper face of d through cells that can: a search from
+	// the upper level.
+	std::vector<std::uint8_t> connectedToOutlet(const GridGeometry& grid, const PressureCells& cells)
+	{
+		std::vector<std::uint8_t> reached(std::size_t(grid.cellCount()), 0);
+		std::vector<std::int64_t> front;
+		grid.forEachCellOfLevel(grid.levelCount() - 1, [&](std::int64_t c) {
+			if (canConduct(cells, c)) reached[c] = 1, front.push_back(c);
+		});
+		while (!front.empty()) {
+			const std::int64_t c = front.back();
+			front.pop_back();
+			const auto ijk = indicesOfCell(grid, c);
+			for (int a = 0; a < 3; ++a)
+				for (int side = 0; side < 2; ++side) {
+					const std::int64_t n = neighbourOf(grid, ijk, a, side);
+					if (n >= 0 && !reached[n] && canConduct(cells, n)) reached[n] = 1, front.push_back(n);
+				}
+		}
+		return reached;
+	}
+}
+
+std::vector<double> faceFluxes(const GridGeometry& grid, double U, const PressureCells& cells, const std::vector<double>& phi,
+                               const std::vector<std::uint8_t>& solved)
+{
+	checkCells(grid, cells);
+	const std::int64_t n = grid.cellCount();
+	std::vector<double> flux(std::size_t(faceCount * n), 0.0);
+	for (std::int64_t c = 0; c < n; ++c) {
+		const auto ijk = indicesOfCell(grid, c);
+		const Eigen::Vector3d mine = carried(cells, solved, c);
+		for (int a = 0; a < 3; ++a) {
+			const double h = grid.cellSize[a];
+			for (int side = 0; side < 2; ++side) {
+				const double outward = side ? 1.0 : -1.0;
+				const std::int64_t nb = neighbourOf(grid, ijk, a, side);
+				double& f = flux[std::size_t(faceCount * c + 2 * a + side)];
+				if (nb < 0) {
+					if (a != grid.axis)
+						f = 0.0; // a wall
+					else if (!side)
+						f = -U * (cells.inflowMask.empty() ? 1.0 : cells.inflowMask[positionInLevel(grid, ijk)]);
+					else // the open outlet, phi = 0 on the face
+						f = (solved[c] ? conductance(cells, c) * phi[c] / (0.5 * h) : 0.0) + mine[a];
+					continue;
+				}
+				const double k = solved[c] && solved[nb] ? harmonicMean(conductance(cells, c), conductance(cells, nb)) : 0.0;
+				const double fluid = k > 0.0 ? -k * (phi[nb] - phi[c]) / h : 0.0; // outward on either side
+				f = fluid + 0.5 * (mine[a] + carried(cells, solved, nb)[a]) * outward;
+			}
+		}
+	}
+	return flux;
+}
+
+PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U, const PressureCells& cells, std::vector<Eigen::Vector3d>& velocity,
+                                              double tolerance)
+{
+	checkCells(grid, cells);
+	const std::int64_t n = grid.cellCount();
+	solved = connectedToOutlet(grid, cells);
+	std::vector<std::int64_t> unknown(std::size_t(n), -1);
+	std::int64_t unknowns = 0, isolated = 0;
+	for (std::int64_t c = 0; c < n; ++c) {
+		if (solved[c]) unknown[c] = unknowns++;
+		else isolated += canConduct(cells, c);
+	}
+	const bool warm = shapeOfPhi == grid.shape && phi.size() == std::size_t(n);
+	if (!warm) phi.assign(std::size_t(n), 0.0);
+	shapeOfPhi = grid.shape;
+
+	// K phi = b over the unknowns: K from the conducting faces, b from the carried fluxes and the inflow.
+	std::vector<Eigen::Triplet<double>> entries;
+	entries.reserve(std::size_t(7 * unknowns));
+	Eigen::VectorXd b = Eigen::VectorXd::Zero(unknowns), guess(unknowns);
+	for (std::int64_t c = 0; c < n; ++c) {
+		if (!solved[c]) continue;
+		const std::int64_t row = unknown[c];
+		guess[row] = phi[c];
+		const auto ijk = indicesOfCell(grid, c);
+		double diagonal = 0.0;
+		for (int a = 0; a < 3; ++a) {
+			const double h = grid.cellSize[a], area = grid.cellVolume() / h;
+			for (int side = 0; side < 2; ++side) {
+				const double outward = side ? 1.0 : -1.0;
+				const std::int64_t nb = neighbourOf(grid, ijk, a, side);
+				if (nb < 0) {
+					if (a != grid.axis) continue; // a wall
+					if (!side) {
+						b[row] += area * U * (cells.inflowMask.empty() ? 1.0 : cells.inflowMask[positionInLevel(grid, ijk)]);
+					} else {
+						diagonal += area * conductance(cells, c) / (0.5 * h);
+						b[row] -= area * cells.sourceFlux[c][a];
+					}
+					continue;
+				}
+				b[row] -= area * 0.5 * (cells.sourceFlux[c][a] + carried(cells, solved, nb)[a]) * outward;
+				if (!solved[nb]) continue;
+				const double k = area * harmonicMean(conductance(cells, c), conductance(cells, nb)) / h;
+				diagonal += k;
+				entries.emplace_back(row, unknown[nb], -k);
+			}
+		}
+		entries.emplace_back(row, row, diagonal);
+	}
+	PressureSolveReport report;
+	report.unknowns = unknowns;
+	report.isolatedCells = isolated;
+	if (unknowns > 0) {
+		Eigen::SparseMatrix<double> K(unknowns, unknowns);
+		K.setFromTriplets(entries.begin(), entries.end());
+		Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
+		cg.setTolerance(tolerance);
+		cg.setMaxIterations(int(std::max<std::int64_t>(1000, 10 * unknowns)));
+		cg.compute(K);
+		if (cg.info() != Eigen::Success) throw std::runtime_error("PressureFlowSolver: the preconditioner could not be built");
+		const Eigen::VectorXd x = b.norm() > 0.0 ? Eigen::VectorXd(cg.solveWithGuess(b, guess)) : Eigen::VectorXd::Zero(unknowns);
+		report.iterations = b.norm() > 0.0 ? int(cg.iterations()) : 0;
+		report.relativeResidual = b.norm() > 0.0 ? (b - K * x).norm() / b.norm() : 0.0;
+		report.converged = report.relativeResidual <= 10 * tolerance;
+		for (std::int64_t c = 0; c < n; ++c)
+			if (solved[c]) phi[c] = x[unknown[c]];
+	}
+
+	// The cell velocity from the face fluxes: along each axis the mean mixture flux through the two
+	// faces, less the cell's own s, over eps.
+	const std::vector<double> flux = faceFluxes(grid, U, cells, phi, solved);
+	velocity.resize(std::size_t(n));
+	for (std::int64_t c = 0; c < n; ++c) {
+		if (!solved[c]) {
+			velocity[c] = cells.particleVelocity[c];
+			continue;
+		}
+		for (int a = 0; a < 3; ++a) {
+			const double through = 0.5 * (flux[std::size_t(faceCount * c + 2 * a + 1)] - flux[std::size_t(faceCount * c + 2 * a)]);
+			velocity[c][a] = (through - cells.sourceFlux[c][a]) / cells.fluidFraction[c];
+		}
+	}
+	return report;
+}
+
+} // namespace sfe

@@ -1,0 +1,69 @@
+// The three-dimensional flow model (doc/model.md, "The pressure model"): one potential phi per cell
+// of the grid, the interstitial fluid velocity u = -(1/R) grad phi, and per open cell the balance of
+// the mixture's flux over its six faces,
+//   sum_f A_f [ eps_f u_f.n_f + s_f.n_f ] = 0,    s = lambda vbar + sigma W (the particles' and mesh's flux),
+// on cell-centred finite volumes:
+//   - an interior face conducts the fluid with the harmonic mean of the two cells' eps/R, and carries
+//     the mean of the two cells' carried flux: s, and for a cell whose fluid moves with its particles
+//     (a closed one) s + eps vbar; a face of such a cell conducts no fluid;
+//   - the region's faces are walls, except the two normal to the flow direction d: the lower takes
+//     the inflow U (superficial, times inflowMask), the upper is open (phi = 0 on the face).
+// The system is symmetric positive definite on the open cells connected to the upper face through
+// open cells; open cells cut off from it by closed cells move with their particles, as closed cells do.
+//
+// The cell velocity comes from the face fluxes: along each axis, the mean of the mixture's flux
+// through the cell's two faces, less the cell's own s, over eps. Where the fields vary only along d
+// this is the level model's u = (U - s.d) / eps, exactly.
+#pragma once
+
+#include "GridGeometry.hpp"
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace sfe {
+
+// The inputs of a solve, per cell of the grid in GridGeometry::index order.
+struct PressureCells {
+	std::vector<double> fluidFraction;         // eps_c
+	std::vector<double> resistance;            // R_c = 1 + lambda_c * resistanceRatio (>= 1)
+	std::vector<std::uint8_t> closed;          // 1: no fluid conductance (lambda_c >= volumeFractionThreshold)
+	std::vector<Eigen::Vector3d> particleVelocity; // vbar_c [m/s]
+	std::vector<Eigen::Vector3d> sourceFlux;   // s_c = lambda_c vbar_c + sigma_c W_c e_d [m/s]
+	std::vector<double> inflowMask;            // per cell of the lowest level, in levelCell order, in [0, 1]; empty: 1
+};
+
+struct PressureSolveReport {
+	int iterations {0};
+	double relativeResidual {0};  // of the linear system, |b - K phi| / |b|
+	bool converged {true};
+	std::int64_t unknowns {0};      // open cells connected to the upper face
+	std::int64_t isolatedCells {0}; // open cells cut off from it, moving with their particles
+};
+
+// The outward flux of the mixture through each face of each cell, per unit area [m/s]: six per
+// cell, in the order -x, +x, -y, +y, -z, +z, from the potential phi (of every cell; unused where
+// a cell is closed or isolated). A wall face carries 0; the lower face of d carries -U m.
+std::vector<double> faceFluxes(const GridGeometry& grid, double inflowVelocity, const PressureCells& cells, const std::vector<double>& phi,
+                               const std::vector<std::uint8_t>& solved);
+
+class PressureFlowSolver {
+public:
+	// Solves for phi, warm-started from the last solve on a grid of the same shape, to a relative
+	// residual of `tolerance` (Eigen's conjugate gradient, incomplete-Cholesky preconditioned), and
+	// writes the fluid velocity of every cell: vbar where the fluid moves with the particles.
+	PressureSolveReport solve(const GridGeometry& grid, double inflowVelocity, const PressureCells& cells, std::vector<Eigen::Vector3d>& fluidVelocity,
+	                          double tolerance = 1e-10);
+	const std::vector<double>& potential() const { return phi; }
+	// 1 for the cells whose phi the last solve found (open and connected to the upper face).
+	const std::vector<std::uint8_t>& solvedCells() const { return solved; }
+
+private:
+	std::vector<double> phi;
+	std::vector<std::uint8_t> solved;
+	std::array<int, 3> shapeOfPhi {{0, 0, 0}};
+};
+
+} // namespace sfe
