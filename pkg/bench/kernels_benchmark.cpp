@@ -96,7 +96,6 @@ void pressureSolve(benchmark::State& state, bool warm)
 	}
 	state.counters["cells"] = double(n);
 	state.counters["iterations"] = iterations / double(state.iterations());
-	state.counters["us/solve"] = benchmark::Counter(double(state.iterations()) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void drag(benchmark::State& state, const std::string& lawName)

@@ -164,7 +164,9 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 	if (unknowns > 0) {
 		Eigen::SparseMatrix<double> K(unknowns, unknowns);
 		K.setFromTriplets(entries.begin(), entries.end());
-		Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
+		Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
+		                         Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
+		        cg;
 		cg.setTolerance(tolerance);
 		cg.setMaxIterations(int(std::max<std::int64_t>(1000, 10 * unknowns)));
 		cg.compute(K);

@@ -52,7 +52,8 @@ std::vector<double> faceFluxes(const GridGeometry& grid, double inflowVelocity, 
 class PressureFlowSolver {
 public:
 	// Solves for phi, warm-started from the last solve on a grid of the same shape, to a relative
-	// residual of `tolerance` (Eigen's conjugate gradient, incomplete-Cholesky preconditioned), and
+	// residual of `tolerance` (Eigen's conjugate gradient, preconditioned by an incomplete Cholesky
+	// factor in the grid's own order, faster to build and to apply there than a reordered one), and
 	// writes the fluid velocity of every cell: vbar where the fluid moves with the particles.
 	PressureSolveReport solve(const GridGeometry& grid, double inflowVelocity, const PressureCells& cells, std::vector<Eigen::Vector3d>& fluidVelocity,
 	                          double tolerance = 1e-10);
