@@ -11,7 +11,9 @@
 #     ForceEngine adding a zero force to every body shows what any engine that adds forces costs
 #     YADE (its force container is summed over the threads once any force was added).
 #   - own: the engine's Engine.execTime per particle-step (O.timingEnabled), loop of O.step().
-# Configurations: "native" is the engine with its defaults; "interval 10" has fieldUpdateInterval=10;
+# Configurations: "native" is the engine with its defaults; "native over one force" is what the
+# engine adds to a step where YADE already sums forces (a ForceEngine on one body, as contacts make
+# it in most scenes), which leaves out YADE's summing of the force container; "interval 10" has fieldUpdateInterval=10;
 # "python" the Python bridge; "floor" the native bridge alone (state read and a zero force, run by
 # YADE's loop natively); "function" the same with the state read through getStateValuesFromIds
 # instead of the learned layout (the A/B of the layout read); "tall" the same particles in a region 20 times taller, stored on the
@@ -98,7 +100,9 @@ def runsFor(n):
         return [e]
 
     both, step = ('step', 'run'), ('step',)
+    oneForce = lambda: ForceEngine(ids=[0], force=(0, 0, 0))  # a scene whose forces YADE sums anyway, as contacts make it
     return {'hydro': (lambda: [hydroEngine(n, region)], both), 'forceEngine': (lambda: [ForceEngine(ids=list(range(n)), force=(0, 0, 0))], both),
+            'oneForce': (lambda: [oneForce()], both), 'oneForceNative': (lambda: [oneForce(), fluid()], both),
             'native': (lambda: [fluid()], both),
             'interval10': (lambda: [fluid(fieldUpdateInterval=10)], both), 'python': (lambda: [fluid('python')], step),
             'floor': (floor, step), 'floorFunction': (lambda: floor(False), step),
@@ -133,13 +137,15 @@ own = {key: (v if v < inf else nan) for key, v in own.items()}
 
 fmt = lambda v, digits=1: f'{v:.{digits}f}' if v == v else 'nan'
 wallTable = Table('Wall time added to a step [us] (the minimum over interleaved repeats less the bare step\'s minimum)',
-                  ('N', 'drive', 'bare step', 'ForceEngine', 'HydroForce', 'SFE native', 'native/Hydro', 'interval 10', 'int10/Hydro',
-                   'floor', 'python'))
+                  ('N', 'drive', 'bare step', 'ForceEngine', 'HydroForce', 'SFE native', 'native/Hydro', 'native over one force', 'interval 10',
+                   'int10/Hydro', 'floor', 'python'))
 for n in sizes:
     for drive in ('step', 'run'):
         h, e, i = added[n, 'hydro', drive], added[n, 'native', drive], added[n, 'interval10', drive]
         ratio = lambda a: a / h if h > 0 else nan
-        wallTable.add(str(n), drive, fmt(bare[n, drive]), fmt(added[n, 'forceEngine', drive]), fmt(h), fmt(e), fmt(ratio(e), 2), fmt(i),
+        overOneForce = wall[n, 'oneForceNative', drive] - wall[n, 'oneForce', drive]
+        wallTable.add(str(n), drive, fmt(bare[n, drive]), fmt(added[n, 'forceEngine', drive]), fmt(h), fmt(e), fmt(ratio(e), 2),
+                      fmt(overOneForce if overOneForce == overOneForce and abs(overOneForce) < inf else nan), fmt(i),
                       fmt(ratio(i), 2), fmt(added[n, 'floor', drive]), fmt(added[n, 'python', drive]))
 ownTable = Table('Own time per particle-step [ns] (Engine.execTime, loop of O.step())',
                  ('N', 'HydroForce', 'SFE native', 'native/Hydro', 'python', 'python/native', 'floor', 'floor, function', 'floor/function',
