@@ -73,6 +73,37 @@ namespace {
 		}
 		return reached;
 	}
+
+	// One face of a cell, as both the system and the fluxes read it: the outward flux of the mixture
+	// per unit area is conductance * (phi_c - phi_beyond) + fixed, where phi_beyond is the
+	// neighbour's potential (beyond >= 0), or 0 at the outlet (beyond < 0).
+	struct Face {
+		std::int64_t beyond {-1};
+		double conductance {0}; // the fluid's, over the distance between the two potentials
+		double fixed {0};       // the part that does not depend on phi: carried fluxes, the inflow
+	};
+
+	Face faceOf(const GridGeometry& grid, double U, const PressureCells& cells, const std::vector<std::uint8_t>& solved, std::int64_t c,
+	            const std::array<int, 3>& ijk, int a, int side)
+	{
+		const double h = grid.cellSize[a], outward = side ? 1.0 : -1.0;
+		const std::int64_t nb = neighbourOf(grid, ijk, a, side);
+		Face f;
+		if (nb < 0) {
+			if (a != grid.axis) return f; // a wall
+			if (!side) {
+				f.fixed = -U * (cells.inflowMask.empty() ? 1.0 : cells.inflowMask[positionInLevel(grid, ijk)]);
+			} else { // the open outlet, phi = 0 on the face, half a cell away
+				f.conductance = solved[c] ? conductance(cells, c) / (0.5 * h) : 0.0;
+				f.fixed = carried(cells, solved, c)[a];
+			}
+			return f;
+		}
+		f.beyond = nb;
+		f.conductance = solved[c] && solved[nb] ? harmonicMean(conductance(cells, c), conductance(cells, nb)) / h : 0.0;
+		f.fixed = 0.5 * (carried(cells, solved, c)[a] + carried(cells, solved, nb)[a]) * outward;
+		return f;
+	}
 }
 
 std::vector<double> faceFluxes(const GridGeometry& grid, double U, const PressureCells& cells, const std::vector<double>& phi,
@@ -83,27 +114,12 @@ std::vector<double> faceFluxes(const GridGeometry& grid, double U, const Pressur
 	std::vector<double> flux(std::size_t(faceCount * n), 0.0);
 	for (std::int64_t c = 0; c < n; ++c) {
 		const auto ijk = indicesOfCell(grid, c);
-		const Eigen::Vector3d mine = carried(cells, solved, c);
-		for (int a = 0; a < 3; ++a) {
-			const double h = grid.cellSize[a];
+		for (int a = 0; a < 3; ++a)
 			for (int side = 0; side < 2; ++side) {
-				const double outward = side ? 1.0 : -1.0;
-				const std::int64_t nb = neighbourOf(grid, ijk, a, side);
-				double& f = flux[std::size_t(faceCount * c + 2 * a + side)];
-				if (nb < 0) {
-					if (a != grid.axis)
-						f = 0.0; // a wall
-					else if (!side)
-						f = -U * (cells.inflowMask.empty() ? 1.0 : cells.inflowMask[positionInLevel(grid, ijk)]);
-					else // the open outlet, phi = 0 on the face
-						f = (solved[c] ? conductance(cells, c) * phi[c] / (0.5 * h) : 0.0) + mine[a];
-					continue;
-				}
-				const double k = solved[c] && solved[nb] ? harmonicMean(conductance(cells, c), conductance(cells, nb)) : 0.0;
-				const double fluid = k > 0.0 ? -k * (phi[nb] - phi[c]) / h : 0.0; // outward on either side
-				f = fluid + 0.5 * (mine[a] + carried(cells, solved, nb)[a]) * outward;
+				const Face f = faceOf(grid, U, cells, solved, c, ijk, a, side);
+				const double across = f.conductance > 0.0 ? f.conductance * (phi[c] - (f.beyond >= 0 ? phi[f.beyond] : 0.0)) : 0.0;
+				flux[std::size_t(faceCount * c + 2 * a + side)] = across + f.fixed;
 			}
-		}
 	}
 	return flux;
 }
@@ -135,25 +151,13 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 		const auto ijk = indicesOfCell(grid, c);
 		double diagonal = 0.0;
 		for (int a = 0; a < 3; ++a) {
-			const double h = grid.cellSize[a], area = grid.cellVolume() / h;
+			const double area = grid.cellVolume() / grid.cellSize[a];
 			for (int side = 0; side < 2; ++side) {
-				const double outward = side ? 1.0 : -1.0;
-				const std::int64_t nb = neighbourOf(grid, ijk, a, side);
-				if (nb < 0) {
-					if (a != grid.axis) continue; // a wall
-					if (!side) {
-						b[row] += area * U * (cells.inflowMask.empty() ? 1.0 : cells.inflowMask[positionInLevel(grid, ijk)]);
-					} else {
-						diagonal += area * conductance(cells, c) / (0.5 * h);
-						b[row] -= area * cells.sourceFlux[c][a];
-					}
-					continue;
-				}
-				b[row] -= area * 0.5 * (cells.sourceFlux[c][a] + carried(cells, solved, nb)[a]) * outward;
-				if (!solved[nb]) continue;
-				const double k = area * harmonicMean(conductance(cells, c), conductance(cells, nb)) / h;
-				diagonal += k;
-				entries.emplace_back(row, unknown[nb], -k);
+				const Face f = faceOf(grid, U, cells, solved, c, ijk, a, side);
+				b[row] -= area * f.fixed;
+				if (f.conductance <= 0.0) continue;
+				diagonal += area * f.conductance;
+				if (f.beyond >= 0) entries.emplace_back(row, unknown[f.beyond], -area * f.conductance);
 			}
 		}
 		entries.emplace_back(row, row, diagonal);

@@ -547,8 +547,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             period = self._values['vtkPeriod']
             if period and iteration % period == 0:
                 self._writeSeriesStep(O)
-            self._followRecorders(O)
-        self._armNativeStep(iteration, mpi)
+            recorders = self._followRecorders(O)
+        self._armNativeStep(iteration, mpi, recorders)
 
     def checkScene(self):
         """Makes at once the checks of the engine's first step that the current scene allows: the
@@ -583,9 +583,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         regionTest = None if predicate is None else _PredicateTest(predicate, offset)
         return self._bridge.step(self._model, update, O.dt, mpi.reducer if mpi else None, regionTest)
 
-    def _armNativeStep(self, iteration, mpi):
+    def _armNativeStep(self, iteration, mpi, recorders):
         """Patches the engine at its first step, then lets the next steps run natively while nothing
-        changes and nothing needs Python: a box region, no region motion, no VTK series, no yade.mpy."""
+        changes and nothing needs Python: a box region, no region motion, no VTK series, no yade.mpy.
+        recorders: the VTKRecorders the engine follows, whose next outputs need Python."""
         if self._bridge.name != 'native':
             return
         native, v = self._native, self._values
@@ -598,8 +599,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                 or v['regionMotion'] is not None or v['vtkPeriod']:
             return
         pythonFrom = iteration + GRAVITY_REREAD_STEPS if not self._gravityFree else sys.maxsize
-        if v['followRecorder']:
-            pythonFrom = min(pythonFrom, nextPythonStep(self._recorders(wrapper.Omega()), iteration) or sys.maxsize)
+        pythonFrom = min(pythonFrom, nextPythonStep(recorders, iteration) or sys.maxsize)
         native.arm(self._model, self._bridge.impl, self._bodyCount, iteration, v['fieldUpdateInterval'], bool(self._meshIds), pythonFrom)
 
     def _afterNativeStep(self):
@@ -685,15 +685,14 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self.writeVTK(path)
         self._pvd.add(O.time, path)
 
-    def _recorders(self, O):
-        return [e for e in O.engines if isinstance(e, wrapper.VTKRecorder)]
-
     def _followRecorders(self, O):
         """At each new output of a VTKRecorder: the fields of this step, computed from the positions the
-        recorder wrote (it runs after NewtonIntegrator, in the step before), beside its files."""
+        recorder wrote (it runs after NewtonIntegrator, in the step before), beside its files. Returns
+        the recorders followed."""
         if not self._values['followRecorder'] or self._mpi:
-            return
-        for recorder in self._recorders(O):
+            return []
+        recorders = [e for e in O.engines if isinstance(e, wrapper.VTKRecorder)]
+        for recorder in recorders:
             series = self._series.get(recorder.fileName)
             if series is None:
                 series = self._series[recorder.fileName] = RecorderSeries(recorder, O.iter, O.time)
@@ -702,6 +701,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                 path = series.fieldPath(iteration)
                 self.writeVTK(path)
                 series.add(recorder, iteration, path)
+        return recorders
 
     def writeVTK(self, path):
         """Writes the current fields to an ImageData file `path` (.vti) with VTK; ParaView reads it."""

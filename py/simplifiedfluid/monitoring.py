@@ -12,12 +12,12 @@ from .attributes import DIRECTIONS
 __all__ = ['levelProfile', 'plotScalars']
 
 
-def _levelSums(fields, axis, owned, reducer):
-    """(levels, 3): per level, the sums of V, lambda V and eps V, and of eps V u, over owned cells."""
-    V = fields['effectiveVolume'] * owned
-    lam = fields['volumeFraction']
-    eps = np.maximum(0.0, 1.0 - lam - fields['meshFraction'])
-    per = np.stack([V, lam * V, eps * V, eps * V * fields['fluidVelocity']], axis=-1)
+def _levelSums(engine, axis, reducer):
+    """(levels, 4): per level, the sums of V, lambda V and eps V, and of eps V u, over the owned cells."""
+    V = engine.effectiveVolume * engine.ownedCells
+    lam = engine.volumeFraction
+    eps = np.maximum(0.0, 1.0 - lam - engine.meshFraction)
+    per = np.stack([V, lam * V, eps * V, eps * V * engine.fluidVelocity], axis=-1)
     sums = np.ascontiguousarray(np.moveaxis(per, axis, 0).reshape(per.shape[axis], -1, 4).sum(axis=1))
     if reducer is not None:
         reducer.sum(sums.reshape(-1))
@@ -34,8 +34,7 @@ def levelProfile(engine, reducer=None):
     velocity weighted by the fluid's volume [m/s], and dp/dd [Pa/m] (with
     buoyancy='pressureGradient', else NaN). A level holding no fluid has a NaN fluid velocity."""
     axis = DIRECTIONS.index(engine.direction)
-    fields = {name: getattr(engine, name) for name in ('effectiveVolume', 'volumeFraction', 'meshFraction', 'fluidVelocity')}
-    sums = _levelSums(fields, axis, engine.ownedCells, reducer)
+    sums = _levelSums(engine, axis, reducer)
     levels = sums.shape[0]
     h = engine.cellSize[axis]
     gradient = np.asarray(engine.pressureGradient, dtype=float) if engine.buoyancy == 'pressureGradient' else np.full(levels, np.nan)
@@ -54,8 +53,7 @@ def plotScalars(engine, gravity, reducer=None, prefix=''):
     - maxLevelResidual: the largest relative mass-balance residual of a level [-];
     - groupSize: the spheres in the group; clippedCells: the cells clipped at volumeFractionMax."""
     axis = DIRECTIONS.index(engine.direction)
-    fields = {name: getattr(engine, name) for name in ('effectiveVolume', 'volumeFraction', 'meshFraction', 'fluidVelocity')}
-    total = _levelSums(fields, axis, engine.ownedCells, reducer).sum(axis=0)
+    total = _levelSums(engine, axis, reducer).sum(axis=0)
     if engine.buoyancy == 'pressureGradient':
         hydrostatic = engine.fluidDensity * gravity[axis]
         drop = -float(np.sum(np.asarray(engine.pressureGradient) - hydrostatic)) * engine.cellSize[axis]

@@ -77,10 +77,3 @@ class PvdCollection:
             part = parts[t] = parts.get(t, -1) + 1
             ET.SubElement(collection, 'DataSet', timestep=repr(t), group='', part=str(part), file=f)
         ET.ElementTree(root).write(self.path, xml_declaration=True, encoding='utf-8')
-
-    def files(self):
-        """[(time, [absolute paths of its parts])] in time order."""
-        folder, times = os.path.dirname(os.path.abspath(self.path)), {}
-        for t, f in self.entries:
-            times.setdefault(t, []).append(os.path.join(folder, f))
-        return sorted(times.items())
