@@ -37,6 +37,7 @@ add_library(sfcore STATIC
   pkg/core/SphereCellOverlap.cpp
   pkg/core/LevelFlowSolver.cpp
   pkg/core/PressureFlowSolver.cpp
+  pkg/core/PressureFieldUpdate.cpp
   pkg/core/PressureGradient.cpp
   pkg/core/DragAssembly.cpp
   pkg/core/FluidModel.cpp
@@ -47,6 +48,10 @@ add_library(sfcore STATIC
 target_include_directories(sfcore PUBLIC pkg/core)
 target_link_libraries(sfcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE CGAL::CGAL)
 target_compile_options(sfcore PRIVATE -Wall -Wextra)
+# YADE's libraries export their own instances of Eigen's templates (libpkg_pfv: SparseMatrix,
+# built with other flags). In YADE's process those would stand in for the module's, so the
+# core's symbols stay hidden and the module binds every call to its own definitions.
+set_target_properties(sfcore PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 # Eigen's incomplete Cholesky, vectorised with AVX-512, trips GCC 12's may-be-uninitialised analysis
 # inside Eigen's own packet code, where it is inlined into this file.
 set_source_files_properties(pkg/core/PressureFlowSolver.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
@@ -68,6 +73,8 @@ target_link_libraries(_simplifiedfluid PRIVATE sfcore
   Boost::numpy${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR}
   Python3::NumPy ${CMAKE_DL_LIBS})
 target_compile_options(_simplifiedfluid PRIVATE -Wall -Wextra)
+set_target_properties(_simplifiedfluid PROPERTIES VISIBILITY_INLINES_HIDDEN ON)
+target_link_options(_simplifiedfluid PRIVATE -Wl,-Bsymbolic)
 set_target_properties(_simplifiedfluid PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SFE_PACKAGE_DIR})
 
 # The Python package is copied next to the module at every build, so build/py is importable.

@@ -14,7 +14,8 @@
 # Configurations: "native" is the engine with its defaults; "native over one force" is what the
 # engine adds to a step where YADE already sums forces (a ForceEngine on one body, as contacts make
 # it in most scenes), which leaves out YADE's summing of the force container; "interval 10" has fieldUpdateInterval=10;
-# "python" the Python bridge; "floor" the native bridge alone (state read and a zero force, run by
+# "pressure" and "pressure 10" are flowModel='pressure' at intervals 1 and 10, against the level
+# model's "native" and "interval 10"; "python" the Python bridge; "floor" the native bridge alone (state read and a zero force, run by
 # YADE's loop natively); "function" the same with the state read through getStateValuesFromIds
 # instead of the learned layout (the A/B of the layout read); "tall" the same particles in a region 20 times taller, stored on the
 # occupied block and on the whole grid ("tall whole"); "1/10 inside" a region holding the bottom
@@ -105,6 +106,8 @@ def runsFor(n):
             'oneForce': (lambda: [oneForce()], both), 'oneForceNative': (lambda: [oneForce(), fluid()], both),
             'native': (lambda: [fluid()], both),
             'interval10': (lambda: [fluid(fieldUpdateInterval=10)], both), 'python': (lambda: [fluid('python')], step),
+            'pressure': (lambda: [fluid(flowModel='pressure')], step),
+            'pressure10': (lambda: [fluid(flowModel='pressure', fieldUpdateInterval=10)], both),
             'floor': (floor, step), 'floorFunction': (lambda: floor(False), step),
             'nativeFunction': (lambda: [stepped(fluid(), False)], step), 'tall': (lambda: [fluid(box=tallBox)], step), 'whole': (wholeGrid, step),
             'tenth': (lambda: [fluid(box=tenthBox)], step)}
@@ -138,26 +141,28 @@ own = {key: (v if v < inf else nan) for key, v in own.items()}
 fmt = lambda v, digits=1: f'{v:.{digits}f}' if v == v else 'nan'
 wallTable = Table('Wall time added to a step [us] (the minimum over interleaved repeats less the bare step\'s minimum)',
                   ('N', 'drive', 'bare step', 'ForceEngine', 'HydroForce', 'SFE native', 'native/Hydro', 'native over one force', 'interval 10',
-                   'int10/Hydro', 'floor', 'python'))
+                   'int10/Hydro', 'pressure 10', 'p10/int10', 'floor', 'python'))
 for n in sizes:
     for drive in ('step', 'run'):
-        h, e, i = added[n, 'hydro', drive], added[n, 'native', drive], added[n, 'interval10', drive]
+        h, e, i, p = added[n, 'hydro', drive], added[n, 'native', drive], added[n, 'interval10', drive], added[n, 'pressure10', drive]
         ratio = lambda a: a / h if h > 0 else nan
         overOneForce = wall[n, 'oneForceNative', drive] - wall[n, 'oneForce', drive]
         wallTable.add(str(n), drive, fmt(bare[n, drive]), fmt(added[n, 'forceEngine', drive]), fmt(h), fmt(e), fmt(ratio(e), 2),
                       fmt(overOneForce if overOneForce == overOneForce and abs(overOneForce) < inf else nan), fmt(i),
-                      fmt(ratio(i), 2), fmt(added[n, 'floor', drive]), fmt(added[n, 'python', drive]))
+                      fmt(ratio(i), 2), fmt(p), fmt(p / i if i > 0 else nan, 2), fmt(added[n, 'floor', drive]), fmt(added[n, 'python', drive]))
 ownTable = Table('Own time per particle-step [ns] (Engine.execTime, loop of O.step())',
                  ('N', 'HydroForce', 'SFE native', 'native/Hydro', 'python', 'python/native', 'floor', 'floor, function', 'floor/function',
                   'native, function', 'native/function', 'tall', 'tall whole',
-                  'tall/compact', 'whole/compact', '1/10 inside', 'interval 10', 'int10/Hydro'))
+                  'tall/compact', 'whole/compact', '1/10 inside', 'interval 10', 'int10/Hydro', 'pressure', 'pressure/native',
+                  'pressure 10', 'p10/int10'))
 for n in sizes:
     o = lambda k: own[n, k]
     ownTable.add(str(n), fmt(o('hydro'), 0), fmt(o('native'), 0), fmt(o('native') / o('hydro'), 2), fmt(o('python'), 0),
                  fmt(o('python') / o('native'), 2), fmt(o('floor'), 0), fmt(o('floorFunction'), 0), fmt(o('floor') / o('floorFunction'), 2),
                  fmt(o('nativeFunction'), 0), fmt(o('native') / o('nativeFunction'), 2), fmt(o('tall'), 0), fmt(o('whole'), 0),
                  fmt(o('tall') / o('native'), 2), fmt(o('whole') / o('native'), 2), fmt(o('tenth'), 0), fmt(o('interval10'), 0),
-                 fmt(o('interval10') / o('hydro'), 2))
+                 fmt(o('interval10') / o('hydro'), 2), fmt(o('pressure'), 0), fmt(o('pressure') / o('native'), 2), fmt(o('pressure10'), 0),
+                 fmt(o('pressure10') / o('interval10'), 2))
 print(wallTable.text())
 print(ownTable.text())
 notes = []

@@ -41,7 +41,10 @@ namespace {
 			}
 			const bool stored = c >= 0; // else an empty cell off the stored block
 			Eigen::Vector3d w = -particles.velocity[p];
-			w[grid.axis] += stored ? field.fluidVelocity[c] : field.emptyCellVelocityOfLevel(particles.level[p]);
+			if (field.hasVelocityVector()) // the pressure model stores every cell
+				w += field.fluidVelocityVector[c];
+			else
+				w[grid.axis] += stored ? field.fluidVelocity[c] : field.emptyCellVelocityOfLevel(particles.level[p]);
 			SlipInput& i = in[count];
 			i = SlipInput();
 			i.diameter = 2 * particles.radius[p];

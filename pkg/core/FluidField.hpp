@@ -19,7 +19,10 @@ struct FluidField {
 	std::vector<double> effectiveVolume;           // V_c^eff [m^3]
 	std::vector<double> volumeFraction;            // lambda_c, clipped to [0, volumeFractionMax]
 	std::vector<Eigen::Vector3d> particleVelocity; // vbar_c, volume-weighted [m/s]
-	std::vector<double> fluidVelocity;             // u_c along the flow direction [m/s]
+	std::vector<double> fluidVelocity;             // u_c along the flow direction [m/s], in both flow models
+	// The pressure model's u_c, all three components [m/s]; its d component is fluidVelocity. Empty
+	// in the level model, whose fluid moves along d only.
+	std::vector<Eigen::Vector3d> fluidVelocityVector;
 	std::vector<std::uint8_t> closed;              // 1: lambda_c >= volumeFractionThreshold
 	// Mesh source term (sigma_c, W_c); empty means no source mesh, and the solver skips it.
 	std::vector<double> meshFraction, meshVelocity;
@@ -41,6 +44,10 @@ struct FluidField {
 	// included [m^3], written by the solve (the pressure gradient divides by it).
 	std::vector<double> levelFluidVolume;
 	double emptyLevelVelocity {0}; // u in a level with no particle and no mesh: the inflow velocity U
+	// The pressure model: the region cells of the lower face that take the inflow (inflowMask times
+	// the region fraction), so that every level carries U A inflowCells. Negative in the level model,
+	// where each level carries U A times its own region cells.
+	double inflowCells {-1};
 
 	// A field over the whole grid (a single block).
 	void resize(const GridGeometry& grid) { resize(CellBlock(grid)); }
@@ -61,10 +68,12 @@ struct FluidField {
 		volumeFraction.assign(n, 0.0);
 		particleVelocity.assign(n, Eigen::Vector3d::Zero());
 		fluidVelocity.assign(n, 0.0);
+		fluidVelocityVector.clear();
 		closed.assign(n, 0);
 		clippedCells = 0;
 	}
 	bool hasMesh() const { return !meshFraction.empty(); }
+	bool hasVelocityVector() const { return !fluidVelocityVector.empty(); }
 	double sigma(std::int64_t c) const { return hasMesh() ? meshFraction[c] : 0.0; }
 	double meshFlux(std::int64_t c) const { return hasMesh() ? meshFraction[c] * meshVelocity[c] : 0.0; }
 	double inRegion(std::int64_t c) const { return regionFraction.empty() ? 1.0 : regionFraction[c]; }

@@ -167,9 +167,12 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 		halo.emplace(geometry, holdsParticles, occupiedBlock(ghostBins), sourceMesh.has_value(), *reducer);
 	} else
 		halo.reset();
+	const bool pressure = flowModel == FlowModel::pressure;
+	if (pressure && reducer) throw std::invalid_argument("flowModel: 'pressure' runs serial only; under yade.mpy use 'level'");
 	const std::optional<HaloView> view = haloView(reducer);
-	// One cell of padding: overlap binning spreads a sphere (r <= h / 2) into the neighbours.
-	const CellBlock block = halo ? halo->storedBlock() : occupiedBlock(1);
+	// One cell of padding: overlap binning spreads a sphere (r <= h / 2) into the neighbours. The
+	// pressure model stores every cell: its fluid goes around the particles, through empty cells.
+	const CellBlock block = pressure ? CellBlock(geometry) : halo ? halo->storedBlock() : occupiedBlock(1);
 	const int firstLevel = halo ? halo->firstLevel() : block.firstLevel(), levels = halo ? halo->levelCount() : block.grid.levelCount();
 	if (!(block == field.block) || firstLevel != field.firstLevel || levels != field.levelCount()) {
 		field.resize(block, firstLevel, levels);
@@ -196,7 +199,15 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 	if (halo && volumeCorrection && halo->anyMesh()) shareClosedMesh(*reducer);
 	updateEffectiveVolume();
 	binParticles(stored, particles, flow.volumeFractionMax, field, binning, view ? &*view : nullptr);
-	LevelReport report = solveLevels(stored, flow, field, view ? &*view : nullptr);
+	LevelReport report;
+	if (pressure) {
+		const PressureFieldReport solved = solvePressureField(stored, flow, inflowMask, field, pressureSolver);
+		report = solved.levels;
+		lastSolve = solved.solve;
+	} else {
+		report = solveLevels(stored, flow, field, view ? &*view : nullptr);
+		lastSolve = PressureSolveReport();
+	}
 	if (report.firstUnbalancedLevel >= 0) report.firstUnbalancedLevel += field.firstLevel;
 	report.clippedCells = field.clippedCells;
 	return report;
@@ -249,6 +260,8 @@ FluidField FluidModel::expandedField() const
 	whole.meshInEffectiveVolume = field.meshInEffectiveVolume;
 	whole.clippedCells = field.clippedCells;
 	whole.emptyLevelVelocity = field.emptyLevelVelocity;
+	whole.inflowCells = field.inflowCells;
+	if (field.hasVelocityVector()) whole.fluidVelocityVector = field.fluidVelocityVector; // the whole grid is stored
 	for (int k = 0; k < geometry.levelCount(); ++k) whole.emptyCellVelocity[k] = field.emptyCellVelocityOfLevel(k);
 	const std::int64_t n = geometry.cellCount();
 	if (field.hasMesh()) {
@@ -311,7 +324,10 @@ void FluidModel::addPressureGradient(const FieldReducer* reducer)
 	const std::optional<HaloView> view = haloView(reducer);
 	lastPressureGradient = levelPressureGradient(geometry, field, particles, lastForce, corrected ? levelRegionCells : std::vector<double>(),
 	                                             drag.fluid.density, (*pressureGradientGravity)[geometry.axis], view ? &*view : nullptr);
-	addPressureForce(geometry, particles, lastPressureGradient, lastForce);
+	if (field.hasVelocityVector()) // the pressure model: each cell's own balance, in three dimensions
+		addPressureForce(particles, cellPressureGradient(field, particles, lastForce, drag.fluid.density, *pressureGradientGravity), lastForce);
+	else
+		addPressureForce(geometry, particles, lastPressureGradient, lastForce);
 }
 
 std::vector<Eigen::Vector3d> FluidModel::otherAccelerations(const FieldReducer* reducer)

@@ -9,12 +9,17 @@
 #include "DragAssembly.hpp"
 #include "LevelFlowSolver.hpp"
 #include "MeshSource.hpp"
+#include "PressureFieldUpdate.hpp"
 #include "PressureGradient.hpp"
 
 #include <climits>
 #include <optional>
 
 namespace sfe {
+
+// How the flow field is found: 'level', one dimension, each level's flux shared by its open cells
+// (the reference model); 'pressure', three dimensions, one potential solve on the whole grid.
+enum class FlowModel { level, pressure };
 
 struct LocateReport {
 	std::int64_t missing {0};   // bodies gone from the scene
@@ -45,6 +50,10 @@ public:
 	DragLaw law {SchillerNaumann {}};
 	DragSettings drag;
 	FlowParameters flow;
+	FlowModel flowModel {FlowModel::level};
+	// The pressure model: the part of the inflow each cell of the whole grid's lowest level takes, in
+	// levelCell order, in [0, 1] (empty: 1 everywhere).
+	std::vector<double> inflowMask;
 	BinningMethod binning {BinningMethod::centroid};
 	GridRequest gridRequest; // region box, axis and cellSizeRelative; maxDiameter from the group
 	// The moving mesh that drives the flow; none: the mesh step is skipped.
@@ -131,8 +140,11 @@ public:
 	void computeForcesOf(std::int64_t first, std::int64_t last, DragReport& report);
 	// Whether the law reads particles.orientation (Zastawny with a symmetry axis).
 	bool needsOrientation() const;
-	// dp/dd per level at the last computeForces (empty without buoyancy='pressureGradient').
+	// dp/dd per level at the last computeForces (empty without buoyancy='pressureGradient'); in the
+	// pressure model the level's own balance, for output (the forces use each cell's gradient).
 	const std::vector<double>& pressureGradient() const { return lastPressureGradient; }
+	// The pressure model's linear solve at the last field update (zero in the level model).
+	const PressureSolveReport& solveReport() const { return lastSolve; }
 
 private:
 	GridGeometry geometry;
@@ -160,6 +172,8 @@ private:
 	std::vector<Eigen::Vector3d> otherAccelerations(const FieldReducer* reducer);
 	void addPressureGradient(const FieldReducer* reducer);
 	std::vector<double> lastPressureGradient;
+	PressureFlowSolver pressureSolver; // keeps phi between updates: the next solve starts from it
+	PressureSolveReport lastSolve;
 };
 
 } // namespace sfe

@@ -37,7 +37,7 @@ namespace {
 				sum.scale += A * std::abs(t);
 			}
 		});
-		const double Q = flow.inflowVelocity * A * regionCells;
+		const double Q = flow.inflowVelocity * A * (f.inflowCells >= 0 ? f.inflowCells : regionCells);
 		sum.net -= Q;
 		sum.scale += std::abs(Q);
 		return sum;
@@ -65,6 +65,8 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 	LevelReport report;
 	f.emptyCellVelocity.assign(nLevels, 0.0);
 	f.emptyLevelVelocity = flow.inflowVelocity;
+	f.inflowCells = -1;
+	f.fluidVelocityVector.clear(); // this model's fluid moves along d only
 	// Per level, the totals of G_k: prescribed flux, open conductance and region cells. The cell area
 	// A is common to every cell of a level and cancels from G_k; Q_k / A = U * cells in the region.
 	// Cells of the level that no block holds are empty and open: conductance 1 each (times their

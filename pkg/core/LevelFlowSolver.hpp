@@ -36,7 +36,9 @@ struct LevelReport {
 LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, FluidField& field, const HaloView* halo = nullptr);
 
 // Per level: (sum_c A [eps u + lambda vbar.d + sigma W] - Q_k) / (sum_c A |each term| + |Q_k|),
-// the relative mass-balance residual; 0 for an empty level with no inflow.
+// the relative mass-balance residual, with Q_k = U A times the level's region cells, or field.inflowCells
+// in the pressure model;
+// 0 for an empty level with no inflow. It reads fluidVelocity, the d component in both flow models.
 // Collective in a distributed run.
 std::vector<double> levelFluxResidual(const GridGeometry& grid, const FlowParameters& flow, const FluidField& field, const HaloView* halo = nullptr);
 

@@ -101,7 +101,11 @@ namespace {
 		}
 		f.beyond = nb;
 		f.conductance = solved[c] && solved[nb] ? harmonicMean(conductance(cells, c), conductance(cells, nb)) / h : 0.0;
-		f.fixed = 0.5 * (carried(cells, solved, c)[a] + carried(cells, solved, nb)[a]) * outward;
+		// Between two solved cells, or two unsolved ones, the mean of what they carry. A cell whose
+		// fluid moves with its particles (or a mesh that fills it) is rigid to its solved neighbour:
+		// the face moves with it and carries its flux, so a plate pushes the whole of its flux on.
+		const double mine = carried(cells, solved, c)[a], theirs = carried(cells, solved, nb)[a];
+		f.fixed = (solved[c] == solved[nb] ? 0.5 * (mine + theirs) : solved[c] ? theirs : mine) * outward;
 		return f;
 	}
 }

@@ -5,7 +5,8 @@
 // on cell-centred finite volumes:
 //   - an interior face conducts the fluid with the harmonic mean of the two cells' eps/R, and carries
 //     the mean of the two cells' carried flux: s, and for a cell whose fluid moves with its particles
-//     (a closed one) s + eps vbar; a face of such a cell conducts no fluid;
+//     (a closed one) s + eps vbar; a face of such a cell conducts no fluid, and between it and a
+//     solved cell the face moves with it, carrying its flux alone;
 //   - the region's faces are walls, except the two normal to the flow direction d: the lower takes
 //     the inflow U (superficial, times inflowMask), the upper is open (phi = 0 on the face).
 // The system is symmetric positive definite on the open cells connected to the upper face through

@@ -22,6 +22,29 @@ std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidF
 	return gradient;
 }
 
+std::vector<Eigen::Vector3d> cellPressureGradient(const FluidField& field, const ParticleSet& particles, const std::vector<Eigen::Vector3d>& force,
+                                                  double fluidDensity, const Eigen::Vector3d& gravity)
+{
+	const std::size_t n = field.volumeFraction.size();
+	std::vector<Eigen::Vector3d> drag(n, Eigen::Vector3d::Zero()), gradient(n);
+	for (std::size_t p = 0; p < particles.size(); ++p) // serial: the sums do not depend on the thread count
+		if (particles.inRegion(p)) drag[particles.cell[p]] += force[p];
+	const double V = field.block.grid.cellVolume();
+	for (std::size_t c = 0; c < n; ++c) {
+		const double fluidVolume = V * field.fluidFraction(std::int64_t(c));
+		gradient[c] = fluidDensity * gravity - (fluidVolume > 0 ? Eigen::Vector3d(drag[c] / fluidVolume) : Eigen::Vector3d::Zero());
+	}
+	return gradient;
+}
+
+void addPressureForce(const ParticleSet& particles, const std::vector<Eigen::Vector3d>& cellGradient, std::vector<Eigen::Vector3d>& force)
+{
+	const auto n = std::int64_t(particles.size());
+	forEachIndex(n, n >= parallelLoopFrom, [&](std::int64_t p) {
+		if (particles.inRegion(p)) force[p] -= ParticleSet::volumeOf(particles.radius[p]) * cellGradient[particles.cell[p]];
+	});
+}
+
 void addPressureForce(const GridGeometry& grid, const ParticleSet& particles, const std::vector<double>& gradient,
                       std::vector<Eigen::Vector3d>& force)
 {

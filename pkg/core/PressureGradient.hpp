@@ -1,4 +1,5 @@
-// Per-level fluid pressure gradient along d (doc/model.md section 7, buoyancy='pressureGradient'):
+// Fluid pressure gradient (doc/model.md section 7, buoyancy='pressureGradient'); in the level model
+// per level along d:
 //   eps_k dp/dd = eps_k rho_f g.e_d - (sum of the drag on the level's particles).e_d / V_k,
 // with eps_k the level's mean fluid fraction and V_k its volume, applied to each particle as
 // -V_p dp/dd e_d. It carries the hydrostatic buoyancy and the weight the drag hands to the fluid;
@@ -21,6 +22,16 @@ namespace sfe {
 std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidField& field, const ParticleSet& particles,
                                           const std::vector<Eigen::Vector3d>& force, const std::vector<double>& levelRegionCells,
                                           double fluidDensity, double gravityAlongAxis, const HaloView* halo = nullptr);
+
+// The pressure model's gradient, per cell of the field [Pa/m]:
+//   eps_c grad p_c = eps_c rho_f g - (sum of the drag on the cell's particles) / V_c,
+// from the drag in `force`; a cell with no fluid keeps the hydrostatic rho_f g.
+std::vector<Eigen::Vector3d> cellPressureGradient(const FluidField& field, const ParticleSet& particles, const std::vector<Eigen::Vector3d>& force,
+                                                  double fluidDensity, const Eigen::Vector3d& gravity);
+
+// force[p] += -V_p grad p of the particle's cell, for every particle inside the region (each in a
+// stored cell: the pressure model stores the whole grid).
+void addPressureForce(const ParticleSet& particles, const std::vector<Eigen::Vector3d>& cellGradient, std::vector<Eigen::Vector3d>& force);
 
 // force[p] += -V_p dp/dd e_d for every particle inside the region.
 void addPressureForce(const GridGeometry& grid, const ParticleSet& particles, const std::vector<double>& gradient,

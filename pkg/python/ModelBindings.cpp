@@ -126,6 +126,11 @@ namespace {
 	}
 	np::ndarray meshFraction(const FluidModel& m) { return meshField(m, &FluidField::meshFraction); }
 	np::ndarray meshVelocity(const FluidModel& m) { return meshField(m, &FluidField::meshVelocity); }
+	// u per cell: (nx, ny, nz) along d in the level model, (nx, ny, nz, 3) in the pressure model.
+	np::ndarray fluidVelocityArray(const FluidField& whole, const std::vector<Py_intptr_t>& shape)
+	{
+		return whole.hasVelocityVector() ? toNumpy(whole.fluidVelocityVector, shape) : toNumpy(whole.fluidVelocity, shape);
+	}
 	// The fields written to VTK, from a single expansion of the block.
 	bp::dict outputFields(const FluidModel& m)
 	{
@@ -134,7 +139,7 @@ namespace {
 		bp::dict d;
 		d["volumeFraction"] = toNumpy(whole.volumeFraction, shape);
 		d["particleVelocity"] = toNumpy(whole.particleVelocity, shape);
-		d["fluidVelocity"] = toNumpy(whole.fluidVelocity, shape);
+		d["fluidVelocity"] = fluidVelocityArray(whole, shape);
 		d["effectiveVolume"] = toNumpy(whole.effectiveVolume, shape);
 		d["meshFraction"] = meshArray(whole, &FluidField::meshFraction, shape);
 		return d;
@@ -200,7 +205,43 @@ namespace {
 	np::ndarray ids(const FluidModel& m) { return toNumpy(m.particles.ids, {Py_intptr_t(m.particles.size())}); }
 	np::ndarray volumeFraction(const FluidModel& m) { return wholeField(m, &FluidField::volumeFraction); }
 	np::ndarray particleVelocity(const FluidModel& m) { return wholeField(m, &FluidField::particleVelocity); }
-	np::ndarray fluidVelocity(const FluidModel& m) { return wholeField(m, &FluidField::fluidVelocity); }
+	np::ndarray fluidVelocity(const FluidModel& m)
+	{
+		const auto shape = fieldShape(m);
+		return fluidVelocityArray(m.expandedField(), shape);
+	}
+	void setFlowModel(FluidModel& m, const std::string& name)
+	{
+		if (name == "level")
+			m.flowModel = FlowModel::level;
+		else if (name == "pressure")
+			m.flowModel = FlowModel::pressure;
+		else
+			throw std::invalid_argument("flowModel: unknown '" + name + "'; valid: level, pressure");
+	}
+	// Per cell of the lowest level, in levelCell order; None: the whole lower face.
+	void setInflowMask(FluidModel& m, const bp::object& mask)
+	{
+		if (mask.is_none()) {
+			m.inflowMask.clear();
+			return;
+		}
+		const np::ndarray a = bp::extract<np::ndarray>(mask);
+		const std::size_t n = a.shape(0);
+		const double* v = checkedData<double>(a, n, 0, "inflowMask");
+		m.inflowMask.assign(v, v + n);
+	}
+	bp::dict solveReport(const FluidModel& m)
+	{
+		const PressureSolveReport& r = m.solveReport();
+		bp::dict d;
+		d["iterations"] = r.iterations;
+		d["relativeResidual"] = r.relativeResidual;
+		d["converged"] = r.converged;
+		d["unknowns"] = r.unknowns;
+		d["isolatedCells"] = r.isolatedCells;
+		return d;
+	}
 	np::ndarray effectiveVolume(const FluidModel& m) { return wholeField(m, &FluidField::effectiveVolume); }
 	np::ndarray pressureGradient(const FluidModel& m)
 	{
@@ -279,6 +320,9 @@ void registerModel()
 	        .def("volumeFraction", &volumeFraction)
 	        .def("particleVelocity", &particleVelocity)
 	        .def("fluidVelocity", &fluidVelocity)
+	        .def("setFlowModel", &setFlowModel)
+	        .def("setInflowMask", &setInflowMask)
+	        .def("solveReport", &solveReport)
 	        .def("levelResiduals", &levelResiduals, (bp::arg("reducer") = bp::object()))
 	        .def("setGhostBins", &setGhostBins)
 	        .def("haloValues", &FluidModel::haloValues)

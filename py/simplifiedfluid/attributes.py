@@ -17,13 +17,14 @@ from numbers import Integral, Real
 from . import _simplifiedfluid
 from .region import normaliseRegion
 
-__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'CONFIGURE_STEPS', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS']
+__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'CONFIGURE_STEPS', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS', 'FLOW_MODELS']
 
 DIRECTIONS = ('x', 'y', 'z')
 BUOYANCY_MODES = ('none', 'hydrostatic', 'pressureGradient')
 VOLUME_FRACTION_METHODS = ('centroid', 'overlap')
 BRIDGE_MODES = ('auto', 'native', 'python')
 DRAG_INTEGRATIONS = ('explicit', 'implicit')
+FLOW_MODELS = ('level', 'pressure')
 # Published coefficient sets a0..a8 (doc/model.md section 6).
 ZASTAWNY_SHAPES = {
     'ellipsoid5:4': (1.95, 18.12, 1.023, 4.26, 0.384, 21.52, 0.990, 2.86, 0.260),
@@ -187,6 +188,14 @@ def _regionMotion(name, v):
     return velocity
 
 
+@_accepting('None, or a callable of a point (x, y, z) returning a number in [0, 1]')
+def _inflowMask(name, v):
+    if v is None or callable(v):
+        return v
+    raise ValueError(f"{name}: expected None or a callable f((x, y, z)) giving the part of the inflow in [0, 1] at a point "
+                     f"of the lower face, got {v!r}")
+
+
 @_accepting("'ellipsoid5:4', 'ellipsoid5:2', or 9 numbers a0..a8")
 def _zastawnyCoefficients(name, v):
     if isinstance(v, str):
@@ -292,6 +301,13 @@ ATTRIBUTES = [
               "reloaded scene). Input.", _integer(1)),
     Attribute('inflowVelocity', 0.0, "Superficial inflow velocity U along direction [m/s]; 0 for a closed vessel. Input.",
               _number(), configure=_setFlow),
+    Attribute('flowModel', 'level', "How the flow field is found: 'level', one dimension, each level's flux shared by its "
+              "open cells (the reference model); 'pressure', three dimensions, one potential solve on the whole grid, "
+              "so that the fluid goes around obstacles and jets spread (serial runs only). Input.", _choice(FLOW_MODELS),
+              configure=lambda m, v: m.setFlowModel(v['flowModel'])),
+    Attribute('inflowMask', None, "flowModel='pressure': the part of inflowVelocity that enters at each point of the region's "
+              "lower face, a callable f((x, y, z)) in [0, 1] evaluated at the face's cell centres when the grid is "
+              "built (a jet: 1 inside the nozzle, 0 elsewhere); None: the whole face [-]. Input.", _inflowMask, level='grid'),
     Attribute('buoyancy', 'none', "'none'; 'hydrostatic' (-rho_f V_p g, g from NewtonIntegrator); or 'pressureGradient' "
               "(-V_p dp/dd from each level's momentum balance, needed for hindered settling and fluidisation). Input.",
               _choice(BUOYANCY_MODES)),

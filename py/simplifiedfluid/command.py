@@ -227,6 +227,8 @@ BEYOND_THE_PAGE = [
     ('zastawnyCoefficients, symmetryAxis', "Zastawny's coefficient set and the particle axis"),
     ('referenceDiameter (command: reference_diameter)', "the cell size without particles: this project's extension, also a "
      'command keyword; without it a group with no particle yet waits, and the grid is sized at the first step with particles'),
+    ('flowModel, inflowMask', "the pressure model, a three-dimensional field from one potential solve (this project's "
+     'extension), and the part of the floor a jet enters through; the command keeps the level model'),
     ('meshSamples, volumeSamples', 'sampling of meshes and regions'),
     ('followRecorder', "the fields join a VTKRecorder's output and a .pvd of both (the reference code: the fields in the "
      "simulation's .pvd); with no recorder and no vtkPeriod nothing is written"),

@@ -25,6 +25,7 @@ from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
 from .distributed import mpiContext
 from .persistence import UNSAVED, commandToken, engineCommand, savedSettings
 from .volumecorrection import regionFractions
+from .inflowmask import inflowMaskValues
 from .monitoring import levelProfile, plotScalars
 from .recorderseries import RecorderSeries, nextPythonStep
 from .vtkoutput import PvdCollection, writeImageData
@@ -149,7 +150,8 @@ def _classDoc():
         "    SimplifiedFluidEngine(region=((0,0,0),(1,1,1)), fluidDensity=1000, fluidViscosity=1e-6, label='fluid')",
         "",
         "Every step it bins the group's spheres on a regular grid over the region (every fieldUpdateInterval",
-        "steps), solves the mass balance of each level along `direction` for the fluid velocity, and adds",
+        "steps), solves the mass balance of each level along `direction` for the fluid velocity (or, with",
+        "flowModel='pressure', of each cell in three dimensions), and adds",
         "F = attenuate * 1/2 rho_f C_d (pi r^2) |w| w, w = u_f - v_p, to every group sphere inside the region.",
         "",
         "Attributes (set in the constructor or later; checked when set):",
@@ -159,7 +161,7 @@ def _classDoc():
     lines += [
         "",
         "Outputs (read-only): gridShape, gridOrigin, cellSize, volumeFraction, particleVelocity, fluidVelocity,",
-        "effectiveVolume, meshFraction, meshVelocity, meshReport, pressureGradient,",
+        "effectiveVolume, meshFraction, meshVelocity, meshReport, pressureGradient, solveReport,",
         "clippedCells, assertionCounts, bridgeInUse, stepMode, stateRead, groupSize; dragForce(id); levelResiduals().",
         "Methods: writeVTK(path); checkScene(), the first step's checks against the current scene, at once;",
         "plotData(prefix=''), scalars for yade.plot; profile(), level profiles along direction.",
@@ -278,6 +280,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if v['volumeFractionMax'] < v['volumeFractionThreshold'] < 1:
             raise ValueError(f"volumeFractionThreshold: {v['volumeFractionThreshold']} can never be reached because volume "
                              f"fractions are clipped to volumeFractionMax={v['volumeFractionMax']}; lower it or use 1 (never)")
+        if v['inflowMask'] is not None and v['flowModel'] != 'pressure':
+            raise ValueError("inflowMask: only flowModel='pressure' reads it, and flowModel is 'level'; set inflowMask=None "
+                             "or flowModel='pressure'")
         if v['ids'] is not None and v['mask'] != 0:
             raise ValueError("ids, mask: give one of them; ids selects the group explicitly, mask by groupMask")
 
@@ -445,6 +450,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if v['volumeCorrection'] and v['region'].predicate is not None:
             fractions = regionFractions(v['region'].predicate, v['region'].lower, m.cellSize(), m.gridShape(), v['volumeSamples'])
         m.setVolumeCorrection(v['volumeCorrection'], fractions)
+        mask = v['inflowMask']
+        m.setInflowMask(None if mask is None else inflowMaskValues(mask, m.gridOrigin(), m.cellSize(), m.gridShape(),
+                                                                   DIRECTIONS.index(v['direction'])))
         if sizing['raisedToDiameter']:
             self._warnOnce('cellRaised', f"cellSizeRelative={self._values['cellSizeRelative']} gives cells smaller than the "
                            f"largest diameter; raised to one diameter ({self._model.maxDiameter():g} m)")
@@ -511,6 +519,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         # return there, and field updates fall on the same iterations everywhere.
         mpi = self._mpi = mpiContext(self._mpi)
         rank = mpi.rank if mpi else None
+        if mpi and self._values['flowModel'] == 'pressure':
+            raise SimplifiedFluidError("flowModel: 'pressure' runs serial only (its solve spans the whole grid); under "
+                                       "yade.mpy use flowModel='level'")
         hasMesh = self._values['sourceMesh'] is not None
         fieldDue = iteration % self._values['fieldUpdateInterval'] == 0
         continuous = self._lastIter is not None and iteration == self._lastIter + 1
@@ -725,7 +736,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
     particleVelocity = _output('particleVelocity', lambda m: m.particleVelocity(),
                                 doc="Volume-weighted mean particle velocity per cell, numpy (nx, ny, nz, 3) [m/s]. Output.")
     fluidVelocity = _output('fluidVelocity', lambda m: m.fluidVelocity(),
-                             doc="Fluid velocity along direction per cell, numpy (nx, ny, nz) [m/s]. Output.")
+                             doc="Fluid velocity per cell [m/s]: along direction, numpy (nx, ny, nz), in the level model; all "
+                                 "three components, numpy (nx, ny, nz, 3), in the pressure model. Output.")
     effectiveVolume = _output('effectiveVolume', lambda m: m.effectiveVolume(),
                                doc="Effective volume V_c^eff of each cell, numpy (nx, ny, nz) [m^3]. Output.")
     meshFraction = _output('meshFraction', lambda m: m.meshFraction(),
@@ -736,6 +748,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                           doc="Of the last mesh update: closed (bool), volume [m^3], area [m^2], sampledCells. Output.")
     pressureGradient = _output('pressureGradient', lambda m: m.pressureGradient(),
                                 doc="dp/dd of each level at the last step with buoyancy='pressureGradient', numpy (levels,) [Pa/m]. Output.")
+    solveReport = property(lambda self: self._model.solveReport(),
+                           doc="flowModel='pressure': the linear solve of the last field update, {'iterations', 'relativeResidual', "
+                               "'converged', 'unknowns' (open cells connected to the outlet), 'isolatedCells' (open cells cut off "
+                               "from it, moving with their particles)}; zeros in the level model. Output.")
     clippedCells = property(lambda self: self._model.clippedCells(), doc="Cells clipped to volumeFractionMax at the last field update. Output.")
     assertionCounts = property(lambda self: dict(self._assertions), doc="Model assertions counted so far, by kind. Output.")
     groupSize = property(lambda self: self._model.memberCount(), doc="Number of spheres in the group. Output.")

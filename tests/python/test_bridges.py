@@ -31,10 +31,13 @@ def runCloud(O, bridge, steps=5, **kw):
     return history, fluid
 
 
-@pytest.mark.parametrize('law,integration', [('SchillerNaumann', 'explicit'), ('DiFelice', 'explicit'), ('constCd', 'explicit'),
-                                             ('SchillerNaumann', 'implicit')])
-def test_native_and_python_paths_give_identical_forces(O, law, integration):
-    settings = dict(dragLaw=law, Cd=0.5 if law == 'constCd' else None, buoyancy='hydrostatic', dragIntegration=integration)
+@pytest.mark.parametrize('law,integration,flowModel', [('SchillerNaumann', 'explicit', 'level'), ('DiFelice', 'explicit', 'level'),
+                                                       ('constCd', 'explicit', 'level'), ('SchillerNaumann', 'implicit', 'level'),
+                                                       ('DiFelice', 'explicit', 'pressure'), ('SchillerNaumann', 'implicit', 'pressure')])
+def test_native_and_python_paths_give_identical_forces(O, law, integration, flowModel):
+    # the pressure model with each cell's pressure gradient, the level model with hydrostatic buoyancy
+    settings = dict(dragLaw=law, Cd=0.5 if law == 'constCd' else None, dragIntegration=integration, flowModel=flowModel,
+                    buoyancy='pressureGradient' if flowModel == 'pressure' else 'hydrostatic')
     native, nf = runCloud(O, 'native', **settings)
     python, pf = runCloud(O, 'python', **settings)
     assert (nf.bridgeInUse, pf.bridgeInUse) == ('native', 'python')

@@ -76,9 +76,24 @@ def test_fluidised_bed_carries_its_weight_above_minimum_fluidisation():
     assert hFluid > 1.1 * hFixed  # the bed expands
 
 
-def test_piston_tank_plate_drives_the_flux_and_writes_vtk_and_png(tmp_path):
-    steps = 300
-    r = runExample('piston_tank.py', '--layers', 2, '--steps', steps, '--out', tmp_path)
+def test_a_jet_fluidises_the_bed_above_it_first():
+    """flowModel='pressure' with an inflowMask: water enters through a strip a sixth of the floor wide, at
+    12 U_mf there (2 U_mf over the whole floor); the bed rises over the jet and stays put by the walls."""
+    r = runExample('jet_bed.py', '--steps', 3000)
+    (settledJet, settledWalls), (jet, walls) = r['height']
+    assert abs(settledJet - settledWalls) < 0.05 * settledWalls  # a level bed before the water flows
+    assert jet > 1.15 * settledJet
+    assert abs(walls - settledWalls) < 0.02 * settledWalls
+    iterations, residual = r['solve'][0]
+    assert iterations > 0 and residual <= 1e-9
+    assert r['maxLevelResidual'][0][0] < 1e-8  # every level carries the jet's flux
+
+
+@pytest.mark.parametrize('flowModel', ['level', 'pressure'])
+def test_piston_tank_plate_drives_the_flux_and_writes_vtk_and_png(tmp_path, flowModel):
+    # 800 steps end with the plate rising (its velocity is -A w cos(w t)); 300 with it sinking
+    steps = 300 if flowModel == 'level' else 800
+    r = runExample('piston_tank.py', '--layers', 2, '--steps', steps, '--out', tmp_path, '--flow-model', flowModel)
     plate, fluid, beads = r['plateFlux'][0][0], r['fluidFlux'][0][0], r['beadFlux'][0][0]
     d = 2e-3
     plateArea, amplitude, omega = (6 * d) ** 2, 3 * d, 2 * math.pi * 5.0
@@ -86,6 +101,12 @@ def test_piston_tank_plate_drives_the_flux_and_writes_vtk_and_png(tmp_path):
     assert beads == 0  # the plate stays above the bed
     assert fluid == pytest.approx(-plate, rel=1e-6)
     assert abs(r['fluxResidual'][0][0]) < 1e-6
+    if flowModel == 'pressure':
+        # the water goes around the rising plate: outward above it, down past its edges, inward below it
+        rising = r['plateVelocity'][0][0]
+        assert rising > 0.05
+        assert r['aboveLevelOutward'][0][0] > 0.02 * rising and r['belowLevelOutward'][0][0] < -0.02 * rising
+        assert (tmp_path / 'slice.png').read_bytes()[:8] == PNG_SIGNATURE
 
     pvd = r['pvd'][0][0]
     assert pvd == str(tmp_path / 'piston.pvd')
@@ -97,6 +118,7 @@ def test_piston_tank_plate_drives_the_flux_and_writes_vtk_and_png(tmp_path):
         phi = arrays['volumeFraction']
         assert phi[:, :, 0].mean() > 0.1 and not phi[:, :, 2:].any()  # the bed on the floor, clear water above
         assert arrays['meshFraction'].sum() == pytest.approx(plateArea / (spacing[0] * spacing[1]), rel=1e-9)
+        assert arrays['fluidVelocity'].shape == ((3, 3, 7, 3) if flowModel == 'pressure' else (3, 3, 7))
     png = r['png'][0][0]
     assert png == str(tmp_path / 'profiles.png')
     with open(png, 'rb') as f:

@@ -1,6 +1,6 @@
-"""Hindered settling of a homogeneous suspension: DiFelice with the level pressure gradient
-settles at the velocity of its own force balance (1%) and of Richardson-Zaki with Rowe's
-exponent (10%)."""
+"""Hindered settling of a homogeneous suspension: DiFelice with the pressure gradient settles at the
+velocity of its own force balance (1%) and of Richardson-Zaki with Rowe's exponent (10%), in both
+flow models (the pressure model with each cell's gradient)."""
 import math
 
 import numpy as np
@@ -15,7 +15,7 @@ from scenes import standardEngines
 RHO_P, RHO_F, NU, G = 2500.0, 1000.0, 1e-6, 9.81
 
 
-def suspensionVelocity(O, d, phi, cellsPerAxis=(2, 2, 9), sitesPerCell=4, buoyancy='pressureGradient'):
+def suspensionVelocity(O, d, phi, cellsPerAxis=(2, 2, 9), sitesPerCell=4, buoyancy='pressureGradient', flowModel='level'):
     """Mean settling velocity of spheres on a cubic lattice at solid fraction phi (no contacts),
     measured in the middle levels, which the top (thinning as the lattice sinks) has not yet reached."""
     spacing = d * (math.pi / (6 * phi)) ** (1 / 3)
@@ -28,7 +28,8 @@ def suspensionVelocity(O, d, phi, cellsPerAxis=(2, 2, 9), sitesPerCell=4, buoyan
             for k in sites[2]:
                 O.bodies.append(utils.sphere(((i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing), d / 2, material=mat))
     fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), upper), dragLaw='DiFelice', fluidDensity=RHO_F, fluidViscosity=NU,
-                                     cellSizeRelative=h / d * (1 - 1e-9), buoyancy=buoyancy)  # rounds to h exactly
+                                     cellSizeRelative=h / d * (1 - 1e-9), buoyancy=buoyancy,  # rounds to h exactly
+                                     flowModel=flowModel)
     O.engines = standardEngines(fluid, gravity=(0, 0, -G))
     vSingle = analytic.terminalSlip('DiFelice', d, RHO_P, RHO_F, NU, G, True)
     relaxation = vSingle / G
@@ -42,10 +43,11 @@ def suspensionVelocity(O, d, phi, cellsPerAxis=(2, 2, 9), sitesPerCell=4, buoyan
     return -v.mean(), vSingle
 
 
+@pytest.mark.parametrize('flowModel', ['level', 'pressure'])
 @pytest.mark.parametrize('phi', [0.05, 0.1, 0.2, 0.3])
 @pytest.mark.parametrize('d', [1e-4, 4e-4], ids=['ReLow', 'ReModerate'])
-def test_hindered_settling_follows_richardson_zaki(O, d, phi):
-    v, vSingle = suspensionVelocity(O, d, phi)
+def test_hindered_settling_follows_richardson_zaki(O, d, phi, flowModel):
+    v, vSingle = suspensionVelocity(O, d, phi, flowModel=flowModel)
     assert v == pytest.approx(analytic.hinderedSettlingVelocity('DiFelice', d, phi, RHO_P, RHO_F, NU, G), rel=1e-2)
     assert v == pytest.approx(analytic.richardsonZakiRowe(vSingle, d, phi, NU), rel=0.10)
 

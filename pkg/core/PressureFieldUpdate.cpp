@@ -1,0 +1,60 @@
+#include "PressureFieldUpdate.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace sfe {
+
+PressureFieldReport solvePressureField(const GridGeometry& grid, const FlowParameters& flow, const std::vector<double>& inflowMask,
+                                       FluidField& f, PressureFlowSolver& solver)
+{
+	if (!(f.block == CellBlock(grid))) throw std::logic_error("solvePressureField: the field must store the whole grid");
+	if (!inflowMask.empty() && inflowMask.size() != std::size_t(grid.cellsPerLevel()))
+		throw std::invalid_argument("inflowMask: one value per cell of the lowest level is needed");
+	const std::int64_t n = grid.cellCount();
+	const int axis = grid.axis;
+	PressureCells cells;
+	cells.fluidFraction.resize(n);
+	cells.resistance.resize(n);
+	cells.closed.resize(n);
+	cells.particleVelocity = f.particleVelocity;
+	cells.sourceFlux.resize(n);
+	// The inflow enters through the part of each lower cell inside the region.
+	cells.inflowMask.reserve(std::size_t(grid.cellsPerLevel()));
+	int position = 0;
+	grid.forEachCellOfLevel(0, [&](std::int64_t c) { cells.inflowMask.push_back(f.inRegion(c) * (inflowMask.empty() ? 1.0 : inflowMask[position++])); });
+	f.inflowCells = 0;
+	for (double m : cells.inflowMask) f.inflowCells += m;
+	PressureFieldReport report;
+	for (std::int64_t c = 0; c < n; ++c) {
+		const double lambda = f.volumeFraction[c];
+		f.closed[c] = flow.volumeFractionThreshold < 1.0 && lambda >= flow.volumeFractionThreshold;
+		report.levels.closedCells += f.closed[c];
+		cells.closed[c] = f.closed[c];
+		cells.fluidFraction[c] = f.fluidFraction(c);
+		cells.resistance[c] = 1.0 + lambda * flow.resistanceRatio;
+		cells.sourceFlux[c] = f.particleFraction(c) * f.particleVelocity[c];
+		cells.sourceFlux[c][axis] += f.meshFlux(c);
+	}
+	report.solve = solver.solve(grid, flow.inflowVelocity, cells, f.fluidVelocityVector);
+	for (std::int64_t c = 0; c < n; ++c) f.fluidVelocity[c] = f.fluidVelocityVector[c][axis];
+
+	// The level totals the rest of the model reads.
+	const int levels = grid.levelCount();
+	f.levelFluidVolume.assign(levels, 0.0);
+	f.outsideRegionCells.clear();
+	f.emptyCellVelocity.assign(levels, flow.inflowVelocity);
+	f.emptyLevelVelocity = flow.inflowVelocity;
+	for (int k = 0; k < levels; ++k) grid.forEachCellOfLevel(k, [&](std::int64_t c) { f.levelFluidVolume[k] += grid.cellVolume() * f.fluidFraction(c); });
+
+	const std::vector<double> residual = levelFluxResidual(grid, flow, f);
+	for (int k = 0; k < levels; ++k) {
+		const double r = std::abs(residual[k]);
+		if (!(r > pressureLevelTolerance)) continue; // NaN counts as unbalanced
+		if (!report.levels.unbalancedLevels++) report.levels.firstUnbalancedLevel = k;
+		report.levels.worstRelativeResidual = std::max(report.levels.worstRelativeResidual, r);
+	}
+	return report;
+}
+
+} // namespace sfe

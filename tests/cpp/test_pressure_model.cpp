@@ -1,0 +1,173 @@
+// The pressure model through sfe::FluidModel (doc/model.md, "The pressure model"): particles that
+// vary only along the flow direction give the level model's field and forces, buoyancy included;
+// a random group balances every level and is dragged along the fluid's 3-vector; the per-cell
+// pressure gradient balances each cell's drag; inflowMask sets what every level carries.
+#include "FluidModel.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace {
+
+using Eigen::Vector3d;
+using sfe::FlowModel;
+using sfe::FluidModel;
+
+double sphereVolume(double r) { return 4.0 / 3.0 * M_PI * r * r * r; }
+
+// Box [0,1] x [0,0.8] x [0,1.2] along z, D = 0.1, cellSizeRelative 2.5.
+FluidModel makeModel(const std::vector<double>& radii, FlowModel flowModel)
+{
+	FluidModel m;
+	m.gridRequest.lower = Vector3d(0, 0, 0);
+	m.gridRequest.upper = Vector3d(1, 0.8, 1.2);
+	m.gridRequest.axis = 2;
+	m.gridRequest.cellSizeRelative = 2.5;
+	m.referenceDiameter = 0.1;
+	std::vector<int> ids(radii.size());
+	for (std::size_t p = 0; p < ids.size(); ++p) ids[p] = int(p);
+	m.setMembers(ids, radii);
+	m.drag.fluid = {1000, 1e-6};
+	m.flow.inflowVelocity = 0.05;
+	m.flowModel = flowModel;
+	m.buildGrid();
+	return m;
+}
+
+FluidModel randomModel(unsigned seed, FlowModel flowModel, int n = 300)
+{
+	std::mt19937 rng(seed);
+	std::uniform_real_distribution<double> r(0.01, 0.05), u01(0, 1), v(-0.5, 0.5);
+	std::vector<double> radii(n);
+	for (double& x : radii) x = r(rng);
+	FluidModel m = makeModel(radii, flowModel);
+	for (int p = 0; p < n; ++p) {
+		m.particles.position[p] = Vector3d(u01(rng), 0.8 * u01(rng), 1.2 * u01(rng));
+		m.particles.velocity[p] = Vector3d(v(rng), v(rng), v(rng));
+	}
+	return m;
+}
+
+sfe::LevelReport runStep(FluidModel& m)
+{
+	m.locate();
+	const sfe::LevelReport report = m.updateField();
+	m.computeForces();
+	return report;
+}
+
+// One particle a cell, at the same place in each cell of a level, its radius and velocity (along d)
+// set by the level alone.
+FluidModel laterallyUniformModel(FlowModel flowModel)
+{
+	const sfe::GridGeometry g = makeModel({0.05}, flowModel).grid();
+	std::vector<double> radii;
+	std::vector<Vector3d> position, velocity;
+	for (int i = 0; i < g.shape[0]; ++i)
+		for (int j = 0; j < g.shape[1]; ++j)
+			for (int k = 0; k < g.shape[2]; ++k) {
+				radii.push_back(0.02 + 0.006 * k);
+				position.push_back(g.origin + Vector3d((i + 0.3) * g.cellSize[0], (j + 0.6) * g.cellSize[1], (k + 0.45) * g.cellSize[2]));
+				velocity.push_back(Vector3d(0, 0, 0.03 * (k % 3) - 0.04));
+			}
+	FluidModel m = makeModel(radii, flowModel);
+	m.particles.position = position;
+	m.particles.velocity = velocity;
+	m.pressureGradientGravity = Vector3d(0, 0, -9.81);
+	return m;
+}
+
+TEST(PressureModel, LaterallyUniformParticlesGiveTheLevelModelsFieldAndForces)
+{
+	FluidModel level = laterallyUniformModel(FlowModel::level), pressure = laterallyUniformModel(FlowModel::pressure);
+	runStep(level);
+	const sfe::LevelReport report = runStep(pressure);
+	EXPECT_EQ(report.unbalancedLevels, 0);
+	EXPECT_TRUE(pressure.solveReport().converged);
+	EXPECT_GT(pressure.solveReport().iterations, 0);
+	const sfe::FluidField a = level.expandedField(), b = pressure.expandedField();
+	ASSERT_TRUE(b.hasVelocityVector());
+	ASSERT_FALSE(a.hasVelocityVector());
+	double uScale = 0;
+	for (double u : a.fluidVelocity) uScale = std::max(uScale, std::abs(u));
+	ASSERT_GT(uScale, 0.01);
+	for (std::size_t c = 0; c < a.fluidVelocity.size(); ++c) {
+		EXPECT_NEAR(b.fluidVelocity[c], a.fluidVelocity[c], 1e-10 * uScale) << "cell " << c;
+		EXPECT_NEAR(b.fluidVelocityVector[c][0], 0.0, 1e-10 * uScale);
+		EXPECT_NEAR(b.fluidVelocityVector[c][1], 0.0, 1e-10 * uScale);
+	}
+	double fScale = 0;
+	for (const Vector3d& f : level.forces()) fScale = std::max(fScale, f.norm());
+	for (std::size_t p = 0; p < level.forces().size(); ++p)
+		EXPECT_LT((pressure.forces()[p] - level.forces()[p]).norm(), 1e-9 * fScale) << "particle " << p;
+}
+
+TEST(PressureModel, ARandomGroupBalancesEveryLevelAndIsDraggedAlongTheFluidsVector)
+{
+	FluidModel m = randomModel(7, FlowModel::pressure);
+	const sfe::LevelReport report = runStep(m);
+	EXPECT_EQ(report.unbalancedLevels, 0);
+	for (double r : m.levelResiduals()) EXPECT_LT(std::abs(r), 1e-9);
+	const sfe::FluidField f = m.expandedField();
+	double lateral = 0;
+	for (std::size_t c = 0; c < f.fluidVelocity.size(); ++c) {
+		ASSERT_EQ(f.fluidVelocity[c], f.fluidVelocityVector[c][2]);
+		lateral = std::max(lateral, std::hypot(f.fluidVelocityVector[c][0], f.fluidVelocityVector[c][1]));
+	}
+	EXPECT_GT(lateral, 1e-3); // the random particles push the fluid sideways
+	const sfe::GridGeometry& g = m.grid();
+	for (std::size_t p = 0; p < m.particles.size(); ++p) {
+		const Vector3d w = f.fluidVelocityVector[g.cellOf(m.particles.position[p])] - m.particles.velocity[p];
+		const Vector3d F = m.forces()[p];
+		// F = beta w with beta > 0: along the slip of the fluid's 3-vector.
+		EXPECT_LT(F.cross(w).norm(), 1e-12 * F.norm() * w.norm()) << "particle " << p;
+		EXPECT_GT(F.dot(w), 0.0);
+	}
+}
+
+TEST(PressureModel, EachCellsPressureGradientBalancesItsDrag)
+{
+	FluidModel dragOnly = randomModel(11, FlowModel::pressure), buoyant = randomModel(11, FlowModel::pressure);
+	const Vector3d gravity(0, 0, -9.81);
+	buoyant.pressureGradientGravity = gravity;
+	runStep(dragOnly);
+	runStep(buoyant);
+	const sfe::FluidField f = buoyant.expandedField();
+	const sfe::GridGeometry& g = buoyant.grid();
+	std::vector<Vector3d> cellDrag(f.volumeFraction.size(), Vector3d::Zero());
+	for (std::size_t p = 0; p < dragOnly.particles.size(); ++p) cellDrag[g.cellOf(dragOnly.particles.position[p])] += dragOnly.forces()[p];
+	for (std::size_t p = 0; p < buoyant.particles.size(); ++p) {
+		const std::int64_t c = g.cellOf(buoyant.particles.position[p]);
+		const double fluidVolume = g.cellVolume() * (1.0 - f.volumeFraction[c]);
+		const Vector3d gradient = 1000.0 * gravity - cellDrag[c] / fluidVolume;
+		const Vector3d expected = dragOnly.forces()[p] - sphereVolume(buoyant.particles.radius[p]) * gradient;
+		EXPECT_LT((buoyant.forces()[p] - expected).norm(), 1e-12 * expected.norm()) << "particle " << p;
+	}
+}
+
+TEST(PressureModel, TheInflowMaskSetsWhatEveryLevelCarries)
+{
+	FluidModel m = randomModel(3, FlowModel::pressure, 150);
+	m.flow.inflowVelocity = 0.2;
+	const sfe::GridGeometry& g = m.grid();
+	m.inflowMask.assign(std::size_t(g.cellsPerLevel()), 0.0);
+	m.inflowMask[0] = 1.0, m.inflowMask[1] = 0.5; // one and a half cells of the lower face
+	runStep(m);
+	for (double r : m.levelResiduals()) EXPECT_LT(std::abs(r), 1e-9);
+	const sfe::FluidField f = m.expandedField();
+	EXPECT_EQ(f.inflowCells, 1.5);
+	for (int k = 0; k < g.levelCount(); ++k) {
+		double flux = 0;
+		g.forEachCellOfLevel(k, [&](std::int64_t c) {
+			flux += g.cellArea() * ((1 - f.volumeFraction[c]) * f.fluidVelocity[c] + f.volumeFraction[c] * f.particleVelocity[c][2]);
+		});
+		EXPECT_NEAR(flux, 0.2 * 1.5 * g.cellArea(), 1e-9 * 0.2 * g.cellArea()) << "level " << k;
+	}
+	m.inflowMask.pop_back();
+	m.locate();
+	EXPECT_THROW(m.updateField(), std::invalid_argument);
+}
+
+} // namespace
