@@ -4,7 +4,8 @@
 # "added (wall)" is the smallest over the repeats of a whole step against the bare step of the same
 # repeat; "engine/bare" is the engine's own Engine.execTime over the bare step, the steadier of the
 # two on a noisy machine. YADE's own HydroForceEngine, on every sphere with the fluid at rest, shows
-# what native YADE code adds to the same step.
+# what native YADE code adds to the same step. The pressure model (flowModel='pressure') runs beside
+# the level model, at every step and at fieldUpdateInterval=10.
 import sys
 import time
 
@@ -65,6 +66,8 @@ def floor():
 
 configs = [('SchillerNaumann, field every step', lambda: fluid()),
            ('SchillerNaumann, fieldUpdateInterval=10', lambda: fluid(fieldUpdateInterval=10)),
+           ("flowModel='pressure', every step", lambda: fluid(flowModel='pressure')),
+           ("flowModel='pressure', fieldUpdateInterval=10", lambda: fluid(flowModel='pressure', fieldUpdateInterval=10)),
            ('constCd (no Re), every step', lambda: fluid(dragLaw='constCd', Cd=0.44)),
            ('DiFelice (eps interpolation), every step', lambda: fluid(dragLaw='DiFelice')),
            ('bridge floor: state read + zero force', floor),
@@ -88,6 +91,9 @@ print(table.text())
 floorShare = own['bridge floor: state read + zero force'] / bare * 100
 note = (f"With fieldUpdateInterval=10 the engine's own time above the floor is "
         f"{own['SchillerNaumann, fieldUpdateInterval=10'] / bare * 100 - floorShare:.1f}% of the bare step (floor {floorShare:.1f}%).")
+pressureAbove = (own["flowModel='pressure', fieldUpdateInterval=10"] - own['SchillerNaumann, fieldUpdateInterval=10']) / bare * 100
+pressureNote = f"At fieldUpdateInterval=10 the pressure model's own time is {pressureAbove:.1f}% of the bare step above the level model's."
 print(note)
+print(pressureNote)
 if tablePath:
-    writeFragment(tablePath, 'yade -n -j2 -x scripts/bench_bed.py' + (f' {n}' if n != 50000 else ''), [table], [note])
+    writeFragment(tablePath, 'yade -n -j2 -x scripts/bench_bed.py' + (f' {n}' if n != 50000 else ''), [table], [note, pressureNote])

@@ -1,7 +1,9 @@
 # The engine under yade.mpy: wall time per step and communication per field update for np = 1, 2
 # and 3 on one fixed scene, and a weak-scaling estimate for 64 ranks from the measured messages.
 # On a 2-core machine np = 3 is oversubscribed, so this shows overhead, not speed-up.
-# Run with:  yade -n -x scripts/bench_mpi.py [N]       (N spheres, default 6000; about 2 minutes)
+# Run with:  yade -n -x scripts/bench_mpi.py [N] [--flow-model pressure]   (N spheres, default 6000; about 2 minutes)
+#   The pressure model stores the whole grid on every rank and exchanges its cell sums between every
+#   pair of ranks: its messages, printed here, grow with the grid and the square of the ranks.
 # (it runs itself once per np in a child `yade`, with OpenMPI's root and oversubscription settings)
 import json
 import math
@@ -14,6 +16,7 @@ import time
 CHILD = os.environ.get('SFE_BENCH_MPI_CHILD')
 N = int(float(next((a for a in sys.argv[1:] if a[0].isdigit()), 6000)))  # yade -x: argv[0] is this script
 STEPS = 100
+FLOW = 'pressure' if '--flow-model' in sys.argv and sys.argv[sys.argv.index('--flow-model') + 1] == 'pressure' else 'level'
 
 if CHILD:
     from yade import mpy as mp
@@ -37,7 +40,7 @@ if CHILD:
                 O.bodies.append(b)
     width = spacing * side
     fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (width, width, 0.1 + spacing * N / side ** 2)), fluidDensity=1000,
-                                     fluidViscosity=1e-6, cellSizeRelative=2, buoyancy='pressureGradient', label='fluid')
+                                     fluidViscosity=1e-6, cellSizeRelative=2, buoyancy='pressureGradient', flowModel=FLOW, label='fluid')
     O.engines = [wrapper.ForceResetter(),
                  wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb(), wrapper.Bo1_Wall_Aabb()], label='collider'),
                  wrapper.InteractionLoop([wrapper.Ig2_Sphere_Sphere_ScGeom(), wrapper.Ig2_Wall_Sphere_ScGeom()],
@@ -75,13 +78,14 @@ else:
     rows = {}
     progress = Progress('bench_mpi', 3, weights=[1, 2, 3])  # a run costs about its rank count on 2 cores
     for np_ in (1, 2, 3):
-        run = subprocess.run(['yade', '-n', '-j1', '-x', os.path.abspath(sys.argv[0]), str(N)], env=dict(env, SFE_BENCH_MPI_NP=str(np_)),
+        run = subprocess.run(['yade', '-n', '-j1', '-x', os.path.abspath(sys.argv[0]), str(N), '--flow-model', FLOW],
+                             env=dict(env, SFE_BENCH_MPI_NP=str(np_)),
                              capture_output=True, text=True, timeout=1200)
         if run.returncode or not os.path.exists(os.path.join(out, f'np{np_}_rank0.json')):
             sys.exit(f'np={np_} failed:\n{run.stdout[-2000:]}{run.stderr[-2000:]}')
         rows[np_] = [json.load(open(os.path.join(out, f'np{np_}_rank{r}.json'))) for r in range(np_)]
         progress.done(f'np = {np_}')
-    print(f'\n{N} spheres, {STEPS} steps, field update every step (fieldUpdateInterval=1), buoyancy=pressureGradient')
+    print(f'\n{N} spheres, {STEPS} steps, field update every step (fieldUpdateInterval=1), buoyancy=pressureGradient, flowModel={FLOW}')
     print(f"{'np':>3} | {'wall/step [ms]':>14} | {'engine/step [ms]':>16} | {'messages/step':>13} | {'halo doubles/step':>17} | "
           f"{'collective doubles/step':>23} | {'comm/step [ms]':>14} | {'comm share':>10}")
     for np_, ranks in rows.items():
@@ -93,6 +97,14 @@ else:
         engineTime = max(r['engine'] for r in ranks)
         print(f'{np_:>3} | {wall * 1e3:14.2f} | {engineTime * 1e3:16.2f} | {calls:13.1f} | {halo:17.0f} | {collective:23.0f} | {comm * 1e3:14.3f} | {comm / wall * 100:9.1f}%')
     ranks3 = rows[3]
+    if FLOW == 'pressure':
+        cells = ranks3[0]['gridCells']
+        halo3 = max(r['halo'] for r in ranks3) / STEPS
+        print(f'\nnp=3, the pressure model: every rank stores the whole grid, {cells} cells, and per step sends {halo3:.0f} doubles '
+              f'({halo3 / cells:.1f} a cell of the grid: 4 of cell sums and 3 of drag to each of the 2 other ranks). This is the '
+              'limit of its first distributed form: the messages grow with the grid and with the square of the ranks, and every '
+              'rank solves the whole grid.')
+        sys.exit(0)
     block = ranks3[1]['block']
     blockCells = math.prod(h - l + 1 for l, h in zip(*block))
     halo3 = max(r['halo'] for r in ranks3) / STEPS

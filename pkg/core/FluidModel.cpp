@@ -157,18 +157,21 @@ void FluidModel::placeParticles()
 LevelReport FluidModel::updateField(const FieldReducer* reducer)
 {
 	if (!gridBuilt) throw std::logic_error("FluidModel::updateField before buildGrid");
+	const bool pressure = flowModel == FlowModel::pressure;
 	if (reducer) {
 		// Rank 0 alone measures the mesh: its block covers the mesh, so it owns every mesh cell and
-		// counts the mesh terms. The others need sigma only where it takes a closed mesh's interior
-		// out of the effective volume (shareClosedMesh); u and the drag depend on lambda alone.
+		// counts the mesh terms. In the level model the others need sigma only where it takes a
+		// closed mesh's interior out of the effective volume (shareClosedMesh); u and the drag
+		// depend on lambda alone.
+		// In the pressure model every rank stores the whole grid, completes its cell sums with all
+		// the others on it, and solves it: the first distributed form, whose messages grow with the
+		// grid and the square of the ranks (doc/model.md section 11).
 		if (sourceMesh && reducer->rank() != 0) throw std::invalid_argument("sourceMesh: in a distributed run only rank 0 measures the mesh");
 		if (ghostBins < 1) throw std::invalid_argument("ghostBins: must be at least 1 (overlap binning reaches the next cell)");
-		const bool holdsParticles = located.hi[0] >= 0 || sourceMesh || !compactStorage;
-		halo.emplace(geometry, holdsParticles, occupiedBlock(ghostBins), sourceMesh.has_value(), *reducer);
+		const bool holdsParticles = pressure || located.hi[0] >= 0 || sourceMesh || !compactStorage;
+		halo.emplace(geometry, holdsParticles, pressure ? CellBlock(geometry) : occupiedBlock(ghostBins), sourceMesh.has_value(), *reducer);
 	} else
 		halo.reset();
-	const bool pressure = flowModel == FlowModel::pressure;
-	if (pressure && reducer) throw std::invalid_argument("flowModel: 'pressure' runs serial only; under yade.mpy use 'level'");
 	const std::optional<HaloView> view = haloView(reducer);
 	// One cell of padding: overlap binning spreads a sphere (r <= h / 2) into the neighbours. The
 	// pressure model stores every cell: its fluid goes around the particles, through empty cells.
@@ -196,7 +199,12 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 		applyMeshVelocity(meshGeometry, *sourceMesh, field); // velocities change while a mesh stands still
 	}
 	closedMesh = field.hasMesh() && meshGeometry.report.closed;
-	if (halo && volumeCorrection && halo->anyMesh()) shareClosedMesh(*reducer);
+	if (halo && halo->anyMesh()) {
+		if (pressure)
+			shareMesh(*reducer); // every rank solves the whole grid: it needs sigma and W everywhere
+		else if (volumeCorrection)
+			shareClosedMesh(*reducer);
+	}
 	updateEffectiveVolume();
 	binParticles(stored, particles, flow.volumeFractionMax, field, binning, view ? &*view : nullptr);
 	LevelReport report;
@@ -227,6 +235,20 @@ void FluidModel::shareClosedMesh(const FieldReducer& reducer)
 		field.meshVelocity.assign(n, 0.0); // the mesh terms are rank 0's, which owns the mesh cells
 	}
 	halo->completeCellSums(reducer, field.meshFraction);
+}
+
+void FluidModel::shareMesh(const FieldReducer& reducer)
+{
+	double closed = closedMesh ? 1.0 : 0.0;
+	reducer.max(&closed, 1);
+	closedMesh = closed > 0;
+	if (!sourceMesh) { // rank 0's mesh terms, added to zeros
+		const auto n = std::size_t(field.block.grid.cellCount());
+		field.meshFraction.assign(n, 0.0);
+		field.meshVelocity.assign(n, 0.0);
+	}
+	halo->completeCellSums(reducer, field.meshFraction);
+	halo->completeCellSums(reducer, field.meshVelocity);
 }
 
 void FluidModel::updateEffectiveVolume()
@@ -325,7 +347,8 @@ void FluidModel::addPressureGradient(const FieldReducer* reducer)
 	lastPressureGradient = levelPressureGradient(geometry, field, particles, lastForce, corrected ? levelRegionCells : std::vector<double>(),
 	                                             drag.fluid.density, (*pressureGradientGravity)[geometry.axis], view ? &*view : nullptr);
 	if (field.hasVelocityVector()) // the pressure model: each cell's own balance, in three dimensions
-		addPressureForce(particles, cellPressureGradient(field, particles, lastForce, drag.fluid.density, *pressureGradientGravity), lastForce);
+		addPressureForce(particles, cellPressureGradient(field, particles, lastForce, drag.fluid.density, *pressureGradientGravity, view ? &*view : nullptr),
+		                 lastForce);
 	else
 		addPressureForce(geometry, particles, lastPressureGradient, lastForce);
 }

@@ -160,6 +160,7 @@ private:
 	void updateEffectiveVolume();
 	bool closedMesh {false}; // of the last field update: a closed mesh (on any rank of a distributed run)
 	void shareClosedMesh(const FieldReducer& reducer);
+	void shareMesh(const FieldReducer& reducer);
 	LocateReport located; // of the last locate
 	std::optional<HaloLayout> halo; // of the last field update of a distributed run
 	std::optional<HaloView> haloView(const FieldReducer* reducer) const;

@@ -89,4 +89,11 @@ void HaloLayout::completeCellSums(const FieldReducer& reducer, std::vector<doubl
 	        reducer, 1, [&](std::int64_t c, double* v) { v[0] = values[c]; }, [&](std::int64_t c, const double* v) { values[c] += v[0]; });
 }
 
+void HaloLayout::completeCellSums(const FieldReducer& reducer, std::vector<Eigen::Vector3d>& vectors) const
+{
+	exchangeOverlaps(
+	        reducer, 3, [&](std::int64_t c, double* v) { v[0] = vectors[c][0], v[1] = vectors[c][1], v[2] = vectors[c][2]; },
+	        [&](std::int64_t c, const double* v) { vectors[c] += Eigen::Map<const Eigen::Vector3d>(v); });
+}
+
 } // namespace sfe

@@ -41,8 +41,9 @@ public:
 	// Adds the other ranks' partial sums on the overlaps of the blocks: afterwards every cell of
 	// this rank's own block holds the sum over all ranks. Collective.
 	void completeCellSums(const FieldReducer& reducer, std::vector<double>& volume, std::vector<Eigen::Vector3d>& momentum) const;
-	// The same for one value a cell (1 double a cell on the halo). Collective.
+	// The same for one value a cell (1 double a cell on the halo), and for a vector a cell (3). Collective.
 	void completeCellSums(const FieldReducer& reducer, std::vector<double>& values) const;
+	void completeCellSums(const FieldReducer& reducer, std::vector<Eigen::Vector3d>& vectors) const;
 	// Whether some rank measures a source mesh (rank 0, the master, under yade.mpy).
 	bool anyMesh() const { return meshOnSomeRank; }
 	// The doubles this rank sent on the halo since the layout was made, at its field update (for the benchmark).

@@ -37,7 +37,10 @@ namespace {
 				sum.scale += A * std::abs(t);
 			}
 		});
-		const double Q = flow.inflowVelocity * A * (f.inflowCells >= 0 ? f.inflowCells : regionCells);
+		// The level model's inflow is the owned region cells'; the pressure model's, of the whole lower
+		// face, is counted once, by the rank that counts the cells no block holds.
+		const double inflowCells = f.inflowCells < 0 ? regionCells : countsOutside(halo) ? f.inflowCells : 0.0;
+		const double Q = flow.inflowVelocity * A * inflowCells;
 		sum.net -= Q;
 		sum.scale += std::abs(Q);
 		return sum;
@@ -133,6 +136,11 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 		}
 	}
 	return report;
+}
+
+std::vector<double> levelFluxTotals(const GridGeometry& grid, const FlowParameters& flow, const FluidField& field, const HaloView* halo)
+{
+	return levelFluxes(grid, flow, field, halo);
 }
 
 std::vector<double> levelFluxResidual(const GridGeometry& grid, const FlowParameters& flow, const FluidField& field, const HaloView* halo)

@@ -41,5 +41,7 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 // 0 for an empty level with no inflow. It reads fluidVelocity, the d component in both flow models.
 // Collective in a distributed run.
 std::vector<double> levelFluxResidual(const GridGeometry& grid, const FlowParameters& flow, const FluidField& field, const HaloView* halo = nullptr);
+// The same sums before the division: per level k, [2k] the net flux less Q_k and [2k + 1] the scale.
+std::vector<double> levelFluxTotals(const GridGeometry& grid, const FlowParameters& flow, const FluidField& field, const HaloView* halo = nullptr);
 
 } // namespace sfe

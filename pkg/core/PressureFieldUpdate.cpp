@@ -47,9 +47,13 @@ PressureFieldReport solvePressureField(const GridGeometry& grid, const FlowParam
 	f.emptyLevelVelocity = flow.inflowVelocity;
 	for (int k = 0; k < levels; ++k) grid.forEachCellOfLevel(k, [&](std::int64_t c) { f.levelFluidVolume[k] += grid.cellVolume() * f.fluidFraction(c); });
 
-	const std::vector<double> residual = levelFluxResidual(grid, flow, f);
+	// A level is unbalanced when its net flux exceeds the tolerance of the largest level's flux: the
+	// solve's error is relative to the whole system, and a quiet level's own scale can be far smaller.
+	const std::vector<double> flux = levelFluxTotals(grid, flow, f);
+	double scale = 0;
+	for (int k = 0; k < levels; ++k) scale = std::max(scale, flux[2 * k + 1]);
 	for (int k = 0; k < levels; ++k) {
-		const double r = std::abs(residual[k]);
+		const double r = scale > 0 ? std::abs(flux[2 * k]) / scale : 0.0;
 		if (!(r > pressureLevelTolerance)) continue; // NaN counts as unbalanced
 		if (!report.levels.unbalancedLevels++) report.levels.firstUnbalancedLevel = k;
 		report.levels.worstRelativeResidual = std::max(report.levels.worstRelativeResidual, r);

@@ -15,8 +15,8 @@ struct PressureFieldReport {
 	PressureSolveReport solve; // of the linear system
 };
 
-// A level whose relative flux residual exceeds this is unbalanced: the solve's tolerance is 1e-10 of
-// the system's right-hand side, and the level sums add a few roundings to it.
+// A level whose net flux exceeds this part of the largest level's flux scale is unbalanced: the
+// solve's tolerance is 1e-10 of the system's right-hand side, and the level sums add a few roundings.
 constexpr double pressureLevelTolerance = 1e-8;
 
 // Writes fluidVelocityVector (all three components), fluidVelocity (its d component), closed,

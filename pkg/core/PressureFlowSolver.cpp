@@ -1,6 +1,7 @@
 #include "PressureFlowSolver.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
+#include <Eigen/QR>
 #include <Eigen/Sparse>
 
 #include <stdexcept>
@@ -141,17 +142,23 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 		else isolated += canConduct(cells, c);
 	}
 	const bool warm = shapeOfPhi == grid.shape && phi.size() == std::size_t(n);
-	if (!warm) phi.assign(std::size_t(n), 0.0);
+	if (!warm) phi.assign(std::size_t(n), 0.0), phiBefore.clear();
 	shapeOfPhi = grid.shape;
 
 	// K phi = b over the unknowns: K from the conducting faces, b from the carried fluxes and the inflow.
+	// K is symmetric, and only its lower triangle is stored: the solve reads it as a self-adjoint
+	// view, whose products run on one thread (both triangles would let Eigen fork OpenMP threads for
+	// every product, which costs more than it gains at these sizes).
 	std::vector<Eigen::Triplet<double>> entries;
-	entries.reserve(std::size_t(7 * unknowns));
-	Eigen::VectorXd b = Eigen::VectorXd::Zero(unknowns), guess(unknowns);
+	entries.reserve(std::size_t(4 * unknowns));
+	Eigen::VectorXd b = Eigen::VectorXd::Zero(unknowns);
+	// The last two solutions on this solve's unknowns (columns), for the warm start.
+	Eigen::MatrixXd last(unknowns, phiBefore.empty() ? 1 : 2);
 	for (std::int64_t c = 0; c < n; ++c) {
 		if (!solved[c]) continue;
 		const std::int64_t row = unknown[c];
-		guess[row] = phi[c];
+		last(row, 0) = phi[c];
+		if (last.cols() > 1) last(row, 1) = phiBefore[c];
 		const auto ijk = indicesOfCell(grid, c);
 		double diagonal = 0.0;
 		for (int a = 0; a < 3; ++a) {
@@ -161,7 +168,7 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 				b[row] -= area * f.fixed;
 				if (f.conductance <= 0.0) continue;
 				diagonal += area * f.conductance;
-				if (f.beyond >= 0) entries.emplace_back(row, unknown[f.beyond], -area * f.conductance);
+				if (f.beyond >= 0 && unknown[f.beyond] < row) entries.emplace_back(row, unknown[f.beyond], -area * f.conductance);
 			}
 		}
 		entries.emplace_back(row, row, diagonal);
@@ -172,17 +179,25 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 	if (unknowns > 0) {
 		Eigen::SparseMatrix<double> K(unknowns, unknowns);
 		K.setFromTriplets(entries.begin(), entries.end());
-		Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
+		Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower,
 		                         Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
 		        cg;
 		cg.setTolerance(tolerance);
 		cg.setMaxIterations(int(std::max<std::int64_t>(1000, 10 * unknowns)));
 		cg.compute(K);
 		if (cg.info() != Eigen::Success) throw std::runtime_error("PressureFlowSolver: the preconditioner could not be built");
+		// The warm start: of the combinations of the last two solutions, the one nearest this
+		// solution in K's energy norm (a Galerkin projection, never farther than the last solution
+		// alone). A field that changes steadily between updates, as when the particles accelerate
+		// together, is then nearly solved before the first iteration.
+		const Eigen::MatrixXd Klast = K.selfadjointView<Eigen::Lower>() * last;
+		const Eigen::VectorXd weights = (last.transpose() * Klast).completeOrthogonalDecomposition().solve(last.transpose() * b);
+		const Eigen::VectorXd guess = last * weights;
 		const Eigen::VectorXd x = b.norm() > 0.0 ? Eigen::VectorXd(cg.solveWithGuess(b, guess)) : Eigen::VectorXd::Zero(unknowns);
 		report.iterations = b.norm() > 0.0 ? int(cg.iterations()) : 0;
-		report.relativeResidual = b.norm() > 0.0 ? (b - K * x).norm() / b.norm() : 0.0;
+		report.relativeResidual = b.norm() > 0.0 ? (b - K.selfadjointView<Eigen::Lower>() * x).norm() / b.norm() : 0.0;
 		report.converged = report.relativeResidual <= 10 * tolerance;
+		phiBefore = phi;
 		for (std::int64_t c = 0; c < n; ++c)
 			if (solved[c]) phi[c] = x[unknown[c]];
 	}

@@ -52,7 +52,7 @@ std::vector<double> faceFluxes(const GridGeometry& grid, double inflowVelocity, 
 
 class PressureFlowSolver {
 public:
-	// Solves for phi, warm-started from the last solve on a grid of the same shape, to a relative
+	// Solves for phi, warm-started from the last two solves on a grid of the same shape, to a relative
 	// residual of `tolerance` (Eigen's conjugate gradient, preconditioned by an incomplete Cholesky
 	// factor in the grid's own order, faster to build and to apply there than a reordered one), and
 	// writes the fluid velocity of every cell: vbar where the fluid moves with the particles.
@@ -63,7 +63,7 @@ public:
 	const std::vector<std::uint8_t>& solvedCells() const { return solved; }
 
 private:
-	std::vector<double> phi;
+	std::vector<double> phi, phiBefore; // the last solution and the one before it (empty: none yet)
 	std::vector<std::uint8_t> solved;
 	std::array<int, 3> shapeOfPhi {{0, 0, 0}};
 };

@@ -23,12 +23,13 @@ std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidF
 }
 
 std::vector<Eigen::Vector3d> cellPressureGradient(const FluidField& field, const ParticleSet& particles, const std::vector<Eigen::Vector3d>& force,
-                                                  double fluidDensity, const Eigen::Vector3d& gravity)
+                                                  double fluidDensity, const Eigen::Vector3d& gravity, const HaloView* halo)
 {
 	const std::size_t n = field.volumeFraction.size();
 	std::vector<Eigen::Vector3d> drag(n, Eigen::Vector3d::Zero()), gradient(n);
 	for (std::size_t p = 0; p < particles.size(); ++p) // serial: the sums do not depend on the thread count
 		if (particles.inRegion(p)) drag[particles.cell[p]] += force[p];
+	if (halo) halo->layout.completeCellSums(halo->reducer, drag);
 	const double V = field.block.grid.cellVolume();
 	for (std::size_t c = 0; c < n; ++c) {
 		const double fluidVolume = V * field.fluidFraction(std::int64_t(c));

@@ -25,9 +25,10 @@ std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidF
 
 // The pressure model's gradient, per cell of the field [Pa/m]:
 //   eps_c grad p_c = eps_c rho_f g - (sum of the drag on the cell's particles) / V_c,
-// from the drag in `force`; a cell with no fluid keeps the hydrostatic rho_f g.
+// from the drag in `force`; a cell with no fluid keeps the hydrostatic rho_f g. In a distributed
+// run (halo) each cell's drag is summed over the ranks, which all store the whole grid.
 std::vector<Eigen::Vector3d> cellPressureGradient(const FluidField& field, const ParticleSet& particles, const std::vector<Eigen::Vector3d>& force,
-                                                  double fluidDensity, const Eigen::Vector3d& gravity);
+                                                  double fluidDensity, const Eigen::Vector3d& gravity, const HaloView* halo = nullptr);
 
 // force[p] += -V_p grad p of the particle's cell, for every particle inside the region (each in a
 // stored cell: the pressure model stores the whole grid).

@@ -303,7 +303,7 @@ ATTRIBUTES = [
               _number(), configure=_setFlow),
     Attribute('flowModel', 'level', "How the flow field is found: 'level', one dimension, each level's flux shared by its "
               "open cells (the reference model); 'pressure', three dimensions, one potential solve on the whole grid, "
-              "so that the fluid goes around obstacles and jets spread (serial runs only). Input.", _choice(FLOW_MODELS),
+              "so that the fluid goes around obstacles and jets spread (under yade.mpy every rank solves the whole grid). Input.", _choice(FLOW_MODELS),
               configure=lambda m, v: m.setFlowModel(v['flowModel'])),
     Attribute('inflowMask', None, "flowModel='pressure': the part of inflowVelocity that enters at each point of the region's "
               "lower face, a callable f((x, y, z)) in [0, 1] evaluated at the face's cell centres when the grid is "

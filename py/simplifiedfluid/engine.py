@@ -519,9 +519,6 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         # return there, and field updates fall on the same iterations everywhere.
         mpi = self._mpi = mpiContext(self._mpi)
         rank = mpi.rank if mpi else None
-        if mpi and self._values['flowModel'] == 'pressure':
-            raise SimplifiedFluidError("flowModel: 'pressure' runs serial only (its solve spans the whole grid); under "
-                                       "yade.mpy use flowModel='level'")
         hasMesh = self._values['sourceMesh'] is not None
         fieldDue = iteration % self._values['fieldUpdateInterval'] == 0
         continuous = self._lastIter is not None and iteration == self._lastIter + 1

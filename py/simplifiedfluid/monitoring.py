@@ -17,7 +17,9 @@ def _levelSums(engine, axis, reducer):
     V = engine.effectiveVolume * engine.ownedCells
     lam = engine.volumeFraction
     eps = np.maximum(0.0, 1.0 - lam - engine.meshFraction)
-    per = np.stack([V, lam * V, eps * V, eps * V * engine.fluidVelocity], axis=-1)
+    u = engine.fluidVelocity
+    u = u[..., axis] if u.ndim == 4 else u  # the pressure model's 3-vector: its component along direction
+    per = np.stack([V, lam * V, eps * V, eps * V * u], axis=-1)
     sums = np.ascontiguousarray(np.moveaxis(per, axis, 0).reshape(per.shape[axis], -1, 4).sum(axis=1))
     if reducer is not None:
         reducer.sum(sums.reshape(-1))

@@ -95,6 +95,21 @@ def test_native_symbols_are_all_exported():
     assert sf.nativeMissingSymbols == []
 
 
+def test_the_module_binds_its_own_eigen():
+    """YADE's libpkg_pfv exports Eigen's sparse templates, built with other flags; in YADE's process they
+    would stand in for the module's own (the pressure solve crashed in free()). The module binds every
+    call to its own definitions, and exports none of the core's."""
+    import subprocess
+    module = sf._simplifiedfluid.__file__
+    dynamic = subprocess.run(['readelf', '-d', module], capture_output=True, text=True, check=True).stdout
+    assert 'SYMBOLIC' in dynamic
+    exported = subprocess.run(['nm', '-D', '-C', '--defined-only', module], capture_output=True, text=True, check=True).stdout
+    assert 'Eigen::SparseMatrix' not in exported and 'sfe::PressureFlowSolver' not in exported
+    pfv = subprocess.run(['nm', '-D', '-C', '--defined-only', '/usr/lib/x86_64-linux-gnu/yade-double/libpkg_pfv.so'],
+                         capture_output=True, text=True).stdout
+    assert 'Eigen::SparseMatrix<double, 0, int>::resize' in pfv  # what the module must not bind to
+
+
 def expectedForce(fluid, O, i):
     """Schiller-Naumann drag recomputed from the body's own state and the engine's field."""
     b = O.bodies[i]

@@ -24,9 +24,9 @@ def cloud(O, direction='z', **kw):
     return ids, fluid
 
 
-@pytest.mark.parametrize('direction', ['z', 'x'])
-def test_profile_is_the_level_means_of_the_fields(O, direction):
-    ids, fluid = cloud(O, direction, buoyancy='pressureGradient', inflowVelocity=0.003)
+@pytest.mark.parametrize('direction,flowModel', [('z', 'level'), ('x', 'level'), ('x', 'pressure')])
+def test_profile_is_the_level_means_of_the_fields(O, direction, flowModel):
+    ids, fluid = cloud(O, direction, buoyancy='pressureGradient', inflowVelocity=0.003, flowModel=flowModel)
     p = fluid.profile()
     axis = 'xyz'.index(direction)
     levels = fluid.gridShape[axis]
@@ -35,6 +35,9 @@ def test_profile_is_the_level_means_of_the_fields(O, direction):
     h = fluid.cellSize[axis]
     assert np.allclose(p['coordinate'], [fluid.gridOrigin[axis] + (k + 0.5) * h for k in range(levels)], rtol=1e-14, atol=0)
     V, lam, sigma, u = fluid.effectiveVolume, fluid.volumeFraction, fluid.meshFraction, fluid.fluidVelocity
+    if flowModel == 'pressure':
+        assert u.shape == tuple(fluid.gridShape) + (3,)
+        u = u[..., axis]  # the profile reads the component along direction
     for k in range(levels):
         cells = [slice(None)] * 3
         cells[axis] = k

@@ -11,9 +11,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.path.join(HERE, 'mpi', 'settling_column.py')
 
 
-def runColumn(tmp_path, np_, interval=1, mode='owners', integration='explicit', steps=50, mesh='none', presteps=0):
+def runColumn(tmp_path, np_, interval=1, mode='owners', integration='explicit', steps=50, mesh='none', presteps=0, flowModel='level'):
     env = dict(os.environ, SFE_MPI_OUT=str(tmp_path), SFE_MPI_NP=str(np_), SFE_MPI_STEPS=str(steps), SFE_MPI_INTERVAL=str(interval),
-               SFE_MPI_MODE=mode, SFE_MPI_INTEGRATION=integration, SFE_MPI_MESH=mesh, SFE_MPI_PRESTEPS=str(presteps),
+               SFE_MPI_MODE=mode, SFE_MPI_INTEGRATION=integration, SFE_MPI_MESH=mesh, SFE_MPI_PRESTEPS=str(presteps), SFE_MPI_FLOW=flowModel,
                PYTHONPATH=os.environ['SFE_PYTHONPATH'],
                # OpenMPI as root, and more ranks than the 2 cores of CI
                OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1', OMPI_MCA_rmaps_base_oversubscribe='1')
@@ -28,33 +28,43 @@ def relativeDifference(a, b):
     return np.abs(a - b).max() / max(np.abs(b).max(), 1e-300)
 
 
-@pytest.mark.parametrize('mode, interval, integration, mesh', [('owners', 1, 'explicit', 'none'), ('owners', 5, 'explicit', 'none'),
-                                                               ('owners', 1, 'implicit', 'none'), ('decomposition', 1, 'explicit', 'none'),
-                                                               ('migration', 5, 'explicit', 'none'), ('owners', 1, 'explicit', 'plate'),
-                                                               ('owners', 1, 'explicit', 'closed')])
-def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, integration, mesh):
+@pytest.mark.parametrize('mode, interval, integration, mesh, flowModel', [
+    ('owners', 1, 'explicit', 'none', 'level'), ('owners', 5, 'explicit', 'none', 'level'), ('owners', 1, 'implicit', 'none', 'level'),
+    ('decomposition', 1, 'explicit', 'none', 'level'), ('migration', 5, 'explicit', 'none', 'level'),
+    ('owners', 1, 'explicit', 'plate', 'level'), ('owners', 1, 'explicit', 'closed', 'level'),
+    ('owners', 1, 'explicit', 'none', 'pressure'), ('migration', 5, 'implicit', 'plate', 'pressure')])
+def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, integration, mesh, flowModel):
     """owners: set by the script; decomposition: mpy.DOMAIN_DECOMPOSITION; migration: bodies cross
     between the workers and mpy reallocates them (REALLOCATE_FREQUENCY = 1); mesh: a rising plate of
     facets on the master drives the flow (sourceMesh), or a rising closed box whose interior leaves
-    the effective volumes (volumeCorrection), which the master shares on the halo."""
-    serial, ranks = runColumn(tmp_path, 3, interval, mode, integration, mesh=mesh)
+    the effective volumes (volumeCorrection), which the master shares on the halo. In the pressure
+    model every rank stores the whole grid, exchanges its sums with the others and solves it; rank 0
+    owns every cell."""
+    pressure = flowModel == 'pressure'
+    serial, ranks = runColumn(tmp_path, 3, interval, mode, integration, mesh=mesh, flowModel=flowModel)
     assert all(len(serial) == len(r) >= 45 and [s['iter'] for s in serial] == [m['iter'] for m in r] for r in ranks)
     for k, s in enumerate(serial):
         # Each rank holds complete fields on the cells it owns (halo exchange); every cell has one owner.
         owned = np.array([r[k]['owned'] for r in ranks])
         assert (owned.sum(axis=0) == 1).all(), s['iter']
-        assert all(owned[r].any() for r in (1, 2)), 'each worker owns cells'
+        assert all(owned[r].any() != pressure for r in (1, 2)), 'each worker owns cells (in the level model; none in the pressure model)'
         for name in ('volumeFraction', 'fluidVelocity', 'particleVelocity', 'meshFraction', 'effectiveVolume'):
             fields = np.array([r[k][name] for r in ranks])
             merged = np.choose(owned.argmax(axis=0).reshape(owned.shape[1:2] + (1,) * (fields.ndim - 2)), fields)
             assert relativeDifference(merged, s[name]) < 1e-10, (name, s['iter'])
         for r in ranks:  # every level balances mass in the MPI run, summed over the ranks (so the same on each)
-            assert np.abs(r[k]['levelResiduals']).max() < 1e-10
+            # (to round-off in the level model; to the solve's 1e-10 of its right-hand side in the pressure model)
+            assert np.abs(r[k]['levelResiduals']).max() < (1e-8 if pressure else 1e-10)
             # profile() and plotData() sum over the ranks: every rank has the serial run's
             for name, values in s['profile'].items():
                 assert relativeDifference(r[k]['profile'][name], values) < 1e-10, (name, s['iter'])
             for name in ('meanFluidVelocity', 'pressureDrop'):
                 assert r[k]['plotData'][name] == pytest.approx(s['plotData'][name], rel=1e-10), (name, s['iter'])
+        if pressure:  # every rank stores the whole grid, and sends its sums to each of the two others
+            for r in range(3):
+                sent, storedValues = ranks[r][k]['halo']
+                assert storedValues == serial[k]['halo'][1] == 4 * len(s['volumeFraction']) and sent >= 2 * storedValues, (r, sent)
+            continue
         for r in (1, 2):
             # Each worker stores its own block only, less than the serial run's block of all the spheres
             # (as much, once migrating spheres have spread a worker's over the column).

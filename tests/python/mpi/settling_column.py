@@ -3,7 +3,7 @@
 # script: yade.mpy spawns the workers with the same command line.
 #   SFE_MPI_OUT=dir SFE_MPI_NP=3 yade -n -x tests/python/mpi/settling_column.py
 # (optional: SFE_MPI_STEPS, SFE_MPI_INTERVAL, SFE_MPI_MODE, SFE_MPI_INTEGRATION, SFE_MPI_MESH,
-#  SFE_MPI_PRESTEPS: serial steps before mpy splits the scene)
+#  SFE_MPI_PRESTEPS: serial steps before mpy splits the scene, SFE_MPI_FLOW: the flowModel)
 import json
 import os
 import warnings
@@ -25,6 +25,7 @@ MODE = os.environ.get('SFE_MPI_MODE', 'owners')
 # sourceMesh: 'plate', a plate of facets below the spheres, rising; 'closed', a closed box of facets
 # just below them, rising, with volumeCorrection (its interior leaves the effective cell volumes).
 MESH = os.environ.get('SFE_MPI_MESH', 'none')
+FLOW = os.environ.get('SFE_MPI_FLOW', 'level')  # the engine's flowModel
 SIDEWAYS = 4.0 if MODE == 'migration' else 0.001  # x speed [m/s]
 records = []
 
@@ -38,7 +39,7 @@ def record():
     step = {'iter': O.iter, 'forces': {b.id: tuple(fluid.dragForce(b.id)) for b in O.bodies
                                         if b is not None and isinstance(b.shape, wrapper.Sphere) and (not mp.O.splitted or b.subdomain == rank)}}
     step['volumeFraction'] = fluid.volumeFraction.ravel().tolist()
-    step['fluidVelocity'] = fluid.fluidVelocity.ravel().tolist()
+    step['fluidVelocity'] = fluid.fluidVelocity.reshape(fluid.volumeFraction.size, -1).tolist()  # (cells, 1) or, pressure, (cells, 3)
     step['particleVelocity'] = fluid.particleVelocity.reshape(-1, 3).tolist()
     step['meshFraction'] = fluid.meshFraction.ravel().tolist()
     step['effectiveVolume'] = fluid.effectiveVolume.ravel().tolist()
@@ -75,7 +76,7 @@ def build():
     fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.18, 0.12, 0.36)), fluidDensity=1000, fluidViscosity=1e-6,
                                      cellSizeRelative=2, inflowVelocity=0.002, buoyancy='pressureGradient', dragLaw='DiFelice',
                                      fieldUpdateInterval=INTERVAL, dragIntegration=INTEGRATION, sourceMesh=4 if facets else None,
-                                     volumeCorrection=MESH == 'closed',
+                                     volumeCorrection=MESH == 'closed', flowModel=FLOW,
                                      label='fluid')
     O.engines = [wrapper.ForceResetter(),
                  wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb(), wrapper.Bo1_Wall_Aabb(), wrapper.Bo1_Facet_Aabb()],
