@@ -1,4 +1,5 @@
 #include "PressureFlowSolver.hpp"
+#include "ReusedPreconditioner.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/QR>
@@ -129,6 +130,27 @@ std::vector<double> faceFluxes(const GridGeometry& grid, double U, const Pressur
 	return flux;
 }
 
+struct PressureFlowSolver::KeptSolve {
+	using Factor = Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>;
+	Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, ReusedPreconditioner<Factor>> cg;
+	std::vector<std::uint8_t> factoredCells; // the solved cells when the factor was built
+	int iterationsAfterRebuild {0};
+	std::vector<Eigen::Triplet<double>> entries;
+	Eigen::SparseMatrix<double> K; // the solver refers to it between compute() and solve
+};
+
+PressureFlowSolver::PressureFlowSolver() : kept(std::make_unique<KeptSolve>()) { }
+PressureFlowSolver::~PressureFlowSolver() = default;
+PressureFlowSolver::PressureFlowSolver(const PressureFlowSolver& other)
+        : phi(other.phi), phiBefore(other.phiBefore), solved(other.solved), shapeOfPhi(other.shapeOfPhi), kept(std::make_unique<KeptSolve>())
+{
+}
+PressureFlowSolver& PressureFlowSolver::operator=(const PressureFlowSolver& other)
+{
+	if (this != &other) *this = PressureFlowSolver(other);
+	return *this;
+}
+
 PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U, const PressureCells& cells, std::vector<Eigen::Vector3d>& velocity,
                                               double tolerance)
 {
@@ -149,7 +171,9 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 	// K is symmetric, and only its lower triangle is stored: the solve reads it as a self-adjoint
 	// view, whose products run on one thread (both triangles would let Eigen fork OpenMP threads for
 	// every product, which costs more than it gains at these sizes).
-	std::vector<Eigen::Triplet<double>> entries;
+	// The entries and the matrix live with the factor: their memory serves the next solve again.
+	std::vector<Eigen::Triplet<double>>& entries = kept->entries;
+	entries.clear();
 	entries.reserve(std::size_t(4 * unknowns));
 	Eigen::VectorXd b = Eigen::VectorXd::Zero(unknowns);
 	// The last two solutions on this solve's unknowns (columns), for the warm start.
@@ -177,14 +201,15 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 	report.unknowns = unknowns;
 	report.isolatedCells = isolated;
 	if (unknowns > 0) {
-		Eigen::SparseMatrix<double> K(unknowns, unknowns);
+		Eigen::SparseMatrix<double>& K = kept->K;
+		K.resize(unknowns, unknowns);
 		K.setFromTriplets(entries.begin(), entries.end());
-		Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower,
-		                         Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
-		        cg;
+		auto& cg = kept->cg;
+		if (solved != kept->factoredCells) cg.preconditioner().rebuildNext(); // a factor of other unknowns
 		cg.setTolerance(tolerance);
 		cg.setMaxIterations(int(std::max<std::int64_t>(1000, 10 * unknowns)));
 		cg.compute(K);
+		if (cg.preconditioner().rebuiltLast()) kept->factoredCells = solved;
 		if (cg.info() != Eigen::Success) throw std::runtime_error("PressureFlowSolver: the preconditioner could not be built");
 		// The warm start: of the combinations of the last two solutions, the one nearest this
 		// solution in K's energy norm (a Galerkin projection, never farther than the last solution
@@ -197,6 +222,10 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 		report.iterations = b.norm() > 0.0 ? int(cg.iterations()) : 0;
 		report.relativeResidual = b.norm() > 0.0 ? (b - K.selfadjointView<Eigen::Lower>() * x).norm() / b.norm() : 0.0;
 		report.converged = report.relativeResidual <= 10 * tolerance;
+		if (cg.preconditioner().rebuiltLast())
+			kept->iterationsAfterRebuild = report.iterations;
+		else if (4 * report.iterations > 5 * kept->iterationsAfterRebuild + 8)
+			cg.preconditioner().rebuildNext(); // the factor has aged: rebuilt at the next solve
 		phiBefore = phi;
 		for (std::int64_t c = 0; c < n; ++c)
 			if (solved[c]) phi[c] = x[unknown[c]];

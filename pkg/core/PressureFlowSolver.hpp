@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace sfe {
@@ -52,9 +53,16 @@ std::vector<double> faceFluxes(const GridGeometry& grid, double inflowVelocity, 
 
 class PressureFlowSolver {
 public:
+	PressureFlowSolver();
+	~PressureFlowSolver();
+	// A copy keeps the last solutions (its warm start) but builds its own factor at its first solve.
+	PressureFlowSolver(const PressureFlowSolver& other);
+	PressureFlowSolver& operator=(const PressureFlowSolver& other);
+
 	// Solves for phi, warm-started from the last two solves on a grid of the same shape, to a relative
 	// residual of `tolerance` (Eigen's conjugate gradient, preconditioned by an incomplete Cholesky
-	// factor in the grid's own order, faster to build and to apply there than a reordered one), and
+	// factor in the grid's own order, faster to build and to apply there than a reordered one, and
+	// kept from solve to solve while it serves), and
 	// writes the fluid velocity of every cell: vbar where the fluid moves with the particles.
 	PressureSolveReport solve(const GridGeometry& grid, double inflowVelocity, const PressureCells& cells, std::vector<Eigen::Vector3d>& fluidVelocity,
 	                          double tolerance = 1e-10);
@@ -66,6 +74,11 @@ private:
 	std::vector<double> phi, phiBefore; // the last solution and the one before it (empty: none yet)
 	std::vector<std::uint8_t> solved;
 	std::array<int, 3> shapeOfPhi {{0, 0, 0}};
+	// The matrix, the conjugate gradient and its incomplete Cholesky factor, kept between solves; the
+	// factor serves solves of the same unknowns and is rebuilt when they change or when the
+	// iterations have grown by a quarter since the last rebuild (PressureFlowSolver.cpp).
+	struct KeptSolve;
+	std::unique_ptr<KeptSolve> kept;
 };
 
 } // namespace sfe

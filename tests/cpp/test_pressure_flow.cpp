@@ -140,6 +140,45 @@ TEST(PressureFlow, RandomFieldsBalanceEveryOpenCell)
 	EXPECT_LE(again.iterations, 1);
 }
 
+TEST(PressureFlow, AKeptFactorAndAWarmStartGiveTheFreshSolvesField)
+{
+	// A sequence of fields, as the updates of a run bring them: the particles speed up together and
+	// move, and a few cells close and open again (the unknowns change, so the factor is rebuilt). A
+	// solver that keeps its factor and starts from its last solutions gives, at every update, the
+	// field of a fresh solver, to the tolerance; so does a copy of it.
+	const GridGeometry g = makeTestGrid({{8, 5, 10}}, Vector3d(0.02, 0.03, 0.025), 2);
+	std::mt19937 rng(5);
+	std::uniform_real_distribution<double> lambda(0.0, 0.5), v(-0.3, 0.3);
+	PressureCells cells = emptyCells(g);
+	std::vector<double> base(std::size_t(g.cellCount()));
+	for (double& l : base) l = lambda(rng);
+	PressureFlowSolver kept;
+	double iterations = 0;
+	for (int update = 0; update < 12; ++update) {
+		for (std::int64_t c = 0; c < g.cellCount(); ++c) {
+			const double l = base[c] * (1 + 0.02 * std::sin(0.7 * update + c));
+			setCell(cells, c, l, Vector3d(v(rng) * 0.1, v(rng) * 0.1, -0.05 * update + 0.01 * v(rng)), 10);
+			cells.closed[c] = update % 4 == 3 && c % 37 == 0;
+		}
+		std::vector<Vector3d> u, fresh;
+		const auto report = kept.solve(g, 0.01, cells, u);
+		PressureFlowSolver().solve(g, 0.01, cells, fresh);
+		ASSERT_TRUE(report.converged) << update;
+		iterations += report.iterations;
+		double scale = 0, worst = 0;
+		for (std::int64_t c = 0; c < g.cellCount(); ++c) scale = std::max(scale, fresh[c].norm());
+		for (std::int64_t c = 0; c < g.cellCount(); ++c) worst = std::max(worst, (u[c] - fresh[c]).norm());
+		EXPECT_LT(worst, 1e-8 * scale) << "update " << update;
+		if (update == 6) {
+			PressureFlowSolver copy(kept);
+			std::vector<Vector3d> fromCopy;
+			copy.solve(g, 0.01, cells, fromCopy);
+			for (std::int64_t c = 0; c < g.cellCount(); ++c) EXPECT_LT((fromCopy[c] - fresh[c]).norm(), 1e-8 * scale);
+		}
+	}
+	EXPECT_GT(iterations, 0);
+}
+
 // ---- closed cells and a partial inflow ----------------------------------------------------------
 
 TEST(PressureFlow, ClosedCellsMoveWithTheirParticlesAndConductNoFluid)
