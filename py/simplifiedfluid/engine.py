@@ -37,6 +37,8 @@ FRESH = len(LEVELS)  # nothing stale
 # While something reads gravity (buoyancy, implicit drag), a full step reads it again at least this
 # often: native steps cannot read NewtonIntegrator's gravity.
 GRAVITY_REREAD_STEPS = 100
+# Above this many cells a pressure-model grid is warned of: its solve then takes seconds per update.
+PRESSURE_CELLS_WARNING = 1_000_000
 # Engines rebuilt for a reloaded scene's PyRunner, by the token in that PyRunner's command: engineOf
 # finds them from O.engines. Weak: the stepper that patched the PyRunner keeps its engine alive.
 _HOSTED = weakref.WeakValueDictionary()
@@ -453,6 +455,11 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         mask = v['inflowMask']
         m.setInflowMask(None if mask is None else inflowMaskValues(mask, m.gridOrigin(), m.cellSize(), m.gridShape(),
                                                                    DIRECTIONS.index(v['direction'])))
+        cells = int(np.prod(m.gridShape()))
+        if v['flowModel'] == 'pressure' and cells > PRESSURE_CELLS_WARNING:
+            self._warnOnce('largePressureGrid', f"flowModel='pressure' on {cells} cells: every field update solves a system of "
+                           f"that size, seconds at 1e6 cells (doc/performance.md); raise cellSizeRelative or "
+                           f"fieldUpdateInterval, or use flowModel='level'")
         if sizing['raisedToDiameter']:
             self._warnOnce('cellRaised', f"cellSizeRelative={self._values['cellSizeRelative']} gives cells smaller than the "
                            f"largest diameter; raised to one diameter ({self._model.maxDiameter():g} m)")
@@ -660,9 +667,11 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if report.clippedCells:
             self._warnOnce('clipped', f"{report.clippedCells} cells had a volume fraction above volumeFractionMax="
                            f"{self._values['volumeFractionMax']} and were clipped (see clippedCells)")
+        why = ("have no open cell carrying fluid and cannot conserve mass" if self._values['flowModel'] == 'level' else
+               "do not carry the inflow: cells that move with their particles or mesh do not conserve mass between them")
         self._assert('unbalancedLevel', report.unbalancedLevels,
-                     f"{report.unbalancedLevels} levels have no open cell carrying fluid and cannot conserve mass "
-                     f"(first: level {report.firstUnbalancedLevel}, relative residual {report.worstRelativeResidual:.3g})")
+                     f"{report.unbalancedLevels} levels {why} (first: level {report.firstUnbalancedLevel}, relative residual "
+                     f"{report.worstRelativeResidual:.3g})")
 
     def _checkMesh(self):
         """The facets the mesh measurement left out, named by body id."""

@@ -170,4 +170,30 @@ TEST(PressureModel, TheInflowMaskSetsWhatEveryLevelCarries)
 	EXPECT_THROW(m.updateField(), std::invalid_argument);
 }
 
+TEST(PressureModel, RigidCellsThatDoNotConserveMassUnbalanceTheirLevels)
+{
+	// A column of closed cells (every cell holding a particle is closed): moving as one body they
+	// conserve mass and every level carries the inflow; stacked at different speeds they do not,
+	// and the report names the levels.
+	for (const double spread : {0.0, 0.1}) {
+		FluidModel m = makeModel(std::vector<double>(4, 0.04), FlowModel::pressure);
+		m.flow.volumeFractionThreshold = 0.01;
+		m.flow.volumeFractionMax = 0.5;
+		const sfe::GridGeometry& g = m.grid();
+		for (int k = 0; k < 4; ++k) {
+			m.particles.position[k] = g.origin + Vector3d(0.5 * g.cellSize[0], 0.5 * g.cellSize[1], (k + 0.5) * g.cellSize[2]);
+			m.particles.velocity[k] = Vector3d(0, 0, 0.05 + spread * k);
+		}
+		const sfe::LevelReport report = runStep(m);
+		EXPECT_EQ(report.closedCells, 4);
+		if (spread == 0) {
+			EXPECT_EQ(report.unbalancedLevels, 0);
+		} else {
+			EXPECT_GT(report.unbalancedLevels, 0);
+			EXPECT_GT(report.worstRelativeResidual, 1e-8);
+			EXPECT_GE(report.firstUnbalancedLevel, 0);
+		}
+	}
+}
+
 } // namespace

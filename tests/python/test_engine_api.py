@@ -49,6 +49,9 @@ BAD_INPUT = [
     (dict(volumeFractionThreshold=0.95), 'volumeFractionThreshold: 0.95 can never be reached'),
     (dict(zastawnyCoefficients=(1, 2)), 'zastawnyCoefficients: expected one of ellipsoid5:4, ellipsoid5:2 or 9 finite numbers'),
     (dict(symmetryAxis=(0, 0, 0)), 'symmetryAxis: expected None or a non-zero vector'),
+    (dict(flowModel='3d'), "flowModel: unknown '3d'; valid: level, pressure"),
+    (dict(inflowMask=0.5), 'inflowMask: expected None or a callable'),
+    (dict(inflowMask=lambda p: 1.0), "inflowMask: only flowModel='pressure' reads it, and flowModel is 'level'"),
 ]
 
 
@@ -60,7 +63,7 @@ def test_bad_input_raises_a_clear_error(O, kw, message):
     # the same value set later on a valid engine is refused too, and leaves the engine as it was
     e = cloudEngine()
     before = {k: getattr(e, k) for k in kw}
-    if len(kw) == 1 and 'Cd' not in message and 'can never' not in message:
+    if len(kw) == 1 and 'Cd' not in message and 'can never' not in message and 'only flowModel' not in message:
         with pytest.raises(ValueError, match=message.split(':')[0]):
             setattr(e, *next(iter(kw.items())))
         assert {k: getattr(e, k) for k in kw} == before
@@ -90,6 +93,22 @@ def test_grid_limit_message_names_the_counts_and_the_fix(O):
     O.engines = standardEngines(cloudEngine(cellSizeRelative=1, region=((0, 0, 0), (1, 1, 1))))
     with pytest.raises(RuntimeError, match=r'grid: 500 x 500 x 500 = 125000000 cells exceeds the limit of 8000000; raise cellSizeRelative'):
         O.step()
+
+
+def test_the_pressure_models_inflow_mask_and_grid_are_checked_at_the_grid(O):
+    """A mask value outside [0, 1] is refused, naming the point of the lower face; a pressure-model grid
+    of more than 1e6 cells is warned of (its solve takes seconds per update), the level model's not."""
+    randomCloud(O, 20, BOX)
+    fluid = cloudEngine(flowModel='pressure', inflowMask=lambda p: 2.0 if p[0] > 0.1 else 0.0)
+    with pytest.raises(ValueError, match=r'inflowMask: expected a number in \[0, 1\] at every point of the lower face; at \(0\.1\d*, '
+                                         r'[\d.]+, 0\.0\) it gave 2\.0'):
+        fluid.checkScene()
+    big = dict(region=((0, 0, 0), (1, 1, 1.2)), referenceDiameter=0.01, cellSizeRelative=1)  # 100 x 100 x 120 cells
+    with pytest.warns(sf.SimplifiedFluidWarning, match=r"flowModel='pressure' on 1200000 cells: every field update solves"):
+        cloudEngine(flowModel='pressure', **big).checkScene()
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')
+        cloudEngine(**big).checkScene()
 
 
 def test_label_and_help(O):
