@@ -342,15 +342,19 @@ void FluidModel::addPressureGradient(const FieldReducer* reducer)
 		lastPressureGradient.clear();
 		return;
 	}
-	const bool corrected = volumeCorrection && !regionFraction.empty();
 	const std::optional<HaloView> view = haloView(reducer);
+	const double hydrostatic = drag.fluid.density * (*pressureGradientGravity)[geometry.axis];
+	if (field.hasVelocityVector()) { // the pressure model: each cell's own balance, in three dimensions; the levels' for output
+		const std::vector<Eigen::Vector3d> cells =
+		        cellPressureGradient(field, particles, lastForce, drag.fluid.density, *pressureGradientGravity, view ? &*view : nullptr);
+		lastPressureGradient = levelMeanOfCellGradient(field, cells, hydrostatic);
+		addPressureForce(particles, cells, lastForce);
+		return;
+	}
+	const bool corrected = volumeCorrection && !regionFraction.empty();
 	lastPressureGradient = levelPressureGradient(geometry, field, particles, lastForce, corrected ? levelRegionCells : std::vector<double>(),
 	                                             drag.fluid.density, (*pressureGradientGravity)[geometry.axis], view ? &*view : nullptr);
-	if (field.hasVelocityVector()) // the pressure model: each cell's own balance, in three dimensions
-		addPressureForce(particles, cellPressureGradient(field, particles, lastForce, drag.fluid.density, *pressureGradientGravity, view ? &*view : nullptr),
-		                 lastForce);
-	else
-		addPressureForce(geometry, particles, lastPressureGradient, lastForce);
+	addPressureForce(geometry, particles, lastPressureGradient, lastForce);
 }
 
 std::vector<Eigen::Vector3d> FluidModel::otherAccelerations(const FieldReducer* reducer)

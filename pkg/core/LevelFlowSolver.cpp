@@ -8,11 +8,6 @@
 namespace sfe {
 
 namespace {
-	bool isClosed(double lambda, const FlowParameters& flow)
-	{
-		return flow.volumeFractionThreshold < 1.0 && lambda >= flow.volumeFractionThreshold;
-	}
-
 	// Sum over a level of the flux terms; with magnitudes, the scale that makes the residual relative.
 	// Over the cells this rank owns, and the cells no block holds where this rank counts them.
 	struct LevelFlux {
@@ -83,7 +78,7 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 		double prescribed = 0, openConductance = 0, regionCells = 0, fluidCells = 0;
 		f.forEachCellOfLevel(k, [&](std::int64_t c) {
 			const double lambda = f.volumeFraction[c], vd = f.particleVelocity[c][axis];
-			f.closed[c] = isClosed(lambda, flow);
+			f.closed[c] = flow.closes(lambda);
 			if (!ownsCell(halo, c)) return;
 			regionCells += f.inRegion(c);
 			fluidCells += f.fluidFraction(c);
@@ -92,7 +87,7 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 				prescribed += f.fluidFraction(c) * vd;
 				++closedOfLevel;
 			} else
-				openConductance += f.fluidFraction(c) / (1.0 + lambda * flow.resistanceRatio);
+				openConductance += f.fluidFraction(c) / flow.resistance(lambda);
 		});
 		double* t = &totals[perLevel * k];
 		t[0] = prescribed, t[1] = openConductance, t[2] = regionCells, t[3] = fluidCells;
@@ -115,7 +110,7 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 			const double G = (flow.inflowVelocity * regionCells - prescribed) / openConductance;
 			f.emptyCellVelocity[k] = G;
 			f.forEachCellOfLevel(k, [&](std::int64_t c) {
-				f.fluidVelocity[c] = f.closed[c] ? f.particleVelocity[c][axis] : G / (1.0 + f.volumeFraction[c] * flow.resistanceRatio);
+				f.fluidVelocity[c] = f.closed[c] ? f.particleVelocity[c][axis] : G / flow.resistance(f.volumeFraction[c]);
 			});
 			return;
 		}

@@ -18,6 +18,12 @@ struct FlowParameters {
 	double volumeFractionThreshold {1}; // >= 1: no cell is ever closed
 	double volumeFractionMax {0.9};     // lambda_max, clip applied before any formula
 	double inflowVelocity {0};          // U [m/s], superficial, along d
+
+	// Both flow models read a cell's state through these two.
+	// Whether a cell of volume fraction lambda moves with its particles (is closed).
+	bool closes(double lambda) const { return volumeFractionThreshold < 1.0 && lambda >= volumeFractionThreshold; }
+	// R_c = 1 + lambda * resistanceRatio.
+	double resistance(double lambda) const { return 1.0 + lambda * resistanceRatio; }
 };
 
 struct LevelReport {

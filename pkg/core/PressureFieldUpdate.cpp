@@ -28,11 +28,11 @@ PressureFieldReport solvePressureField(const GridGeometry& grid, const FlowParam
 	PressureFieldReport report;
 	for (std::int64_t c = 0; c < n; ++c) {
 		const double lambda = f.volumeFraction[c];
-		f.closed[c] = flow.volumeFractionThreshold < 1.0 && lambda >= flow.volumeFractionThreshold;
+		f.closed[c] = flow.closes(lambda);
 		report.levels.closedCells += f.closed[c];
 		cells.closed[c] = f.closed[c];
 		cells.fluidFraction[c] = f.fluidFraction(c);
-		cells.resistance[c] = 1.0 + lambda * flow.resistanceRatio;
+		cells.resistance[c] = flow.resistance(lambda);
 		cells.sourceFlux[c] = f.particleFraction(c) * f.particleVelocity[c];
 		cells.sourceFlux[c][axis] += f.meshFlux(c);
 	}
@@ -41,11 +41,10 @@ PressureFieldReport solvePressureField(const GridGeometry& grid, const FlowParam
 
 	// The level totals the rest of the model reads.
 	const int levels = grid.levelCount();
-	f.levelFluidVolume.assign(levels, 0.0);
+	f.levelFluidVolume.clear(); // the level model's: this model's pressure gradient is per cell
 	f.outsideRegionCells.clear();
 	f.emptyCellVelocity.assign(levels, flow.inflowVelocity);
 	f.emptyLevelVelocity = flow.inflowVelocity;
-	for (int k = 0; k < levels; ++k) grid.forEachCellOfLevel(k, [&](std::int64_t c) { f.levelFluidVolume[k] += grid.cellVolume() * f.fluidFraction(c); });
 
 	// A level is unbalanced when its net flux exceeds the tolerance of the largest level's flux: the
 	// solve's error is relative to the whole system, and a quiet level's own scale can be far smaller.

@@ -20,8 +20,7 @@ struct PressureFieldReport {
 constexpr double pressureLevelTolerance = 1e-8;
 
 // Writes fluidVelocityVector (all three components), fluidVelocity (its d component), closed,
-// levelFluidVolume, emptyCellVelocity (U on every level: no cell lies off the stored grid) and
-// inflowCells. inflowMask: per cell of the lowest level, in levelCell order, in [0, 1] (empty: 1).
+// emptyCellVelocity (U on every level: no cell lies off the stored grid) and inflowCells. inflowMask: per cell of the lowest level, in levelCell order, in [0, 1] (empty: 1).
 // The field's block must be the whole grid.
 PressureFieldReport solvePressureField(const GridGeometry& grid, const FlowParameters& flow, const std::vector<double>& inflowMask,
                                        FluidField& field, PressureFlowSolver& solver);

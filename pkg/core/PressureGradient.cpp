@@ -38,6 +38,21 @@ std::vector<Eigen::Vector3d> cellPressureGradient(const FluidField& field, const
 	return gradient;
 }
 
+std::vector<double> levelMeanOfCellGradient(const FluidField& field, const std::vector<Eigen::Vector3d>& cellGradient, double hydrostatic)
+{
+	const GridGeometry& grid = field.block.grid;
+	std::vector<double> gradient(grid.levelCount(), hydrostatic);
+	for (int k = 0; k < grid.levelCount(); ++k) {
+		double weighted = 0, fluid = 0;
+		grid.forEachCellOfLevel(k, [&](std::int64_t c) {
+			weighted += field.fluidFraction(c) * cellGradient[c][grid.axis];
+			fluid += field.fluidFraction(c);
+		});
+		if (fluid > 0) gradient[k] = weighted / fluid;
+	}
+	return gradient;
+}
+
 void addPressureForce(const ParticleSet& particles, const std::vector<Eigen::Vector3d>& cellGradient, std::vector<Eigen::Vector3d>& force)
 {
 	const auto n = std::int64_t(particles.size());

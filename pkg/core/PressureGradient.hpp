@@ -30,6 +30,11 @@ std::vector<double> levelPressureGradient(const GridGeometry& grid, const FluidF
 std::vector<Eigen::Vector3d> cellPressureGradient(const FluidField& field, const ParticleSet& particles, const std::vector<Eigen::Vector3d>& force,
                                                   double fluidDensity, const Eigen::Vector3d& gravity, const HaloView* halo = nullptr);
 
+// The level values of cell gradients, for output: per level of the field's grid, the mean of the
+// cells' component along d weighted by their fluid volume (which sums the same balance over the
+// level), and rho_f g.e_d for a level with no fluid.
+std::vector<double> levelMeanOfCellGradient(const FluidField& field, const std::vector<Eigen::Vector3d>& cellGradient, double hydrostatic);
+
 // force[p] += -V_p grad p of the particle's cell, for every particle inside the region (each in a
 // stored cell: the pressure model stores the whole grid).
 void addPressureForce(const ParticleSet& particles, const std::vector<Eigen::Vector3d>& cellGradient, std::vector<Eigen::Vector3d>& force);

@@ -277,14 +277,12 @@ StateLayout YadeAbi::learnStateLayout(const std::vector<int>& sample, std::strin
 				for (std::ptrdiff_t vel : offsetsOf(stateBytes, stateValid, &values[13 * k + 3]))
 					if (vel != pos) holding.push_back({std::ptrdiff_t(o), pos, vel});
 		}
-		if (k == 0) {
+		if (k == 0) { // the next bodies are searched only where the first held its State
 			stateOffsets.clear();
 			for (const StateLayout& h : holding)
 				if (std::find(stateOffsets.begin(), stateOffsets.end(), std::size_t(h.state)) == stateOffsets.end()) stateOffsets.push_back(std::size_t(h.state));
-		}
-		if (k == 0)
 			candidates = holding;
-		else
+		} else
 			candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
 			                                [&](const StateLayout& c) {
 				                                return std::none_of(holding.begin(), holding.end(), [&](const StateLayout& h) {

@@ -724,9 +724,17 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         """Writes the current fields to an ImageData file `path` (.vti) with VTK; ParaView reads it."""
         with self._native.reading():
             m = self._grid('writeVTK')
-            fields = dict(m.outputFields())
+            fields = self._outputFields(m)
             origin, size, shape = tuple(m.gridOrigin()), tuple(m.cellSize()), m.gridShape()
         writeImageData(path, origin, size, shape, fields)
+
+    def _outputFields(self, model=None):
+        """volumeFraction, particleVelocity, fluidVelocity, effectiveVolume and meshFraction from one
+        expansion of the stored block (each output property expands it anew)."""
+        if model is not None:
+            return dict(model.outputFields())
+        with self._native.reading():
+            return dict(self._grid('the fields').outputFields())
 
     # ---- inspection --------------------------------------------------------------------------
     def _grid(self, what):

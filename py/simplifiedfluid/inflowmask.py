@@ -19,13 +19,13 @@ def inflowMaskValues(mask, origin, cellSize, shape, axis):
             point[a] = origin[a] + (i + 0.5) * cellSize[a]
             point[b] = origin[b] + (j + 0.5) * cellSize[b]
             point = tuple(point)
-            value = mask(point)
+            given = mask(point)
             try:
-                value = float(value)
+                value = float(given)
             except (TypeError, ValueError):
                 value = math.nan
             if not 0.0 <= value <= 1.0:
                 raise ValueError(f"inflowMask: expected a number in [0, 1] at every point of the lower face; at {point} it "
-                                 f"gave {mask(point)!r}")
+                                 f"gave {given!r}")
             values[i * shape[b] + j] = value
     return values

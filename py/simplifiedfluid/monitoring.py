@@ -14,10 +14,11 @@ __all__ = ['levelProfile', 'plotScalars']
 
 def _levelSums(engine, axis, reducer):
     """(levels, 4): per level, the sums of V, lambda V and eps V, and of eps V u, over the owned cells."""
-    V = engine.effectiveVolume * engine.ownedCells
-    lam = engine.volumeFraction
-    eps = np.maximum(0.0, 1.0 - lam - engine.meshFraction)
-    u = engine.fluidVelocity
+    fields = engine._outputFields()
+    V = fields['effectiveVolume'] * engine.ownedCells
+    lam = fields['volumeFraction']
+    eps = np.maximum(0.0, 1.0 - lam - fields['meshFraction'])
+    u = fields['fluidVelocity']
     u = u[..., axis] if u.ndim == 4 else u  # the pressure model's 3-vector: its component along direction
     per = np.stack([V, lam * V, eps * V, eps * V * u], axis=-1)
     sums = np.ascontiguousarray(np.moveaxis(per, axis, 0).reshape(per.shape[axis], -1, 4).sum(axis=1))
