@@ -86,6 +86,17 @@ struct FluidField {
 		return std::max(0.0, openFraction(c) * (1.0 - volumeFraction[c]) - (meshInEffectiveVolume ? 0.0 : sigma(c)));
 	}
 	double particleFraction(std::int64_t c) const { return openFraction(c) * volumeFraction[c]; }
+	// The volume-weighted mean velocity of what fills cell c, its particles (vbar) and its mesh (W
+	// along d): the fluid velocity of a cell whose balance has no solution. 0 where it holds neither,
+	// so that such a cell's velocity is always defined.
+	Eigen::Vector3d contentVelocity(std::int64_t c, int axis) const
+	{
+		const double particles = particleFraction(c), mesh = sigma(c), filled = particles + mesh;
+		if (!(filled > 0)) return Eigen::Vector3d::Zero();
+		Eigen::Vector3d v = particles * particleVelocity[c];
+		v[axis] += meshFlux(c);
+		return v / filled;
+	}
 	double outsideCells(int level) const { return outsideRegionCells.empty() ? 0.0 : outsideRegionCells[level]; }
 	int levelCount() const { return int(emptyCellVelocity.size()); }
 	// f(stored cell) for every cell of the block in level k of the range (none where the block has no such level).

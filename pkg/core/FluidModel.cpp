@@ -189,16 +189,19 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 		lastMeshVertices.clear();
 	} else {
 		if (sourceMesh->vertices != lastMeshVertices || stored.origin != lastMeshOrigin || !(field.block == lastMeshBlock)
-		    || meshSamples != lastMeshSamples || meshGeometry.fraction.size() != std::size_t(stored.cellCount())) {
-			meshGeometry = measureMesh(stored, *sourceMesh, meshSamples);
+		    || meshSamples != lastMeshSamples || meshRole != lastMeshRole || meshGeometry.fraction.size() != std::size_t(stored.cellCount())) {
+			// The stored block holds every cell the mesh meets or encloses (occupiedBlock), so the
+			// container rule counts the whole grid's cells from it.
+			meshGeometry = measureMesh(stored, *sourceMesh, meshSamples, meshRole, geometry.cellCount());
 			lastMeshVertices = sourceMesh->vertices;
 			lastMeshOrigin = stored.origin;
 			lastMeshBlock = field.block;
 			lastMeshSamples = meshSamples;
+			lastMeshRole = meshRole;
 		}
 		applyMeshVelocity(meshGeometry, *sourceMesh, field); // velocities change while a mesh stands still
 	}
-	closedMesh = field.hasMesh() && meshGeometry.report.closed;
+	closedMesh = field.hasMesh() && meshGeometry.report.closed && !meshGeometry.report.container;
 	if (halo && halo->anyMesh()) {
 		if (pressure)
 			shareMesh(*reducer); // every rank solves the whole grid: it needs sigma and W everywhere
@@ -218,6 +221,7 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 	}
 	if (report.firstUnbalancedLevel >= 0) report.firstUnbalancedLevel += field.firstLevel;
 	report.clippedCells = field.clippedCells;
+	lastFieldReport = report;
 	return report;
 }
 

@@ -59,9 +59,10 @@ public:
 	// The moving mesh that drives the flow; none: the mesh step is skipped.
 	std::optional<SourceMesh> sourceMesh;
 	int meshSamples {4};
+	MeshRole meshRole {MeshRole::automatic}; // a closed mesh: solid, or the container of the fluid
 	const MeshSourceReport& meshReport() const { return meshGeometry.report; }
 	// volumeCorrection: V_c^eff = the part of the cell inside the region (setRegionFraction) and
-	// outside a closed source mesh.
+	// outside a closed source mesh that is not a container.
 	bool volumeCorrection {false};
 	// The part of each cell of the whole grid inside the region (empty: every cell wholly inside).
 	void setRegionFraction(std::vector<double> fraction);
@@ -145,6 +146,9 @@ public:
 	const std::vector<double>& pressureGradient() const { return lastPressureGradient; }
 	// The pressure model's linear solve at the last field update (zero in the level model).
 	const PressureSolveReport& solveReport() const { return lastSolve; }
+	// The last field update's report: unsolvedCells and unsolvedLevels say where the fluid velocity
+	// is the mean velocity of what fills a cell rather than a solution (LevelReport).
+	const LevelReport& fieldReport() const { return lastFieldReport; }
 
 private:
 	GridGeometry geometry;
@@ -156,9 +160,12 @@ private:
 	Eigen::Vector3d lastMeshOrigin {Eigen::Vector3d::Constant(NAN)};
 	CellBlock lastMeshBlock;
 	int lastMeshSamples {0};
+	MeshRole lastMeshRole {MeshRole::automatic};
 	std::vector<double> regionFraction, levelRegionCells; // whole grid; per level of the whole grid
 	void updateEffectiveVolume();
-	bool closedMesh {false}; // of the last field update: a closed mesh (on any rank of a distributed run)
+	// Of the last field update: a closed mesh whose interior is solid, not a container (on any rank
+	// of a distributed run).
+	bool closedMesh {false};
 	void shareClosedMesh(const FieldReducer& reducer);
 	void shareMesh(const FieldReducer& reducer);
 	LocateReport located; // of the last locate
@@ -175,6 +182,7 @@ private:
 	std::vector<double> lastPressureGradient;
 	PressureFlowSolver pressureSolver; // keeps phi between updates: the next solve starts from it
 	PressureSolveReport lastSolve;
+	LevelReport lastFieldReport;
 };
 
 } // namespace sfe

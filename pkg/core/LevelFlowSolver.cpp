@@ -104,23 +104,35 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 	f.levelFluidVolume.resize(nLevels);
 	for (int k = 0; k < nLevels; ++k) f.levelFluidVolume[k] = grid.cellVolume() * totals[perLevel * k + 3];
 	std::vector<std::uint8_t> withoutOpen(nLevels, 0);
+	std::vector<std::int64_t> unsolvedOfLevel(nLevels, 0);
 	forEachIndex(nLevels, parallel, [&](std::int64_t k) {
 		const double prescribed = totals[perLevel * k], openConductance = totals[perLevel * k + 1], regionCells = totals[perLevel * k + 2];
-		if (openConductance > 0) {
-			const double G = (flow.inflowVelocity * regionCells - prescribed) / openConductance;
+		const double G = openConductance > 0 ? (flow.inflowVelocity * regionCells - prescribed) / openConductance : 0.0;
+		if (openConductance > 0 && std::isfinite(G)) {
 			f.emptyCellVelocity[k] = G;
 			f.forEachCellOfLevel(k, [&](std::int64_t c) {
 				f.fluidVelocity[c] = f.closed[c] ? f.particleVelocity[c][axis] : G / flow.resistance(f.volumeFraction[c]);
 			});
 			return;
 		}
-		// No open cell carries fluid: the level moves with its particles, and the balance may fail.
+		// No open cell carries fluid: the closed cells move with their particles, the others (filled
+		// by a mesh, or off the region) with what fills them, so that every u_c is defined; the
+		// balance may fail.
 		withoutOpen[k] = 1;
 		f.emptyCellVelocity[k] = 0;
-		f.forEachCellOfLevel(k, [&](std::int64_t c) { f.fluidVelocity[c] = f.particleVelocity[c][axis]; });
+		f.forEachCellOfLevel(k, [&](std::int64_t c) {
+			if (f.closed[c]) {
+				f.fluidVelocity[c] = f.particleVelocity[c][axis];
+				return;
+			}
+			f.fluidVelocity[c] = f.contentVelocity(c, axis)[axis];
+			unsolvedOfLevel[k] += ownsCell(halo, c);
+		});
 	});
 	report.closedCells = closedCells;
 	for (std::uint8_t w : withoutOpen) report.levelsWithoutOpenCell += w;
+	for (std::int64_t u : unsolvedOfLevel) report.unsolvedCells += u;
+	report.unsolvedLevels = report.levelsWithoutOpenCell;
 	if (report.levelsWithoutOpenCell) { // every rank knows these levels: the totals are global
 		const std::vector<double> flux = levelFluxes(grid, flow, f, halo, &withoutOpen);
 		for (int k = 0; k < nLevels; ++k) {
@@ -128,6 +140,13 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 			if (!withoutOpen[k] || !(relative > 1e-12)) continue;
 			if (!report.unbalancedLevels++) report.firstUnbalancedLevel = k;
 			report.worstRelativeResidual = std::max(report.worstRelativeResidual, relative);
+			f.forEachCellOfLevel(k, [&](std::int64_t c) {
+				if (!ownsCell(halo, c)) return;
+				if (f.closed[c])
+					++report.thresholdClosedCells;
+				else if (f.sigma(c) >= 1 - 1e-9)
+					++report.meshFilledCells;
+			});
 		}
 	}
 	return report;

@@ -33,6 +33,17 @@ struct LevelReport {
 	int firstUnbalancedLevel {-1};
 	double worstRelativeResidual {0};
 	std::int64_t clippedCells {0}; // cells whose volume fraction was clipped to volumeFractionMax
+	// The cells whose fluid velocity no balance and no closure gives, and which take the mean
+	// velocity of what fills them (FluidField::contentVelocity): in the level model the cells of
+	// levels without an open cell that are not closed themselves; in the pressure model the
+	// cells that are neither solved nor closed. Also any cell whose solution came out non-finite.
+	std::int64_t unsolvedCells {0};
+	// The levels where no cell's fluid velocity comes from the balance: levelsWithoutOpenCell in
+	// the level model; in the pressure model the levels with no solved cell.
+	std::int64_t unsolvedLevels {0};
+	// Why the unbalanced levels carry no fluid, over their cells (this rank's): cells the source mesh
+	// fills (sigma_c ~ 1), and closed cells (volume fraction at or above volumeFractionThreshold).
+	std::int64_t meshFilledCells {0}, thresholdClosedCells {0};
 };
 
 // Writes fluidVelocity and closed for every cell, and levelFluidVolume and outsideRegionCells,

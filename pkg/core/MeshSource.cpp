@@ -133,17 +133,33 @@ namespace {
 	}
 }
 
-MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int samplesPerAxis)
+MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int samplesPerAxis, MeshRole role, std::int64_t gridCells)
 {
 	if (samplesPerAxis < 1) throw std::invalid_argument("meshSamples: must be >= 1");
 	const auto nCells = std::size_t(grid.cellCount());
+	if (gridCells <= 0) gridCells = grid.cellCount();
 	MeshGeometry result;
+	result.report.measured = true;
 	result.fraction.assign(nCells, 0.0);
 	result.triangleArea.assign(mesh.triangleCount(), 0.0);
 	const Soup soup = mergeVertices(mesh, result.report);
+	result.report.outsideGrid = true; // until a facet part or an enclosed cell centre is found
 	if (soup.triangles.empty()) return result;
 
-	std::vector<double> projected(nCells, 0.0);
+	// A container's wall in the grid's lower or upper face (normal to d) has the fluid on one side
+	// only: it sweeps none of the cells it touches, and leaves them their fluid.
+	const int axis = grid.axis;
+	const double lowerFace = grid.origin[axis], upperFace = grid.origin[axis] + grid.shape[axis] * grid.cellSize[axis];
+	const double faceTolerance = 1e-9 * grid.cellSize[axis];
+	const auto inOuterFace = [&](const Kernel::Triangle_3& t) {
+		for (const double face : {lowerFace, upperFace}) {
+			bool all = true;
+			for (int v = 0; v < 3; ++v) all = all && std::abs(t.vertex(v)[axis] - face) <= faceTolerance;
+			if (all) return true;
+		}
+		return false;
+	};
+	std::vector<double> projected(nCells, 0.0), projectedInside(nCells, 0.0); // inside: less the outer faces'
 	std::vector<std::uint8_t> hasFacet(nCells, 0);
 	for (std::size_t n = 0; n < soup.triangles.size(); ++n) {
 		const auto& tri = soup.triangles[n];
@@ -155,17 +171,20 @@ MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int s
 		std::array<int, 3> first, last;
 		if (!cellRange(grid, Eigen::Vector3d(bbox.xmin(), bbox.ymin(), bbox.zmin()), Eigen::Vector3d(bbox.xmax(), bbox.ymax(), bbox.zmax()), first, last))
 			continue;
+		const bool outerFace = inOuterFace(triangle);
 		for (int i = first[0]; i <= last[0]; ++i)
 			for (int j = first[1]; j <= last[1]; ++j)
 				for (int k = first[2]; k <= last[2]; ++k) {
-					const auto [a, p] = clippedArea(triangle, cellBox(grid, i, j, k), grid.axis);
+					const auto [a, p] = clippedArea(triangle, cellBox(grid, i, j, k), axis);
 					if (a <= 0) continue;
 					const std::int64_t c = grid.index(i, j, k);
-					result.pieces.push_back({c, source, a});
+					result.pieces.push_back({c, source, a, p, outerFace});
 					projected[c] += p;
+					if (!outerFace) projectedInside[c] += p;
 					hasFacet[c] = 1;
 				}
 	}
+	if (!result.pieces.empty()) result.report.outsideGrid = false;
 
 	std::vector<Point> points = soup.points;
 	std::vector<std::array<std::size_t, 3>> triangles = soup.triangles;
@@ -174,8 +193,8 @@ MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int s
 	if (oriented) PMP::polygon_soup_to_polygon_mesh(points, triangles, surface);
 	result.report.closed = oriented && !surface.is_empty() && CGAL::is_closed(surface);
 
+	const double A = grid.cellArea();
 	if (!result.report.closed) { // open surface: the projected area it sweeps
-		const double A = grid.cellArea();
 		for (std::size_t c = 0; c < nCells; ++c) result.fraction[c] = std::min(1.0, projected[c] / A);
 		return result;
 	}
@@ -184,10 +203,36 @@ MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int s
 	Tree tree(faces(surface).first, faces(surface).second, surface);
 	tree.accelerate_distance_queries();
 	const CGAL::Side_of_triangle_mesh<Mesh, Kernel> inside(tree);
+	const auto centreInside = [&](int i, int j, int k) {
+		const Eigen::Vector3d lo = grid.origin + grid.cellSize.cwiseProduct(Eigen::Vector3d(i, j, k));
+		return inside(toPoint(lo + 0.5 * grid.cellSize)) == CGAL::ON_BOUNDED_SIDE;
+	};
 	const auto box = PMP::bbox(surface);
 	std::array<int, 3> first, last;
-	if (!cellRange(grid, Eigen::Vector3d(box.xmin(), box.ymin(), box.zmin()), Eigen::Vector3d(box.xmax(), box.ymax(), box.zmax()), first, last))
+	const bool meetsGrid = cellRange(grid, Eigen::Vector3d(box.xmin(), box.ymin(), box.zmin()), Eigen::Vector3d(box.xmax(), box.ymax(), box.zmax()), first, last);
+	// The role. Cell centres inside the mesh are within its bounding box, so when the box holds at
+	// most half of the grid's cells the mesh is a solid with no test; otherwise the centres are
+	// tested until the count is decided either way.
+	bool container = role == MeshRole::container;
+	if (role == MeshRole::automatic && meetsGrid) {
+		std::int64_t candidates = 1;
+		for (int a = 0; a < 3; ++a) candidates *= last[a] - first[a] + 1;
+		std::int64_t in = 0, out = 0;
+		for (int i = first[0]; i <= last[0] && 2 * in <= gridCells && 2 * (candidates - out) > gridCells; ++i)
+			for (int j = first[1]; j <= last[1]; ++j)
+				for (int k = first[2]; k <= last[2]; ++k) ++(centreInside(i, j, k) ? in : out);
+		container = 2 * in > gridCells;
+	}
+	if (container) { // the fluid is inside: the mesh sweeps as an open surface does
+		result.report.container = true;
+		for (auto& piece : result.pieces)
+			if (piece.outerFace) piece.projected = 0;
+		for (std::size_t c = 0; c < nCells; ++c) result.fraction[c] = std::min(1.0, projectedInside[c] / A);
+		// No facet part in the grid: the grid is wholly inside the mesh or wholly outside it.
+		if (result.report.outsideGrid && meetsGrid) result.report.outsideGrid = !centreInside(first[0], first[1], first[2]);
 		return result;
+	}
+	if (!meetsGrid) return result;
 	const int s = samplesPerAxis;
 	for (int i = first[0]; i <= last[0]; ++i)
 		for (int j = first[1]; j <= last[1]; ++j)
@@ -209,6 +254,7 @@ MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int s
 					fraction = double(count) / (s * s * s);
 				}
 				result.fraction[c] = fraction;
+				if (fraction > 0) result.report.outsideGrid = false;
 				if (fraction > 0 && !hasFacet[c]) result.interiorCells.push_back(c);
 			}
 	return result;
@@ -219,13 +265,22 @@ void applyMeshVelocity(const MeshGeometry& geometry, const SourceMesh& mesh, Flu
 	const std::size_t nCells = geometry.fraction.size();
 	field.meshFraction = geometry.fraction;
 	field.meshVelocity.assign(nCells, 0.0);
-	std::vector<double> area(nCells, 0.0);
+	// A sweeping surface weighs its pieces by projected area, the measure sigma_c counts; a cell whose
+	// pieces all lie along d (sigma_c = 0) takes their area-weighted mean, which carries no flux.
+	const bool sweeps = geometry.sweeps();
+	std::vector<double> area(nCells, 0.0), weight(nCells, 0.0), weighted(nCells, 0.0);
 	for (const auto& piece : geometry.pieces) {
 		area[piece.cell] += piece.area;
 		field.meshVelocity[piece.cell] += piece.area * mesh.velocity[piece.triangle];
+		if (!sweeps) continue;
+		weight[piece.cell] += piece.projected;
+		weighted[piece.cell] += piece.projected * mesh.velocity[piece.triangle];
 	}
 	for (std::size_t c = 0; c < nCells; ++c)
-		if (area[c] > 0) field.meshVelocity[c] /= area[c];
+		if (weight[c] > 0)
+			field.meshVelocity[c] = weighted[c] / weight[c];
+		else if (area[c] > 0)
+			field.meshVelocity[c] /= area[c];
 	double totalArea = 0, totalAreaVelocity = 0;
 	for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
 		if (geometry.triangleArea[t] == 0) continue; // left out (its velocity may be NaN)

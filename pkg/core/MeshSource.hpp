@@ -8,8 +8,12 @@
 //     the error of a cut cell is bounded by the sub-cells the surface crosses.
 //   open surface: sigma_c = min(1, area of the facet parts inside the cell, projected on the
 //     plane normal to d, / A): the fluid the surface sweeps at that level per unit speed.
-//   W_c: the area-weighted mean facet velocity along d of the facet parts in the cell; inside a
-//     closed mesh, in cells with no facet, the area-weighted mean over the whole mesh.
+//   container: a closed mesh with more than half of the whole grid's cell centres inside it holds
+//     the fluid (a tank around the region); it is measured as an open surface, its interior is fluid.
+//   W_c: the mean facet velocity along d of the facet parts in the cell, weighted by their area in a
+//     closed (solid) mesh and by their projected area in a surface that sweeps (open or container),
+//     so that sigma_c W_c is the flux the cell's facets sweep; inside a closed mesh, in cells with no
+//     facet, the area-weighted mean over the whole mesh.
 #pragma once
 
 #include "FluidField.hpp"
@@ -24,8 +28,16 @@ struct SourceMesh {
 	std::size_t triangleCount() const { return velocity.size(); }
 };
 
+// What a closed mesh's interior is. automatic: a container when more than half of the whole grid's
+// cell centres are inside it, a solid otherwise; solid: the interior is solid whatever its size;
+// container: the mesh sweeps like an open surface whatever its shape. An open mesh always sweeps.
+enum class MeshRole { automatic, solid, container };
+
 struct MeshSourceReport {
-	bool closed {false};
+	bool measured {false}; // false until a field update measured the mesh: the rest then says nothing of it
+	bool closed {false};         // of the mesh itself, whether or not it meets the grid
+	bool container {false};      // a closed mesh measured as a container (it sweeps; its interior is fluid)
+	bool outsideGrid {false};    // no facet part in a cell of the grid and no cell centre inside the mesh
 	double volume {0};           // enclosed volume of a closed mesh [m^3]
 	double area {0};             // total facet area [m^2]
 	std::int64_t sampledCells {0};
@@ -41,17 +53,23 @@ struct MeshGeometry {
 	struct Piece {
 		std::int64_t cell;
 		std::size_t triangle;
-		double area;
+		double area, projected; // projected: on the plane normal to d
+		bool outerFace;         // the triangle lies in the grid's lower or upper face
 	};
 	MeshSourceReport report;
 	std::vector<double> fraction;             // sigma_c
 	std::vector<Piece> pieces;                // facet area of each triangle in each cell
 	std::vector<std::int64_t> interiorCells;  // covered by a closed mesh, but with no facet in them
 	std::vector<double> triangleArea;
+	// sigma_c is swept projected area (an open surface or a container), not interior volume.
+	bool sweeps() const { return !report.closed || report.container; }
 };
 
-// samplesPerAxis >= 1.
-MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int samplesPerAxis);
+// samplesPerAxis >= 1. gridCells: the cell count of the whole grid, when `grid` is a block of it
+// that holds every cell the mesh meets or encloses (0: grid.cellCount()); the container rule counts
+// against it.
+MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int samplesPerAxis, MeshRole role = MeshRole::automatic,
+                         std::int64_t gridCells = 0);
 // Fills field.meshFraction and field.meshVelocity (W_c) from the geometry and mesh.velocity.
 void applyMeshVelocity(const MeshGeometry& geometry, const SourceMesh& mesh, FluidField& field);
 

@@ -17,7 +17,7 @@ PressureFieldReport solvePressureField(const GridGeometry& grid, const FlowParam
 	cells.fluidFraction.resize(n);
 	cells.resistance.resize(n);
 	cells.closed.resize(n);
-	cells.particleVelocity = f.particleVelocity;
+	cells.particleVelocity.resize(n);
 	cells.sourceFlux.resize(n);
 	// The inflow enters through the part of each lower cell inside the region.
 	cells.inflowMask.reserve(std::size_t(grid.cellsPerLevel()));
@@ -31,13 +31,28 @@ PressureFieldReport solvePressureField(const GridGeometry& grid, const FlowParam
 		f.closed[c] = flow.closes(lambda);
 		report.levels.closedCells += f.closed[c];
 		cells.closed[c] = f.closed[c];
+		// Where the solve does not reach, a closed cell's fluid moves with its particles, any other
+		// (cut off from the outlet, or with no fluid) with what fills it: particles, mesh, or nothing.
+		cells.particleVelocity[c] = f.closed[c] ? f.particleVelocity[c] : f.contentVelocity(c, axis);
 		cells.fluidFraction[c] = f.fluidFraction(c);
 		cells.resistance[c] = flow.resistance(lambda);
 		cells.sourceFlux[c] = f.particleFraction(c) * f.particleVelocity[c];
 		cells.sourceFlux[c][axis] += f.meshFlux(c);
 	}
 	report.solve = solver.solve(grid, flow.inflowVelocity, cells, f.fluidVelocityVector);
-	for (std::int64_t c = 0; c < n; ++c) f.fluidVelocity[c] = f.fluidVelocityVector[c][axis];
+	const std::vector<std::uint8_t>& solved = solver.solvedCells();
+	for (int k = 0; k < grid.levelCount(); ++k) {
+		bool levelSolved = false;
+		grid.forEachCellOfLevel(k, [&](std::int64_t c) {
+			Eigen::Vector3d& u = f.fluidVelocityVector[c];
+			const bool finite = u.allFinite();
+			if (!finite) u = cells.particleVelocity[c]; // a solution that is not a number is none: the cell moves with what fills it
+			report.levels.unsolvedCells += !finite || (!solved[c] && !f.closed[c]);
+			levelSolved = levelSolved || (finite && solved[c]);
+			f.fluidVelocity[c] = u[axis];
+		});
+		report.levels.unsolvedLevels += !levelSolved;
+	}
 
 	// The level totals the rest of the model reads.
 	const int levels = grid.levelCount();
@@ -53,7 +68,7 @@ PressureFieldReport solvePressureField(const GridGeometry& grid, const FlowParam
 	for (int k = 0; k < levels; ++k) scale = std::max(scale, flux[2 * k + 1]);
 	for (int k = 0; k < levels; ++k) {
 		const double r = scale > 0 ? std::abs(flux[2 * k]) / scale : 0.0;
-		if (!(r > pressureLevelTolerance)) continue; // NaN counts as unbalanced
+		if (r <= pressureLevelTolerance) continue; // NaN counts as unbalanced
 		if (!report.levels.unbalancedLevels++) report.levels.firstUnbalancedLevel = k;
 		report.levels.worstRelativeResidual = std::max(report.levels.worstRelativeResidual, r);
 	}

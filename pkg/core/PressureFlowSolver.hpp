@@ -10,7 +10,7 @@
 //   - the region's faces are walls, except the two normal to the flow direction d: the lower takes
 //     the inflow U (superficial, times inflowMask), the upper is open (phi = 0 on the face).
 // The system is symmetric positive definite on the open cells connected to the upper face through
-// open cells; open cells cut off from it by closed cells move with their particles, as closed cells do.
+// open cells; the others (closed, cut off from it, or with no fluid) move with cells.particleVelocity.
 //
 // The cell velocity comes from the face fluxes: along each axis, the mean of the mixture's flux
 // through the cell's two faces, less the cell's own s, over eps. Where the fields vary only along d
@@ -32,7 +32,7 @@ struct PressureCells {
 	std::vector<double> fluidFraction;         // eps_c
 	std::vector<double> resistance;            // R_c = 1 + lambda_c * resistanceRatio (>= 1)
 	std::vector<std::uint8_t> closed;          // 1: no fluid conductance (lambda_c >= volumeFractionThreshold)
-	std::vector<Eigen::Vector3d> particleVelocity; // vbar_c [m/s]
+	std::vector<Eigen::Vector3d> particleVelocity; // vbar_c [m/s]: the fluid's velocity where it is not solved (FluidField::contentVelocity off closed cells)
 	std::vector<Eigen::Vector3d> sourceFlux;   // s_c = lambda_c vbar_c + sigma_c W_c e_d [m/s]
 	std::vector<double> inflowMask;            // per cell of the lowest level, in levelCell order, in [0, 1]; empty: 1
 };

@@ -72,6 +72,17 @@ namespace {
 		m.meshSamples = samples;
 	}
 	void clearSourceMesh(FluidModel& m) { m.sourceMesh.reset(); }
+	void setMeshRole(FluidModel& m, const std::string& role)
+	{
+		if (role == "auto")
+			m.meshRole = MeshRole::automatic;
+		else if (role == "solid")
+			m.meshRole = MeshRole::solid;
+		else if (role == "container")
+			m.meshRole = MeshRole::container;
+		else
+			throw std::invalid_argument("meshRole: unknown '" + role + "'; valid: auto, solid, container");
+	}
 	void setVolumeCorrection(FluidModel& m, bool on, const bp::object& regionFraction)
 	{
 		m.volumeCorrection = on;
@@ -97,7 +108,10 @@ namespace {
 	{
 		bp::dict d;
 		const MeshSourceReport& r = m.meshReport();
+		d["measured"] = r.measured;
 		d["closed"] = r.closed;
+		d["container"] = r.container;
+		d["outsideGrid"] = r.outsideGrid;
 		d["volume"] = r.volume;
 		d["area"] = r.area;
 		d["sampledCells"] = r.sampledCells;
@@ -272,6 +286,8 @@ namespace {
 	}
 	std::size_t memberCount(const FluidModel& m) { return m.particles.size(); }
 	std::int64_t clippedCells(const FluidModel& m) { return m.field.clippedCells; }
+	std::int64_t unsolvedCells(const FluidModel& m) { return m.fieldReport().unsolvedCells; }
+	std::int64_t unsolvedLevels(const FluidModel& m) { return m.fieldReport().unsolvedLevels; }
 	double maxDiameter(const FluidModel& m) { return m.particles.maxDiameter(); }
 
 	bp::list dragLawList()
@@ -296,6 +312,7 @@ void registerModel()
 	        .def("setReferenceDiameter", &setReferenceDiameter)
 	        .def("setSourceMesh", &setSourceMesh)
 	        .def("clearSourceMesh", &clearSourceMesh)
+	        .def("setMeshRole", &setMeshRole)
 	        .def("setVolumeCorrection", &setVolumeCorrection)
 	        .def("meshReport", &meshReport)
 	        .def("meshFraction", &meshFraction)
@@ -333,6 +350,8 @@ void registerModel()
 	        .def("cellSize", &cellSize)
 	        .def("memberCount", &memberCount)
 	        .def("clippedCells", &clippedCells)
+	        .def("unsolvedCells", &unsolvedCells)
+	        .def("unsolvedLevels", &unsolvedLevels)
 	        .def("maxDiameter", &maxDiameter)
 	        .def("needsOrientation", &FluidModel::needsOrientation);
 }

@@ -25,8 +25,13 @@ void registerReports()
 	readonly(level, "closedCells", &LevelReport::closedCells, "closed cells");
 	readonly(level, "levelsWithoutOpenCell", &LevelReport::levelsWithoutOpenCell, "levels where no open cell carries fluid");
 	readonly(level, "unbalancedLevels", &LevelReport::unbalancedLevels, "of those, the ones that cannot conserve mass");
+	readonly(level, "unsolvedCells", &LevelReport::unsolvedCells, "cells that no balance or closure solves, moving with what fills them");
+	readonly(level, "unsolvedLevels", &LevelReport::unsolvedLevels, "levels where no cell's fluid velocity comes from the balance");
 	readonly(level, "firstUnbalancedLevel", &LevelReport::firstUnbalancedLevel, "the first of them, -1 if none");
 	readonly(level, "worstRelativeResidual", &LevelReport::worstRelativeResidual, "its relative mass-balance residual");
+	readonly(level, "meshFilledCells", &LevelReport::meshFilledCells, "cells of the unbalanced levels the source mesh fills");
+	readonly(level, "thresholdClosedCells", &LevelReport::thresholdClosedCells,
+	         "cells of the unbalanced levels at or above volumeFractionThreshold");
 	bp::class_<DragReport> drag("DragReport", "The forces of a step.", bp::no_init);
 	drag.add_property("outOfRange", &outOfRange, "particles outside the law's validity");
 	readonly(drag, "nonFinite", &DragReport::nonFinite, "forces that came out NaN or infinite and were set to zero");

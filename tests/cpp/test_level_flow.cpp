@@ -348,4 +348,41 @@ TEST(LevelFlow, UniformMeshLevel)
 	}
 }
 
+// A level with no open cell and no solution: each cell takes a defined velocity, its particles' in a
+// closed cell, else the volume-weighted mean of its particles and mesh, 0 where it holds neither
+// (a cell off the region); those cells and the level are counted, and every level keeps finite
+// values with or without inflow.
+TEST(LevelFlow, AnUnsolvableLevelMovesWithWhatFillsItsCells)
+{
+	const GridGeometry g = makeTestGrid({{2, 2, 4}}, Vector3d(0.1, 0.1, 0.1), 2);
+	for (const double U : {0.0, 0.05}) {
+		FluidField f;
+		f.resize(g);
+		f.meshFraction.assign(std::size_t(g.cellCount()), 0.0);
+		f.meshVelocity.assign(std::size_t(g.cellCount()), 0.0);
+		f.regionFraction.assign(std::size_t(g.cellCount()), 1.0);
+		const std::int64_t closedCell = cellIndex(g, 0, 0, 2), meshCell = cellIndex(g, 0, 1, 2), mixedCell = cellIndex(g, 1, 0, 2),
+		                   offRegion = cellIndex(g, 1, 1, 2);
+		f.volumeFraction[closedCell] = 0.6, f.particleVelocity[closedCell] = Vector3d(0.3, 0, -0.07);
+		f.meshFraction[meshCell] = 1.0, f.meshVelocity[meshCell] = 0.2;
+		f.volumeFraction[mixedCell] = 0.3, f.particleVelocity[mixedCell] = Vector3d(0, 0.1, 0.11);
+		f.meshFraction[mixedCell] = 0.7, f.meshVelocity[mixedCell] = -0.05;
+		f.regionFraction[offRegion] = 0.0;
+		FlowParameters flow;
+		flow.volumeFractionThreshold = 0.5;
+		flow.inflowVelocity = U;
+		const auto report = sfe::solveLevels(g, flow, f);
+		for (double u : f.fluidVelocity) ASSERT_TRUE(std::isfinite(u));
+		EXPECT_EQ(report.levelsWithoutOpenCell, 1);
+		EXPECT_EQ(report.unsolvedLevels, 1);
+		EXPECT_EQ(report.unsolvedCells, 3); // the mesh cell, the mixed one and the one off the region
+		EXPECT_EQ(f.fluidVelocity[closedCell], -0.07);
+		EXPECT_EQ(f.fluidVelocity[meshCell], 0.2);
+		EXPECT_NEAR(f.fluidVelocity[mixedCell], 0.3 * 0.11 + 0.7 * -0.05, 1e-15);
+		EXPECT_EQ(f.fluidVelocity[offRegion], 0.0);
+		EXPECT_GE(report.unbalancedLevels, 1);
+		for (int k : {0, 1, 3}) EXPECT_LE(levelBalance(g, f, U, k).relative(), 1e-12) << "level " << k;
+	}
+}
+
 } // namespace

@@ -115,3 +115,125 @@ TEST(MeshSource, AMeshOfOnlyUnusableTrianglesMeasuresNothing)
 }
 
 } // namespace
+
+// The container rule (doc/model.md section 3): a closed mesh with more than half of the grid's cell
+// centres inside it holds the fluid, and sweeps as an open surface does.
+namespace {
+
+// Triangles 2 and 3 of addBox are the upper face (z = hi): the lid.
+void moveLid(SourceMesh& mesh, double velocity)
+{
+	for (double& w : mesh.velocity) w = 0;
+	mesh.velocity[2] = mesh.velocity[3] = velocity;
+}
+
+double fractionSum(const sfe::MeshGeometry& m)
+{
+	double sum = 0;
+	for (double f : m.fraction) sum += f;
+	return sum;
+}
+
+} // namespace
+
+TEST(MeshSource, ABoxAroundTheGridIsAContainerWhoseLidSweepsItsLevel)
+{
+	// x from mid-column 0 to beyond the grid, the lid mid-level 15: 9 x 10 x 16 of 2000 centres inside
+	SourceMesh mesh;
+	addBox(mesh, V(0.05, -0.05, -0.05), V(1.05, 1.05, 1.55));
+	moveLid(mesh, -0.2);
+	const sfe::GridGeometry grid = unitGrid();
+	const sfe::MeshGeometry m = sfe::measureMesh(grid, mesh, 4);
+	EXPECT_TRUE(m.report.closed);
+	EXPECT_TRUE(m.report.container);
+	EXPECT_FALSE(m.report.outsideGrid);
+	EXPECT_NEAR(m.report.volume, 1.0 * 1.1 * 1.6, 1e-12);
+	EXPECT_EQ(m.report.sampledCells, 0);
+	EXPECT_TRUE(m.interiorCells.empty());
+	sfe::FluidField field;
+	field.resize(grid);
+	sfe::applyMeshVelocity(m, mesh, field);
+	for (int i = 0; i < 10; ++i)
+		for (int j = 0; j < 10; ++j)
+			for (int k = 0; k < 20; ++k) {
+				const std::int64_t c = grid.index(i, j, k);
+				const double swept = k != 15 ? 0.0 : i == 0 ? 0.5 : 1.0; // the lid covers half of column 0
+				ASSERT_NEAR(m.fraction[c], swept, 1e-12) << i << ' ' << j << ' ' << k;
+				// the wall at x = 0.05 shares column 0 with the lid but sweeps nothing: W is the lid's
+				if (k == 15) ASSERT_NEAR(field.meshVelocity[c], -0.2, 1e-12) << i << ' ' << j;
+			}
+	EXPECT_NEAR(fractionSum(m), 95, 1e-9);
+}
+
+TEST(MeshSource, AContainersWallInTheGridsLowerFaceSweepsNothing)
+{
+	SourceMesh mesh;
+	addBox(mesh, V(-0.05, -0.05, 0.0), V(1.05, 1.05, 1.55));
+	const sfe::MeshGeometry m = sfe::measureMesh(unitGrid(), mesh, 4);
+	EXPECT_TRUE(m.report.container);
+	EXPECT_NEAR(fractionSum(m), 100, 1e-9); // the lid's level alone
+}
+
+TEST(MeshSource, MeshRoleSolidKeepsTheInteriorOfABoxAroundTheGrid)
+{
+	SourceMesh mesh;
+	addBox(mesh, V(-0.05, -0.05, -0.05), V(1.05, 1.05, 1.55));
+	const sfe::MeshGeometry m = sfe::measureMesh(unitGrid(), mesh, 4, sfe::MeshRole::solid);
+	EXPECT_TRUE(m.report.closed);
+	EXPECT_FALSE(m.report.container);
+	// levels 0..14 wholly inside, the lid's level half: the grid's part of the box, 1 x 1 x 1.55 m^3
+	EXPECT_NEAR(fractionSum(m) * 1e-3, 1.55, 1e-12);
+	EXPECT_NEAR(m.fraction[unitGrid().index(5, 5, 3)], 1.0, 0);
+}
+
+TEST(MeshSource, TheContainerRuleCountsTheWholeGridsCells)
+{
+	// the box holds every centre of a 10 x 10 x 5 block, a quarter of a 2000-cell grid
+	SourceMesh mesh;
+	addBox(mesh, V(-0.05, -0.05, -0.05), V(1.05, 1.05, 0.55));
+	sfe::GridGeometry block = unitGrid();
+	block.shape = {{10, 10, 5}};
+	EXPECT_TRUE(sfe::measureMesh(block, mesh, 4).report.container);
+	const sfe::MeshGeometry m = sfe::measureMesh(block, mesh, 4, sfe::MeshRole::automatic, 2000);
+	EXPECT_FALSE(m.report.container);
+	EXPECT_NEAR(fractionSum(m), 500, 1e-9);
+	// and a small closed mesh forced to be a container sweeps by its projected area
+	SourceMesh small;
+	addBox(small, V(0.3, 0.3, 0.55), V(0.7, 0.7, 0.95));
+	const sfe::MeshGeometry forced = sfe::measureMesh(unitGrid(), small, 4, sfe::MeshRole::container);
+	EXPECT_TRUE(forced.report.container);
+	EXPECT_NEAR(fractionSum(forced), 2 * 16, 1e-9); // its lower and upper faces, 4 x 4 cells each, mid-level
+}
+
+TEST(MeshSource, AClosedCylinderOutsideTheGridIsReportedClosedAndOutside)
+{
+	// a 10-segment closed cylinder (40 triangles, as yade.geom.facetCylinder makes), axis along x
+	SourceMesh mesh;
+	const int segments = 10;
+	const double r = 0.05, x0 = 1.2, x1 = 1.4; // beyond the grid's x = 1
+	const V centre(0, 0.5, 0.5);
+	for (int s = 0; s < segments; ++s) {
+		const double a = 2 * M_PI * s / segments, b = 2 * M_PI * (s + 1) / segments;
+		const V p(0, r * std::cos(a), r * std::sin(a)), q(0, r * std::cos(b), r * std::sin(b));
+		const V lo0 = centre + V(x0, 0, 0), hi0 = centre + V(x1, 0, 0);
+		addTriangle(mesh, lo0 + p, lo0 + q, hi0 + q);
+		addTriangle(mesh, lo0 + p, hi0 + q, hi0 + p);
+		addTriangle(mesh, lo0, lo0 + q, lo0 + p);
+		addTriangle(mesh, hi0, hi0 + p, hi0 + q);
+	}
+	const double prism = segments / 2.0 * r * r * std::sin(2 * M_PI / segments) * (x1 - x0);
+	for (auto role : {sfe::MeshRole::automatic, sfe::MeshRole::solid, sfe::MeshRole::container}) {
+		const sfe::MeshGeometry m = sfe::measureMesh(unitGrid(), mesh, 4, role);
+		EXPECT_TRUE(m.report.closed);
+		EXPECT_TRUE(m.report.outsideGrid);
+		EXPECT_FALSE(m.report.container && role != sfe::MeshRole::container);
+		EXPECT_NEAR(m.report.volume, prism, 1e-12);
+		EXPECT_GT(m.report.area, 0);
+		EXPECT_EQ(fractionSum(m), 0);
+	}
+	// moved half into the grid: inside, and measured
+	for (auto& v : mesh.vertices) v[0] -= 0.3;
+	const sfe::MeshGeometry in = sfe::measureMesh(unitGrid(), mesh, 4);
+	EXPECT_FALSE(in.report.outsideGrid);
+	EXPECT_GT(fractionSum(in), 0);
+}

@@ -196,4 +196,81 @@ TEST(PressureModel, RigidCellsThatDoNotConserveMassUnbalanceTheirLevels)
 	}
 }
 
+// A level whose every cell is closed cannot be solved in either model: its cells move with their
+// particles, so the field is their mean velocity there (a 3-vector in the pressure model), the
+// cells the pressure model cuts off below it move with what fills them (nothing: 0), every value
+// and force is finite, and the report counts the cells and levels.
+TEST(PressureModel, ABlockedLevelMovesWithItsParticlesInBothModels)
+{
+	for (const FlowModel flowModel : {FlowModel::level, FlowModel::pressure}) {
+		const sfe::GridGeometry g = makeModel({0.05}, flowModel).grid();
+		const int blocked = 2;
+		std::vector<double> radii;
+		std::vector<Vector3d> position, velocity;
+		for (int i = 0; i < g.shape[0]; ++i)
+			for (int j = 0; j < g.shape[1]; ++j)
+				for (int twin = 0; twin < 2; ++twin) { // two particles a cell: the cell's velocity is their volume-weighted mean
+					radii.push_back(0.03 + 0.01 * twin);
+					position.push_back(g.origin + Vector3d((i + 0.25 + 0.5 * twin) * g.cellSize[0], (j + 0.5) * g.cellSize[1], (blocked + 0.5) * g.cellSize[2]));
+					velocity.push_back(Vector3d(0.01 * i - 0.02 * twin, 0.03 * j, 0.02 + 0.05 * twin - 0.01 * i));
+				}
+		FluidModel m = makeModel(radii, flowModel);
+		m.particles.position = position;
+		m.particles.velocity = velocity;
+		m.flow.volumeFractionThreshold = 0.01;
+		const sfe::LevelReport report = runStep(m);
+		const std::string what = flowModel == FlowModel::level ? "level" : "pressure";
+		EXPECT_EQ(report.closedCells, g.cellsPerLevel()) << what;
+		EXPECT_GT(report.unbalancedLevels, 0) << what;
+		const bool pressure = flowModel == FlowModel::pressure;
+		EXPECT_EQ(report.unsolvedLevels, pressure ? blocked + 1 : 1) << what; // the pressure model cuts off the levels below
+		EXPECT_EQ(report.unsolvedCells, pressure ? blocked * g.cellsPerLevel() : 0) << what;
+		EXPECT_EQ(m.fieldReport().unsolvedCells, report.unsolvedCells);
+		const sfe::FluidField whole = m.expandedField();
+		for (std::size_t c = 0; c < whole.fluidVelocity.size(); ++c) ASSERT_TRUE(std::isfinite(whole.fluidVelocity[c])) << what;
+		for (const Vector3d& f : m.forces()) ASSERT_TRUE(f.allFinite()) << what;
+		for (int i = 0; i < g.shape[0]; ++i)
+			for (int j = 0; j < g.shape[1]; ++j) {
+				Vector3d momentum = Vector3d::Zero();
+				double volume = 0;
+				for (std::size_t p = 0; p < radii.size(); ++p)
+					if (int((position[p][0] - g.origin[0]) / g.cellSize[0]) == i && int((position[p][1] - g.origin[1]) / g.cellSize[1]) == j)
+						momentum += sphereVolume(radii[p]) * velocity[p], volume += sphereVolume(radii[p]);
+				const Vector3d mean = momentum / volume;
+				const std::int64_t c = g.index(i, j, blocked);
+				EXPECT_NEAR(whole.fluidVelocity[c], mean[2], 1e-12 * mean.norm()) << what;
+				if (pressure) {
+					EXPECT_LE((m.field.fluidVelocityVector[c] - mean).norm(), 1e-12 * mean.norm()) << what;
+					for (int k = 0; k < blocked; ++k) EXPECT_EQ(m.field.fluidVelocityVector[g.index(i, j, k)], Vector3d::Zero()) << what;
+				}
+			}
+	}
+}
+
+// A mesh that fills a whole level of the pressure model's grid: its cells move with the mesh, the
+// cells below it, cut off from the outlet, hold nothing and take 0, and the field stays finite.
+TEST(PressureModel, AMeshThatFillsALevelGivesItsVelocity)
+{
+	const sfe::GridGeometry g = makeModel({0.05}, FlowModel::pressure).grid();
+	sfe::FluidField f;
+	f.resize(g);
+	const auto n = std::size_t(g.cellCount());
+	f.meshFraction.assign(n, 0.0);
+	f.meshVelocity.assign(n, 0.0);
+	const int filled = 3;
+	g.forEachCellOfLevel(filled, [&](std::int64_t c) { f.meshFraction[c] = 1.0, f.meshVelocity[c] = 0.2; });
+	sfe::FlowParameters flow;
+	flow.inflowVelocity = 0.05;
+	sfe::PressureFlowSolver solver;
+	const sfe::PressureFieldReport report = sfe::solvePressureField(g, flow, {}, f, solver);
+	for (const Vector3d& u : f.fluidVelocityVector) ASSERT_TRUE(u.allFinite());
+	EXPECT_EQ(report.levels.unsolvedLevels, filled + 1);
+	EXPECT_EQ(report.levels.unsolvedCells, (filled + 1) * g.cellsPerLevel());
+	EXPECT_GT(report.levels.unbalancedLevels, 0); // the inflow meets a wall that moves
+	for (int k = 0; k <= filled; ++k)
+		g.forEachCellOfLevel(k, [&](std::int64_t c) {
+			EXPECT_EQ(f.fluidVelocityVector[c], k == filled ? Vector3d(0, 0, 0.2) : Vector3d::Zero()) << "level " << k;
+		});
+}
+
 } // namespace

@@ -140,3 +140,108 @@ def test_a_mesh_imported_from_stl(O, tmp_path):
     assert fluid.meshReport['closed'] and fluid.meshReport['volume'] == pytest.approx(0.08, rel=1e-6)
     assert np.sum(fluid.meshFraction) * math.prod(fluid.cellSize) == pytest.approx(0.08, rel=1e-12)  # sampled: exact
     assert np.allclose(levelFluidFlux(fluid)[5:10], -0.4 * 0.4 * SPEED, rtol=1e-6, atol=0)
+
+
+# A closed mesh around the fluid is its container (doc/model.md section 3): it sweeps as an open
+# surface does, and its interior is fluid.
+def lidOf(O, ids, top):
+    """The facets of ids whose vertices all lie at height top."""
+    return [i for i in ids if all(abs((O.bodies[i].state.pos + O.bodies[i].state.ori * v)[2] - top) < 1e-9
+                                  for v in O.bodies[i].shape.vertices)]
+
+
+def test_a_facet_box_around_the_region_holds_the_fluid(O):
+    ids = O.bodies.append(geom.facetBox((0.5, 0.5, 1.0), (0.5, 0.5, 1.0)))  # the region's own box
+    randomCloud(O, 300, ((0.02, 0.02, 0.02), (0.98, 0.98, 1.98)), radius=(0.005, 0.01), speed=0.05)
+    fluid = meshEngine(ids, mask=1)
+    O.engines = [wrapper.ForceResetter(), fluid, wrapper.NewtonIntegrator(gravity=(0, 0, -9.81))]
+    O.dt = 1e-4
+    for _ in range(3):
+        O.step()
+    report = fluid.meshReport
+    assert report['closed'] and report['container'] and not report['outsideGrid']
+    assert report['volume'] == pytest.approx(2.0, rel=1e-12)
+    # walls along d (to the round-off of the facets' world vertices), the lower and upper ones in the grid's faces
+    assert np.max(fluid.meshFraction) < 1e-12
+    assert np.all(np.isfinite(fluid.fluidVelocity))
+    assert np.max(np.abs(fluid.levelResiduals())) < 1e-10
+
+
+def test_meshRole_solid_fills_the_region_and_the_error_names_the_mesh(O):
+    ids = O.bodies.append(geom.facetBox((0.5, 0.5, 1.0), (0.5, 0.5, 1.0)))
+    randomCloud(O, 300, ((0.02, 0.02, 0.02), (0.98, 0.98, 1.98)), radius=(0.005, 0.01), speed=0.05)
+    fluid = meshEngine(ids, mask=1, meshRole='solid')
+    O.engines = [wrapper.ForceResetter(), fluid, wrapper.NewtonIntegrator(gravity=(0, 0, 0))]
+    with pytest.raises(Exception, match=r"levels have no open cell carrying fluid.*the sourceMesh fills 2000 of their cells"):
+        O.step()
+    assert not fluid.meshReport['container'] and np.all(fluid.meshFraction == 1)
+
+
+def test_a_container_lid_drives_each_level_as_an_open_plate_does(O):
+    # the lid, mid-level 15, covers x < 0.75 of the region: the fluid passes beside it
+    lo, hi, W = (-0.05, -0.05, -0.05), (0.75, 1.05, 1.55), 0.2
+    centre, extents = tuple((a + b) / 2 for a, b in zip(lo, hi)), tuple((b - a) / 2 for a, b in zip(lo, hi))
+    fluxes = {}
+    for kind in ('container', 'plate'):
+        O.reset()
+        ids = O.bodies.append(geom.facetBox(centre, extents))
+        lid = lidOf(O, ids, hi[2])
+        assert len(lid) == 2
+        if kind == 'plate':
+            for i in set(ids) - set(lid):
+                O.bodies.erase(i)
+            ids = lid
+        for i in lid:
+            O.bodies[i].state.vel = (0, 0, -W)
+        fluid = meshEngine(ids)
+        O.engines = [wrapper.ForceResetter(), fluid, wrapper.NewtonIntegrator(gravity=(0, 0, 0))]
+        O.step()
+        assert fluid.meshReport['closed'] == fluid.meshReport['container'] == (kind == 'container')
+        assert np.all(np.isfinite(fluid.fluidVelocity))
+        fluxes[kind] = (levelFluidFlux(fluid), fluid.meshFraction, fluid.meshVelocity)
+    (flux, sigma, w), (plateFlux, plateSigma, plateW) = fluxes['container'], fluxes['plate']
+    assert np.allclose(sigma, plateSigma, rtol=0, atol=1e-12)
+    assert np.allclose((sigma * w)[:, :, 15], (plateSigma * plateW)[:, :, 15], rtol=1e-12, atol=0)
+    assert flux[15] == pytest.approx(0.75 * 1.0 * W, rel=1e-10)  # the swept flux returns beside the lid
+    assert np.allclose(flux, plateFlux, rtol=1e-10, atol=1e-15)
+    assert np.all(np.delete(flux, 15) == 0)
+
+
+@pytest.mark.parametrize('shift', [0.0, -0.15])
+def test_a_closed_cylinder_beside_the_region_is_reported_closed(O, shift):
+    # a 40-facet cylinder beyond the region's x = 0.2 (shift 0), then partly in it, flow along y
+    randomCloud(O, 100, ((0.01, 0.01, 0.01), (0.19, 0.39, 0.19)))
+    radius, height = 0.04, 0.1
+    ids = O.bodies.append(geom.facetCylinder((0.3 + shift, 0.2, 0.1), radius, height, segmentsNumber=10, wallMask=7))
+    assert len(ids) == 40
+    for i in ids:
+        O.bodies[i].state.vel = (0, 0.05, 0)
+    fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.2, 0.4, 0.2)), direction='y', fluidDensity=1000,
+                                     fluidViscosity=1e-6, cellSizeRelative=2, sourceMesh=ids, mask=1)
+    O.engines = [wrapper.ForceResetter(), fluid, wrapper.NewtonIntegrator(gravity=(0, 0, 0))]
+    O.dt = 1e-4
+    prism = 5 * radius ** 2 * math.sin(2 * math.pi / 10) * height
+    for _ in range(3):
+        O.step()
+        report = fluid.meshReport
+        assert report['closed'] and report['volume'] == pytest.approx(prism, rel=1e-9) and report['area'] > 0
+        assert report['outsideGrid'] == (shift == 0.0)
+        assert (np.sum(fluid.meshFraction) > 0) == (shift != 0.0)
+
+
+def test_a_mesh_not_yet_measured_says_so_and_is_not_called_open(O):
+    """While the engine waits for particles (no referenceDiameter) the mesh is not measured: the
+    report says measured False, not a closed mesh 'closed': False. The first step with particles
+    measures it."""
+    ids = O.bodies.append(geom.facetCylinder((0.1, 0.2, 0.1), 0.04, 0.1, segmentsNumber=10, wallMask=7))
+    fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.2, 0.4, 0.2)), direction='y', fluidDensity=1000,
+                                     fluidViscosity=1e-6, cellSizeRelative=2, sourceMesh=ids, mask=1, verbosity=1)
+    O.engines = [wrapper.ForceResetter(), fluid, wrapper.NewtonIntegrator(gravity=(0, 0, 0))]
+    O.dt = 1e-4
+    with pytest.warns(sf.SimplifiedFluidWarning, match='the group has no particle yet'):
+        O.step()
+    assert fluid.meshReport['measured'] is False
+    randomCloud(O, 20, ((0.01, 0.01, 0.01), (0.19, 0.39, 0.05)))
+    O.step()
+    report = fluid.meshReport
+    assert report['measured'] and report['closed'] and report['volume'] > 0

@@ -2,6 +2,7 @@
 computed here level by level; the pressure drop of a fixed bed against the force on its spheres;
 and yade.plot drawing them headless (matplotlib's Agg)."""
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -11,7 +12,8 @@ import simplifiedfluid as sf
 
 from scenes import randomCloud, standardEngines
 
-KEYS = {'meanFluidVelocity', 'pressureDrop', 'maxLevelResidual', 'groupSize', 'clippedCells'}
+KEYS = {'meanFluidVelocity', 'maxLevelResidual', 'groupSize', 'clippedCells', 'unsolvedCells', 'unsolvedLevels'}
+PRESSURE_KEYS = KEYS | {'pressureDrop'}  # pressureDrop only with buoyancy='pressureGradient'
 
 
 def cloud(O, direction='z', **kw):
@@ -54,7 +56,8 @@ def test_plot_data_keys_and_values(O):
     data = fluid.plotData()
     assert set(data) == KEYS
     assert data['groupSize'] == len(ids) and data['clippedCells'] == fluid.clippedCells == 0
-    assert math.isnan(data['pressureDrop'])  # no pressure gradient without buoyancy='pressureGradient'
+    assert 'pressureDrop' not in data and 'pressureGradient' not in fluid.profile()  # none without buoyancy='pressureGradient'
+    assert data['unsolvedCells'] == data['unsolvedLevels'] == 0
     assert data['maxLevelResidual'] == np.abs(fluid.levelResiduals()).max() and data['maxLevelResidual'] < 1e-12
     epsV = (1 - fluid.volumeFraction - fluid.meshFraction) * fluid.effectiveVolume
     assert data['meanFluidVelocity'] == pytest.approx((epsV * fluid.fluidVelocity).sum() / epsV.sum(), rel=1e-12)
@@ -95,9 +98,86 @@ def test_yade_plot_draws_them_headless(O, tmp_path):
     for _ in range(5):
         O.run(2, True)
         plot.addData(t=O.time, **fluid.plotData())
-    assert set(plot.data) == KEYS | {'t'} and all(len(v) == 5 for v in plot.data.values())
+    assert set(plot.data) == PRESSURE_KEYS | {'t'} and all(len(v) == 5 for v in plot.data.values())
     plot.plots = {'t': ('meanFluidVelocity', None, 'pressureDrop')}
     figure = plot.plot(noShow=True, subPlots=True)
     path = tmp_path / 'plot.png'
     figure.savefig(path)
     assert path.stat().st_size > 5000
+
+
+def _blockedLayer(O, flowModel, verbosity):
+    """A dense layer that closes every cell of levels 2 and 3 (volumeFractionThreshold=0.25) under an
+    inflow: no balance solves them."""
+    from yade import pack
+    O.bodies.append(pack.regularHexa(pack.inAlignedBox((0, 0, 0.02), (0.05, 0.05, 0.04)), 0.0025, 0))
+    for b in O.bodies:
+        b.state.vel = (0.001 * b.id % 0.003, 0, 0.01 + 0.2 * b.state.pos[0] * b.state.pos[1])  # not uniform over a cell
+    fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.05, 0.05, 0.06)), fluidDensity=1000, fluidViscosity=1e-6, cellSizeRelative=2,
+                                     volumeFractionThreshold=0.25, inflowVelocity=0.001, flowModel=flowModel, verbosity=verbosity)
+    return fluid, (2, 3)
+
+
+def _meshFilledLevels(O, flowModel, verbosity):
+    """A closed facet box moving up that fills levels 5 to 9 of the region wholly."""
+    from yade import geom
+    ids = O.bodies.append(geom.facetBox((0.5, 0.5, 0.75), (0.5, 0.5, 0.25)))
+    for i in ids:
+        O.bodies[i].state.vel = (0, 0, 0.1)
+    fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (1, 1, 2)), fluidDensity=1000, fluidViscosity=1e-6, referenceDiameter=0.1,
+                                     cellSizeRelative=1, sourceMesh=ids, inflowVelocity=0.01, flowModel=flowModel, verbosity=verbosity)
+    return fluid, tuple(range(5, 10))
+
+
+@pytest.mark.parametrize('scene', ['layer', 'mesh'])
+@pytest.mark.parametrize('flowModel', ['level', 'pressure'])
+@pytest.mark.parametrize('verbosity', [0, 1])
+def test_a_blocked_level_gives_no_nan_anywhere(O, tmp_path, scene, flowModel, verbosity):
+    """Levels no balance can solve: their cells move with their particles (each cell the volume-weighted
+    mean of its spheres) or with the mesh that fills them, every output and force is finite, and the
+    cells and levels are counted; verbosity 1 warns through the unbalancedLevel assertion."""
+    from simplifiedfluid.vtkoutput import readImageData
+    fluid, blocked = (_blockedLayer if scene == 'layer' else _meshFilledLevels)(O, flowModel, verbosity)
+    O.engines = [wrapper.ForceResetter(), fluid]
+    O.dt = 1e-5
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter('always')
+        O.run(2, True)
+    unbalanced = [w for w in caught if 'unbalancedLevel' in str(w.message) or 'levels' in str(w.message)]
+    assert bool(unbalanced) == (verbosity == 1)
+    assert fluid.assertionCounts['unbalancedLevel'] > 0
+    u = fluid.fluidVelocity
+    assert np.isfinite(u).all()
+    uz = u[..., 2] if flowModel == 'pressure' else u
+    if scene == 'layer':
+        h = fluid.cellSize
+        sums = {}
+        for b in O.bodies:
+            cell = tuple(int(b.state.pos[a] / h[a]) for a in range(3))
+            V = b.shape.radius ** 3
+            s = sums.setdefault(cell, [0.0, np.zeros(3)])
+            s[0] += V
+            s[1] += V * np.array(b.state.vel)
+        for (i, j, k), (V, momentum) in sums.items():
+            assert k in blocked
+            mean = momentum / V
+            if flowModel == 'pressure':
+                assert np.abs(u[i, j, k] - mean).max() <= 1e-12 * np.abs(mean).max()
+            assert uz[i, j, k] == pytest.approx(mean[2], rel=1e-12)
+        assert fluid.unsolvedLevels >= len(blocked)
+    else:
+        assert np.allclose(uz[:, :, list(blocked)], 0.1, rtol=1e-12, atol=0)  # the mesh's velocity
+        assert fluid.unsolvedLevels >= len(blocked) and fluid.unsolvedCells >= len(blocked) * fluid.gridShape[0] * fluid.gridShape[1]
+    profile, data = fluid.profile(), fluid.plotData()
+    assert set(profile) == {'coordinate', 'volumeFraction', 'fluidVelocity'}
+    assert all(np.isfinite(a).all() for a in profile.values())
+    assert all(math.isfinite(v) for v in data.values()) and set(data) == KEYS
+    assert (data['unsolvedCells'], data['unsolvedLevels']) == (fluid.unsolvedCells, fluid.unsolvedLevels)
+    if scene == 'mesh':
+        assert np.allclose(profile['fluidVelocity'][list(blocked)], 0.1, rtol=1e-12, atol=0)  # no fluid there: the cells' mean
+    path = str(tmp_path / 'blocked.vti')
+    fluid.writeVTK(path)
+    arrays = readImageData(path)[3]
+    assert arrays and all(np.isfinite(a).all() for a in arrays.values())
+    forces = np.array([tuple(fluid.dragForce(b.id)) for b in O.bodies])
+    assert np.isfinite(forces).all()
