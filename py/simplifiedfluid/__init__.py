@@ -10,6 +10,10 @@ from .attributes import ATTRIBUTES, ZASTAWNY_SHAPES
 from .engine import SimplifiedFluidEngine, SimplifiedFluidError, SimplifiedFluidWarning, engineOf
 from .bridges import nativeMissingSymbols
 from .command import SimplifiedFluidCommandError, enable_simplified_fluid_model
+from .hosting import followSceneChanges, hostLoadedEngines
+
+followSceneChanges()
+hostLoadedEngines()
 
 __all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning', 'engineOf', 'dragLawNames', 'ATTRIBUTES',
            'ZASTAWNY_SHAPES', 'nativeMissingSymbols', 'enable_simplified_fluid_model', 'SimplifiedFluidCommandError']

@@ -15,6 +15,7 @@ import math
 from numbers import Integral, Real
 
 from . import _simplifiedfluid
+from .combinations import closestName
 from .region import normaliseRegion
 
 __all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'CONFIGURE_STEPS', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS', 'FLOW_MODELS']
@@ -34,6 +35,8 @@ ZASTAWNY_SHAPES = {
 
 LEVELS = ('settings', 'group', 'grid', 'field')
 MAX_CELLS = 8_000_000  # the grid's cell limit
+# The largest integer the C++ side takes (a C int: intervals, samples, masks, body ids).
+INT_MAX = 2**31 - 1
 
 
 class Attribute:
@@ -88,7 +91,7 @@ def _choice(values):
     @_accepting(_words(values))
     def check(name, v):
         if v not in values:
-            raise ValueError(f"{name}: unknown {v!r}; valid: {', '.join(map(str, values))}")
+            raise ValueError(f"{name}: unknown {v!r}{closestName(v, values)}; valid: {', '.join(map(str, values))}")
         return v
     return check
 
@@ -112,12 +115,12 @@ def _number(low=None, lowInclusive=True, allowNone=False, below=None):
 
 
 def _integer(low, allowed=None):
-    @_accepting(_words(allowed) if allowed is not None else f'an integer >= {low}')
+    @_accepting(_words(allowed) if allowed is not None else f'an integer from {low} to {INT_MAX}')
     def check(name, v):
         if isinstance(v, bool) or not isinstance(v, Integral):
             raise ValueError(f"{name}: expected an integer, got {v!r}")
-        if v < low or (allowed is not None and v not in allowed):
-            accepted = ', '.join(map(str, allowed)) if allowed is not None else f'>= {low}'
+        if v < low or v > INT_MAX or (allowed is not None and v not in allowed):
+            accepted = ', '.join(map(str, allowed)) if allowed is not None else f'>= {low} and <= {INT_MAX}'
             raise ValueError(f"{name}: accepted values are {accepted}, got {v!r}")
         return int(v)
     return check
@@ -150,8 +153,8 @@ def _ids(name, v):
         ids = [int(i) for i in v]
     except (TypeError, ValueError):
         raise ValueError(f"{name}: expected a list of body ids or None, got {v!r}")
-    if any(i < 0 for i in ids) or any(float(i) != float(j) for i, j in zip(ids, v)):
-        raise ValueError(f"{name}: body ids must be non-negative integers, got {v!r}")
+    if any(i < 0 or i > INT_MAX for i in ids) or any(float(i) != float(j) for i, j in zip(ids, v)):
+        raise ValueError(f"{name}: body ids must be integers from 0 to {INT_MAX}, got {v!r}")
     if len(set(ids)) != len(ids):  # a body listed twice would get its force twice
         seen = set()
         first = next(i for i in ids if i in seen or seen.add(i))
@@ -164,8 +167,8 @@ def _sourceMesh(name, v):
     if v is None:
         return None
     if isinstance(v, Integral) and not isinstance(v, bool):
-        if v < 1:
-            raise ValueError(f"{name}: a groupMask must be >= 1, got {v!r}")
+        if not 1 <= v <= INT_MAX:
+            raise ValueError(f"{name}: a groupMask must be from 1 to {INT_MAX}, got {v!r}")
         return int(v)
     return _ids(name, v)
 
@@ -260,7 +263,8 @@ ATTRIBUTES = [
     Attribute('Cd', None, "Drag coefficient for 'constCd' [-]; required by that law. Input.",
               _number(0, lowInclusive=False, allowNone=True), configure=_setCd),
     Attribute('fluidDensity', 0.0, "Fluid density rho_f [kg/m^3]. 0 gives zero drag (warned once). Input.", _number(0), configure=_setFluid),
-    Attribute('fluidViscosity', 0.0, "Kinematic fluid viscosity nu [m^2/s]. Input.", _number(0), configure=_setFluid),
+    Attribute('fluidViscosity', 0.0, "Kinematic fluid viscosity nu = mu / rho_f [m^2/s] (water: 1e-6; HydroForceEngine's viscoDyn is "
+              "the dynamic viscosity mu). 0 gives the law's inviscid limit (warned once). Input.", _number(0), configure=_setFluid),
     Attribute('attenuate', 1.0, "Factor applied to the drag force [-]. Input.", _number(0), configure=_setFluid),
     Attribute('mask', 0, "Group by body groupMask [-]: spheres with groupMask & mask != 0; 0 means every sphere. "
               "Ignored when ids is set. Input.", _integer(0), level='group'),
@@ -271,6 +275,10 @@ ATTRIBUTES = [
     Attribute('sourceMesh', None, "Facet bodies whose motion along direction drives the flow: a list of ids, or an integer "
               "groupMask; None: no mesh source (and no mesh work). Closed meshes act by their interior, open ones "
               "by their projected area. Input.", _sourceMesh, level='group'),
+    Attribute('meshRole', 'auto', "What a closed sourceMesh's interior is [-]: 'auto', a container holding the fluid when "
+              "more than half of the grid's cell centres are inside it, a solid otherwise; 'solid'; 'container' (any mesh then "
+              "sweeps by its projected area, as an open one does). Input.", _choice(('auto', 'solid', 'container')),
+              configure=lambda m, v: m.setMeshRole(v['meshRole'])),
     Attribute('meshSamples', 4, "Sub-samples per axis of each cell a closed sourceMesh cuts (error ~ cell size / meshSamples) [-]. Input.",
               _integer(1)),
     Attribute('referenceDiameter', None, "Diameter D that sizes the cells [m]; None: the group's largest diameter (needed "

@@ -1,10 +1,12 @@
 """SimplifiedFluidEngine: the YADE engine that applies drag from the simplified fluid model.
 
-The engine is a PyRunner to YADE. At its first step, which runs its command, it patches its own
-C++ object so that YADE's loop calls the native step (pkg/python/NativeStep.hpp) in place of the
-command: from then on a step with nothing changed runs wholly in C++, and Python runs only for the
-full step (_step) when something changed, and for the reports that need a warning or an error
-(_afterNativeStep). When the patch is refused every step runs the command (stepMode 'python').
+The engine is a PyRunner to YADE. When it is made it patches its own C++ object so that YADE's
+loop calls the native step (pkg/python/NativeStep.hpp) in place of the command: a step with
+nothing changed runs wholly in C++, and Python runs only for the full step (_step) when something
+changed, and for the reports that need a warning or an error (_afterNativeStep). An error of a
+step then reaches the user as the engine's own "SimplifiedFluidError: ..." or "ValueError: ...".
+Without YADE's exported symbols (or when the patch is refused) every step runs the command
+(stepMode 'python').
 """
 import builtins
 import contextlib
@@ -22,10 +24,12 @@ from yade.minieigenHP import Vector3
 from . import _simplifiedfluid
 from .attributes import ATTRIBUTES, CONFIGURE_STEPS, DIRECTIONS, LEVEL_OF, LEVELS, isPythonName
 from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
+from .combinations import closestName, resolveChange
 from .distributed import mpiContext
-from .persistence import UNSAVED, commandToken, engineCommand, savedSettings
+from .persistence import UNSAVED, commandToken, engineCommand, newToken, savedSettings
 from .volumecorrection import regionFractions
 from .inflowmask import inflowMaskValues
+from .placement import NO_INTEGRATOR, placementError
 from .monitoring import levelProfile, plotScalars
 from .recorderseries import RecorderSeries, nextPythonStep
 from .vtkoutput import PvdCollection, writeImageData
@@ -42,6 +46,9 @@ PRESSURE_CELLS_WARNING = 1_000_000
 # Engines rebuilt for a reloaded scene's PyRunner, by the token in that PyRunner's command: engineOf
 # finds them from O.engines. Weak: the stepper that patched the PyRunner keeps its engine alive.
 _HOSTED = weakref.WeakValueDictionary()
+# True while an engine is made to be hosted by a loaded scene's PyRunner inside a step: that
+# PyRunner, not the engine's own object, is the one to patch.
+_makingHosted = False
 
 
 class SimplifiedFluidError(RuntimeError):
@@ -53,37 +60,55 @@ class SimplifiedFluidWarning(UserWarning):
 
 
 def _runEngine(token):
-    """The PyRunner command, until the engine is patched: find this engine in O.engines by identity
-    and run its full step."""
+    """The PyRunner command, where the engine is not patched: find this engine in O.engines by its
+    token and run its full step."""
     O = wrapper.Omega()
     engines = O.engines
+    token = str(token)
     for engine in engines:
-        if id(engine) == token and isinstance(engine, SimplifiedFluidEngine):
+        if isinstance(engine, SimplifiedFluidEngine) and engine._token == token:
             # PeriodicEngine skips a step when O.iter did not grow since its last run (a new scene,
             # O.load of an earlier state); this engine must run at every step.
-            engine.iterLast = -1
+            wrapper.PyRunner.__setattr__(engine, 'iterLast', -1)
             engine._step()
             return
     _rebuildReloaded(O, engines, token)
 
 
-def _rebuildReloaded(O, engines, token):
-    """A reloaded scene holds a plain PyRunner with this command (YADE saves a PyRunner as its
-    command): rebuild the engine from the settings the command carries and run this step with it.
-    With the native bridge the engine patches that PyRunner in place, so O.engines stays what the
-    script makes it. Otherwise the engine takes the PyRunner's place in O.engines, from the next step
-    on (YADE defers engine changes made inside a step)."""
-    for k, runner in enumerate(engines):
-        settings = savedSettings(runner.command, token) if isinstance(runner, wrapper.PyRunner) else None
-        if settings is None:
-            continue
-        unsaved = settings.pop(UNSAVED, ())
-        if unsaved:
-            raise SimplifiedFluidError(f"SimplifiedFluidEngine: {', '.join(unsaved)} could not be saved with the scene (a "
-                                       f"yade.pack predicate or a Python callable); after loading, replace O.engines[{k}] "
-                                       "with a new SimplifiedFluidEngine")
+def rebuiltEngine(runner, iteration, hosted=False):
+    """The engine a loaded scene's PyRunner stands for (YADE saves the engine as that PyRunner and
+    its command), with its settings, label and token; None for any other PyRunner. What could not
+    be saved (a predicate, a callable) must be set again before the engine's first step."""
+    global _makingHosted
+    token = commandToken(runner.command)
+    settings = savedSettings(runner.command, token) if token is not None else None
+    if settings is None:
+        return None
+    unsaved = settings.pop(UNSAVED, ())
+    _makingHosted = hosted
+    try:
         engine = SimplifiedFluidEngine(**settings, label=runner.label, dead=runner.dead)
-        engine._warnIfBetweenUpdates(O.iter, "the scene was loaded (O.load, or yade.mpy's copy to a worker)")
+    finally:
+        _makingHosted = False
+    engine._token, engine._unsaved = token, tuple(unsaved)
+    engine._saveCommand()
+    engine._warnIfBetweenUpdates(iteration, "the scene was loaded (O.load, or yade.mpy's copy to a worker)")
+    return engine
+
+
+def _rebuildReloaded(O, engines, token):
+    """A loaded scene's PyRunner that runs inside a step, before any SimplifiedFluidEngine was put in
+    its place (the scene was loaded before this package was imported, and the step's command
+    imported it): rebuild the engine and run this step with it. With the native bridge the engine
+    patches that PyRunner in place, so O.engines stays what the script makes it. Otherwise the engine
+    takes the PyRunner's place in O.engines, from the next step on (YADE defers engine changes made
+    inside a step)."""
+    for k, runner in enumerate(engines):
+        if not isinstance(runner, wrapper.PyRunner) or commandToken(runner.command) != token:
+            continue
+        engine = rebuiltEngine(runner, O.iter, hosted=True)
+        if engine is None:
+            continue
         if not engine._hostIn(runner):
             engines[k] = engine
             O.engines = engines
@@ -120,14 +145,25 @@ def _someIds(ids, shown=10):
 
 
 _NAMES = tuple(a.name for a in ATTRIBUTES)
+_ATTRIBUTE = {a.name: a for a in ATTRIBUTES}
+_DEFAULTS = {a.name: a.default for a in ATTRIBUTES}
 _YADE_KEYWORDS = ('label', 'dead')
-# Law parameters, and the law they belong to.
-_LAW_PARAMETERS = {'Cd': 'constCd', 'zastawnyCoefficients': 'Zastawny', 'symmetryAxis': 'Zastawny'}
+# What YADE's Engine offers that a user may set on this engine besides its attributes.
+_YADE_SETTABLE = _YADE_KEYWORDS + ('execTime', 'execCount', 'ompThreads', 'timingDeltas')
+# PyRunner's own knobs: the engine runs at every step with a command of its own, so they would do nothing.
+_RUNNER_KNOBS = ('command', 'iterPeriod', 'virtPeriod', 'realPeriod', 'nDo', 'nDone', 'initRun', 'iterLast', 'virtLast',
+                 'realLast', 'updateGlobals')
+
+
+def _unknownName(name):
+    if name in _RUNNER_KNOBS:
+        return (f"{name}: a PyRunner's {name} does not apply to SimplifiedFluidEngine, which runs at every step with a "
+                "command of its own; the field is rebuilt every fieldUpdateInterval steps")
+    return f"SimplifiedFluidEngine has no attribute {name!r}{closestName(name, _NAMES + _YADE_SETTABLE)}"
 
 
 def _attributeProperty(attribute):
-    """Set from any thread: the value waits in _pending and takes effect whole at the start of the
-    next step (_applyPending), and the native step is told that the settings changed."""
+    """Set from any thread: a change of one attribute (SimplifiedFluidEngine.set)."""
     name = attribute.name
 
     def get(self):
@@ -135,12 +171,7 @@ def _attributeProperty(attribute):
             return self._pending[name][0] if name in self._pending else self._values[name]
 
     def set(self, value):
-        checked = attribute.check(name, value)
-        with self._lock:
-            self._pending[name] = (checked, value)
-            self._given[name] = value
-            self._saveCommand()
-        self._native.invalidate()
+        self._change({name: value}, stacklevel=4)  # the warnings point at the user's assignment
     return property(get, set, doc=attribute.doc)
 
 
@@ -148,7 +179,7 @@ def _classDoc():
     lines = [
         "Drag on particles from a simplified, one-dimensional fluid field (doc/model.md).",
         "",
-        "Put it in O.engines before NewtonIntegrator, e.g.",
+        "Put it in O.engines after ForceResetter and before NewtonIntegrator (its first step refuses other places), e.g.",
         "    SimplifiedFluidEngine(region=((0,0,0),(1,1,1)), fluidDensity=1000, fluidViscosity=1e-6, label='fluid')",
         "",
         "Every step it bins the group's spheres on a regular grid over the region (every fieldUpdateInterval",
@@ -164,8 +195,9 @@ def _classDoc():
         "",
         "Outputs (read-only): gridShape, gridOrigin, cellSize, volumeFraction, particleVelocity, fluidVelocity,",
         "effectiveVolume, meshFraction, meshVelocity, meshReport, pressureGradient, solveReport,",
-        "clippedCells, assertionCounts, bridgeInUse, stepMode, stateRead, groupSize; dragForce(id); levelResiduals().",
-        "Methods: writeVTK(path); checkScene(), the first step's checks against the current scene, at once;",
+        "clippedCells, unsolvedCells, unsolvedLevels, assertionCounts, bridgeInUse, stepMode, stateRead, groupSize; dragForce(id); levelResiduals().",
+        "Methods: set(**values), several attributes in one change, in any order (e.g. set(dragLaw='constCd', Cd=0.5));",
+        "writeVTK(path); checkScene(), the first step's checks against the current scene, at once;",
         "plotData(prefix=''), scalars for yade.plot; profile(), level profiles along direction.",
     ]
     return "\n".join(lines)
@@ -199,30 +231,35 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
     def __init__(self, **kw):
         unknown = [k for k in kw if k not in _NAMES + _YADE_KEYWORDS]
         if unknown:
-            raise TypeError(f"SimplifiedFluidEngine: unknown attribute {unknown[0]!r}; valid: {', '.join(_NAMES + _YADE_KEYWORDS)}")
+            raise TypeError(f"SimplifiedFluidEngine: unknown attribute {unknown[0]!r}{closestName(unknown[0], _NAMES + _YADE_KEYWORDS)}; "
+                            f"valid: {', '.join(_NAMES + _YADE_KEYWORDS)}")
         label = kw.get('label', '')
         if label and not isPythonName(label):
             raise ValueError(f"label: {label!r} is not a Python name (letters, digits and _, not starting with a digit, not a "
                              "Python keyword); YADE maps every engine label to a name")
         wrapper.PyRunner.__init__(self, **{k: kw.pop(k) for k in _YADE_KEYWORDS if k in kw})
-        self.iterPeriod, self.initRun = 1, True
+        runner = wrapper.PyRunner.__setattr__
+        runner(self, 'iterPeriod', 1)
+        runner(self, 'initRun', True)
         # The command imports what it runs, so YADE need not copy the caller's locals into __main__
         # before each run (PyRunner('pass') measured 22 against 30 us a step at N = 1e3).
-        self.updateGlobals = False
+        runner(self, 'updateGlobals', False)
         self._lock = threading.Lock()  # guards _pending and _given against the stepping thread
         self._values = {a.name: a.default for a in ATTRIBUTES}  # read by the step only
         self._pending = {}  # name -> (checked value, value as given): set since the last step
         self._given = {}
-        self._setNames = set()  # attributes given a value other than None
         self._native = _simplifiedfluid.NativeStepper(self)
-        self._patchRefusal = None
         self._host = None  # the reloaded scene's PyRunner that YADE calls in this engine's place
+        self._token = newToken()
+        self._unsaved = ()  # settings a loaded scene could not keep, to be set again before the first step
         self._saveCommand()
+        self._patchRefusal = None  # why YADE's loop cannot call the native step; None: not refused (or not tried)
         self._model = _simplifiedfluid.FluidModel()
         self._bridge = None
         self._staleFrom = SETTINGS  # the first stale level (LEVELS); FRESH: nothing
         self._bodyCount = self._lastIter = None
         self._sortedIds = np.zeros(0, dtype=np.int32)
+        self._medianDiameter = 0.0
         self._meshIds = self._meshFacetIds = []
         self._warned = set()
         self._assertions = {}
@@ -233,15 +270,60 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._gravityFree = False  # True: the model holds no gravity term and nothing needs one
         self._mpi = self._groupRank = None  # the MPI context (yade.mpy) and the rank the group was made for
         self._ownIds = None  # under yade.mpy: mpy's list of this rank's bodies when the group was read
-        for name, value in kw.items():
-            setattr(self, name, value)
+        self.set(**kw)
         self._applyPending()
-        self._checkConsistency(requireRegion=False)
+        # Patched now, so that every step, the first included, enters through the native action and its
+        # errors read as the engine's own.
+        if not nativeMissingSymbols and not _makingHosted:
+            self._patchRefusal = self._native.patchEngine(NativeBridge().impl) or None
+
+    def set(self, **changes):
+        """Sets several attributes in one change, in any order, e.g. engine.set(dragLaw='constCd', Cd=0.5).
+        Every value and their combination are checked now, and nothing is set if one is refused
+        (ValueError naming the keyword). A new dragLaw or flowModel clears what only the old one
+        reads and the change does not set, and warns of it. The change takes effect whole at the
+        start of the next step; it may be made from any thread, also during O.run()."""
+        self._change(changes, stacklevel=3)
+
+    def _change(self, changes, stacklevel):
+        for name in changes:
+            if name not in _ATTRIBUTE:
+                raise AttributeError(_unknownName(name))
+        checked = {name: _ATTRIBUTE[name].check(name, value) for name, value in changes.items()}
+        with self._lock:
+            current = {**self._values, **{name: pending[0] for name, pending in self._pending.items()}}
+            values, cleared = resolveChange(current, checked, _DEFAULTS)
+            for name, value in changes.items():
+                self._pending[name] = (checked[name], value)
+                self._given[name] = value
+            for name in cleared:
+                self._pending[name] = (_DEFAULTS[name], _DEFAULTS[name])
+                self._given.pop(name, None)
+            self._unsaved = tuple(n for n in self._unsaved if n not in changes)
+            self._saveCommand()
+        self._native.invalidate()
+        if cleared and values['verbosity'] >= 1:
+            selector = 'dragLaw' if 'dragLaw' in changes else 'flowModel'
+            warnings.warn(f"{selector}={values[selector]!r} does not read {', '.join(f'{n}={v!r}' for n, v in cleared.items())}; "
+                          f"cleared to the default", SimplifiedFluidWarning, stacklevel=stacklevel)
+
+    def __setattr__(self, name, value):
+        if name.startswith('_') or name in _ATTRIBUTE or name in _YADE_SETTABLE:
+            if name == 'label' and value and not isPythonName(value):
+                raise ValueError(f"label: {value!r} is not a Python name (letters, digits and _, not starting with a digit, "
+                                 "not a Python keyword); YADE maps every engine label to a name")
+            wrapper.PyRunner.__setattr__(self, name, value)
+            return
+        raise AttributeError(_unknownName(name))
+
+    def __getattr__(self, name):  # only for names that are not found
+        raise AttributeError(_unknownName(name) if not name.startswith('_') else
+                             f"'SimplifiedFluidEngine' object has no attribute {name!r}")
 
     # ---- the PyRunner YADE calls ---------------------------------------------------------------
     def _saveCommand(self):
         """The command O.save keeps of the engine: its settings, on the PyRunner YADE calls."""
-        (self._host if self._host is not None else self).command = engineCommand(id(self), self._given)
+        wrapper.PyRunner.__setattr__(self._host if self._host is not None else self, 'command', engineCommand(self._token, self._given))
 
     def _hostIn(self, runner):
         """Patches a reloaded scene's PyRunner so that YADE's loop calls this engine's step through
@@ -251,7 +333,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             return False
         self._host = runner
         self._saveCommand()
-        _HOSTED[id(self)] = self
+        _HOSTED[self._token] = self
         if runner.label:
             setattr(builtins, runner.label, self)  # the label names the engine, as YADE maps labels
         return True
@@ -266,36 +348,26 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             pending, self._pending = self._pending, {}
         for name, (value, given) in pending.items():
             self._values[name] = value
-            (self._setNames.add if given is not None else self._setNames.discard)(name)
             self._invalidate(LEVEL_OF[name])
 
-    def _checkConsistency(self, requireRegion):
-        v = self._values
-        if requireRegion and v['region'] is None:
-            raise ValueError("region: required; give a box ((xmin,ymin,zmin),(xmax,ymax,zmax)) or a yade.pack predicate")
-        if v['dragLaw'] == 'constCd' and v['Cd'] is None:
-            raise ValueError("Cd: required when dragLaw='constCd' (a positive drag coefficient)")
-        for name, law in _LAW_PARAMETERS.items():
-            if name in self._setNames and v['dragLaw'] != law:
-                raise ValueError(f"{name}: only dragLaw={law!r} reads it, and dragLaw is {v['dragLaw']!r}; set {name}=None "
-                                 f"or dragLaw={law!r}")
-        if v['volumeFractionMax'] < v['volumeFractionThreshold'] < 1:
-            raise ValueError(f"volumeFractionThreshold: {v['volumeFractionThreshold']} can never be reached because volume "
-                             f"fractions are clipped to volumeFractionMax={v['volumeFractionMax']}; lower it or use 1 (never)")
-        if v['inflowMask'] is not None and v['flowModel'] != 'pressure':
-            raise ValueError("inflowMask: only flowModel='pressure' reads it, and flowModel is 'level'; set inflowMask=None "
-                             "or flowModel='pressure'")
-        if v['ids'] is not None and v['mask'] != 0:
-            raise ValueError("ids, mask: give one of them; ids selects the group explicitly, mask by groupMask")
-
     def _configure(self):
-        """The model from the current values (CONFIGURE_STEPS); the levels from _staleFrom on are redone by the step."""
-        self._checkConsistency(requireRegion=True)
+        """The model from the current values (CONFIGURE_STEPS); the levels from _staleFrom on are redone by the step.
+        The values were checked, alone and together, when they were set (set); only the region can be missing."""
         v = self._values
+        if self._unsaved:
+            raise SimplifiedFluidError(f"{self._name()}: {', '.join(self._unsaved)} could not be saved with the scene (a "
+                                       "yade.pack predicate or a Python callable); set it again on the loaded engine, e.g. "
+                                       f"{self.label or 'engine'}.{self._unsaved[0]} = ..., before the next step")
+        if v['region'] is None:
+            raise ValueError("region: required; give a box ((xmin,ymin,zmin),(xmax,ymax,zmax)) or a yade.pack predicate")
         for configure in CONFIGURE_STEPS:
             configure(self._model, v)
         if v['fluidDensity'] == 0:
             self._warnOnce('zeroDensity', 'fluidDensity is 0, so the drag is zero; set fluidDensity [kg/m^3]')
+        if v['fluidViscosity'] == 0 and v['dragLaw'] != 'constCd':
+            self._warnOnce('zeroViscosity', f"fluidViscosity is 0, so dragLaw={v['dragLaw']!r} takes its inviscid limit (an "
+                           "infinite Reynolds number); set fluidViscosity, the kinematic viscosity nu = mu / rho_f [m^2/s] "
+                           "(water: 1e-6; HydroForceEngine's viscoDyn is the dynamic one, mu)")
         if self._staleFrom <= SETTINGS:
             self._bridge = None
         self._gravityFree = False  # _setBuoyancy sets the gravity terms again
@@ -374,6 +446,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._ownIds = self._mpi.ownIds(O) if self._mpi else None
         order = np.argsort(ids, kind='stable')
         self._sortedIds = np.asarray(ids, dtype=np.int32)[order]
+        self._medianDiameter = 2 * float(np.median(radii)) if radii else 0.0
         self._model.setMembers(self._sortedIds, np.asarray(radii, dtype=np.float64)[order], np.asarray(masses, dtype=np.float64)[order])
         self._bodyCount = count
         self._groupRank = rank
@@ -404,6 +477,19 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
 
     def _name(self):
         return f"SimplifiedFluidEngine {self.label!r}" if self.label else 'SimplifiedFluidEngine'
+
+    def _checkPlacement(self, O):
+        """Whether this engine's forces reach a NewtonIntegrator in the step (placement.py): an error
+        if they cannot, a warning once if there is no integrator at all."""
+        engines = O.engines
+        position = next((k for k, e in enumerate(engines) if e is self or (self._host is not None and e is self._host)), None)
+        if position is None:
+            return
+        problem = placementError(engines, position, self._name())
+        if problem is NO_INTEGRATOR:
+            self._warnOnce('noIntegrator', f"{self._name()}: {NO_INTEGRATOR}")
+        elif problem:
+            raise SimplifiedFluidError(problem)
 
     def _ownersChanged(self, O):
         """Under migration: whether mpy's list of this rank's bodies changed since the group was read
@@ -463,8 +549,26 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if sizing['raisedToDiameter']:
             self._warnOnce('cellRaised', f"cellSizeRelative={self._values['cellSizeRelative']} gives cells smaller than the "
                            f"largest diameter; raised to one diameter ({self._model.maxDiameter():g} m)")
+        self._checkCellsAgainstDiameters()
         self._invalidate(FIELD)
         return True
+
+    def _checkCellsAgainstDiameters(self):
+        """Polydisperse groups: cells sized by a few large spheres are coarse for the rest, and cells
+        below the largest sphere (a referenceDiameter) clip with centroid binning. Said once each."""
+        v, m = self._values, self._model
+        largest, median = m.maxDiameter(), self._medianDiameter
+        h, shape = min(m.cellSize()), ' x '.join(map(str, m.gridShape()))
+        if not v['referenceDiameter'] and median > 0 and largest > 3 * median:
+            self._warnOnce('polydisperse', f"the cells are sized by the group's largest diameter, {largest:g} m, {largest / median:.1f} "
+                           f"times its median diameter {median:g} m: cellSizeRelative={v['cellSizeRelative']:g} gives cells of "
+                           f"{h:g} m, a grid of {shape}; for finer cells set referenceDiameter (the user guide, 'Choosing the "
+                           "cell size', says how)")
+        if v['referenceDiameter'] and v['volumeFractionMethod'] == 'centroid' and largest > h:
+            self._warnOnce('cellsBelowDiameter', f"the cells ({h:g} m) are smaller than the largest sphere ({largest:g} m): with "
+                           "centroid binning a sphere's whole volume falls in the cell of its centre, which then clips at "
+                           "volumeFractionMax; use volumeFractionMethod='overlap', or a referenceDiameter with cells of at least "
+                           "the largest diameter")
 
     def _setBuoyancy(self, O):
         v, m = self._values, self._model
@@ -533,6 +637,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             if self._lastIter is not None:
                 self._warnIfBetweenUpdates(iteration, 'yade.mpy split or merged the scene')
             self._invalidate(GRID)
+        if not continuous or self._staleFrom < FRESH:
+            self._checkPlacement(O)
         if self._staleFrom <= GROUP or not continuous or len(O.bodies) != self._bodyCount or rank != self._groupRank \
                 or (mpi and (fieldDue or (mpi.migrating and self._ownersChanged(O)))):  # under MPI bodies change owners
             self._refreshGroup(O)
@@ -599,14 +705,15 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         return self._bridge.step(self._model, update, O.dt, mpi.reducer if mpi else None, regionTest)
 
     def _armNativeStep(self, iteration, mpi, recorders):
-        """Patches the engine at its first step, then lets the next steps run natively while nothing
+        """Patches the engine if it is not yet (one hosted by a loaded scene's PyRunner), then lets the next steps run natively while nothing
         changes and nothing needs Python: a box region, no region motion, no VTK series, no yade.mpy.
         recorders: the VTKRecorders the engine follows, whose next outputs need Python."""
         if self._bridge.name != 'native':
             return
         native, v = self._native, self._values
-        if not native.patched and self._patchRefusal is None:
-            self._patchRefusal = native.patchEngine(self._bridge.impl) or None
+        if not native.patched:
+            if self._patchRefusal is None:
+                self._patchRefusal = native.patchEngine(self._bridge.impl) or None
             if self._patchRefusal:
                 self._warnOnce('stepMode', f"SimplifiedFluidEngine: YADE's loop cannot call the native step ({self._patchRefusal}); "
                                "every step goes through Python (stepMode = 'python')")
@@ -671,7 +778,21 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                "do not carry the inflow: cells that move with their particles or mesh do not conserve mass between them")
         self._assert('unbalancedLevel', report.unbalancedLevels,
                      f"{report.unbalancedLevels} levels {why} (first: level {report.firstUnbalancedLevel}, relative residual "
-                     f"{report.worstRelativeResidual:.3g})")
+                     f"{report.worstRelativeResidual:.3g}){self._blockedCause(report)}")
+
+    def _blockedCause(self, report):
+        """What fills the cells of the unbalanced levels of the level model, and the fix for it."""
+        if self._values['flowModel'] != 'level' or not report.unbalancedLevels:
+            return ''
+        causes = []
+        if report.meshFilledCells:
+            causes.append(f"the sourceMesh fills {report.meshFilledCells} of their cells (meshFraction 1): give the fluid "
+                          "a way past the mesh, or, for a closed mesh around the fluid, set meshRole='container'")
+        if report.thresholdClosedCells:
+            causes.append(f"{report.thresholdClosedCells} of their cells have a volume fraction at or above "
+                          f"volumeFractionThreshold={self._values['volumeFractionThreshold']:g} and move with their "
+                          "particles: raise volumeFractionThreshold")
+        return '; ' + '; '.join(causes) if causes else '; particles and the mesh together fill their cells'
 
     def _checkMesh(self):
         """The facets the mesh measurement left out, named by body id."""
@@ -759,7 +880,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
     meshVelocity = _output('meshVelocity', lambda m: m.meshVelocity(),
                             doc="Mesh velocity W along direction in each cell, numpy (nx, ny, nz) [m/s]. Output.")
     meshReport = property(lambda self: self._model.meshReport(),
-                          doc="Of the last mesh update: closed (bool), volume [m^3], area [m^2], sampledCells. Output.")
+                          doc="Of the last mesh update: measured (bool: False until a field update measured the mesh, "
+                              "e.g. while the engine waits for particles; the other keys then say nothing), closed (bool, of the mesh itself), container (bool: a closed mesh "
+                              "holding the fluid, see meshRole), outsideGrid (bool: the mesh meets no cell), volume [m^3], "
+                              "area [m^2], sampledCells. Output.")
     pressureGradient = _output('pressureGradient', lambda m: m.pressureGradient(),
                                 doc="dp/dd of each level at the last step with buoyancy='pressureGradient', numpy (levels,) [Pa/m]. Output.")
     solveReport = property(lambda self: self._model.solveReport(),
@@ -767,6 +891,12 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                                "'converged', 'unknowns' (open cells connected to the outlet), 'isolatedCells' (open cells cut off "
                                "from it, moving with their particles)}; zeros in the level model. Output.")
     clippedCells = property(lambda self: self._model.clippedCells(), doc="Cells clipped to volumeFractionMax at the last field update. Output.")
+    unsolvedCells = property(lambda self: self._model.unsolvedCells(),
+                             doc="Cells whose fluid velocity no balance gave at the last field update (in a level with no open "
+                                 "cell; in the pressure model also cut off from the outlet or holding no fluid): they take the "
+                                 "volume-weighted mean velocity of their particles and mesh, 0 with neither. Output.")
+    unsolvedLevels = property(lambda self: self._model.unsolvedLevels(),
+                              doc="Levels where no cell's fluid velocity came from the balance at the last field update. Output.")
     assertionCounts = property(lambda self: dict(self._assertions), doc="Model assertions counted so far, by kind. Output.")
     groupSize = property(lambda self: self._model.memberCount(), doc="Number of spheres in the group. Output.")
 
@@ -789,9 +919,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
     @property
     def stepMode(self):
         """'native': YADE's loop calls the engine's C++ step, and Python runs only when something changed;
-        'python': every step runs the engine's command (bridge='python', before the first step, or when
-        YADE's loop could not be patched; the warning says why). Output."""
-        return 'native' if self._native.patched else 'python'
+        'python': every step runs in Python (bridge='python', or YADE's loop could not be patched; the
+        warning says why). Output."""
+        return 'native' if self._native.patched and self.bridgeInUse == 'native' else 'python'
 
     def dragForce(self, id):
         """Force [N] added to body `id` at the last step (drag and buoyancy); zero when it got none."""
@@ -818,16 +948,18 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
 
     def profile(self):
         """Level profiles along direction, a dict of numpy arrays (levels,): 'coordinate' [m], the mean
-        'volumeFraction' [-], the fluid-weighted 'fluidVelocity' [m/s] and 'pressureGradient' dp/dd
-        [Pa/m] (NaN unless buoyancy='pressureGradient'). Under yade.mpy call it on every rank. Output."""
+        'volumeFraction' [-], the fluid-weighted 'fluidVelocity' [m/s] and, with buoyancy='pressureGradient'
+        only, 'pressureGradient' dp/dd [Pa/m]. No value is NaN: a level with no fluid takes the mean of
+        its cells' velocities (see unsolvedCells). Under yade.mpy call it on every rank. Output."""
         mpi = mpiContext(self._mpi)
         return levelProfile(self, mpi.reducer if mpi else None)
 
     def plotData(self, prefix=''):
         """Scalars for yade.plot, e.g. plot.addData(t=O.time, **fluid.plotData()): meanFluidVelocity [m/s],
-        pressureDrop [Pa] (the pressure less hydrostatic, across the region; NaN unless
-        buoyancy='pressureGradient'), maxLevelResidual [-], groupSize and clippedCells. prefix goes
-        before each key (for two engines in one plot). Under yade.mpy call it on every rank. Output."""
+        pressureDrop [Pa] (the pressure less hydrostatic, across the region; only with
+        buoyancy='pressureGradient'), maxLevelResidual [-], groupSize, clippedCells, unsolvedCells and
+        unsolvedLevels. No value is NaN. prefix goes before each key (for two engines in one plot).
+        Under yade.mpy call it on every rank. Output."""
         O = wrapper.Omega()
         gravity = next((tuple(e.gravity) for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), (0.0, 0.0, 0.0))
         mpi = mpiContext(self._mpi)
@@ -839,6 +971,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             return f"<SimplifiedFluidEngine{label} dragLaw={self._values['dragLaw']!r} region={self._values['region']!r}>"
         except (AttributeError, TypeError, RuntimeError):  # a constructor that raised before YADE's part existed
             return '<SimplifiedFluidEngine (not constructed)>'
+
+    __str__ = __repr__  # print(engine) as repr(engine), not YADE's "<PyRunner instance at 0x...>"
 
 
 

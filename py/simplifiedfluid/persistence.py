@@ -1,15 +1,18 @@
 """The engine across O.save / O.load. YADE saves a PyRunner as its command string, so the command
-carries the settings the user gave, as a Python literal after a comment mark; a reloaded scene's
-plain PyRunner rebuilds the engine from it at its first step.
+carries the engine's token and the settings the user gave, as a Python literal after a comment
+mark; a reloaded scene's plain PyRunner is replaced by the engine rebuilt from it (hosting.py).
+The token names the engine, not a place in memory: the rebuilt engine keeps it, so the command
+that YADE saves again after a reload is the same.
 
 Only plain values survive: numbers, strings, booleans, None and sequences of them (Vector3 and
 numpy arrays become tuples). A yade.pack predicate or a callable cannot be saved; its name is
 listed, and the reloaded engine stops with an error that says what to set again.
 """
 import ast
+import uuid
 from numbers import Integral, Real
 
-__all__ = ['engineCommand', 'savedSettings', 'commandToken', 'UNSAVED']
+__all__ = ['engineCommand', 'savedSettings', 'commandToken', 'newToken', 'UNSAVED']
 
 _CALL = "__import__('simplifiedfluid.engine').engine._runEngine({token})"
 _MARK = '  # simplifiedfluid settings: '
@@ -36,8 +39,13 @@ def _literal(value):
     return tuple(_literal(v) for v in items)
 
 
+def newToken():
+    """A token for a new engine: unique across processes, so a loaded scene's engines keep theirs."""
+    return uuid.uuid4().hex[:16]
+
+
 def engineCommand(token, given):
-    """The PyRunner command of the engine `token` (its id) with the settings `given` (name -> value)."""
+    """The PyRunner command of the engine `token` (newToken) with the settings `given` (name -> value)."""
     settings, unsaved = {}, []
     for name, value in given.items():
         try:
@@ -46,7 +54,7 @@ def engineCommand(token, given):
             unsaved.append(name)
     if unsaved:
         settings[UNSAVED] = tuple(unsaved)
-    return _CALL.format(token=token) + _MARK + repr(settings)
+    return _CALL.format(token=repr(token)) + _MARK + repr(settings)
 
 
 def commandToken(command):
@@ -56,12 +64,14 @@ def commandToken(command):
     if not mark or not head.startswith(prefix) or not head.endswith(rest):
         return None
     token = head[len(prefix):len(head) - len(rest)]
-    return int(token) if token.isdigit() else None
+    if len(token) > 2 and token[0] == token[-1] == "'" and token[1:-1].isalnum():
+        return token[1:-1]
+    return token if token.isdigit() else None  # a scene saved with a numeric token
 
 
 def savedSettings(command, token):
     """The settings in a command made by engineCommand for `token`; None if it is not one."""
     head, mark, tail = command.partition(_MARK)
-    if not mark or head != _CALL.format(token=token):
+    if not mark or commandToken(command) != token:
         return None
     return ast.literal_eval(tail)

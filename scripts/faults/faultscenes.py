@@ -4,14 +4,17 @@
 A scene: polydisperse spheres, sometimes a clump, sometimes a closed or open facet mesh as
 sourceMesh, and an engine with random settings (every drag law, buoyancy form, binning,
 integration, bridge and direction). Between steps: erased and added bodies; NaN, huge and zero
-states; valid and invalid attribute changes; save and load; dt changes; the engine taken out of
-O.engines and put back; O.reset.
+states; valid and invalid attribute changes, and changes of law parameters, clips and intervals that
+may not fit the settings they meet; save and load; dt changes; the engine taken out of O.engines
+and put back; O.reset.
 
 After every step that did not raise: every force is finite, and the engine added force only to
 group spheres with a finite state inside the region's box, where dragForce(id) equals the force
 in O.forces. An exception must be one the engine documents: a ValueError naming the attribute
 when a bad value is set, or an error from the step that starts with SimplifiedFluidError or
-ValueError and says what to change.
+ValueError and says what to change. A step that refuses a setting (a ValueError naming an
+attribute) is a fault: what was accepted when it was set must not be refused later, except where
+the scene decides (the inflow mask, evaluated at the grid's points, and a region never given).
 """
 import math
 import random
@@ -26,6 +29,14 @@ BUOYANCY = ('none', 'hydrostatic', 'pressureGradient')
 STEPS = 12
 # What a step may raise, as the start of YADE's RuntimeError message or of the error itself.
 DOCUMENTED = ('SimplifiedFluidError', 'ValueError')
+ATTRIBUTE_NAMES = {a.name for a in sf.ATTRIBUTES}
+# Step errors about a setting that only the scene can decide.
+SCENE_DECIDES = ('inflowMask: expected a number in [0, 1] at every point', 'region: required')
+# Changes that may or may not fit the engine's other settings: each is accepted, or refused when set.
+COMBINATIONS = [('Cd', 0.5), ('symmetryAxis', (0, 0, 1)), ('zastawnyCoefficients', 'ellipsoid5:2'), ('dragLaw', 'constCd'),
+                ('dragLaw', 'Zastawny'), ('dragLaw', 'SchillerNaumann'), ('volumeFractionThreshold', 0.95),
+                ('volumeFractionMax', 0.4), ('fieldUpdateInterval', 10**12), ('flowModel', 'pressure'), ('flowModel', 'level'),
+                ('inflowMask', lambda p: 1.0), ('mask', 2), ('ids', [0, 1, 2]), ('meshSamples', 2**40)]
 
 
 class FaultFound(AssertionError):
@@ -89,8 +100,8 @@ def _spheres(O):
 
 def _event(rng, O, engine, log):
     """One fault between steps; returns the engine in use afterwards (a reload rebuilds it)."""
-    kind = rng.choice(['none', 'none', 'erase', 'add', 'nan', 'huge', 'zero', 'setValid', 'setInvalid', 'saveLoad', 'dt',
-                       'removeEngine', 'reset'])
+    kind = rng.choice(['none', 'none', 'erase', 'add', 'nan', 'huge', 'zero', 'setValid', 'setInvalid', 'setCombination',
+                       'saveLoad', 'dt', 'removeEngine', 'reset'])
     log.append(kind)
     spheres = _spheres(O)
     if kind == 'erase' and spheres:
@@ -118,6 +129,15 @@ def _event(rng, O, engine, log):
                 raise FaultFound(f"a bad {name} was refused without naming it: {e}")
         else:
             raise FaultFound(f"{name}={value!r} was accepted")
+    elif kind == 'setCombination':
+        name, value = rng.choice(COMBINATIONS)
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter('ignore')  # a law change clears the old law's parameters, and says so
+                setattr(engine, name, value)
+        except ValueError as e:
+            if str(e).split(':')[0] not in ATTRIBUTE_NAMES | {'ids, mask'}:
+                raise FaultFound(f"{name}={value!r} was refused without naming the keyword: {e}")
     elif kind == 'saveLoad':
         O.saveTmp('faults')
         O.loadTmp('faults')
@@ -177,6 +197,17 @@ def _documented(error):
     return isinstance(error, RuntimeError) and (text.startswith(DOCUMENTED) or 'PyRunner error' in text and any(d in text for d in DOCUMENTED))
 
 
+def _lateSetting(error):
+    """The attribute a step's error refuses, when only the settings decided it; None otherwise."""
+    text = str(error)
+    if not isinstance(error, ValueError):
+        if not text.startswith('ValueError: '):
+            return None
+        text = text[len('ValueError: '):]
+    name = text.split(':')[0]
+    return name if name in ATTRIBUTE_NAMES and not text.startswith(SCENE_DECIDES) else None
+
+
 def _kindOf(error):
     """The error's first words, without the numbers and the PyRunner frame: what kind it is."""
     text = str(error)
@@ -204,6 +235,9 @@ def runScene(seed):
             except Exception as e:  # noqa: BLE001  (every exception is judged here)
                 if not _documented(e):
                     raise FaultFound(f"step {step} after {kind}: undocumented {type(e).__name__}: {e}") from e
+                late = _lateSetting(e)
+                if late:
+                    raise FaultFound(f"step {step} after {kind}: {late} was accepted when set and refused at the step: {e}") from e
                 errors.append(_kindOf(e))
                 continue
         current = next((sf.engineOf(e) for e in O.engines if sf.engineOf(e) is not None), None)

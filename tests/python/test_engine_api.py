@@ -43,7 +43,7 @@ BAD_INPUT = [
     (dict(fieldUpdateInterval=1.5), 'fieldUpdateInterval: expected an integer'),
     (dict(buoyancy='archimedes'), "buoyancy: unknown 'archimedes'; valid: none, hydrostatic"),
     (dict(bridge='fast'), "bridge: unknown 'fast'; valid: auto, native, python"),
-    (dict(ids=[1, -2]), 'ids: body ids must be non-negative'),
+    (dict(ids=[1, -2]), 'ids: body ids must be integers from 0 to 2147483647'),
     (dict(ids=[1], mask=2), 'ids, mask: give one of them'),
     (dict(volumeFractionMax=1.2), 'volumeFractionMax: must be below 1'),
     (dict(volumeFractionThreshold=0.95), 'volumeFractionThreshold: 0.95 can never be reached'),
@@ -70,7 +70,7 @@ def test_bad_input_raises_a_clear_error(O, kw, message):
 
 
 def test_unknown_attribute_is_refused():
-    with pytest.raises(TypeError, match="unknown attribute 'fluidDensty'; valid: dragLaw, Cd"):
+    with pytest.raises(TypeError, match=r"unknown attribute 'fluidDensty' \(did you mean 'fluidDensity'\?\); valid: dragLaw, Cd"):
         sf.SimplifiedFluidEngine(fluidDensty=1000)
 
 
@@ -103,7 +103,8 @@ def test_the_pressure_models_inflow_mask_and_grid_are_checked_at_the_grid(O):
     with pytest.raises(ValueError, match=r'inflowMask: expected a number in \[0, 1\] at every point of the lower face; at \(0\.1\d*, '
                                          r'[\d.]+, 0\.0\) it gave 2\.0'):
         fluid.checkScene()
-    big = dict(region=((0, 0, 0), (1, 1, 1.2)), referenceDiameter=0.01, cellSizeRelative=1)  # 100 x 100 x 120 cells
+    big = dict(region=((0, 0, 0), (1, 1, 1.2)), referenceDiameter=0.01, cellSizeRelative=1,  # 100 x 100 x 120 cells
+               volumeFractionMethod='overlap')  # cells below the largest sphere: centroid binning would be warned of
     with pytest.warns(sf.SimplifiedFluidWarning, match=r"flowModel='pressure' on 1200000 cells: every field update solves"):
         cloudEngine(flowModel='pressure', **big).checkScene()
     with warnings.catch_warnings():
@@ -119,7 +120,8 @@ def test_label_and_help(O):
     doc = sf.SimplifiedFluidEngine.__doc__
     for a in sf.ATTRIBUTES:
         assert f'{a.name} (default {a.default!r}; {a.accepts}; a change redoes: ' in doc
-    assert 'Kinematic fluid viscosity nu [m^2/s]' in sf.SimplifiedFluidEngine.fluidViscosity.__doc__
+    assert 'Kinematic fluid viscosity nu = mu / rho_f [m^2/s]' in sf.SimplifiedFluidEngine.fluidViscosity.__doc__
+    assert str(fluid) == repr(fluid) == "<SimplifiedFluidEngine label='water' dragLaw='SchillerNaumann' region=" + repr(fluid.region) + ">"
 
 
 def test_zero_density_warns_once(O):

@@ -21,3 +21,17 @@ def test_the_fault_suite_finds_no_fault_and_no_crash():
     assert (faults, crashes) == (0, 0), out.stdout[-5000:]
     assert out.returncode == 0
     assert scenes >= 100 and documented > 0  # enough scenes ran, and some of them hit documented errors
+
+
+def test_a_setting_refused_at_a_step_counts_as_a_fault():
+    """What was accepted when it was set must not be refused at a later step: such an error is a
+    fault of the suite, while an error the scene decides is documented."""
+    sys.path.insert(0, os.path.join(HERE, '..', '..', 'scripts', 'faults'))
+    import faultscenes
+    late = faultscenes._lateSetting
+    assert late(RuntimeError("ValueError: Cd: only dragLaw='constCd' reads it, and dragLaw is 'DiFelice'")) == 'Cd'
+    assert late(ValueError("fieldUpdateInterval: bad numeric conversion")) == 'fieldUpdateInterval'
+    assert late(RuntimeError("ValueError: inflowMask: expected a number in [0, 1] at every point of the lower face")) is None
+    assert late(RuntimeError("SimplifiedFluidError: sourceMesh: 4 selects no facet in the scene")) is None
+    assert late(RuntimeError("ValueError: dragIntegration='implicit' needs a positive time step")) is None
+    assert faultscenes._documented(RuntimeError("ValueError: Cd: only dragLaw='constCd' reads it"))

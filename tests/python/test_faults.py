@@ -135,11 +135,33 @@ def reloadedScene(O, tmp_path):
     return ids, forces
 
 
-def test_a_reloaded_engine_stays_where_the_script_puts_it(O, tmp_path):
-    """The reloaded scene's PyRunner is patched in place, never swapped: O.engines stays what the
-    script makes it. Before, the swap made inside the first step came back after the script took
-    the engine out (drag still applied), and doubled the drag when the script put it back."""
+def test_a_loaded_engine_is_the_engine_before_any_step(O, tmp_path):
+    """O.load puts the engine rebuilt from the saved PyRunner in its place at once: O.engines[k], the
+    label, typedEngine and isinstance give it before any step, with its settings, and a setting
+    changed before the first step takes effect there."""
+    import builtins
+    from yade import utils
     ids, expected = reloadedScene(O, tmp_path)
+    engine = O.engines[1]
+    assert type(engine) is sf.SimplifiedFluidEngine and builtins.reloadedFluid is engine
+    assert utils.typedEngine('SimplifiedFluidEngine') is engine and sf.engineOf(engine) is engine
+    assert (engine.fluidDensity, engine.cellSizeRelative, len(O.engines)) == (1000.0, 2.0, 3)
+    engine.fluidDensity = 2000.0  # load, change a setting, go on
+    O.step()
+    assert engine.stepMode == 'native'
+    assert np.allclose(forcesOf(O, ids), 2 * expected, rtol=1e-12, atol=0)  # the drag is proportional to rho_f
+    assert isinstance(O.engines[1], sf.SimplifiedFluidEngine) and len(O.engines) == 3
+
+
+def test_a_scene_loaded_before_the_import_is_hosted_at_the_first_step(O, tmp_path):
+    """A scene loaded where nothing hosts it (O.load as YADE's own, unwrapped) keeps the saved PyRunner
+    until its command runs: the first step patches that PyRunner in place, never swapping it, so
+    O.engines stays what the script makes it. Before, the swap made inside the first step came back
+    after the script took the engine out (drag still applied), and doubled the drag when the script
+    put it back."""
+    ids, expected = reloadedScene(O, tmp_path)
+    wrapper.Omega.load.__wrapped__(O, str(tmp_path / 'scene.yade.gz'))
+    assert type(O.engines[1]) is wrapper.PyRunner
     O.step()
     runner = O.engines[1]
     engine = sf.engineOf(runner)
@@ -184,10 +206,10 @@ def test_a_reload_between_field_updates_says_how_it_differs(O, savedAt):
     for _ in range(6):
         O.run(1, True)
         reference.append([tuple(O.forces.f(i, True)) for i in ids])
-    O.loadTmp('between')
     reloaded = []
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always')
+        O.loadTmp('between')  # the engine is rebuilt here, and says so here
         for _ in range(6):
             O.run(1, True)
             reloaded.append([tuple(O.forces.f(i, True)) for i in ids])

@@ -43,6 +43,7 @@ def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, i
     pressure = flowModel == 'pressure'
     serial, ranks = runColumn(tmp_path, 3, interval, mode, integration, mesh=mesh, flowModel=flowModel)
     assert all(len(serial) == len(r) >= 45 and [s['iter'] for s in serial] == [m['iter'] for m in r] for r in ranks)
+    assert all(m['hosted'] for r in ranks for m in r), 'on every rank O.engines holds the engine from the first step on'
     for k, s in enumerate(serial):
         # Each rank holds complete fields on the cells it owns (halo exchange); every cell has one owner.
         owned = np.array([r[k]['owned'] for r in ranks])

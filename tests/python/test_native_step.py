@@ -19,11 +19,11 @@ from scenes import cloudEngine, forcesOf, randomCloud, standardEngines, stillEng
 BOX = ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39))
 
 
-def test_the_engine_patches_itself_at_its_first_step(O):
+def test_the_engine_patches_itself_when_it_is_made(O):
     randomCloud(O, 50, BOX)
     fluid = cloudEngine(label='water')
     O.engines = standardEngines(fluid)
-    assert fluid.stepMode == 'python'  # nothing patched before the first step
+    assert fluid.stepMode == 'native'  # patched before its first step, which runs in Python through the patch
     O.run(4, True)
     assert fluid.stepMode == 'native' and fluid._native.nativeSteps == 3
     # label, identity and class are YADE's as before
@@ -41,7 +41,7 @@ def test_python_bridge_never_patches(O):
     assert forcesOf(O, ids).any()
 
 
-def test_a_refused_patch_warns_once_and_keeps_the_python_step(O):
+def test_a_refused_patch_warns_once_and_keeps_the_python_step(O, monkeypatch):
     """A PyRunner whose C++ object another stepper already patched is not exactly a PyRunner any
     more: the engine names the failed check once and steps through Python, with the same forces."""
     ids = randomCloud(O, 80, BOX)
@@ -50,9 +50,18 @@ def test_a_refused_patch_warns_once_and_keeps_the_python_step(O):
     O.step()
     expected = forcesOf(O, ids)
 
+    foreigners = []
+    Stepper = _simplifiedfluid.NativeStepper
+
+    def patchedFirst(engine):  # another stepper patches the engine's object before the engine does
+        foreign = Stepper(engine)
+        assert foreign.patchEngine(sf.bridges.NativeBridge().impl) == ''
+        foreigners.append(foreign)
+        return Stepper(engine)
+    monkeypatch.setattr(_simplifiedfluid, 'NativeStepper', patchedFirst)
     fluid = cloudEngine(verbosity=1)
-    foreign = _simplifiedfluid.NativeStepper(fluid)  # patches fluid's object first; its steps call fluid._step
-    assert foreign.patchEngine(sf.bridges.NativeBridge().impl) == ''
+    monkeypatch.undo()
+    foreign = foreigners[0]
     O.engines = stillEngines(fluid)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always')
@@ -230,12 +239,18 @@ def test_law_parameters_belong_to_their_law(O):
     fluid.region = ((0, 0, 0), (0.2, 0.2, 0.4))
     O.engines = standardEngines(fluid)
     O.step()
-    fluid.dragLaw = 'DiFelice'  # Cd is still set: the next step refuses the pair
-    with pytest.raises(RuntimeError, match=r"ValueError: Cd: only dragLaw='constCd' reads it"):
-        O.step()
-    fluid.Cd = None
+    with pytest.raises(ValueError, match=r"Cd: only dragLaw='constCd' reads it, and dragLaw is 'DiFelice'; give both"):
+        fluid.set(dragLaw='DiFelice', Cd=0.5)  # refused when set, and nothing of the change is kept
+    assert (fluid.dragLaw, fluid.Cd) == ('constCd', 0.4)
+    with pytest.warns(sf.SimplifiedFluidWarning, match=r"dragLaw='DiFelice' does not read Cd=0.4; cleared to the default"):
+        fluid.dragLaw = 'DiFelice'  # the old law's parameter goes with it, and the engine says so
+    assert fluid.Cd is None
+    O.step()  # the step has nothing left to refuse
+    with pytest.raises(ValueError, match=r"Cd: required when dragLaw='constCd'.*engine.set\(dragLaw='constCd', Cd=0.44\)"):
+        fluid.dragLaw = 'constCd'
+    fluid.set(Cd=0.5, dragLaw='constCd')  # any order in one call
     O.step()
-    assert fluid.stepMode == 'native'
+    assert fluid.stepMode == 'native' and fluid.dragLaw == 'constCd'
 
 
 def test_bench_floor_engine_adds_nothing(O):

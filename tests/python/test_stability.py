@@ -120,11 +120,13 @@ def test_a_predicate_region_cannot_be_saved_and_says_so(O):
     O.run(2, True)
     O.saveTmp('predicate')
     O.loadTmp('predicate')
-    with pytest.raises(RuntimeError, match=r'region could not be saved.*replace O.engines\[1\]'):
+    with pytest.raises(RuntimeError, match=r'^SimplifiedFluidError: SimplifiedFluidEngine: region could not be saved with '
+                                           r'the scene.*set it again on the loaded engine'):
         O.step()
-    O.engines = standardEngines(cloudEngine(region=pack.inSphere((0.05, 0.05, 0.05), 0.05)))
-    O.run(2, True)  # YADE is still usable
-    assert O.iter >= 3
+    loaded = O.engines[1]
+    loaded.region = pack.inSphere((0.05, 0.05, 0.05), 0.05)  # set again: the loaded engine goes on
+    O.run(2, True)
+    assert O.iter >= 3 and loaded.groupSize == 20
 
 
 def test_clump_members_get_drag_that_reaches_the_clump(O):
