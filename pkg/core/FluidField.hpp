@@ -13,6 +13,15 @@
 
 namespace sfe {
 
+// The smallest fluid fraction of a cell (of its volume V_c), and of a level's open area (of the
+// level's area in the region), that counts as open. Below it the fraction is round-off: sigma_c
+// sums the projected areas of many facet pieces, each exact to about 1e-16 of A, so a surface that
+// covers a cell leaves 1 - sigma_c of that size, and a level flux divided by it would have no
+// physical bound. 1e-9 is far above that round-off (a million pieces per cell) and far below any
+// opening the grid resolves (a closed mesh's sampled fraction steps by 1/meshSamples^3); it is the
+// tolerance the mesh measurement already uses for vertices and faces.
+constexpr double openTolerance = 1e-9;
+
 struct FluidField {
 	CellBlock block; // where the per-cell vectors live; block.grid is the grid they are indexed on
 	std::vector<double> particleVolume;            // sum of V_p of the centres in the cell [m^3]
@@ -81,9 +90,11 @@ struct FluidField {
 	// level balance weighs every cell by its area A; without volumeCorrection f_c = 1 and they
 	// reduce to eps = 1 - lambda - sigma and lambda vbar.
 	double openFraction(std::int64_t c) const { return std::max(0.0, inRegion(c) - (meshInEffectiveVolume ? sigma(c) : 0.0)); }
+	// A fraction below openTolerance is none: the cell carries no fluid and is filled by what is in it.
 	double fluidFraction(std::int64_t c) const
 	{
-		return std::max(0.0, openFraction(c) * (1.0 - volumeFraction[c]) - (meshInEffectiveVolume ? 0.0 : sigma(c)));
+		const double eps = openFraction(c) * (1.0 - volumeFraction[c]) - (meshInEffectiveVolume ? 0.0 : sigma(c));
+		return eps < openTolerance ? 0.0 : eps;
 	}
 	double particleFraction(std::int64_t c) const { return openFraction(c) * volumeFraction[c]; }
 	// The volume-weighted mean velocity of what fills cell c, its particles (vbar) and its mesh (W

@@ -69,13 +69,13 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 	// A is common to every cell of a level and cancels from G_k; Q_k / A = U * cells in the region.
 	// Cells of the level that no block holds are empty and open: conductance 1 each (times their
 	// part in the region), no prescribed flux. They are what the owned cells leave of the level.
-	constexpr int perLevel = 4; // prescribed flux, open conductance, region cells, fluid volume
+	constexpr int perLevel = 5; // prescribed flux, open conductance, region cells, fluid volume, open area
 	std::vector<double> totals(perLevel * nLevels, 0.0);
 	// Threads only pay off on large grids (the micro-benchmark: slower on 2 threads below ~1e5 cells).
 	const bool parallel = grid.cellCount() > 200000;
 	const std::int64_t closedCells = countOver(nLevels, parallel, [&](std::int64_t k) {
 		std::int64_t closedOfLevel = 0;
-		double prescribed = 0, openConductance = 0, regionCells = 0, fluidCells = 0;
+		double prescribed = 0, openConductance = 0, regionCells = 0, fluidCells = 0, openArea = 0;
 		f.forEachCellOfLevel(k, [&](std::int64_t c) {
 			const double lambda = f.volumeFraction[c], vd = f.particleVelocity[c][axis];
 			f.closed[c] = flow.closes(lambda);
@@ -86,11 +86,13 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 			if (f.closed[c]) {
 				prescribed += f.fluidFraction(c) * vd;
 				++closedOfLevel;
-			} else
+			} else {
 				openConductance += f.fluidFraction(c) / flow.resistance(lambda);
+				openArea += f.fluidFraction(c);
+			}
 		});
 		double* t = &totals[perLevel * k];
-		t[0] = prescribed, t[1] = openConductance, t[2] = regionCells, t[3] = fluidCells;
+		t[0] = prescribed, t[1] = openConductance, t[2] = regionCells, t[3] = fluidCells, t[4] = openArea;
 		return closedOfLevel;
 	});
 	if (halo) halo->sum(totals);
@@ -99,7 +101,7 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 		double* t = &totals[perLevel * k];
 		const double outside = std::max(0.0, f.levelRegionCells[k] - t[2]);
 		f.outsideRegionCells[k] = outside;
-		t[1] += outside, t[2] += outside, t[3] += outside;
+		t[1] += outside, t[2] += outside, t[3] += outside, t[4] += outside;
 	}
 	f.levelFluidVolume.resize(nLevels);
 	for (int k = 0; k < nLevels; ++k) f.levelFluidVolume[k] = grid.cellVolume() * totals[perLevel * k + 3];
@@ -107,8 +109,11 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 	std::vector<std::int64_t> unsolvedOfLevel(nLevels, 0);
 	forEachIndex(nLevels, parallel, [&](std::int64_t k) {
 		const double prescribed = totals[perLevel * k], openConductance = totals[perLevel * k + 1], regionCells = totals[perLevel * k + 2];
-		const double G = openConductance > 0 ? (flow.inflowVelocity * regionCells - prescribed) / openConductance : 0.0;
-		if (openConductance > 0 && std::isfinite(G)) {
+		// An open area of round-off size would pass the level's flux at a velocity with no physical
+		// bound: below openTolerance of the level's area in the region, the level has no open cell.
+		const bool open = openConductance > 0 && totals[perLevel * k + 4] >= openTolerance * regionCells;
+		const double G = open ? (flow.inflowVelocity * regionCells - prescribed) / openConductance : 0.0;
+		if (open && std::isfinite(G)) {
 			f.emptyCellVelocity[k] = G;
 			f.forEachCellOfLevel(k, [&](std::int64_t c) {
 				f.fluidVelocity[c] = f.closed[c] ? f.particleVelocity[c][axis] : G / flow.resistance(f.volumeFraction[c]);
@@ -144,7 +149,7 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 				if (!ownsCell(halo, c)) return;
 				if (f.closed[c])
 					++report.thresholdClosedCells;
-				else if (f.sigma(c) >= 1 - 1e-9)
+				else if (f.sigma(c) >= 1 - openTolerance * std::max(1.0, totals[perLevel * k + 2])) // no fluid by the level rule
 					++report.meshFilledCells;
 			});
 		}

@@ -159,7 +159,7 @@ MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int s
 		}
 		return false;
 	};
-	std::vector<double> projected(nCells, 0.0), projectedInside(nCells, 0.0); // inside: less the outer faces'
+	std::vector<double> projectedInside(nCells, 0.0); // the projected area less the grid's outer faces'
 	std::vector<std::uint8_t> hasFacet(nCells, 0);
 	for (std::size_t n = 0; n < soup.triangles.size(); ++n) {
 		const auto& tri = soup.triangles[n];
@@ -179,7 +179,6 @@ MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int s
 					if (a <= 0) continue;
 					const std::int64_t c = grid.index(i, j, k);
 					result.pieces.push_back({c, source, a, p, outerFace});
-					projected[c] += p;
 					if (!outerFace) projectedInside[c] += p;
 					hasFacet[c] = 1;
 				}
@@ -194,8 +193,11 @@ MeshGeometry measureMesh(const GridGeometry& grid, const SourceMesh& mesh, int s
 	result.report.closed = oriented && !surface.is_empty() && CGAL::is_closed(surface);
 
 	const double A = grid.cellArea();
-	if (!result.report.closed) { // open surface: the projected area it sweeps
-		for (std::size_t c = 0; c < nCells; ++c) result.fraction[c] = std::min(1.0, projected[c] / A);
+	if (!result.report.closed) { // open surface: the projected area it sweeps; as a container's walls, a
+		// part in the grid's lower or upper face (a floor, a ceiling) sweeps none of its level
+		for (auto& piece : result.pieces)
+			if (piece.outerFace) piece.projected = 0;
+		for (std::size_t c = 0; c < nCells; ++c) result.fraction[c] = std::min(1.0, projectedInside[c] / A);
 		return result;
 	}
 	PMP::orient_to_bound_a_volume(surface);

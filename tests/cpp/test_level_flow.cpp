@@ -385,4 +385,45 @@ TEST(LevelFlow, AnUnsolvableLevelMovesWithWhatFillsItsCells)
 	}
 }
 
+// A mesh that covers a level but for round-off (a plate spanning the section, sigma = 1 - 1e-15)
+// leaves it no open cell: the level is blocked, its cells move with the mesh, and no velocity takes
+// the level's flux over the round-off area. An opening of a few openTolerance in all is blocked
+// too; a real gap carries the swept flux at the velocity the balance gives.
+TEST(LevelFlow, AMeshCoveringALevelToRoundOffBlocksIt)
+{
+	const GridGeometry g = makeTestGrid({{2, 2, 4}}, Vector3d(0.005, 0.005, 0.005), 2);
+	const double W = -0.01;
+	const auto cover = [&](double sigma, double gap) {
+		FluidField f;
+		f.resize(g);
+		f.meshFraction.assign(std::size_t(g.cellCount()), 0.0);
+		f.meshVelocity.assign(std::size_t(g.cellCount()), 0.0);
+		forLevel(g, 2, [&](std::int64_t c) { f.meshFraction[c] = sigma, f.meshVelocity[c] = W; });
+		f.meshFraction[cellIndex(g, 1, 1, 2)] = 1 - gap;
+		return f;
+	};
+	FlowParameters flow;
+	for (const double gap : {1e-15, 2e-9}) { // one cell open by 2e-9: 2e-9 of a cell against 4e-9 of the level
+		FluidField f = cover(1 - 1e-15, gap);
+		const auto report = sfe::solveLevels(g, flow, f);
+		EXPECT_EQ(report.levelsWithoutOpenCell, 1) << gap;
+		EXPECT_EQ(report.unsolvedLevels, 1) << gap;
+		EXPECT_EQ(report.unsolvedCells, 4) << gap;
+		EXPECT_EQ(report.unbalancedLevels, 1) << gap;
+		EXPECT_EQ(report.firstUnbalancedLevel, 2) << gap;
+		EXPECT_EQ(report.meshFilledCells, 4) << gap;
+		forLevel(g, 2, [&](std::int64_t c) { EXPECT_NEAR(f.fluidVelocity[c], W, 1e-15) << gap; });
+		for (double u : f.fluidVelocity) EXPECT_LE(std::abs(u), std::abs(W)) << gap;
+		for (int k : {0, 1, 3}) EXPECT_LE(levelBalance(g, f, 0, k).relative(), 1e-12) << "level " << k;
+	}
+	// A gap of 1e-3 of the level: the fluid passes it back at u = -(swept flux) / (open area).
+	FluidField f = cover(1.0, 4e-3);
+	const auto report = sfe::solveLevels(g, flow, f);
+	EXPECT_EQ(report.unsolvedLevels, 0);
+	EXPECT_EQ(report.unbalancedLevels, 0);
+	const double sweptOverOpen = (3 + (1 - 4e-3)) * W / 4e-3;
+	forLevel(g, 2, [&](std::int64_t c) { EXPECT_NEAR(f.fluidVelocity[c], -sweptOverOpen, 1e-9 * std::abs(sweptOverOpen)); });
+	EXPECT_LE(levelBalance(g, f, 0, 2).relative(), 1e-12);
+}
+
 } // namespace

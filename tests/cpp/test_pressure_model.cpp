@@ -273,4 +273,29 @@ TEST(PressureModel, AMeshThatFillsALevelGivesItsVelocity)
 		});
 }
 
+// A mesh that covers a level but for round-off (sigma = 1 - 1e-15) leaves its cells no fluid, as
+// one that fills it does: they move with the mesh, and no cell passes a flux through the round-off.
+TEST(PressureModel, AMeshCoveringALevelToRoundOffLeavesItNoFluid)
+{
+	const sfe::GridGeometry g = makeModel({0.05}, FlowModel::pressure).grid();
+	sfe::FluidField f;
+	f.resize(g);
+	const auto n = std::size_t(g.cellCount());
+	f.meshFraction.assign(n, 0.0);
+	f.meshVelocity.assign(n, 0.0);
+	const int filled = 3;
+	const double W = -0.01;
+	g.forEachCellOfLevel(filled, [&](std::int64_t c) { f.meshFraction[c] = 1 - 1e-15, f.meshVelocity[c] = W; });
+	sfe::FlowParameters flow;
+	sfe::PressureFlowSolver solver;
+	const sfe::PressureFieldReport report = sfe::solvePressureField(g, flow, {}, f, solver);
+	for (const Vector3d& u : f.fluidVelocityVector) {
+		ASSERT_TRUE(u.allFinite());
+		EXPECT_LE(u.norm(), std::abs(W) * (1 + 1e-12));
+	}
+	EXPECT_GE(report.levels.unsolvedLevels, 1);
+	EXPECT_GT(report.levels.unbalancedLevels, 0); // the walls above and below the moving level stand still
+	g.forEachCellOfLevel(filled, [&](std::int64_t c) { EXPECT_LE((f.fluidVelocityVector[c] - Vector3d(0, 0, W)).norm(), 1e-15); });
+}
+
 } // namespace

@@ -245,3 +245,97 @@ def test_a_mesh_not_yet_measured_says_so_and_is_not_called_open(O):
     O.step()
     report = fluid.meshReport
     assert report['measured'] and report['closed'] and report['volume'] > 0
+
+
+# A plate or a lid spanning the section of a 20 x 20 x 40 mm region in 5 mm cells, moving down at
+# LID_SPEED. Its projected pieces cover each cell to round-off (1 - sigma ~ 1e-16): the level has no
+# open cell and is blocked, not solved with a velocity of (flux / round-off).
+LID_REGION, LID_SPEED, LID_SECTION = ((0, 0, 0), (0.02, 0.02, 0.04)), -0.01, 0.02
+
+
+def lidScene(O, kind, z, verbosity, box=True, width=LID_SECTION):
+    """kind 'plate': two facets at height z spanning [0, width] x [0, 0.02]; 'lid': a 2 mm thick
+    facetBox spanning the section, centred at z. box: inside a facetBox around the region."""
+    mat = O.materials.append(wrapper.FrictMat(density=2500))
+    O.bodies.append(utils.sphere((0.01, 0.01, z - 0.002), 0.0005, material=mat))
+    O.bodies.append(utils.sphere((0.01, 0.01, 0.005), 0.0005, material=mat))
+    ids = O.bodies.append(geom.facetBox((0.01, 0.01, 0.02), (0.01, 0.01, 0.02), wallMask=63, material=mat)) if box else []
+    if kind == 'plate':
+        lid = O.bodies.append([utils.facet([(0, 0, z), (width, 0, z), (width, 0.02, z)], material=mat),
+                               utils.facet([(0, 0, z), (width, 0.02, z), (0, 0.02, z)], material=mat)])
+    else:
+        lid = O.bodies.append(geom.facetBox((0.01, 0.01, z), (0.01, 0.01, 0.001), wallMask=63, material=mat))
+    for i in lid:
+        O.bodies[i].state.vel = (0, 0, LID_SPEED)
+        O.bodies[i].state.blockedDOFs = 'xyzXYZ'
+    fluid = sf.SimplifiedFluidEngine(region=LID_REGION, fluidDensity=1000, fluidViscosity=1e-6, referenceDiameter=0.001,
+                                     sourceMesh=ids + lid, verbosity=verbosity)
+    O.engines = [wrapper.ForceResetter(), fluid, wrapper.NewtonIntegrator(gravity=(0, 0, -9.81), damping=0)]
+    O.dt = 1e-5
+    return fluid
+
+
+SPANNING = [('plate', 0.035, True), ('plate', 0.035, False), ('plate', 0.0325, True)] + \
+           [('lid', z, True) for z in (0.033, 0.034, 0.0345, 0.035, 0.0355, 0.036)]
+
+
+@pytest.mark.parametrize('kind, z, box', SPANNING)
+def test_a_plate_or_lid_spanning_the_section_blocks_its_level(O, kind, z, box):
+    fluid = lidScene(O, kind, z, verbosity=2, box=box)
+    with pytest.raises(Exception, match=r"levels have no open cell carrying fluid.*the sourceMesh spans the whole section "
+                                        r"of these levels.*so no fluid can pass it: leave a gap") as caught:
+        O.step()
+    assert fluid.cellSize[2] == pytest.approx(0.005)
+    assert 'meshRole' not in str(caught.value)  # a plate or a container's lid: the mesh role is not the fix
+
+
+@pytest.mark.parametrize('kind, z, box', SPANNING)
+def test_a_spanning_lid_at_verbosity_0_keeps_every_velocity_and_force_bounded(O, kind, z, box):
+    fluid = lidScene(O, kind, z, verbosity=0, box=box)
+    for _ in range(3):
+        O.step()
+    u = fluid.fluidVelocity
+    assert np.all(np.isfinite(u)) and np.max(np.abs(u)) <= 10 * abs(LID_SPEED)  # no gap: nothing faster than the lid
+    for i in (0, 1):
+        force = fluid.dragForce(i)
+        assert all(math.isfinite(c) for c in force)
+        assert O.bodies[i].state.vel.norm() < 1  # three steps of gravity and a drag of that fluid
+    assert fluid.assertionCounts['unbalancedLevel'] >= 1 and fluid.plotData()['unsolvedLevels'] >= 1
+
+
+def test_a_spanning_lid_warns_at_verbosity_1(O):
+    lidScene(O, 'lid', 0.035, verbosity=1)
+    with pytest.warns(sf.SimplifiedFluidWarning, match='the sourceMesh spans the whole section'):
+        O.step()
+
+
+def test_a_plate_with_a_gap_passes_the_fluid_at_the_velocity_the_balance_gives(O):
+    gap = 0.001  # the plate leaves 1 mm of the 20 mm section open along x
+    fluid = lidScene(O, 'plate', 0.0325, verbosity=2, box=False, width=LID_SECTION - gap)
+    for _ in range(3):
+        O.step()
+    u = fluid.fluidVelocity
+    # the swept flux W (section - gap) back through the open strip (the cells x > 15 mm, sigma 0.8):
+    # u = -W (section - gap) / gap, to the bead's part of the level's flux
+    assert np.allclose(u[3, :, 6], -LID_SPEED * (LID_SECTION - gap) / gap, rtol=1e-6)
+    assert np.max(np.abs(u)) <= 10 * abs(LID_SPEED) * LID_SECTION / gap
+    assert np.max(np.abs(fluid.levelResiduals())) < 1e-10
+
+
+def test_an_open_floor_in_the_grids_lower_face_leaves_its_level_open(O):
+    """A floor of two facets lying in the region's lower face, given with a plate inside: the floor
+    sweeps nothing (the fluid is on one side of it only), and the plate sweeps its level."""
+    randomCloud(O, 30, ((0.002, 0.002, 0.002), (0.018, 0.018, 0.078)), radius=(0.0005, 0.0005))
+    floor = [utils.facet([(0, 0, 0), (0.02, 0, 0), (0.02, 0.02, 0)]), utils.facet([(0, 0, 0), (0.02, 0.02, 0), (0, 0.02, 0)])]
+    plate = [utils.facet([(0.002, 0.002, 0.041), (0.012, 0.002, 0.041), (0.002, 0.012, 0.041)])]
+    ids = O.bodies.append(floor + plate)
+    O.bodies[ids[2]].state.vel = (0, 0, -0.01)
+    fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.02, 0.02, 0.08)), fluidDensity=1000, fluidViscosity=1e-6,
+                                     sourceMesh=ids, mask=1, referenceDiameter=0.001)
+    O.engines = [wrapper.ForceResetter(), fluid, wrapper.NewtonIntegrator(gravity=(0, 0, 0))]
+    O.dt = 1e-4
+    O.step()  # before, the floor swept level 0 whole, which then had no open cell
+    sigma = fluid.meshFraction
+    assert not fluid.meshReport['closed'] and np.all(sigma[:, :, 0] == 0)
+    assert sigma.sum() * 0.005 ** 2 == pytest.approx(0.5 * 0.01 ** 2, rel=1e-9)  # the plate's projected area
+    assert np.all(np.isfinite(fluid.fluidVelocity)) and fluid.plotData()['unsolvedLevels'] == 0

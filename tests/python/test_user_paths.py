@@ -306,10 +306,12 @@ def test_a_scene_loaded_where_the_package_was_never_imported(O, tmp_path):
         O = wrapper.Omega()
         O.load({path!r})
         print('BEFORE', type(O.engines[1]).__name__, 'simplifiedfluid' in sys.modules)
+        water.fluidDensity = 2000.0  # set on the saved PyRunner: the engine takes it at its first step
         O.step()
         import simplifiedfluid as sf
         engine = sf.engineOf(O.engines[1])
-        print('AFTER', type(O.engines[1]).__name__, type(engine).__name__, engine.stepMode, builtins.water is engine)
+        print('AFTER', type(O.engines[1]).__name__, type(engine).__name__, engine.stepMode, builtins.water is engine,
+              engine.fluidDensity)
         O.engines = O.engines[:1] + O.engines[2:]  # the script takes the engine out
         O.run(2, True)
         print('ENGINES', len(O.engines))
@@ -319,7 +321,7 @@ def test_a_scene_loaded_where_the_package_was_never_imported(O, tmp_path):
     out = subprocess.run(['yade', '-n', '-x', str(script)], capture_output=True, text=True, timeout=120,
                          env={**os.environ, 'PYTHONPATH': os.environ['SFE_PYTHONPATH']})
     lines = [l for l in out.stdout.splitlines() if l.split(' ')[0] in ('BEFORE', 'AFTER', 'ENGINES', 'RELOADED')]
-    assert lines == ['BEFORE PyRunner False', 'AFTER PyRunner SimplifiedFluidEngine native True', 'ENGINES 2',
+    assert lines == ['BEFORE PyRunner False', 'AFTER PyRunner SimplifiedFluidEngine native True 2000.0', 'ENGINES 2',
                      'RELOADED SimplifiedFluidEngine SimplifiedFluidEngine'], out.stdout + out.stderr
 
 
@@ -333,3 +335,35 @@ def test_the_saved_command_names_the_engine_not_a_memory_address(O, tmp_path):
     O.loadTmp('token')
     loaded = O.engines[1]
     assert loaded is not fluid and commandToken(loaded.command) == token and loaded.command == fluid.command
+
+
+def test_warnings_come_again_for_a_new_engine_after_a_reset(O):
+    """Python shows a warning once per text and place; the engine says each kind once per engine."""
+    for _ in range(2):
+        O.reset()
+        randomCloud(O, 5, BOX)
+        O.engines = [wrapper.ForceResetter(), cloudEngine(fluidViscosity=0.0, verbosity=1, label='again')]
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter('default')  # Python's own default: once per text and place
+            O.step()
+        said = [str(w.message) for w in caught]
+        assert any('fluidViscosity is 0' in m for m in said) and any('no NewtonIntegrator' in m for m in said), said
+
+
+def test_a_dead_integrator_gives_no_gravity(O):
+    glassSphere(O)
+    O.engines = [wrapper.ForceResetter(), waterEngine(), wrapper.NewtonIntegrator(gravity=(0, 0, -9.81), dead=True)]
+    with pytest.raises(RuntimeError, match=r"buoyancy: 'hydrostatic' needs the gravity of a NewtonIntegrator.*none is there alive"):
+        O.step()
+
+
+def test_yades_own_attribute_calls_see_the_engines_attributes(O):
+    fluid = cloudEngine()
+    fluid.updateAttrs({'fluidDensity': 998.0, 'label': 'viaUpdate'})
+    assert (fluid.fluidDensity, fluid.label) == (998.0, 'viaUpdate')
+    with pytest.raises(ValueError, match=r'^fluidDensity: must be >= 0'):
+        fluid.updateAttrs({'fluidDensity': -1.0})
+    d = fluid.dict()
+    assert d['fluidDensity'] == 998.0 and d['label'] == 'viaUpdate' and 'iterPeriod' not in d and 'command' not in d
+    with pytest.raises(TypeError, match=r"^iterPeriod: a PyRunner's iterPeriod does not apply"):
+        sf.SimplifiedFluidEngine(iterPeriod=10)
