@@ -19,11 +19,16 @@
 # YADE's loop natively); "function" the same with the state read through getStateValuesFromIds
 # instead of the learned layout (the A/B of the layout read); "tall" the same particles in a region 20 times taller, stored on the
 # occupied block and on the whole grid ("tall whole"); "1/10 inside" a region holding the bottom
-# tenth of the cloud.
+# tenth of the cloud; "periodic" and "pressure periodic" the same cloud in a laterally periodic cell
+# (O.periodic, the region spanning it across, positions wrapped), against "native" and "pressure";
+# "cell" region='cell' in that cell (the whole cell, 1.25 times the cloud's height), and "stretching"
+# the same with the cell stretched by a diagonal velGrad (the period read at each field update, and
+# the grid rebuilt to it).
 import sys
 import time
 
 from yade import O
+from yade.minieigenHP import Matrix3
 from yade.wrapper import ForceEngine, ForceResetter, NewtonIntegrator
 
 from simplifiedfluid import SimplifiedFluidEngine
@@ -41,12 +46,21 @@ steps = lambda n: max(20, min(20000, int(2e6 / n)))
 def buildCloud(n):
     region = looseCloud(O, n)
     O.saveTmp(f'cloud{n}')
+    side, height = region[1][0], region[1][2]
+    O.periodic = True  # periodic across, the cloud's region spanning the cell there; along z the cell is taller
+    O.cell.hSize = Matrix3(side, 0, 0, 0, side, 0, 0, 0, 1.25 * height)
+    O.saveTmp(f'periodic{n}')
+    O.cell.velGrad = Matrix3(1e-3, 0, 0, 0, 1e-3, 0, 0, 0, 0)
+    O.saveTmp(f'stretching{n}')
     return region
 
 
-def measure(n, extra, drive):
+SCENES = {'periodic': 'periodic', 'pressurePeriodic': 'periodic', 'cell': 'periodic', 'stretching': 'stretching'}
+
+
+def measure(n, extra, drive, scene='cloud'):
     """(wall us per step, the extra engine's own ns per particle-step) with the steps driven by drive."""
-    O.loadTmp(f'cloud{n}')
+    O.loadTmp(f'{scene}{n}')
     O.engines = demEngines(extra)
     O.run(12, True)  # warm-up: grid build, group, collider, the engine's patch, the state layout learned once the bodies moved
     count = steps(n)
@@ -110,7 +124,9 @@ def runsFor(n):
             'pressure10': (lambda: [fluid(flowModel='pressure', fieldUpdateInterval=10)], both),
             'floor': (floor, step), 'floorFunction': (lambda: floor(False), step),
             'nativeFunction': (lambda: [stepped(fluid(), False)], step), 'tall': (lambda: [fluid(box=tallBox)], step), 'whole': (wholeGrid, step),
-            'tenth': (lambda: [fluid(box=tenthBox)], step)}
+            'tenth': (lambda: [fluid(box=tenthBox)], step),
+            'periodic': (lambda: [fluid()], step), 'pressurePeriodic': (lambda: [fluid(flowModel='pressure')], step),
+            'cell': (lambda: [fluid(box='cell')], step), 'stretching': (lambda: [fluid(box='cell')], step)}
 
 
 # The sizes are interleaved too: this machine's speed drifts over minutes, and the flatness over N
@@ -128,7 +144,7 @@ for repeat in range(REPEATS):
                     continue
                 if k == 'python' and repeat:
                     continue  # far slower, and far from the noise: once is enough
-                w, mine = measure(n, make(), drive)
+                w, mine = measure(n, make(), drive, SCENES.get(k, 'cloud'))
                 wall[n, k, drive] = min(wall[n, k, drive], w)
                 if drive == 'step' and k != 'bare':
                     own[n, k] = min(own[n, k], mine)
@@ -154,7 +170,8 @@ ownTable = Table('Own time per particle-step [ns] (Engine.execTime, loop of O.st
                  ('N', 'HydroForce', 'SFE native', 'native/Hydro', 'python', 'python/native', 'floor', 'floor, function', 'floor/function',
                   'native, function', 'native/function', 'tall', 'tall whole',
                   'tall/compact', 'whole/compact', '1/10 inside', 'interval 10', 'int10/Hydro', 'pressure', 'pressure/native',
-                  'pressure 10', 'p10/int10'))
+                  'pressure 10', 'p10/int10', 'periodic', 'periodic/native', 'pressure periodic', 'pp/pressure', 'cell',
+                  'stretching', 'stretching/cell'))
 for n in sizes:
     o = lambda k: own[n, k]
     ownTable.add(str(n), fmt(o('hydro'), 0), fmt(o('native'), 0), fmt(o('native') / o('hydro'), 2), fmt(o('python'), 0),
@@ -162,7 +179,9 @@ for n in sizes:
                  fmt(o('nativeFunction'), 0), fmt(o('native') / o('nativeFunction'), 2), fmt(o('tall'), 0), fmt(o('whole'), 0),
                  fmt(o('tall') / o('native'), 2), fmt(o('whole') / o('native'), 2), fmt(o('tenth'), 0), fmt(o('interval10'), 0),
                  fmt(o('interval10') / o('hydro'), 2), fmt(o('pressure'), 0), fmt(o('pressure') / o('native'), 2), fmt(o('pressure10'), 0),
-                 fmt(o('pressure10') / o('interval10'), 2))
+                 fmt(o('pressure10') / o('interval10'), 2), fmt(o('periodic'), 0), fmt(o('periodic') / o('native'), 2),
+                 fmt(o('pressurePeriodic'), 0), fmt(o('pressurePeriodic') / o('pressure'), 2), fmt(o('cell'), 0),
+                 fmt(o('stretching'), 0), fmt(o('stretching') / o('cell'), 2))
 print(wallTable.text())
 print(ownTable.text())
 notes = []

@@ -8,6 +8,9 @@ namespace sfe {
 
 namespace {
 	// Cells overlapped by the sphere of particle p, with their share of its volume (summing to 1).
+	// Along a periodic axis of the grid the sphere's cells run past the ends, measured at their
+	// unwrapped place next to the sphere and stored in the cell one period away: a sphere across the
+	// boundary is spread over both sides, and its shares still sum to 1.
 	void overlapShares(const GridGeometry& grid, const ParticleSet& particles, std::size_t p, std::vector<std::int64_t>& cells,
 	                   std::vector<double>& shares)
 	{
@@ -17,11 +20,19 @@ namespace {
 		const double r = particles.radius[p];
 		int lo[3], hi[3];
 		for (int a = 0; a < 3; ++a) {
-			lo[a] = std::max(0, int(std::floor((x[a] - r - grid.origin[a]) / grid.cellSize[a])));
-			hi[a] = std::min(grid.shape[a] - 1, int(std::floor((x[a] + r - grid.origin[a]) / grid.cellSize[a])));
+			lo[a] = int(std::floor((x[a] - r - grid.origin[a]) / grid.cellSize[a]));
+			hi[a] = int(std::floor((x[a] + r - grid.origin[a]) / grid.cellSize[a]));
+			if (grid.periodic[a]) { // r <= h / 2 reaches at most the next cell; one period at most in any case
+				lo[a] = std::max(lo[a], -grid.shape[a]);
+				hi[a] = std::min(hi[a], 2 * grid.shape[a] - 1);
+			} else {
+				lo[a] = std::max(0, lo[a]);
+				hi[a] = std::min(grid.shape[a] - 1, hi[a]);
+			}
 		}
+		const auto cellAt = [&](int i, int j, int k) { return grid.index(grid.wrapIndex(0, i), grid.wrapIndex(1, j), grid.wrapIndex(2, k)); };
 		if (lo[0] == hi[0] && lo[1] == hi[1] && lo[2] == hi[2]) { // the whole sphere in one cell: no quadrature
-			cells.assign(1, grid.index(lo[0], lo[1], lo[2]));
+			cells.assign(1, cellAt(lo[0], lo[1], lo[2]));
 			shares.assign(1, 1.0);
 			return;
 		}
@@ -32,7 +43,7 @@ namespace {
 					const Eigen::Vector3d cellLo = grid.origin + grid.cellSize.cwiseProduct(Eigen::Vector3d(i, j, k));
 					const double v = sphereBoxOverlap(x, r, cellLo, cellLo + grid.cellSize);
 					if (v <= 0) continue;
-					cells.push_back(grid.index(i, j, k));
+					cells.push_back(cellAt(i, j, k));
 					shares.push_back(v);
 					total += v;
 				}

@@ -2,6 +2,8 @@
 #include "ParallelLoops.hpp"
 
 #include <climits>
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace sfe {
@@ -12,14 +14,73 @@ GridSizing FluidModel::buildGrid()
 	request.maxDiameter = referenceDiameter > 0 ? referenceDiameter : particles.maxDiameter();
 	if (!(request.maxDiameter > 0))
 		throw std::invalid_argument("grid: the group has no particle with a positive radius and no referenceDiameter is set, so the cell size is undefined");
-	const GridSizing sizing = sizeGrid(request);
-	geometry = sizing.geometry;
-	geometry.origin += offset;
+	GridSizing sizing = sizeGrid(request);
+	// Periodic axes: a region spanning the period is a periodic grid axis, whose cells fill the
+	// period exactly (the period, not the region's rounded extent, sets the cell size there, so
+	// that a wrapped position is always inside the grid); a longer one would hold a place twice.
+	static const char* axisNames[] = {"x", "y", "z"};
+	for (int a = 0; a < 3; ++a) {
+		if (!cellAxes[a]) continue;
+		const double length = request.upper[a] - request.lower[a], period = cellPeriod[a];
+		if (length > period * (1 + periodicTolerance)) {
+			std::ostringstream msg;
+			msg << "region: " << length << " m along " << axisNames[a] << " is longer than the periodic cell's " << period
+			    << " m; a region spans at most one period";
+			throw std::invalid_argument(msg.str());
+		}
+		if (std::abs(length - period) <= periodicTolerance * period) {
+			sizing.geometry.periodic[a] = true;
+			sizing.geometry.cellSize[a] = period / sizing.geometry.shape[a];
+		}
+	}
+	GridGeometry built = sizing.geometry;
+	built.origin += offset;
+	checkPeriodicFlow(built);
+	geometry = built;
+	wrapAxis = cellAxes;
+	wrapPeriod = cellPeriod;
+	wrapPositions = cellAxes[0] || cellAxes[1] || cellAxes[2];
 	gridBuilt = true;
 	setRegionFraction({});
 	// The block is chosen at the first field update; until then one cell is stored.
 	field.resize(compactStorage ? CellBlock(geometry, {{0, 0, 0}}, {{0, 0, 0}}) : CellBlock(geometry));
 	return sizing;
+}
+
+void FluidModel::setPeriodicity(const std::array<bool, 3>& axes, const Eigen::Vector3d& period)
+{
+	for (int a = 0; a < 3; ++a)
+		if (axes[a] && !(period[a] > 0 && std::isfinite(period[a])))
+			throw std::invalid_argument("periodicity: the periodic cell's length along a periodic axis must be positive and finite");
+	cellAxes = axes;
+	cellPeriod = period;
+}
+
+void FluidModel::checkPeriodicFlow(const GridGeometry& g) const
+{
+	if (flowModel != FlowModel::pressure || !g.periodic[g.axis]) return;
+	// The potential solve is driven by its inlet and fixed by its outlet, both on the faces normal to
+	// the flow direction; a periodic flow direction has neither.
+	static const char* axisNames[] = {"x", "y", "z"};
+	const std::string d = axisNames[g.axis];
+	throw std::invalid_argument("flowModel='pressure': the region spans the periodic cell along direction '" + d
+	                            + "', where the pressure model needs an inlet and an outlet; use flowModel='level', or a region shorter than the cell along "
+	                            + d);
+}
+
+void FluidModel::wrapPosition(Eigen::Vector3d& x) const
+{
+	for (int a = 0; a < 3; ++a) {
+		if (!wrapAxis[a]) continue;
+		const double o = geometry.origin[a], P = wrapPeriod[a];
+		// x - P floor((x - o) / P), rounded once: x and x + k P land on the same value up to the
+		// rounding of x + k P itself. The guards keep the result in [o, o + P) where the quotient
+		// rounds across an integer.
+		double w = std::fma(-P, std::floor((x[a] - o) / P), x[a]);
+		if (w < o) w += P;
+		if (!(w < o + P)) w = o;
+		x[a] = w;
+	}
 }
 
 void FluidModel::setRegionFraction(std::vector<double> fraction)
@@ -61,10 +122,15 @@ void FluidModel::locateParticle(std::size_t p, LocateReport& report)
 		++report.missing;
 	else if (!particles.position[p].allFinite() || !particles.velocity[p].allFinite())
 		++report.nonFinite;
-	else if (geometry.indicesOf(particles.position[p], ijk)) {
-		level = ijk[geometry.axis];
-		c = blockCellOf(ijk);
-		report.include(ijk);
+	else {
+		// The wrapped position is the one every later pass reads (binning, overlap, interpolation).
+		if (wrapPositions) wrapPosition(particles.position[p]);
+		if (geometry.indicesOf(particles.position[p], ijk)) {
+			level = ijk[geometry.axis];
+			c = blockCellOf(ijk);
+			report.include(ijk);
+		} else
+			++report.outside;
 	}
 	particles.cell[p] = c;
 	particles.level[p] = level;
@@ -108,6 +174,7 @@ void FluidModel::restrictTo(const std::vector<std::uint8_t>& keep)
 	kept.inside = 0, kept.lo = LocateReport().lo, kept.hi = LocateReport().hi;
 	for (std::size_t p = 0; p < keep.size(); ++p) {
 		if (!keep[p]) {
+			kept.outside += particles.inRegion(p); // in the box, outside the finer test
 			particles.cell[p] = ParticleSet::outsideRegion;
 			particles.level[p] = -1;
 		}
@@ -135,6 +202,10 @@ CellBlock FluidModel::occupiedBlock(int padding) const
 	for (int a = 0; a < 3; ++a) {
 		lo[a] = std::max(0, lo[a] - padding);
 		hi[a] = std::min(geometry.shape[a] - 1, hi[a] + padding);
+		// Along a periodic axis the block spans the whole axis: its grid is then periodic too, so
+		// overlap binning and the interpolation wrap on it, and the particles' bounds never need
+		// to wrap (a group straddling the boundary would otherwise ask for the whole axis anyway).
+		if (geometry.periodic[a]) lo[a] = 0, hi[a] = geometry.shape[a] - 1;
 	}
 	return CellBlock(geometry, lo, hi);
 }
@@ -157,6 +228,7 @@ void FluidModel::placeParticles()
 LevelReport FluidModel::updateField(const FieldReducer* reducer)
 {
 	if (!gridBuilt) throw std::logic_error("FluidModel::updateField before buildGrid");
+	checkPeriodicFlow(geometry); // flowModel may have changed since buildGrid
 	const bool pressure = flowModel == FlowModel::pressure;
 	if (reducer) {
 		// Rank 0 alone measures the mesh: its block covers the mesh, so it owns every mesh cell and

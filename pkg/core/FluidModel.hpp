@@ -25,6 +25,8 @@ struct LocateReport {
 	std::int64_t missing {0};   // bodies gone from the scene
 	std::int64_t nonFinite {0}; // position or velocity NaN/inf: no drag, not binned
 	std::int64_t inside {0};
+	// Present and finite, but outside the region box (after restrictTo: outside the region).
+	std::int64_t outside {0};
 	// Whole-grid cell bounds of the particles in the region (hi < 0: none); they size the stored block.
 	std::array<int, 3> lo {{INT_MAX, INT_MAX, INT_MAX}}, hi {{-1, -1, -1}};
 	// A particle in the region, in the whole grid's cell ijk.
@@ -40,7 +42,7 @@ struct LocateReport {
 	}
 	void merge(const LocateReport& o)
 	{
-		missing += o.missing, nonFinite += o.nonFinite, inside += o.inside;
+		missing += o.missing, nonFinite += o.nonFinite, inside += o.inside, outside += o.outside;
 		for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], o.lo[a]), hi[a] = std::max(hi[a], o.hi[a]);
 	}
 };
@@ -88,6 +90,17 @@ public:
 	const GridGeometry& grid() const { return geometry; }
 	// Moves the grid rigidly with its region: origin = region lower corner + offset.
 	void setRegionOffset(const Eigen::Vector3d& offset);
+	// The scene's periodic cell (doc/model.md section 1, periodic cells): periodic along the axes a
+	// with cellAxes[a], of length period[a] > 0 there. Taken at the next buildGrid: from then on
+	// locateParticle wraps every finite position into [origin[a], origin[a] + period[a]) along those
+	// axes, and a grid axis whose region spans the period (to periodicTolerance relative) is
+	// periodic. buildGrid refuses a region longer than the period. Default: not periodic.
+	void setPeriodicity(const std::array<bool, 3>& cellAxes, const Eigen::Vector3d& period);
+	static constexpr double periodicTolerance = 1e-9;
+	// The grid's periodic axes (all false before buildGrid).
+	const std::array<bool, 3>& periodicAxes() const { return geometry.periodic; }
+	// Group particles present and finite but outside the region at the last locate (and restrictTo).
+	std::int64_t outsideRegion() const { return located.outside; }
 
 	// Cell of each particle from its state (-1 outside the region box, gone, or not finite).
 	LocateReport locate();
@@ -153,6 +166,16 @@ public:
 private:
 	GridGeometry geometry;
 	bool gridBuilt {false};
+	// The periodic cell as set (setPeriodicity) and as the built grid applies it: wrapPositions is
+	// the one test the locate pays when the scene is not periodic.
+	std::array<bool, 3> cellAxes {{false, false, false}};
+	Eigen::Vector3d cellPeriod {Eigen::Vector3d::Zero()};
+	bool wrapPositions {false};
+	std::array<bool, 3> wrapAxis {{false, false, false}};
+	Eigen::Vector3d wrapPeriod {Eigen::Vector3d::Zero()};
+	void wrapPosition(Eigen::Vector3d& x) const;
+	// Throws where the pressure model would run on a grid periodic along its flow direction.
+	void checkPeriodicFlow(const GridGeometry& g) const;
 	Eigen::Vector3d offset {Eigen::Vector3d::Zero()};
 	// The mesh and grid origin of the last mesh update: an unmoved mesh is not recomputed.
 	MeshGeometry meshGeometry;

@@ -22,6 +22,8 @@ CellBlock::CellBlock(const GridGeometry& whole, const std::array<int, 3>& first,
 		if (first[a] < 0 || last[a] >= whole.shape[a] || last[a] < first[a]) throw std::invalid_argument("CellBlock: the block must lie inside the grid and not be empty");
 		grid.shape[a] = last[a] - first[a] + 1;
 		grid.origin[a] = whole.origin[a] + first[a] * whole.cellSize[a];
+		// A block that stops short of a periodic axis's ends has two ends of its own there.
+		grid.periodic[a] = whole.periodic[a] && first[a] == 0 && last[a] == whole.shape[a] - 1;
 	}
 }
 

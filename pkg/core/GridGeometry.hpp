@@ -18,6 +18,17 @@ struct GridGeometry {
 	Vector3 cellSize {Vector3::Ones()};
 	std::array<int, 3> shape {{1, 1, 1}};
 	int axis {2}; // flow direction d: 0, 1 or 2
+	// Along a periodic axis the grid spans exactly one period of the scene's periodic cell: the
+	// last cell's upper face is the first cell's lower face (doc/model.md section 1, periodic cells).
+	// A CellBlock's grid is periodic along an axis only where the block spans the whole axis.
+	std::array<bool, 3> periodic {{false, false, false}};
+	bool anyPeriodic() const { return periodic[0] || periodic[1] || periodic[2]; }
+	// i taken modulo the cell count along a periodic axis a (i within one period of the grid), else as is.
+	int wrapIndex(int a, int i) const
+	{
+		if (!periodic[a]) return i;
+		return i < 0 ? i + shape[a] : i >= shape[a] ? i - shape[a] : i;
+	}
 
 	std::int64_t cellCount() const { return std::int64_t(shape[0]) * shape[1] * shape[2]; }
 	std::int64_t index(int i, int j, int k) const { return (std::int64_t(i) * shape[1] + j) * shape[2] + k; }

@@ -14,6 +14,8 @@ namespace {
 
 	void checkCells(const GridGeometry& grid, const PressureCells& cells)
 	{
+		if (grid.periodic[grid.axis])
+			throw std::invalid_argument("PressureFlowSolver: the flow direction is periodic, where the solve has no inlet and no outlet");
 		const auto n = std::size_t(grid.cellCount());
 		if (cells.fluidFraction.size() != n || cells.resistance.size() != n || cells.closed.size() != n || cells.particleVelocity.size() != n
 		    || cells.sourceFlux.size() != n)
@@ -28,10 +30,12 @@ namespace {
 		return {{int(ij / grid.shape[1]), int(ij % grid.shape[1]), int(k)}};
 	}
 
-	// The neighbour across face (axis, side) of the cell at ijk, or -1 on the region's boundary.
+	// The neighbour across face (axis, side) of the cell at ijk, or -1 on the region's boundary. Along
+	// a periodic axis the boundary is no wall: the neighbour is the cell at the other end (the cell
+	// itself when the axis has one cell).
 	std::int64_t neighbourOf(const GridGeometry& grid, std::array<int, 3> ijk, int axis, int side)
 	{
-		ijk[axis] += side ? 1 : -1;
+		ijk[axis] = grid.wrapIndex(axis, ijk[axis] + (side ? 1 : -1));
 		if (ijk[axis] < 0 || ijk[axis] >= grid.shape[axis]) return -1;
 		return grid.index(ijk);
 	}
@@ -102,7 +106,9 @@ namespace {
 			return f;
 		}
 		f.beyond = nb;
-		f.conductance = solved[c] && solved[nb] ? harmonicMean(conductance(cells, c), conductance(cells, nb)) / h : 0.0;
+		// A face to the cell itself (a periodic axis of one cell) has the same potential on both
+		// sides: it conducts nothing, and carries the cell's own flux out on one side, in on the other.
+		f.conductance = solved[c] && solved[nb] && nb != c ? harmonicMean(conductance(cells, c), conductance(cells, nb)) / h : 0.0;
 		// Between two solved cells, or two unsolved ones, the mean of what they carry. A cell whose
 		// fluid moves with its particles (or a mesh that fills it) is rigid to its solved neighbour:
 		// the face moves with it and carries its flux, so a plate pushes the whole of its flux on.

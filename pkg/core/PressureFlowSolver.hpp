@@ -9,6 +9,8 @@
 //     solved cell the face moves with it, carrying its flux alone;
 //   - the region's faces are walls, except the two normal to the flow direction d: the lower takes
 //     the inflow U (superficial, times inflowMask), the upper is open (phi = 0 on the face).
+//     A periodic lateral axis of the grid has no walls: its two end faces are one interior face
+//     between the last and the first cell. The flow direction itself must not be periodic.
 // The system is symmetric positive definite on the open cells connected to the upper face through
 // open cells; the others (closed, cut off from it, or with no fluid) move with cells.particleVelocity.
 //

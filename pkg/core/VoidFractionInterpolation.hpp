@@ -1,10 +1,13 @@
 // Trilinear interpolation of eps = 1 - lambda between cell centres (doc/model.md section 5,
 // voidfractionCorrection). Outside the outermost centres the nearest centre value is held, and the
-// result stays in [1 - volumeFractionMax, 1] because every input does.
+// result stays in [1 - volumeFractionMax, 1] because every input does. Along a periodic axis of the
+// grid there is no outermost centre: the stencil runs from the last centre to the first one across
+// the boundary (its lower index -1 or its upper index n, read one period away).
 #pragma once
 
 #include "FluidField.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sfe {
@@ -21,7 +24,10 @@ inline CentreStencil centreStencil(const GridGeometry& grid, const Eigen::Vector
 	for (int a = 0; a < 3; ++a) {
 		const double s = (x[a] - grid.origin[a]) / grid.cellSize[a] - 0.5;
 		const int n = grid.shape[a];
-		if (n == 1 || s <= 0) {
+		if (grid.periodic[a] && n > 1) { // x is in [origin, origin + n h): s in [-0.5, n - 0.5)
+			st.lo[a] = std::min(n - 1, std::max(-1, int(std::floor(s))));
+			st.t[a] = std::clamp(s - st.lo[a], 0.0, 1.0);
+		} else if (n == 1 || s <= 0) {
 			st.lo[a] = 0;
 			st.t[a] = 0;
 		} else if (s >= n - 1) {
@@ -60,7 +66,7 @@ template <class LambdaAt> double interpolateVoidFraction(const GridGeometry& gri
 	const CentreStencil st = centreStencil(grid, x);
 	return blendCorners(grid, st, [&](int corner) {
 		std::array<int, 3> ijk;
-		for (int a = 0; a < 3; ++a) ijk[a] = st.lo[a] + ((corner >> a) & 1);
+		for (int a = 0; a < 3; ++a) ijk[a] = grid.wrapIndex(a, st.lo[a] + ((corner >> a) & 1));
 		return lambdaAt(ijk);
 	});
 }

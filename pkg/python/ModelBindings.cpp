@@ -58,6 +58,18 @@ namespace {
 			throw std::invalid_argument("volumeFractionMethod: unknown '" + method + "'; valid: centroid, overlap");
 	}
 	void setRegionOffset(FluidModel& m, const bp::object& v) { m.setRegionOffset(toVector3(v)); }
+	// The scene's periodic cell: 3 bools (periodic along x, y, z) and its 3 lengths [m].
+	void setPeriodicity(FluidModel& m, const bp::object& axes, const bp::object& period)
+	{
+		if (bp::len(axes) != 3) throw std::invalid_argument("periodicity: expected 3 bools, one per axis");
+		const std::array<bool, 3> a {{bp::extract<bool>(axes[0]), bp::extract<bool>(axes[1]), bp::extract<bool>(axes[2])}};
+		m.setPeriodicity(a, toVector3(period));
+	}
+	bp::tuple periodicAxes(const FluidModel& m)
+	{
+		const auto& a = m.periodicAxes();
+		return bp::make_tuple(a[0], a[1], a[2]);
+	}
 	void setReferenceDiameter(FluidModel& m, double d) { m.referenceDiameter = d; }
 	// Triangle soup: vertices (3n x 3), velocity along d (n).
 	void setSourceMesh(FluidModel& m, const np::ndarray& vertices, const np::ndarray& velocity, int samples)
@@ -309,6 +321,11 @@ void registerModel()
 	        .def("setVoidfractionCorrection", &setVoidfractionCorrection)
 	        .def("setBinning", &setBinning)
 	        .def("setRegionOffset", &setRegionOffset)
+	        .def("setPeriodicity", &setPeriodicity, (bp::arg("axes"), bp::arg("period")),
+	             "The scene's periodic cell, taken at the next buildGrid: axes, 3 bools; period, its 3 lengths [m] (> 0 where periodic).")
+	        .def("periodicAxes", &periodicAxes, "The built grid's periodic axes, 3 bools: where the region spans the periodic cell.")
+	        .def("outsideRegion", &FluidModel::outsideRegion,
+	             "Group particles present and finite but outside the region at the last locate (after the finer test of a non-box region).")
 	        .def("setReferenceDiameter", &setReferenceDiameter)
 	        .def("setSourceMesh", &setSourceMesh)
 	        .def("clearSourceMesh", &clearSourceMesh)

@@ -20,6 +20,7 @@ void registerReports()
 	readonly(located, "missing", &LocateReport::missing, "bodies gone from the scene");
 	readonly(located, "nonFinite", &LocateReport::nonFinite, "particles with a NaN or infinite position or velocity");
 	readonly(located, "inside", &LocateReport::inside, "particles in the region");
+	readonly(located, "outside", &LocateReport::outside, "particles present and finite but outside the region box");
 	bp::class_<LevelReport> level("LevelReport", "The field update: volume fractions and the level solve.", bp::no_init);
 	readonly(level, "clippedCells", &LevelReport::clippedCells, "cells clipped to volumeFractionMax");
 	readonly(level, "closedCells", &LevelReport::closedCells, "closed cells");

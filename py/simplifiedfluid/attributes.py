@@ -173,7 +173,7 @@ def _sourceMesh(name, v):
     return _ids(name, v)
 
 
-@_accepting('a box ((xmin, ymin, zmin), (xmax, ymax, zmax)) or a yade.pack predicate')
+@_accepting("a box ((xmin, ymin, zmin), (xmax, ymax, zmax)), a yade.pack predicate, or 'cell' (the whole periodic cell)")
 def _region(name, v):
     return None if v is None else normaliseRegion(v)
 
@@ -269,8 +269,10 @@ ATTRIBUTES = [
     Attribute('mask', 0, "Group by body groupMask [-]: spheres with groupMask & mask != 0; 0 means every sphere. "
               "Ignored when ids is set. Input.", _integer(0), level='group'),
     Attribute('ids', None, "Explicit list of sphere ids forming the group, or None to use mask. Input.", _ids, level='group'),
-    Attribute('region', None, "Where the fluid is [m]: a box ((xmin,ymin,zmin),(xmax,ymax,zmax)) or a yade.pack "
-              "predicate. The grid fills its bounding box; only particles whose centre is inside get drag. Required. Input.",
+    Attribute('region', None, "Where the fluid is [m]: a box ((xmin,ymin,zmin),(xmax,ymax,zmax)), a yade.pack "
+              "predicate, or 'cell': the whole periodic cell, following its size. The grid fills its bounding box; only "
+              "particles whose centre is inside get drag (in a periodic scene, their position wrapped into the region's "
+              "period). Along an axis where it spans the periodic cell, the grid itself is periodic. Required. Input.",
               _region, level='grid', configure=_setGridRequest),
     Attribute('sourceMesh', None, "Facet bodies whose motion along direction drives the flow: a list of ids, or an integer "
               "groupMask; None: no mesh source (and no mesh work). Closed meshes act by their interior, open ones "

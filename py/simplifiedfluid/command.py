@@ -107,9 +107,12 @@ def _value(words, keyword, kind, regions, meshes, groups):
     table, what = {'group': (groups, 'group'), 'region': (regions, 'region'), 'mesh': (meshes, 'mesh')}[kind]
     if kind == 'group' and word == 'all':
         return 0  # every sphere
+    if kind == 'region' and word == 'cell' and word not in table:
+        return 'cell'  # the whole periodic cell (this project's extension)
     if word not in table:
         known = ', '.join(sorted(table)) or 'none given'
-        words.fail(at, word, f"a known {what}-ID (known: {known}{', all' if kind == 'group' else ''})")
+        extra = {'group': ', all', 'region': ', cell'}.get(kind, '')
+        words.fail(at, word, f"a known {what}-ID (known: {known}{extra})")
     return table[word]
 
 

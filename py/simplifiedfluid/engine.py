@@ -25,10 +25,12 @@ from . import _simplifiedfluid
 from .attributes import ATTRIBUTES, CONFIGURE_STEPS, DIRECTIONS, LEVEL_OF, LEVELS, isPythonName
 from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
 from .combinations import closestName, resolveChange
+from .errors import SimplifiedFluidError, SimplifiedFluidWarning
 from .distributed import mpiContext
 from .persistence import UNSAVED, commandToken, engineCommand, newToken, savedSettings
 from .volumecorrection import regionFractions
 from .inflowmask import inflowMaskValues
+from .periodic import readCell, sameSize
 from .placement import NO_INTEGRATOR, placementError
 from .monitoring import levelProfile, plotScalars
 from .recorderseries import RecorderSeries, nextPythonStep
@@ -49,14 +51,16 @@ _HOSTED = weakref.WeakValueDictionary()
 # True while an engine is made to be hosted by a loaded scene's PyRunner inside a step: that
 # PyRunner, not the engine's own object, is the one to patch.
 _makingHosted = False
+# Every engine made in this process, for what a change of the scene must reach (sceneChanged).
+_ENGINES = weakref.WeakSet()
 
 
-class SimplifiedFluidError(RuntimeError):
-    """A model assertion failed with verbosity=2, or the scene is inconsistent with the settings."""
-
-
-class SimplifiedFluidWarning(UserWarning):
-    """Something the engine recovered from (reported once per kind)."""
+def sceneChanged():
+    """A change of the scene a native step cannot see (the periodic cell): every engine's next step
+    runs in Python and reads the scene again."""
+    for engine in list(_ENGINES):
+        engine._cellChanged = True
+        engine._native.invalidate()
 
 
 def _runEngine(token):
@@ -91,6 +95,14 @@ def rebuiltEngine(runner, iteration, hosted=False):
     finally:
         _makingHosted = False
     engine._token, engine._unsaved = token, tuple(unsaved)
+    # Set on the PyRunner before the engine stood in its place (a load where nothing hosted it): the
+    # user's change, taken now. It went into the Python wrapper it was set on, mostly the one YADE
+    # maps the label to (each read of O.engines makes a wrapper of its own).
+    labelled = getattr(builtins, runner.label, None) if runner.label else None
+    wrappers = [w for w in (labelled, runner) if isinstance(w, wrapper.PyRunner) and w.command == runner.command]
+    setOnRunner = {name: value for w in wrappers for name, value in getattr(w, '__dict__', {}).items() if name in _ATTRIBUTE}
+    if setOnRunner:
+        engine.set(**setOnRunner)
     engine._saveCommand()
     engine._warnIfBetweenUpdates(iteration, "the scene was loaded (O.load, or yade.mpy's copy to a worker)")
     return engine
@@ -120,7 +132,7 @@ def _rebuildReloaded(O, engines, token):
 
 def _boxesOverlap(a, b):
     """Whether the bounding boxes of two regions overlap (regions not yet set are taken to)."""
-    if a is None or b is None:
+    if a is None or b is None or a.lower is None or b.lower is None:
         return True
     return all(a.lower[i] < b.upper[i] and b.lower[i] < a.upper[i] for i in range(3))
 
@@ -152,7 +164,7 @@ _YADE_KEYWORDS = ('label', 'dead')
 _YADE_SETTABLE = _YADE_KEYWORDS + ('execTime', 'execCount', 'ompThreads', 'timingDeltas')
 # PyRunner's own knobs: the engine runs at every step with a command of its own, so they would do nothing.
 _RUNNER_KNOBS = ('command', 'iterPeriod', 'virtPeriod', 'realPeriod', 'nDo', 'nDone', 'initRun', 'iterLast', 'virtLast',
-                 'realLast', 'updateGlobals')
+                 'realLast', 'updateGlobals', 'ignoreErrors')
 
 
 def _unknownName(name):
@@ -195,7 +207,7 @@ def _classDoc():
         "",
         "Outputs (read-only): gridShape, gridOrigin, cellSize, volumeFraction, particleVelocity, fluidVelocity,",
         "effectiveVolume, meshFraction, meshVelocity, meshReport, pressureGradient, solveReport,",
-        "clippedCells, unsolvedCells, unsolvedLevels, assertionCounts, bridgeInUse, stepMode, stateRead, groupSize; dragForce(id); levelResiduals().",
+        "clippedCells, unsolvedCells, unsolvedLevels, outsideRegion, assertionCounts, bridgeInUse, stepMode, stateRead, groupSize; dragForce(id); levelResiduals().",
         "Methods: set(**values), several attributes in one change, in any order (e.g. set(dragLaw='constCd', Cd=0.5));",
         "writeVTK(path); checkScene(), the first step's checks against the current scene, at once;",
         "plotData(prefix=''), scalars for yade.plot; profile(), level profiles along direction.",
@@ -230,6 +242,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
 
     def __init__(self, **kw):
         unknown = [k for k in kw if k not in _NAMES + _YADE_KEYWORDS]
+        if unknown and unknown[0] in _RUNNER_KNOBS:
+            raise TypeError(_unknownName(unknown[0]))
         if unknown:
             raise TypeError(f"SimplifiedFluidEngine: unknown attribute {unknown[0]!r}{closestName(unknown[0], _NAMES + _YADE_KEYWORDS)}; "
                             f"valid: {', '.join(_NAMES + _YADE_KEYWORDS)}")
@@ -269,9 +283,12 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         self._offsetStale = True
         self._gravityFree = False  # True: the model holds no gravity term and nothing needs one
         self._mpi = self._groupRank = None  # the MPI context (yade.mpy) and the rank the group was made for
+        self._cell = self._period = None  # the periodic cell of the last full step, and the period the model wraps into
+        self._cellChanged = False  # the cell was changed from Python since the last full step
         self._ownIds = None  # under yade.mpy: mpy's list of this rank's bodies when the group was read
         self.set(**kw)
         self._applyPending()
+        _ENGINES.add(self)
         # Patched now, so that every step, the first included, enters through the native action and its
         # errors read as the engine's own.
         if not nativeMissingSymbols and not _makingHosted:
@@ -283,7 +300,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         (ValueError naming the keyword). A new dragLaw or flowModel clears what only the old one
         reads and the change does not set, and warns of it. The change takes effect whole at the
         start of the next step; it may be made from any thread, also during O.run()."""
-        self._change(changes, stacklevel=3)
+        try:
+            self._change(changes, stacklevel=3)
+        except (ValueError, AttributeError) as refusal:  # the user's call is the place to show, not the checks inside
+            raise refusal.with_traceback(None) from None
 
     def _change(self, changes, stacklevel):
         for name in changes:
@@ -308,13 +328,35 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                           f"cleared to the default", SimplifiedFluidWarning, stacklevel=stacklevel)
 
     def __setattr__(self, name, value):
-        if name.startswith('_') or name in _ATTRIBUTE or name in _YADE_SETTABLE:
+        if name.startswith('_'):
+            wrapper.PyRunner.__setattr__(self, name, value)
+            return
+        if name in _ATTRIBUTE or name in _YADE_SETTABLE:
             if name == 'label' and value and not isPythonName(value):
                 raise ValueError(f"label: {value!r} is not a Python name (letters, digits and _, not starting with a digit, "
                                  "not a Python keyword); YADE maps every engine label to a name")
-            wrapper.PyRunner.__setattr__(self, name, value)
+            try:
+                wrapper.PyRunner.__setattr__(self, name, value)
+            except (ValueError, AttributeError) as refusal:
+                raise refusal.with_traceback(None) from None
             return
         raise AttributeError(_unknownName(name))
+
+    def updateAttrs(self, attributes):
+        """YADE's updateAttrs: this engine's attributes in one change (set), YADE's own as YADE sets them."""
+        ours = {k: v for k, v in attributes.items() if k in _ATTRIBUTE}
+        for name, value in attributes.items():
+            if name not in ours:
+                setattr(self, name, value)
+        if ours:
+            self.set(**ours)
+
+    def dict(self):
+        """YADE's dict(): YADE's own attributes, without the PyRunner's knobs, and this engine's."""
+        mine = {k: v for k, v in wrapper.PyRunner.dict(self).items() if k not in _RUNNER_KNOBS}
+        with self._lock:
+            mine.update({name: self._pending[name][0] if name in self._pending else self._values[name] for name in _NAMES})
+        return mine
 
     def __getattr__(self, name):  # only for names that are not found
         raise AttributeError(_unknownName(name) if not name.startswith('_') else
@@ -365,7 +407,7 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if v['fluidDensity'] == 0:
             self._warnOnce('zeroDensity', 'fluidDensity is 0, so the drag is zero; set fluidDensity [kg/m^3]')
         if v['fluidViscosity'] == 0 and v['dragLaw'] != 'constCd':
-            self._warnOnce('zeroViscosity', f"fluidViscosity is 0, so dragLaw={v['dragLaw']!r} takes its inviscid limit (an "
+            self._warnOnce('zeroViscosity', f"{self._name()}: fluidViscosity is 0, so dragLaw={v['dragLaw']!r} takes its inviscid limit (an "
                            "infinite Reynolds number); set fluidViscosity, the kinematic viscosity nu = mu / rho_f [m^2/s] "
                            "(water: 1e-6; HydroForceEngine's viscoDyn is the dynamic one, mu)")
         if self._staleFrom <= SETTINGS:
@@ -388,9 +430,14 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
 
     # ---- reporting ---------------------------------------------------------------------------
     def _warnOnce(self, kind, message):
+        """Each kind once per engine. Python's default filter shows a warning once per text and place;
+        a fresh registry makes a new engine (after O.reset, in a session that runs a script again) say
+        it again, while a user's own filters still apply."""
         if self._values['verbosity'] >= 1 and kind not in self._warned:
             self._warned.add(kind)
-            warnings.warn(message, SimplifiedFluidWarning, stacklevel=3)
+            frame = sys._getframe(2)
+            warnings.warn_explicit(message, SimplifiedFluidWarning, frame.f_code.co_filename, frame.f_lineno,
+                                   module=frame.f_globals.get('__name__'), registry={})
 
     def _assert(self, kind, count, message, total=None):
         """The verbosity rule for model assertions: 2 raises, 1 warns once, 0 counts silently.
@@ -478,6 +525,32 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
     def _name(self):
         return f"SimplifiedFluidEngine {self.label!r}" if self.label else 'SimplifiedFluidEngine'
 
+    def _followCell(self, O):
+        """The periodic cell of this step (periodic.py): the period the model wraps positions into, and
+        the box of region='cell'. A deforming cell is followed at each field update; between them the
+        period of the last update stays."""
+        cell = readCell(O)
+        interval = self._values['fieldUpdateInterval']
+        changed, self._cellChanged = self._cellChanged, False  # set from Python (sceneChanged): taken at once
+        if cell is not None and cell.deforming and self._period is not None and O.iter % interval and self._staleFrom == FRESH \
+                and not changed:
+            self._cell = cell
+            return
+        region = self._values['region']
+        if region is not None and region.followsCell:
+            if cell is None:
+                raise SimplifiedFluidError("region: 'cell' is the whole periodic cell, and the scene is not periodic; set "
+                                           "O.periodic = True and O.cell.hSize, or give a box")
+            if not sameSize(region.upper, cell.size):
+                region.fitCell(cell.size)
+                self._invalidate(GRID)
+        period = cell.size if cell is not None else None
+        if (period is not None or self._period is not None) and not sameSize(period, self._period):
+            self._model.setPeriodicity((period is not None,) * 3, period or (0.0, 0.0, 0.0))
+            self._period = period
+            self._invalidate(GRID)  # the grid's periodic axes follow the period
+        self._cell = cell
+
     def _checkPlacement(self, O):
         """Whether this engine's forces reach a NewtonIntegrator in the step (placement.py): an error
         if they cannot, a warning once if there is no integrator at all."""
@@ -521,7 +594,23 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             centroid = (world[0] + world[1] + world[2]) / 3
             velocity[n] = (s.vel + s.angVel.cross(centroid - s.pos))[axis]
             vertices[3 * n:3 * n + 3] = world
+        if self._period is not None and len(vertices):
+            vertices = self._meshInPeriod(vertices)
         self._model.setSourceMesh(vertices, velocity, self._values['meshSamples'])
+
+    def _meshInPeriod(self, vertices):
+        """The mesh moved whole by whole periods, so that its centroid lies in the region's period (the
+        wrap of the particles, doc/model.md); a mesh that then still reaches beyond the period along a
+        periodic axis is measured only inside the grid, and said so once."""
+        origin, period = np.asarray(self._model.gridOrigin()), np.asarray(self._period)
+        shift = period * np.floor((vertices.mean(axis=0) - origin) / period)
+        vertices = vertices - shift
+        beyond = [DIRECTIONS[a] for a, periodic in enumerate(self._model.periodicAxes()) if periodic
+                  and (vertices[:, a].min() < origin[a] - 1e-9 * period[a] or vertices[:, a].max() > origin[a] + period[a] * (1 + 1e-9))]
+        if beyond:
+            self._warnOnce('meshAcrossPeriod', f"sourceMesh straddles the periodic boundary along {', '.join(beyond)}: the part "
+                           "beyond it is not measured (the mesh is moved whole by periods, not cut)")
+        return vertices
 
     # ---- the grid and the inputs of a field update ---------------------------------------------
     def _buildGrid(self, mpi=None):
@@ -562,13 +651,13 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if not v['referenceDiameter'] and median > 0 and largest > 3 * median:
             self._warnOnce('polydisperse', f"the cells are sized by the group's largest diameter, {largest:g} m, {largest / median:.1f} "
                            f"times its median diameter {median:g} m: cellSizeRelative={v['cellSizeRelative']:g} gives cells of "
-                           f"{h:g} m, a grid of {shape}; for finer cells set referenceDiameter (the user guide, 'Choosing the "
-                           "cell size', says how)")
+                           f"{h:g} m, a grid of {shape}; for finer cells set referenceDiameter, keeping cells of 2 to 3 largest "
+                           "diameters with volumeFractionMethod='overlap' (the user guide, 'Choosing the cell size', says how)")
         if v['referenceDiameter'] and v['volumeFractionMethod'] == 'centroid' and largest > h:
             self._warnOnce('cellsBelowDiameter', f"the cells ({h:g} m) are smaller than the largest sphere ({largest:g} m): with "
                            "centroid binning a sphere's whole volume falls in the cell of its centre, which then clips at "
-                           "volumeFractionMax; use volumeFractionMethod='overlap', or a referenceDiameter with cells of at least "
-                           "the largest diameter")
+                           "volumeFractionMax, and in cells of about its own size a large sphere hinders its own settling; keep cells "
+                           "of 2 to 3 largest diameters, with volumeFractionMethod='overlap'")
 
     def _setBuoyancy(self, O):
         v, m = self._values, self._model
@@ -581,12 +670,13 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         m.setDragGravity((0.0, 0.0, 0.0))
         if not needsGravity:
             return
-        gravity = next((e.gravity for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), None)
+        gravity = next((e.gravity for e in O.engines if isinstance(e, wrapper.NewtonIntegrator) and not e.dead), None)
         m.setDragGravity(tuple(gravity) if gravity is not None else (0.0, 0.0, 0.0))  # in implicit drag's other acceleration
         if v['buoyancy'] == 'none':
             return
         if gravity is None:
-            raise SimplifiedFluidError(f"buoyancy: {v['buoyancy']!r} needs the gravity of a NewtonIntegrator in O.engines")
+            raise SimplifiedFluidError(f"buoyancy: {v['buoyancy']!r} needs the gravity of a NewtonIntegrator in O.engines "
+                                       f"({self._name()}), and none is there alive")
         if v['buoyancy'] == 'hydrostatic':
             m.setBuoyancyPerVolume(tuple(-v['fluidDensity'] * g for g in gravity))
         else:
@@ -620,15 +710,19 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             self._lastIter = native.lastIteration  # the native steps since the last full one
         native.disarm()
         self._applyPending()
+        O = wrapper.Omega()
+        self._followCell(O)
         if self._staleFrom < FRESH:
             self._configure()
         if self._bridge is None:
             self._bridge = self._makeBridge()
-        O = wrapper.Omega()
         model, iteration = self._model, O.iter
         # Under yade.mpy every rank, the master included, takes part in each reduction: no early
         # return there, and field updates fall on the same iterations everywhere.
         mpi = self._mpi = mpiContext(self._mpi)
+        if mpi and self._cell is not None:
+            raise SimplifiedFluidError(f"{self._name()}: periodic cells (O.periodic) are not supported under yade.mpy; run the "
+                                       "periodic scene serially")
         rank = mpi.rank if mpi else None
         hasMesh = self._values['sourceMesh'] is not None
         fieldDue = iteration % self._values['fieldUpdateInterval'] == 0
@@ -677,8 +771,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         is set), the grid's size. Raises ValueError or SimplifiedFluidError saying what to change.
         Nothing is stepped and no force is added; the first step reads the scene again."""
         self._applyPending()
+        O = wrapper.Omega()
+        self._followCell(O)
         self._configure()
-        self._refreshGroup(wrapper.Omega())
+        self._refreshGroup(O)
         if self._model.memberCount() or self._values['referenceDiameter']:
             self._buildGrid()
 
@@ -720,9 +816,11 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         if not native.patched or mpi or 'yade.mpy' in sys.modules or v['region'].predicate is not None \
                 or v['regionMotion'] is not None or v['vtkPeriod']:
             return
-        pythonFrom = iteration + GRAVITY_REREAD_STEPS if not self._gravityFree else sys.maxsize
+        # Gravity and the periodic cell are read in Python: again at least every GRAVITY_REREAD_STEPS.
+        pythonFrom = iteration + GRAVITY_REREAD_STEPS if not self._gravityFree or self._cell is not None else sys.maxsize
         pythonFrom = min(pythonFrom, nextPythonStep(recorders, iteration) or sys.maxsize)
-        native.arm(self._model, self._bridge.impl, self._bodyCount, iteration, v['fieldUpdateInterval'], bool(self._meshIds), pythonFrom)
+        updateNeedsPython = bool(self._meshIds) or (self._cell is not None and self._cell.deforming)
+        native.arm(self._model, self._bridge.impl, self._bodyCount, iteration, v['fieldUpdateInterval'], updateNeedsPython, pythonFrom)
 
     def _afterNativeStep(self):
         """A native step whose report needs a warning, a count or an error."""
@@ -786,8 +884,17 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             return ''
         causes = []
         if report.meshFilledCells:
-            causes.append(f"the sourceMesh fills {report.meshFilledCells} of their cells (meshFraction 1): give the fluid "
-                          "a way past the mesh, or, for a closed mesh around the fluid, set meshRole='container'")
+            # A closed mesh taken as solid that holds most of the grid can only be a tank around the
+            # fluid; any other mesh that fills a level (a plate, a container's lid, a piston) spans its section.
+            mesh, m, n = self._model.meshReport(), self._model, report.meshFilledCells
+            gridVolume = float(np.prod(np.asarray(m.gridShape()) * np.asarray(m.cellSize())))
+            if mesh['measured'] and mesh['closed'] and not mesh['container'] and mesh['volume'] > 0.5 * gridVolume:
+                causes.append(f"the sourceMesh fills {n} of their cells (meshFraction 1): it is a closed mesh taken as solid "
+                              "that holds most of the region; for a tank around the fluid set meshRole='container'")
+            else:
+                causes.append(f"the sourceMesh spans the whole section of these levels ({n} of their cells have meshFraction 1), "
+                              "so no fluid can pass it: leave a gap between it and the region's sides, or move it with the "
+                              f"mixture (at inflowVelocity={self._values['inflowVelocity']:g} m/s)")
         if report.thresholdClosedCells:
             causes.append(f"{report.thresholdClosedCells} of their cells have a volume fraction at or above "
                           f"volumeFractionThreshold={self._values['volumeFractionThreshold']:g} and move with their "
@@ -865,6 +972,9 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
 
     gridShape = _output('gridShape', lambda m: m.gridShape(), doc="Cells per axis (nx, ny, nz). Output.")
     gridOrigin = _output('gridOrigin', lambda m: Vector3(*m.gridOrigin()), doc="Lower corner of the grid [m]. Output.")
+    periodicAxes = _output('periodicAxes', lambda m: tuple(m.periodicAxes()),
+                           doc="(x, y, z) of bools: the axes along which the grid is periodic, where the region spans the "
+                               "periodic cell's length (O.periodic). Output.")
     cellSize = _output('cellSize', lambda m: Vector3(*m.cellSize()), doc="Cell size (hx, hy, hz) [m]. Output.")
     volumeFraction = _output('volumeFraction', lambda m: m.volumeFraction(),
                               doc="Particle volume fraction lambda per cell, clipped, numpy (nx, ny, nz) [-]. Output.")
@@ -899,6 +1009,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
                               doc="Levels where no cell's fluid velocity came from the balance at the last field update. Output.")
     assertionCounts = property(lambda self: dict(self._assertions), doc="Model assertions counted so far, by kind. Output.")
     groupSize = property(lambda self: self._model.memberCount(), doc="Number of spheres in the group. Output.")
+    outsideRegion = property(lambda self: self._model.outsideRegion(),
+                             doc="Group spheres that got no drag at the last step because their centre lay outside the region "
+                                 "(in a periodic scene, after wrapping into the region's period); 0 when the region spans the "
+                                 "periodic cell. Output.")
 
     @property
     def bridgeInUse(self):

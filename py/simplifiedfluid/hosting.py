@@ -17,9 +17,15 @@ import sys
 
 from yade import wrapper
 
-from .engine import rebuiltEngine
+from .engine import rebuiltEngine, sceneChanged
 
 __all__ = ['hostLoadedEngines', 'followSceneChanges']
+
+# Changes of the periodic cell made from Python. A native step cannot read the cell, so these send
+# every engine's next step through Python, which reads it again (a cell that deforms by its velGrad
+# is read at every field update; periodic.py).
+_CELL_SETTERS = tuple((wrapper.Cell, name) for name in ('hSize', 'velGrad', 'nextVelGrad', 'refSize', 'trsf')) + ((wrapper.Omega, 'periodic'),)
+_CELL_METHODS = ((wrapper.Cell, 'setBox'),)
 
 _SCENE_REPLACING = ('load', 'loadTmp', 'reload', 'stringToScene')
 
@@ -69,10 +75,38 @@ def _followedBy(method):
     return replaceScene
 
 
+def _noticed(prop):
+    def set(self, value):
+        prop.fset(self, value)
+        sceneChanged()
+    noticing = property(prop.fget, set, prop.fdel, prop.__doc__)
+    return noticing
+
+
+def _noticedCall(method):
+    def call(self, *args, **kw):
+        result = method(self, *args, **kw)
+        sceneChanged()
+        return result
+    call.__name__, call.__doc__, call.__wrapped__, call.noticesCell = method.__name__, method.__doc__, method, True
+    return call
+
+
 def followSceneChanges():
-    """Makes each of YADE's scene-replacing calls host the loaded engines (once per process)."""
+    """Makes each of YADE's scene-replacing calls host the loaded engines, and each change of the
+    periodic cell reach the engines (once per process)."""
     for name in _SCENE_REPLACING:
         method = getattr(wrapper.Omega, name)
         if not getattr(method, 'hostsEngines', False):
             setattr(wrapper.Omega, name, _followedBy(method))
+    for cls, name in _CELL_SETTERS:
+        prop = cls.__dict__[name]
+        if not getattr(prop.fset, 'noticesCell', False):
+            noticing = _noticed(prop)
+            noticing.fset.noticesCell = True
+            setattr(cls, name, noticing)
+    for cls, name in _CELL_METHODS:
+        method = cls.__dict__[name]
+        if not getattr(method, 'noticesCell', False):
+            setattr(cls, name, _noticedCall(method))
 

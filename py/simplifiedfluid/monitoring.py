@@ -71,7 +71,9 @@ def plotScalars(engine, gravity, reducer=None, prefix=''):
     - maxLevelResidual: the largest relative mass-balance residual of a level [-];
     - groupSize: the spheres in the group; clippedCells: the cells clipped at volumeFractionMax;
     - unsolvedCells, unsolvedLevels: the cells and levels whose fluid velocity no balance gives,
-      which move with what fills them (engine.unsolvedCells).
+      which move with what fills them (engine.unsolvedCells);
+    - outsideRegion: the group spheres that got no drag at the last step because their centre lay
+      outside the region (in a periodic scene, wrapped into the region's period first).
     With no fluid in the region, meanFluidVelocity is the plain mean over the cells: never NaN."""
     axis = DIRECTIONS.index(engine.direction)
     total = _levelSums(engine, axis, reducer).sum(axis=0)
@@ -79,10 +81,11 @@ def plotScalars(engine, gravity, reducer=None, prefix=''):
     values = {'meanFluidVelocity': float(_mean(total[None, :], 3, 2, 4, 6)[0])}
     if engine.buoyancy == 'pressureGradient':
         hydrostatic = engine.fluidDensity * gravity[axis]
-        values['pressureDrop'] = -float(np.sum(np.asarray(engine.pressureGradient) - hydrostatic)) * engine.cellSize[axis]
+        values['pressureDrop'] = 0.0 - float(np.sum(np.asarray(engine.pressureGradient) - hydrostatic)) * engine.cellSize[axis]
     values.update({'maxLevelResidual': float(residuals.max()) if residuals.size else 0.0,
                    'groupSize': int(engine.groupSize),
                    'clippedCells': int(engine.clippedCells),
                    'unsolvedCells': int(engine.unsolvedCells),
-                   'unsolvedLevels': int(engine.unsolvedLevels)})
+                   'unsolvedLevels': int(engine.unsolvedLevels),
+                   'outsideRegion': int(engine.outsideRegion)})
     return {prefix + k: v for k, v in values.items()}

@@ -7,7 +7,7 @@ from yade import wrapper
 
 __all__ = ['placementError', 'NO_INTEGRATOR']
 
-NO_INTEGRATOR = ("O.engines has no NewtonIntegrator: the drag goes into O.forces, but no integrator moves the "
+NO_INTEGRATOR = ("O.engines has no NewtonIntegrator that is not dead: the drag goes into O.forces, but no integrator moves the "
                  "particles by it, and dragIntegration='implicit' takes g = 0 as the particles' other acceleration")
 
 

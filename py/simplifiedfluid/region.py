@@ -1,14 +1,28 @@
-"""Regions: an axis-aligned box, or any yade.pack predicate (aabb() and pred(x, pad))."""
+"""Regions: an axis-aligned box, any yade.pack predicate (aabb() and pred(x, pad)), or 'cell', the
+whole periodic cell, whose box the engine takes from O.cell at each step that reads the scene."""
 import math
 
 __all__ = ['Region', 'normaliseRegion']
 
 
+CELL = 'cell'
+
+
 class Region:
-    """lower, upper: the bounding box; predicate: None for a box (the box test is exact)."""
+    """lower, upper: the bounding box (None for 'cell' until the cell is read); predicate: None for a
+    box (the box test is exact)."""
 
     def __init__(self, lower, upper, predicate=None, source=None):
         self.lower, self.upper, self.predicate, self.source = lower, upper, predicate, source
+
+    @property
+    def followsCell(self):
+        """The whole periodic cell: the box is [0, L) on each axis of O.cell, taken anew when the cell changes."""
+        return self.source == CELL
+
+    def fitCell(self, size):
+        """For region='cell': the box of a cell of lengths `size` (YADE's cell starts at the origin)."""
+        self.lower, self.upper = (0.0, 0.0, 0.0), tuple(float(L) for L in size)
 
     def __repr__(self):
         return repr(self.source if self.source is not None else (self.lower, self.upper))
@@ -29,6 +43,8 @@ def _box(name, lower, upper):
 def normaliseRegion(value, name='region'):
     if isinstance(value, Region):
         return value
+    if value == CELL:
+        return Region(None, None, None, CELL)
     if hasattr(value, 'aabb') and callable(value):
         lower, upper = value.aabb()
         lo, hi = _box(name, lower, upper)
@@ -37,6 +53,7 @@ def normaliseRegion(value, name='region'):
     try:
         lower, upper = value
     except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a box ((xmin,ymin,zmin),(xmax,ymax,zmax)) or a yade.pack predicate, got {value!r}")
+        raise ValueError(f"{name}: expected a box ((xmin,ymin,zmin),(xmax,ymax,zmax)), a yade.pack predicate or 'cell', "
+                         f"got {value!r}")
     lo, hi = _box(name, lower, upper)
     return Region(lo, hi, None, (lo, hi))

@@ -2,11 +2,12 @@
 (scripts/fault_suite.py runs them, chunk by chunk, each chunk in its own yade process).
 
 A scene: polydisperse spheres, sometimes a clump, sometimes a closed or open facet mesh as
-sourceMesh, and an engine with random settings (every drag law, buoyancy form, binning,
+sourceMesh, sometimes a periodic cell (periodic across, or along every axis, the region spanning
+it or given as 'cell'), and an engine with random settings (every drag law, buoyancy form, binning,
 integration, bridge and direction). Between steps: erased and added bodies; NaN, huge and zero
 states; valid and invalid attribute changes, and changes of law parameters, clips and intervals that
 may not fit the settings they meet; save and load; dt changes; the engine taken out of O.engines
-and put back; O.reset.
+and put back; O.reset; in periodic scenes the cell resized, stretched or sheared.
 
 After every step that did not raise: every force is finite, and the engine added force only to
 group spheres with a finite state inside the region's box, where dragForce(id) equals the force
@@ -21,6 +22,7 @@ import random
 import warnings
 
 from yade import geom, utils, wrapper
+from yade.minieigenHP import Matrix3
 
 import simplifiedfluid as sf
 
@@ -30,8 +32,10 @@ STEPS = 12
 # What a step may raise, as the start of YADE's RuntimeError message or of the error itself.
 DOCUMENTED = ('SimplifiedFluidError', 'ValueError')
 ATTRIBUTE_NAMES = {a.name for a in sf.ATTRIBUTES}
-# Step errors about a setting that only the scene can decide.
-SCENE_DECIDES = ('inflowMask: expected a number in [0, 1] at every point', 'region: required')
+# Step errors about a setting that only the scene can decide (the inflow mask's points, a region
+# never given, the periodic cell's size).
+SCENE_DECIDES = ('inflowMask: expected a number in [0, 1] at every point', 'region: required',
+                 'is longer than the periodic cell')
 # Changes that may or may not fit the engine's other settings: each is accepted, or refused when set.
 COMBINATIONS = [('Cd', 0.5), ('symmetryAxis', (0, 0, 1)), ('zastawnyCoefficients', 'ellipsoid5:2'), ('dragLaw', 'constCd'),
                 ('dragLaw', 'Zastawny'), ('dragLaw', 'SchillerNaumann'), ('volumeFractionThreshold', 0.95),
@@ -79,6 +83,11 @@ def buildScene(rng, O):
         c = (0.05, 0.05, 0.1)
         O.bodies.appendClumped([utils.sphere(c, 0.004, material=material), utils.sphere((c[0] + 0.006, c[1], c[2]), 0.004, material=material)])
     settings = _settings(rng, box)
+    if rng.random() < 0.25:  # periodic across (the region spans the cell there), or along every axis
+        O.periodic = True
+        O.cell.hSize = Matrix3(0.1, 0, 0, 0, 0.1, 0, 0, 0, rng.choice([0.2, 0.25]))
+        if O.cell.hSize[2, 2] == 0.2 and rng.random() < 0.5:
+            settings['region'] = 'cell'
     mesh = rng.random()
     if mesh < 0.15:
         settings['sourceMesh'] = O.bodies.append(geom.facetBox((0.05, 0.05, 0.05), (0.02, 0.02, 0.02), wire=False))
@@ -100,8 +109,9 @@ def _spheres(O):
 
 def _event(rng, O, engine, log):
     """One fault between steps; returns the engine in use afterwards (a reload rebuilds it)."""
-    kind = rng.choice(['none', 'none', 'erase', 'add', 'nan', 'huge', 'zero', 'setValid', 'setInvalid', 'setCombination',
-                       'saveLoad', 'dt', 'removeEngine', 'reset'])
+    kinds = ['none', 'none', 'erase', 'add', 'nan', 'huge', 'zero', 'setValid', 'setInvalid', 'setCombination', 'saveLoad', 'dt',
+             'removeEngine', 'reset']
+    kind = rng.choice(kinds + (['resizeCell', 'resizeCell', 'stretchCell', 'stretchCell', 'shearCell'] if O.periodic else []))
     log.append(kind)
     spheres = _spheres(O)
     if kind == 'erase' and spheres:
@@ -118,7 +128,11 @@ def _event(rng, O, engine, log):
     elif kind == 'setValid':
         name, value = rng.choice([('fluidDensity', 998.0), ('dragLaw', 'DiFelice'), ('fieldUpdateInterval', 3), ('buoyancy', 'hydrostatic'),
                                   ('region', ((0, 0, 0), (0.1, 0.1, 0.1))), ('mask', 1), ('cellSizeRelative', 3.0)])
-        setattr(engine, name, value)
+        try:
+            setattr(engine, name, value)
+        except ValueError as e:  # valid alone, it may not fit what a combination event set before
+            if str(e).split(':')[0] not in ATTRIBUTE_NAMES | {'ids, mask'}:
+                raise FaultFound(f"{name}={value!r} was refused without naming the keyword: {e}")
     elif kind == 'setInvalid':
         name, value = rng.choice([('fluidDensity', -1.0), ('dragLaw', 'Stokes'), ('fieldUpdateInterval', 0), ('region', 'water'),
                                   ('ids', [0, 0]), ('verbosity', 7), ('fluidViscosity', float('nan'))])
@@ -152,6 +166,13 @@ def _event(rng, O, engine, log):
             O.engines = engines  # the same object back
     elif kind == 'reset':
         O.reset()
+    elif kind == 'resizeCell':
+        axis, scale = rng.randrange(3), rng.choice([0.98, 1.05])
+        O.cell.hSize = Matrix3(*(O.cell.hSize[i, j] * (scale if i == j == axis else 1) for i in range(3) for j in range(3)))
+    elif kind == 'stretchCell':
+        O.cell.velGrad = Matrix3(rng.choice([0.0, 0.5, -0.5]), 0, 0, 0, 0, 0, 0, 0, rng.choice([0.0, 0.2]))
+    elif kind == 'shearCell':
+        O.cell.velGrad = Matrix3(0, 0.1, 0, 0, 0, 0, 0, 0, 0)
     return kind
 
 
@@ -184,10 +205,30 @@ def _checkForces(O, engine, nonFiniteBefore):
         if not (all(map(math.isfinite, s.pos)) and all(map(math.isfinite, s.vel))):
             continue  # it diverged in this step, after the engine's force: no position to check
         margin = (s.vel.norm() * O.dt + 1e-12) * 1.01  # NewtonIntegrator moved it after the force
-        if region is not None and not all(region.lower[a] - margin <= s.pos[a] <= region.upper[a] + margin for a in range(3)):
+        if region is not None and region.lower is not None and not _inRegion(O, region, s.pos, margin):
             raise FaultFound(f"body {b.id} outside the region got a force")
         if engine.dragForce(b.id) != f:
             raise FaultFound(f"body {b.id}: O.forces {tuple(f)} but dragForce {tuple(engine.dragForce(b.id))}")
+
+
+def _inRegion(O, region, pos, margin):
+    """Whether pos lies in the region's box, within margin; in a periodic scene wrapped into the
+    region's period first, as the engine does, where near the period's ends either side counts. A
+    cell deforming by its velGrad is read at field updates only: far beyond the cell, a wrap by the
+    period of the last update and one by today's differ by many times the change, so such a body
+    is not judged."""
+    deforming = O.periodic and any(g[i, i] for g in (O.cell.velGrad, O.cell.nextVelGrad) for i in range(3))
+    for a in range(3):
+        x, nearEnd = pos[a], False
+        if O.periodic:
+            period = O.cell.hSize[a, a]
+            if deforming and not -period <= x < 2 * period:
+                return True
+            x = region.lower[a] + (x - region.lower[a]) % period
+            nearEnd = min(x - region.lower[a], region.lower[a] + period - x) <= margin
+        if not (region.lower[a] - margin <= x <= region.upper[a] + margin or nearEnd):
+            return False
+    return True
 
 
 def _documented(error):
@@ -205,7 +246,7 @@ def _lateSetting(error):
             return None
         text = text[len('ValueError: '):]
     name = text.split(':')[0]
-    return name if name in ATTRIBUTE_NAMES and not text.startswith(SCENE_DECIDES) else None
+    return name if name in ATTRIBUTE_NAMES and not any(p in text for p in SCENE_DECIDES) else None
 
 
 def _kindOf(error):

@@ -91,7 +91,7 @@ MALFORMED = [
     ('DiFelice fluid_viscosity 1 fluid_density nan region water', "word 5 'nan': expected a finite number"),
     ('DiFelice fluid_viscosity 1 fluid_density 1', "(end of command): expected the mandatory keyword 'region'"),
     ('DiFelice fluid_viscosity 1 fluid_density 1 region', "after word 6 (end of command): expected a region-ID after 'region'"),
-    ('DiFelice fluid_viscosity 1 fluid_density 1 region sea', "word 7 'sea': expected a known region-ID (known: water)"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region sea', "word 7 'sea': expected a known region-ID (known: water, cell)"),
     ('DiFelice fluid_viscosity 1 fluid_density 1 region water source_mesh other', "word 9 'other': expected a known mesh-ID (known: myMesh)"),
     ('particle_group sand DiFelice fluid_viscosity 1 fluid_density 1 region water', "word 2 'sand': expected a known group-ID (known: few, grains, all)"),
     ('DiFelice fluid_viscosity 1 fluid_density 1 region water region water', "word 8 'region': expected each keyword once ('region' is already word 6)"),

@@ -14,13 +14,15 @@ REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'
 
 
-def runExample(name, *args):
+def runExample(name, *args, stderr=None):
     """Runs scripts/examples/<name> and returns its RESULT lines: {key: [list of the fields after
-    the key, numbers as float] per line}, in order."""
+    the key, numbers as float] per line}, in order. stderr: a list that gets the run's stderr."""
     env = dict(os.environ, PYTHONPATH=os.environ['SFE_PYTHONPATH'])
     command = ['yade', '-n', '-x', os.path.join('scripts', 'examples', name)] + [str(a) for a in args]
     out = subprocess.run(command, cwd=REPO, capture_output=True, text=True, env=env, timeout=300)
     assert out.returncode == 0, out.stdout + out.stderr
+    if stderr is not None:
+        stderr.append(out.stderr)
     results = {}
     for line in out.stdout.splitlines():
         if line.startswith('RESULT '):
@@ -74,6 +76,23 @@ def test_fluidised_bed_carries_its_weight_above_minimum_fluidisation():
     # over the averaging window and what the floor still carries (together 2% when written)
     assert dropFluid == pytest.approx(weight, rel=0.05)
     assert hFluid > 1.1 * hFixed  # the bed expands
+
+
+def test_a_bed_in_a_laterally_periodic_cell_fluidises_with_every_bead_dragged():
+    """--periodic: no side walls, a laterally periodic cell on a floor of fixed beads; fed at 2 and 4
+    times Wen and Yu's U_mf. Beads cross the side boundary and keep their drag."""
+    particles = 400
+    r = runExample('fluidised_bed.py', '--periodic', '--particles', particles, '--steps', 3000, '--ratios', 2, 4)
+    weight = r['weightPerArea'][0][0]
+    settledHeight, voidage, modelUmf = r['settled'][0]
+    assert 0.35 < voidage < 0.6
+    (U2, h2, drop2, _), (U4, h4, drop4, _) = r['stage']
+    assert modelUmf < U2 < U4  # both stages above DiFelice's U_mf at the settled voidage
+    for drop in (drop2, drop4):  # the fluid carries the buoyant weight, as between walls
+        assert drop == pytest.approx(weight, rel=0.05)
+    assert h4 > 1.15 * settledHeight  # the bed expands
+    crossed, outside = r['periodic'][0]
+    assert crossed > 0 and outside == 0  # beads crossed the side boundary, and none was left without drag
 
 
 def test_a_jet_fluidises_the_bed_above_it_first():
@@ -137,3 +156,40 @@ def test_live_plot_writes_the_history_and_the_profile(tmp_path):
     assert results['pressureDrop'][0][0] > 0  # the beads still in the water hang on it
     for name in ('history.png', 'profile.png'):
         assert (tmp_path / name).read_bytes()[:8] == PNG_SIGNATURE, name
+
+
+def test_bidisperse_settling_cells_sized_by_the_large_beads_or_by_the_small_ones():
+    """Small beads and beads 5 times larger settle in a closed vessel. Cells sized by the largest
+    diameter (a) give both species' speeds but few levels; cells of one large diameter (b) make
+    each large bead see its own volume, so it settles far too slowly; cells of 2.5 large diameters
+    (c) give twice the levels of (a) with the speeds within about 1%."""
+    stderr = []
+    r = runExample('bidisperse_settling.py', '--cells', 1, stderr=stderr)
+    d, D, rhoP, rhoF, nu, g = 5e-5, 2.5e-4, 2500.0, 1000.0, 1e-6, 9.81
+    phiS, phiL = r['phi'][0]
+    assert phiS == pytest.approx(0.12, rel=0.1) and phiL == pytest.approx(0.0168, rel=0.01)
+    eps = 1 - phiS - phiL
+    sS, sL = (terminalSlip('DiFelice', x, rhoP, rhoF, nu, eps * g, buoyancy=True, eps=eps) for x in (d, D))
+    back = phiS * sS + phiL * sL  # the closed vessel's return flow
+    grids = {choice: tuple(shape) for choice, *shape in r['grid']}
+    assert grids == {'a': (1, 1, 6), 'b': (5, 5, 30), 'c': (2, 2, 12)}
+    assert {c: h for c, h in r['cellSize']} == {'a': 25, 'b': 5, 'c': 12.5}
+    assert {c: n for c, n in r['levelsAcross']} == {'a': 4, 'b': 20, 'c': 8}
+    speeds = {}
+    for species, reference in (('small', sS - back), ('large', sL - back)):
+        for choice, speed, printed, error in r[species]:
+            assert printed == pytest.approx(reference, rel=1e-4)
+            assert error == pytest.approx((speed - reference) / reference, abs=1e-4)
+            speeds[species, choice] = error
+    # measured: (a) -0.3% and +0.2%, (c) +0.6% and -1.0%, (b) +18% and -34%
+    assert abs(speeds['small', 'a']) < 0.02 and abs(speeds['large', 'a']) < 0.02
+    assert abs(speeds['small', 'c']) < 0.03 and abs(speeds['large', 'c']) < 0.03
+    assert speeds['large', 'b'] < -0.2 and speeds['small', 'b'] > 0.1
+    for choice, diameters, levels in r['depletedZone']:
+        assert levels == pytest.approx(diameters / {'a': 25, 'b': 5, 'c': 12.5}[choice], rel=0.01)
+    assert r['depletedZone'][0][2] < 1  # (a): the layer the large beads have left is under one level
+    # the polydisperse warning, from choice (a) only: before its Progress line, and once
+    warning = "the cells are sized by the group's largest diameter"
+    log = stderr[0]
+    assert log.count(warning) == 1 and log.index(warning) < log.index('[bidisperse_settling 1/3]'), log
+    assert 'a grid of 1 x 1 x 6' in log

@@ -12,7 +12,7 @@ import simplifiedfluid as sf
 
 from scenes import randomCloud, standardEngines
 
-KEYS = {'meanFluidVelocity', 'maxLevelResidual', 'groupSize', 'clippedCells', 'unsolvedCells', 'unsolvedLevels'}
+KEYS = {'meanFluidVelocity', 'maxLevelResidual', 'groupSize', 'clippedCells', 'unsolvedCells', 'unsolvedLevels', 'outsideRegion'}
 PRESSURE_KEYS = KEYS | {'pressureDrop'}  # pressureDrop only with buoyancy='pressureGradient'
 
 
