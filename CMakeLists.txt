@@ -103,6 +103,14 @@ endif()
 file(GLOB SFE_CHECKS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/checks/check*.py)
 install(FILES ${SFE_CHECKS} DESTINATION ${SFE_YADE_CHECKS_DIR})
 
+# The documentation (the pages, the images they show) and the examples, where help() names them
+# (py/simplifiedfluid/documentation.py): <prefix>/share/doc/yade-simplifiedfluid, /usr in the package.
+set(SFE_DOC_INSTALL_DIR share/doc/yade-simplifiedfluid)
+file(GLOB SFE_DOC_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/doc/*.md ${CMAKE_SOURCE_DIR}/doc/*.png)
+install(FILES ${SFE_DOC_FILES} DESTINATION ${SFE_DOC_INSTALL_DIR})
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/scripts/examples/ DESTINATION ${SFE_DOC_INSTALL_DIR}/examples
+  FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
+
 # The Debian package (cpack -G DEB in build/): yade-simplifiedfluid_<version>_<arch>.deb, depending
 # on YADE, numpy and VTK's Python bindings, and on the shared libraries the module links to, as
 # dpkg-shlibdeps finds them for this build.

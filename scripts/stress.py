@@ -173,7 +173,7 @@ def randomScenes(count=1000):
                 continue
             raise
         ran += 1
-        forces = [fluid.dragForce(b.id) for b in O.bodies]
+        forces = [fluid.fluidForce(b.id) for b in O.bodies]
         bad += not all(math.isfinite(c) for f in forces for c in f)
         unbalanced = fluid.assertionCounts.get('unbalancedLevel', 0)
         balanced += unbalanced > 0 or np.abs(fluid.levelResiduals()).max() <= 1e-10

@@ -456,7 +456,9 @@ std::vector<Eigen::Vector3d> FluidModel::otherAccelerations(const FieldReducer* 
 DragReport FluidModel::computeForces(const FieldReducer* reducer)
 {
 	const std::vector<Eigen::Vector3d> otherAcceleration = drag.implicit ? otherAccelerations(reducer) : std::vector<Eigen::Vector3d>();
-	const DragReport report = assembleDrag(law, drag, geometry, field, particles, drag.implicit ? &otherAcceleration : nullptr, lastForce);
+	dragKept = !drag.buoyancyPerVolume.isZero() || pressureGradientGravity.has_value();
+	const DragReport report = assembleDrag(law, drag, geometry, field, particles, drag.implicit ? &otherAcceleration : nullptr, lastForce,
+	                                       dragKept ? &lastDrag : nullptr);
 	addPressureGradient(reducer);
 	return report;
 }
@@ -473,12 +475,14 @@ void FluidModel::beginForces()
 {
 	if (!forcesAreLocal()) throw std::logic_error("FluidModel::beginForces: implicit drag and the pressure gradient need computeForces");
 	lastForce.resize(particles.size());
+	dragKept = !drag.buoyancyPerVolume.isZero();
+	if (dragKept) lastDrag.resize(particles.size());
 	lastPressureGradient.clear();
 }
 
 void FluidModel::computeForcesOf(std::int64_t first, std::int64_t last, DragReport& report)
 {
-	assembleDragRange(law, drag, geometry, field, particles, nullptr, first, last, lastForce, nullptr, report);
+	assembleDragRange(law, drag, geometry, field, particles, nullptr, first, last, lastForce, dragKept ? &lastDrag : nullptr, report);
 }
 
 bool FluidModel::needsOrientation() const

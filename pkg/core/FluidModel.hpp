@@ -139,6 +139,8 @@ public:
 	// acceleration from drag.gravity, particles.otherForce and the engine's own non-drag forces.
 	DragReport computeForces(const FieldReducer* reducer = nullptr);
 	const std::vector<Eigen::Vector3d>& forces() const { return lastForce; }
+	// The drag alone of the last step's forces: the forces less buoyancy and the pressure force.
+	const std::vector<Eigen::Vector3d>& drags() const { return dragKept ? lastDrag : lastForce; }
 	// The last step's forces were taken back (withdrawForces): none was applied.
 	void clearForces()
 	{
@@ -199,7 +201,11 @@ private:
 	std::int64_t blockCell(const Eigen::Vector3d& x, int& level) const;
 	std::int64_t blockCellOf(const std::array<int, 3>& ijk) const { return field.block.contains(ijk) ? field.block.index(ijk) : ParticleSet::outsideBlock; }
 	double regionFractionOf(std::int64_t wholeCell) const { return regionFraction.empty() ? 1.0 : regionFraction[wholeCell]; }
+	// lastForce: what a step adds to each particle (drag, buoyancy, pressure force). lastDrag: its drag
+	// alone, after a step that sets dragKept (it adds buoyancy or a pressure force); else the drag is lastForce
+	// (otherAccelerations also writes lastDrag, with the explicit drag, before the forces are computed).
 	std::vector<Eigen::Vector3d> lastForce, lastDrag;
+	bool dragKept {false};
 	std::vector<Eigen::Vector3d> otherAccelerations(const FieldReducer* reducer);
 	void addPressureGradient(const FieldReducer* reducer);
 	std::vector<double> lastPressureGradient;

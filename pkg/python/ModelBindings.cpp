@@ -228,6 +228,11 @@ namespace {
 		if (m.forces().size() != m.particles.size()) return toNumpy(std::vector<Eigen::Vector3d>(m.particles.size(), Eigen::Vector3d::Zero()), {Py_intptr_t(m.particles.size())});
 		return toNumpy(m.forces(), {Py_intptr_t(m.particles.size())});
 	}
+	np::ndarray drags(const FluidModel& m)
+	{
+		if (m.drags().size() != m.particles.size()) return toNumpy(std::vector<Eigen::Vector3d>(m.particles.size(), Eigen::Vector3d::Zero()), {Py_intptr_t(m.particles.size())});
+		return toNumpy(m.drags(), {Py_intptr_t(m.particles.size())});
+	}
 	np::ndarray ids(const FluidModel& m) { return toNumpy(m.particles.ids, {Py_intptr_t(m.particles.size())}); }
 	np::ndarray volumeFraction(const FluidModel& m) { return wholeField(m, &FluidField::volumeFraction); }
 	np::ndarray particleVelocity(const FluidModel& m) { return wholeField(m, &FluidField::particleVelocity); }
@@ -349,6 +354,7 @@ void registerModel()
 	        .def("implicitDrag", &implicitDrag)
 	        .def("setDragIntegration", &setDragIntegration)
 	        .def("forces", &forces)
+	        .def("drags", &drags)
 	        .def("storedBlock", &storedBlock)
 	        .def("ids", &ids)
 	        .def("volumeFraction", &volumeFraction)

@@ -19,7 +19,8 @@ class SimplifiedFluidCommandError(ValueError):
     """A malformed command; the message names the word, its position and what was expected."""
 
 
-# style -> (dragLaw, obligatory words in order); every obligatory word takes a number.
+# style -> (dragLaw, obligatory words); every obligatory word takes a number, and they follow the
+# style in any order.
 STYLES = {
     'Schiller_Naumann': ('SchillerNaumann', ('fluid_viscosity', 'fluid_density')),
     'DiFelice': ('DiFelice', ('fluid_viscosity', 'fluid_density')),
@@ -29,7 +30,7 @@ STYLES = {
 STYLE_ATTRIBUTES = {'fluid_viscosity': 'fluidViscosity', 'fluid_density': 'fluidDensity', 'Cd': 'Cd'}
 
 # keyword -> (engine attribute, kind of value). Kinds: 'number', 'integer', 'direction', 'yesno',
-# 'label', 'group', 'region', 'mesh'.
+# 'label', 'group', 'region', 'mesh', 'buoyancy'.
 COMMAND_KEYWORDS = {
     'id': ('label', 'label'),
     'particle_group': ('mask', 'group'),
@@ -46,10 +47,15 @@ COMMAND_KEYWORDS = {
     'field_update_timestep': ('fieldUpdateInterval', 'integer'),
     'source_mesh': ('sourceMesh', 'mesh'),
     'reference_diameter': ('referenceDiameter', 'number'),  # this project's extension
+    'buoyancy': ('buoyancy', 'buoyancy'),  # this project's extension
 }
+EXTENSION_KEYWORDS = ('reference_diameter', 'buoyancy')  # keywords the reference code does not have
+# the command's buoyancy words -> the attribute's values
+BUOYANCY_WORDS = {'none': 'none', 'hydrostatic': 'hydrostatic', 'pressure_gradient': 'pressureGradient'}
 _BEFORE_STYLE = ('id', 'particle_group')
 _KIND_EXPECTED = {'number': 'a number', 'integer': 'an integer', 'direction': 'x, y or z', 'yesno': 'yes or no',
-                  'label': 'a command-ID', 'group': 'a group-ID', 'region': 'a region-ID', 'mesh': 'a mesh-ID'}
+                  'label': 'a command-ID', 'group': 'a group-ID', 'region': 'a region-ID', 'mesh': 'a mesh-ID',
+                  'buoyancy': 'none, hydrostatic or pressure_gradient'}
 
 
 class _Words:
@@ -99,6 +105,12 @@ def _value(words, keyword, kind, regions, meshes, groups):
         if word not in ('yes', 'no'):
             words.fail(at, word, f"yes or no after '{keyword}'")
         return word == 'yes'
+    if kind == 'buoyancy':
+        if word not in BUOYANCY_WORDS:
+            spelling = next((f"; {word!r} is the attribute's spelling, the command's is {w}" for w, v in BUOYANCY_WORDS.items()
+                             if v == word and v != w), '')
+            words.fail(at, word, f"none, hydrostatic or pressure_gradient after 'buoyancy'{spelling}")
+        return BUOYANCY_WORDS[word]
     if kind == 'label':
         if not isPythonName(word):
             words.fail(at, word, "a command-ID that is a Python name (letters, digits and _, not starting with a digit, not a "
@@ -163,13 +175,24 @@ def parseCommand(command, regions=None, meshes=None, groups=None):
     at = words.position
     style = words.take(f"a style: {', '.join(STYLES)}")
     if style not in STYLES:
-        words.fail(at, style, f"a style ({', '.join(STYLES)})" + (" or a command keyword (id, particle_group)" if at == 0 else ''))
+        spelling = next((f"; {style!r} is the attribute's spelling, the command's is {name}" for name, (law, _) in STYLES.items()
+                         if law == style), '')
+        words.fail(at, style, f"a style ({', '.join(STYLES)})" + (" or a command keyword (id, particle_group)" if at == 0 else '')
+                   + spelling)
     dragLaw, obligatory = STYLES[style]
     attributes['dragLaw'] = dragLaw
-    for word in obligatory:
+    given = {}  # the style's obligatory words, in any order, each once
+    while len(given) < len(obligatory):
         at = words.position
-        if words.take(f"the obligatory word '{word}' of style {style}") != word:
-            words.fail(at, words.words[at], f"the obligatory word '{word}' of style {style}")
+        word = words.peek()
+        if word in given:
+            words.fail(at, word, f"each obligatory word once ('{word}' is already word {given[word] + 1})")
+        if word not in obligatory:
+            missing = [w for w in obligatory if w not in given]
+            what = (f"the obligatory word '{missing[0]}'" if len(missing) == 1 else
+                    f"the obligatory words {', '.join(repr(w) for w in missing)} (in any order)")
+            words.fail(at, word, f"{what} of style {style}")
+        given[words.take('')] = at
         attributes[STYLE_ATTRIBUTES[word]] = _value(words, word, 'number', regions, meshes, groups)
     while words.peek() is not None:
         at = words.position
@@ -220,9 +243,12 @@ def enable_simplified_fluid_model(command, regions=None, meshes=None, groups=Non
 
 
 _TYPES = {'number': 'float', 'integer': 'int', 'direction': "'x', 'y' or 'z'", 'yesno': 'bool (yes/no)', 'label': 'str',
-          'group': 'groupMask or ids', 'region': 'box, predicate or moving region (dict)', 'mesh': 'facet ids or groupMask'}
+          'group': 'groupMask or ids', 'region': 'box, predicate or moving region (dict)', 'mesh': 'facet ids or groupMask',
+          'buoyancy': "'none', 'hydrostatic' or 'pressureGradient' (command: none, hydrostatic, pressure_gradient)"}
 BEYOND_THE_PAGE = [
-    ('buoyancy', "'none' (the reference code), 'hydrostatic' or 'pressureGradient' (needed for hindered settling and fluidisation)"),
+    ('buoyancy (command: buoyancy)', "'none' (the reference code), 'hydrostatic' or 'pressureGradient' (needed for hindered "
+     "settling and fluidisation): this project's extension, also a command keyword, whose values are none, hydrostatic and "
+     "pressure_gradient"),
     ('inflowVelocity', 'superficial inflow through every level, for fluidised beds'),
     ('volumeFractionMethod', "'overlap' binning, volume-conserving to round-off"),
     ('regionMotion', 'a moving region as a velocity or a callable of time (the reference code: dynamic regions); from the command, a dict in `regions`'),
@@ -250,7 +276,12 @@ def referenceTable():
              '', '## Styles', '', '| style | dragLaw | obligatory words |', '|---|---|---|']
     for style, (law, words) in STYLES.items():
         lines.append(f"| `{style}` | `{law}` | {', '.join(f'`{w}` value' for w in words)} |")
-    lines += ['', 'The obligatory words set `fluidViscosity` (kinematic, [m^2/s]), `fluidDensity` [kg/m^3] and `Cd` [-].', '',
+    lines += ['', 'The obligatory words set `fluidViscosity` (kinematic, [m^2/s]), `fluidDensity` [kg/m^3] and `Cd` [-].',
+              'They follow the style, each with its value, in any order: `const_Cd fluid_density 1000 Cd 0.47',
+              'fluid_viscosity 1e-6` is `const_Cd Cd 0.47 fluid_viscosity 1e-6 fluid_density 1000`.', '',
+              'The command spells the laws as the reference code does (`Schiller_Naumann`, `const_Cd`), the attribute',
+              '`dragLaw` without the underscore (`SchillerNaumann`, `constCd`). Each place refuses the other\'s',
+              'spelling and names its own; the same holds for `buoyancy pressure_gradient` and `buoyancy=\'pressureGradient\'`.', '',
               '## Keywords', '', '| keyword | attribute | type | default | what it does |', '|---|---|---|---|---|']
     for keyword, (attribute, kind) in COMMAND_KEYWORDS.items():
         if attribute == 'label':  # YADE's own engine attribute
@@ -258,6 +289,8 @@ def referenceTable():
         else:
             a = byName[attribute]
             default, doc = ("'all' (mask 0)" if attribute == 'mask' else repr(a.default)), a.doc
+        if keyword in EXTENSION_KEYWORDS:
+            doc = f"This project's extension, not a keyword of the reference code. {doc}"
         lines.append(f"| `{keyword}` | `{attribute}` | {_TYPES[kind]} | {default} | {doc} |")
     lines += ['', "`particle_group all` means every sphere. A group name from `groups` maps to `mask` (an integer)",
               "or to `ids` (a list). Region and mesh names are looked up in `regions` and `meshes`.", '',

@@ -29,6 +29,8 @@ from .errors import SimplifiedFluidError, SimplifiedFluidWarning
 from .distributed import mpiContext
 from .persistence import UNSAVED, commandToken, engineCommand, newToken, savedSettings
 from .volumecorrection import regionFractions
+from .documentation import documentPath
+from .outputs import OUTPUTS
 from .inflowmask import inflowMaskValues
 from .periodic import readCell, sameSize
 from .placement import NO_INTEGRATOR, placementError
@@ -189,7 +191,7 @@ def _attributeProperty(attribute):
 
 def _classDoc():
     lines = [
-        "Drag on particles from a simplified, one-dimensional fluid field (doc/model.md).",
+        f"Drag on particles from a simplified, one-dimensional fluid field ({documentPath('model.md')}).",
         "",
         "Put it in O.engines after ForceResetter and before NewtonIntegrator (its first step refuses other places), e.g.",
         "    SimplifiedFluidEngine(region=((0,0,0),(1,1,1)), fluidDensity=1000, fluidViscosity=1e-6, label='fluid')",
@@ -205,13 +207,10 @@ def _classDoc():
         lines.append('  ' + a.describe())
     lines += [
         "",
-        "Outputs (read-only): gridShape, gridOrigin, cellSize, volumeFraction, particleVelocity, fluidVelocity,",
-        "effectiveVolume, meshFraction, meshVelocity, meshReport, pressureGradient, solveReport,",
-        "clippedCells, unsolvedCells, unsolvedLevels, outsideRegion, assertionCounts, bridgeInUse, stepMode, stateRead, groupSize; dragForce(id); levelResiduals().",
-        "Methods: set(**values), several attributes in one change, in any order (e.g. set(dragLaw='constCd', Cd=0.5));",
-        "writeVTK(path); checkScene(), the first step's checks against the current scene, at once;",
-        "plotData(prefix=''), scalars for yade.plot; profile(), level profiles along direction.",
+        "Outputs and methods (name (kind; shape; [unit]): meaning; the fields after the first step):",
     ]
+    lines += ['  ' + o.describe() for o in OUTPUTS]
+    lines += ["", f"The attributes and outputs as tables: {documentPath('attributes.md')}."]
     return "\n".join(lines)
 
 
@@ -1037,15 +1036,24 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         warning says why). Output."""
         return 'native' if self._native.patched and self.bridgeInUse == 'native' else 'python'
 
-    def dragForce(self, id):
-        """Force [N] added to body `id` at the last step (drag and buoyancy); zero when it got none."""
+    def _forceOf(self, id, which):
         with self._native.reading():
             k = int(np.searchsorted(self._sortedIds, id))
             if k < len(self._sortedIds) and self._sortedIds[k] == id:
-                forces = self._model.forces()
+                forces = which(self._model)
                 if len(forces) == len(self._sortedIds):
                     return Vector3(*forces[k])
         return Vector3(0, 0, 0)
+
+    def fluidForce(self, id):
+        """Force [N] the engine added to O.forces for body `id` at the last step: drag, buoyancy and the
+        pressure force; zero when it got none. Output."""
+        return self._forceOf(id, lambda m: m.forces())
+
+    def dragForce(self, id):
+        """Drag [N] on body `id` at the last step, without buoyancy or the pressure force (fluidForce(id)
+        holds all three); zero when it got none. Output."""
+        return self._forceOf(id, lambda m: m.drags())
 
     @property
     def ownedCells(self):
@@ -1093,3 +1101,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
 for _attribute in ATTRIBUTES:
     setattr(SimplifiedFluidEngine, _attribute.name, _attributeProperty(_attribute))
 del _attribute
+# Each read-only attribute's own doc is its row of the outputs table (the methods keep their docstrings).
+for _output_row in OUTPUTS:
+    if _output_row.kind == 'attribute':
+        SimplifiedFluidEngine.__dict__[_output_row.name].__doc__ = _output_row.describe()
+del _output_row

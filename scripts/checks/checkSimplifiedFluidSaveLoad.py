@@ -27,7 +27,7 @@ O.dt = 1e-4
 
 
 def state():
-    return [(tuple(O.bodies[i].state.pos), tuple(O.bodies[i].state.vel), tuple(sf.engineOf(O.engines[3]).dragForce(i))) for i in ids]
+    return [(tuple(O.bodies[i].state.pos), tuple(O.bodies[i].state.vel), tuple(sf.engineOf(O.engines[3]).fluidForce(i))) for i in ids]
 
 
 O.run(50, True)

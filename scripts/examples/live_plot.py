@@ -1,10 +1,12 @@
 # Live plots the YADE way: glass beads settling onto the floor of a closed tank of water.
-# yade.plot draws the history of the engine's plotData() as the run goes, and showProfile() draws
-# its profile() along z: the volume fraction, the fluid velocity and the pressure gradient.
+# yade.plot draws the history of the engine's plotData() as the run goes, and
+# simplifiedfluid.plots.showProfile draws its profile() along z: the volume fraction, the fluid
+# velocity and the pressure gradient.
 #   In the yade shell:  yade scripts/examples/live_plot.py
-#                       (the history follows the run; call showProfile() at the prompt at any time)
+#                       (the history follows the run; call showProfile(water) at the prompt at any time)
 #   Headless:           yade -n -x scripts/examples/live_plot.py [--steps 6000] [--out DIR]
-#                       (writes DIR/history.png and DIR/profile.png, and prints RESULT lines)
+#                       (writes DIR/history.png and DIR/profile.png, making DIR if needed, and prints
+#                       RESULT lines)
 import argparse
 import os
 import random
@@ -16,6 +18,7 @@ from yade.wrapper import (Bo1_Sphere_Aabb, Bo1_Wall_Aabb, ForceResetter, FrictMa
                           NewtonIntegrator, PyRunner)
 
 from simplifiedfluid import SimplifiedFluidEngine
+from simplifiedfluid.plots import showProfile
 from simplifiedfluid.progress import Progress
 
 parser = argparse.ArgumentParser(prog='live_plot.py')
@@ -48,25 +51,6 @@ def addPlotData():
 plot.plots = {'t': ('meanFluidVelocity', None, 'pressureDrop'), 't ': ('maxLevelResidual', None, 'clippedCells')}
 
 
-def showProfile(path=None):
-    """Draws the engine's current profile along z (to path when given, else in a window)."""
-    import matplotlib.pyplot as plt
-    profile = water.profile()
-    figure, axes = plt.subplots(1, 3, sharey=True, figsize=(9, 4))
-    for ax, key, label in zip(axes, ('volumeFraction', 'fluidVelocity', 'pressureGradient'),
-                              ('volume fraction [-]', 'fluid velocity [m/s]', 'dp/dz [Pa/m]')):
-        ax.plot(profile[key], profile['coordinate'], 'o-')
-        ax.set_xlabel(label)
-    axes[0].set_ylabel('z [m]')
-    figure.suptitle(f't = {O.time:.3f} s')
-    figure.tight_layout()
-    if path:
-        figure.savefig(path)
-        plt.close(figure)
-    else:
-        figure.show()
-
-
 if not headless:
     plot.plot()  # follows the run
     O.run(args.steps)
@@ -78,8 +62,9 @@ else:
     for stage in range(stages):
         O.run(args.steps // stages, True)
         progress.done(f'iteration {O.iter}')
+    os.makedirs(args.out, exist_ok=True)
     plot.plot(noShow=True, subPlots=True).savefig(os.path.join(args.out, 'history.png'))
-    showProfile(os.path.join(args.out, 'profile.png'))
+    showProfile(water, os.path.join(args.out, 'profile.png'))
     data = water.plotData()
     profile = water.profile()
     print(f"RESULT maxLevelResidual {data['maxLevelResidual']:.3g}")

@@ -15,6 +15,8 @@
 # both models. In the pressure model it also prints the mean outward (radial) fluid velocity in the
 # ring of cells around the plate's middle, in the plate's level and the levels below and above it:
 # over a rising plate the water goes outward, to flow down past its edges, and under it inward.
+# The default run ends with the plate sinking (plateVelocity < 0), and the flow the other way
+# round: outward under the plate, up past its edges, inward over it.
 import argparse
 import math
 import os

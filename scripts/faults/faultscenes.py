@@ -10,7 +10,7 @@ may not fit the settings they meet; save and load; dt changes; the engine taken 
 and put back; O.reset; in periodic scenes the cell resized, stretched or sheared.
 
 After every step that did not raise: every force is finite, and the engine added force only to
-group spheres with a finite state inside the region's box, where dragForce(id) equals the force
+group spheres with a finite state inside the region's box, where fluidForce(id) equals the force
 in O.forces. An exception must be one the engine documents: a ValueError naming the attribute
 when a bad value is set, or an error from the step that starts with SimplifiedFluidError or
 ValueError and says what to change. A step that refuses a setting (a ValueError naming an
@@ -207,8 +207,8 @@ def _checkForces(O, engine, nonFiniteBefore):
         margin = (s.vel.norm() * O.dt + 1e-12) * 1.01  # NewtonIntegrator moved it after the force
         if region is not None and region.lower is not None and not _inRegion(O, region, s.pos, margin):
             raise FaultFound(f"body {b.id} outside the region got a force")
-        if engine.dragForce(b.id) != f:
-            raise FaultFound(f"body {b.id}: O.forces {tuple(f)} but dragForce {tuple(engine.dragForce(b.id))}")
+        if engine.fluidForce(b.id) != f:
+            raise FaultFound(f"body {b.id}: O.forces {tuple(f)} but fluidForce {tuple(engine.fluidForce(b.id))}")
 
 
 def _inRegion(O, region, pos, margin):

@@ -292,6 +292,30 @@ TEST(FluidModel, AttenuateScalesDragLinearly)
 	}
 }
 
+// drags() is the drag alone: the forces less the buoyancy, whole or part by part; without buoyancy, the forces.
+TEST(FluidModel, DragsAreTheForcesLessTheBuoyancy)
+{
+	FluidModel m = randomModel(7, 120);
+	m.flow.inflowVelocity = 0.3;
+	runStep(m);
+	EXPECT_EQ(&m.drags(), &m.forces());
+	for (bool parts : {false, true}) {
+		m.drag.buoyancyPerVolume = Vector3d(0, 0, 9810);
+		sfe::DragReport report;
+		if (parts) {
+			m.beginForces();
+			m.computeForcesOf(0, std::int64_t(m.particles.size()), report);
+		} else {
+			m.computeForces();
+		}
+		ASSERT_EQ(m.drags().size(), m.forces().size());
+		for (std::size_t p = 0; p < m.forces().size(); ++p) {
+			const Vector3d B = m.particles.inRegion(p) ? Vector3d(m.drag.buoyancyPerVolume * sphereVolume(m.particles.radius[p])) : Vector3d::Zero();
+			EXPECT_LT((m.forces()[p] - m.drags()[p] - B).norm(), 1e-12 * B.norm() + 1e-300) << "parts=" << parts << " p=" << p;
+		}
+	}
+}
+
 // Zastawny's incidence angle comes from orientation * symmetryAxis and the slip: slip across the
 // axis gives C_D90, along it C_D0 (5:4 set: C_D,0 = 22.38, C_D,90 = 24.38 at Re = 1).
 TEST(FluidModel, ZastawnyIncidenceFromOrientation)

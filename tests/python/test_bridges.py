@@ -27,7 +27,7 @@ def runCloud(O, bridge, steps=5, **kw):
     history = []
     for _ in range(steps):
         O.step()
-        history.append({i: tuple(fluid.dragForce(i)) for i in ids})
+        history.append({i: tuple(fluid.fluidForce(i)) for i in ids})
     return history, fluid
 
 
@@ -142,7 +142,7 @@ def test_erased_and_added_bodies_are_picked_up(O, bridge, interval):
     for i in set(ids) - set(erased):
         assert np.allclose(fluid.dragForce(i), expectedForce(fluid, O, i), rtol=1e-10, atol=0)
     for i in alone:  # added once: the step that found the erased bodies added no force before it stopped
-        assert np.allclose(O.forces.f(i, sync=True), fluid.dragForce(i), rtol=1e-12, atol=0)
+        assert np.allclose(O.forces.f(i, sync=True), fluid.fluidForce(i), rtol=1e-12, atol=0)
     mat = O.materials[0]
     new = O.bodies.append(utils.sphere((0.1, 0.1, 0.2), 0.005, material=mat))
     O.bodies[new].state.vel = (0, 0, 0.3)
@@ -161,7 +161,7 @@ def test_engine_follows_the_scene_after_reset(O):
         O.step()
         assert fluid.groupSize == 50
         for i in ids:
-            assert O.forces.f(i, True) == fluid.dragForce(i)
+            assert O.forces.f(i, True) == fluid.fluidForce(i)
             assert np.allclose(fluid.dragForce(i), expectedForce(fluid, O, i), rtol=1e-10, atol=0)
 
 
@@ -292,7 +292,7 @@ def test_a_layout_that_stops_matching_is_dropped_with_a_warning(O):
         O.run(3, True)
     said = [str(w.message) for w in caught if 'state layout stopped matching' in str(w.message)]
     assert len(said) == 1 and "stateRead = 'function'" in said[0] and nf.stateRead == 'function'
-    after = {i: tuple(nf.dragForce(i)) for i in native[0]}
+    after = {i: tuple(nf.fluidForce(i)) for i in native[0]}
     O.reset()
     python, pf = runCloud(O, 'python', steps=153, verbosity=1)
     assert after == python[-1]

@@ -13,6 +13,15 @@ ROOT = os.path.abspath(os.path.join(HERE, '..', '..'))
 CHECKS = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, 'scripts', 'checks', 'check*.py')))
 SOURCES = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, 'py', 'simplifiedfluid', '*.py')))
 YADE_CHECKS = glob.glob('/usr/lib/*/yade-double/py/yade/tests/checks')[0]
+DOC_DIR = '/usr/share/doc/yade-simplifiedfluid'
+DOCS = sorted(os.path.basename(p) for pattern in ('*.md', '*.png') for p in glob.glob(os.path.join(ROOT, 'doc', pattern)))
+EXAMPLES = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, 'scripts', 'examples', '*.py')))
+
+
+def buildTree():
+    """The build tree the tests import (SFE_PYTHONPATH is its py/), else build/."""
+    tree = os.path.dirname(os.path.normpath(os.environ.get('SFE_PYTHONPATH', '')))
+    return tree if os.path.isfile(os.path.join(tree, 'CPackConfig.cmake')) else os.path.join(ROOT, 'build')
 
 
 def runChecks(folder, pythonPath):
@@ -46,7 +55,7 @@ def test_a_failing_check_is_reported_by_the_runner(tmp_path):
 def package(tmp_path_factory):
     """The .deb that `cpack -G DEB` builds from the build tree."""
     out = tmp_path_factory.mktemp('deb')
-    build = os.path.join(ROOT, 'build')
+    build = buildTree()
     run = subprocess.run(['cpack', '-G', 'DEB', '--config', os.path.join(build, 'CPackConfig.cmake'), '-B', str(out)],
                          cwd=build, capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
@@ -59,8 +68,10 @@ def test_the_package_holds_the_engine_and_the_checks_and_nothing_else(package):
     listed = subprocess.run(['dpkg-deb', '-c', package], capture_output=True, text=True, check=True).stdout
     files = sorted(line.split()[-1].lstrip('.') for line in listed.splitlines() if not line.startswith('d'))
     expected = sorted([f'/usr/lib/python3/dist-packages/simplifiedfluid/{n}' for n in SOURCES + ['_simplifiedfluid.so']]
-                      + [f'{YADE_CHECKS}/{n}' for n in CHECKS])
+                      + [f'{YADE_CHECKS}/{n}' for n in CHECKS]
+                      + [f'{DOC_DIR}/{n}' for n in DOCS] + [f'{DOC_DIR}/examples/{n}' for n in EXAMPLES])
     assert files == expected
+    assert {'model.md', 'user-guide.md', 'attributes.md', 'bench-runtime-vs-error-sphere.png'} <= set(DOCS) and 'piston_tank.py' in EXAMPLES
     fields = subprocess.run(['dpkg-deb', '-f', package, 'Package', 'Depends'], capture_output=True, text=True, check=True).stdout
     assert 'Package: yade-simplifiedfluid' in fields
     depends = [d.split()[0] for d in fields.split('Depends:', 1)[1].split(',')]
@@ -76,6 +87,7 @@ def test_the_extracted_package_imports_and_passes_its_checks(package, tmp_path):
     where = subprocess.run(['yade', '-n', '-x', os.path.join(HERE, 'yade_scripts', 'where_is_the_engine.py')],
                            env=dict(os.environ, PYTHONPATH=site), capture_output=True, text=True, timeout=120)
     assert f'simplifiedfluid at {site}/simplifiedfluid/__init__.py, bridge native' in where.stdout, where.stdout[-2000:] + where.stderr[-2000:]
+    assert f'simplifiedfluid help names {tmp_path}{DOC_DIR}/model.md' in where.stdout, where.stdout[-2000:]
     checks = str(tmp_path) + YADE_CHECKS
     assert sorted(os.listdir(checks)) == CHECKS
     code, out = runChecks(checks, site)

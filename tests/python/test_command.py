@@ -49,6 +49,7 @@ ROUND_TRIP = {
     'field_update_timestep': ('7', 'fieldUpdateInterval', 7),
     'source_mesh': ('myMesh', 'sourceMesh', (1, 2, 3)),
     'reference_diameter': ('0.004', 'referenceDiameter', 0.004),
+    'buoyancy': ('pressure_gradient', 'buoyancy', 'pressureGradient'),
 }
 
 
@@ -74,6 +75,34 @@ def test_styles(style, law):
     assert e.Cd == (0.47 if law == 'constCd' else None)
 
 
+@pytest.mark.parametrize('style', ['DiFelice fluid_density 998 fluid_viscosity 1e-6',
+                                   'const_Cd fluid_viscosity 1e-6 Cd 0.47 fluid_density 998',
+                                   'const_Cd fluid_density 998 fluid_viscosity 1e-6 Cd 0.47'])
+def test_the_obligatory_words_come_in_any_order(style):
+    e = build(f'{style} region water')
+    assert (e.fluidViscosity, e.fluidDensity) == (1e-6, 998)
+    assert e.Cd == (0.47 if style.startswith('const_Cd') else None)
+
+
+@pytest.mark.parametrize('word, value', [('none', 'none'), ('hydrostatic', 'hydrostatic'),
+                                         ('pressure_gradient', 'pressureGradient')])
+def test_buoyancy_from_the_command(word, value):
+    e = build(f'DiFelice fluid_viscosity 1e-6 fluid_density 1000 region water buoyancy {word}')
+    assert e.buoyancy == value
+
+
+def test_the_default_buoyancy_of_the_command_is_the_reference_codes():
+    assert build('DiFelice fluid_viscosity 1e-6 fluid_density 1000 region water').buoyancy == 'none'
+
+
+@pytest.mark.parametrize('attribute, commandSpelling, attributeSpelling', [
+    ('dragLaw', 'Schiller_Naumann', 'SchillerNaumann'), ('dragLaw', 'const_Cd', 'constCd'),
+    ('buoyancy', 'pressure_gradient', 'pressureGradient')])
+def test_the_attribute_refuses_the_commands_spelling_and_names_its_own(attribute, commandSpelling, attributeSpelling):
+    with pytest.raises(ValueError, match=f"{attribute}: unknown '{commandSpelling}' \\(did you mean '{attributeSpelling}'\\?\\)"):
+        sf.SimplifiedFluidEngine(**{attribute: commandSpelling})
+
+
 def test_a_group_given_by_ids():
     assert build('particle_group few DiFelice fluid_viscosity 1e-6 fluid_density 1 region water').ids == (4, 5, 6)
 
@@ -82,9 +111,25 @@ MALFORMED = [
     ('', "end of command): expected a style"),
     ('Stokes fluid_viscosity 1 fluid_density 1 region water', "word 1 'Stokes': expected a style (Schiller_Naumann"),
     ('particle_group all Stokes fluid_viscosity 1 fluid_density 1 region water', "word 3 'Stokes': expected a style"),
-    ('DiFelice fluid_density 1 fluid_viscosity 1 region water', "word 2 'fluid_density': expected the obligatory word 'fluid_viscosity'"),
+    ('DiFelice region water', "word 2 'region': expected the obligatory words 'fluid_viscosity', 'fluid_density' (in any order) "
+     "of style DiFelice"),
+    ('DiFelice fluid_density 1 region water', "word 4 'region': expected the obligatory word 'fluid_viscosity' of style DiFelice"),
+    ('DiFelice fluid_density 1 fluid_density 2 fluid_viscosity 1 region water',
+     "word 4 'fluid_density': expected each obligatory word once ('fluid_density' is already word 2)"),
+    ('DiFelice Cd 0.4 fluid_viscosity 1 fluid_density 1 region water', "word 2 'Cd': expected the obligatory words"),
     ('DiFelice fluid_viscosity 1 region water', "word 4 'region': expected the obligatory word 'fluid_density'"),
-    ('const_Cd fluid_viscosity 1 fluid_density 1 region water', "word 2 'fluid_viscosity': expected the obligatory word 'Cd'"),
+    ('const_Cd fluid_viscosity 1 fluid_density 1 region water', "word 6 'region': expected the obligatory word 'Cd' of style const_Cd"),
+    ('SchillerNaumann fluid_viscosity 1 fluid_density 1 region water',
+     "word 1 'SchillerNaumann': expected a style (Schiller_Naumann, DiFelice, Zastawny, const_Cd) or a command keyword "
+     "(id, particle_group); 'SchillerNaumann' is the attribute's spelling, the command's is Schiller_Naumann"),
+    ('id a constCd Cd 1 fluid_viscosity 1 fluid_density 1 region water',
+     "word 3 'constCd': expected a style (Schiller_Naumann, DiFelice, Zastawny, const_Cd); 'constCd' is the attribute's "
+     "spelling, the command's is const_Cd"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region water buoyancy pressureGradient',
+     "word 9 'pressureGradient': expected none, hydrostatic or pressure_gradient after 'buoyancy'; 'pressureGradient' is the "
+     "attribute's spelling, the command's is pressure_gradient"),
+    ('DiFelice fluid_viscosity 1 fluid_density 1 region water buoyancy archimedes',
+     "word 9 'archimedes': expected none, hydrostatic or pressure_gradient after 'buoyancy'"),
     ('const_Cd Cd fluid_viscosity 1 fluid_density 1 region water', "word 3 'fluid_viscosity': expected a number after 'Cd'"),
     ('DiFelice fluid_viscosity', "after word 2 (end of command): expected a number after 'fluid_viscosity'"),
     ('DiFelice fluid_viscosity abc fluid_density 1 region water', "word 3 'abc': expected a number after 'fluid_viscosity'"),

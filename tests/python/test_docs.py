@@ -55,10 +55,13 @@ def test_every_cited_section_of_the_model_exists():
 
 
 def test_the_attribute_reference_is_up_to_date_and_help_shows_it():
-    from simplifiedfluid import SimplifiedFluidEngine, attributes
+    from simplifiedfluid import SimplifiedFluidEngine, attributes, outputs
     with open(os.path.join(ROOT, 'doc', 'attributes.md')) as f:
-        assert f.read() == attributes.referenceTable(), 'run scripts/make_references.py'
+        assert f.read() == outputs.referencePage(), 'run scripts/make_references.py'
+    assert outputs.referencePage().startswith(attributes.referenceTable())
     text = SimplifiedFluidEngine.__doc__
+    for o in outputs.OUTPUTS:
+        assert o.describe() in text and f'`{o.call}`' in outputs.referenceTable()
     for a in attributes.ATTRIBUTES:
         assert a.describe() in text
         assert a.accepts and a.stale[-1] == 'field'
@@ -66,6 +69,37 @@ def test_the_attribute_reference_is_up_to_date_and_help_shows_it():
     assert (region.unit, region.stale) == ('m', ('grid', 'field'))
     verbosity = next(a for a in attributes.ATTRIBUTES if a.name == 'verbosity')
     assert verbosity.accepts == 'one of 0, 1, 2'
+
+
+def test_every_output_of_the_engine_has_a_row_in_the_outputs_table():
+    """Every public name of the engine that is not an attribute nor YADE's own (Engine, PyRunner)."""
+    from yade import wrapper
+    from simplifiedfluid import SimplifiedFluidEngine, attributes, outputs
+    yades = set(dir(wrapper.PyRunner))
+    public = {n for n in dir(SimplifiedFluidEngine) if not n.startswith('_')} - {a.name for a in attributes.ATTRIBUTES} - yades
+    rows = [o.name for o in outputs.OUTPUTS]
+    assert len(rows) == len(set(rows)) and set(rows) == public
+    assert {'fluidForce', 'dragForce', 'profile', 'plotData', 'levelResiduals', 'ownedCells', 'stepMode'} <= public
+    row = {o.name: o for o in outputs.OUTPUTS}
+    assert "only with buoyancy='pressureGradient'" in row['pressureGradient'].meaning
+    assert "'pressureGradient' dp/dd [Pa/m], the last only with buoyancy='pressureGradient'" in row['profile'].meaning
+    assert "'pressureDrop' [Pa] (the pressure less hydrostatic, across the region) only with buoyancy='pressureGradient'" \
+        in row['plotData'].meaning
+    for o in outputs.OUTPUTS:  # help(engine.name) of a read-only attribute is its row
+        if o.kind == 'attribute':
+            assert isinstance(getattr(SimplifiedFluidEngine, o.name), property) and getattr(SimplifiedFluidEngine, o.name).__doc__ == o.describe()
+        else:
+            assert callable(getattr(SimplifiedFluidEngine, o.name))
+
+
+def test_help_names_the_model_page_where_it_is():
+    """In a build tree, the source tree's doc/model.md; installed, /usr/share/doc/yade-simplifiedfluid/model.md."""
+    from simplifiedfluid import SimplifiedFluidEngine, documentation
+    model = documentation.documentPath('model.md')
+    assert os.path.isfile(model) and model in SimplifiedFluidEngine.__doc__.splitlines()[0]
+    assert documentation.documentPath('attributes.md') in SimplifiedFluidEngine.__doc__
+    if os.path.isfile(os.path.join(os.environ['SFE_PYTHONPATH'], '..', 'CMakeCache.txt')):
+        assert os.path.samefile(model, os.path.join(ROOT, 'doc', 'model.md'))
 
 
 def test_the_guide_has_no_paragraph_over_600_characters():

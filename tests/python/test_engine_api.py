@@ -193,5 +193,30 @@ def test_settings_changed_mid_run_apply_at_the_next_step(O):
     fluid.regionMotion = None
     O.step()  # within the 10-step field interval
     volume = 4 / 3 * math.pi * O.bodies[ids[0]].shape.radius ** 3
-    assert fluid.dragForce(ids[0])[2] == pytest.approx(1000 * 9.81 * volume, rel=1e-12)
+    assert fluid.fluidForce(ids[0])[2] == pytest.approx(1000 * 9.81 * volume, rel=1e-12)
     assert tuple(fluid.gridOrigin) == (0, 0, 0)  # back to the region's own position
+
+
+@pytest.mark.parametrize('bridge,integration', [('native', 'explicit'), ('native', 'implicit'), ('python', 'explicit')])
+def test_fluid_force_is_the_drag_plus_the_buoyancy_and_what_reaches_o_forces(O, bridge, integration):
+    ids = randomCloud(O, 40, BOX, seed=5)
+    fluid = cloudEngine(buoyancy='hydrostatic', bridge=bridge, dragIntegration=integration)
+    O.engines = standardEngines(fluid)  # the only engine that adds force; NewtonIntegrator's gravity is not in O.forces
+    O.dt = 1e-4
+    O.run(3, True)
+    g = np.array([0, 0, -9.81])
+    for i in ids:
+        drag, total = np.array(fluid.dragForce(i)), np.array(fluid.fluidForce(i))
+        buoyancy = -1000.0 * 4 / 3 * math.pi * O.bodies[i].shape.radius ** 3 * g
+        assert np.linalg.norm(drag) > 0 and not np.allclose(drag, total)
+        assert np.allclose(total - drag, buoyancy, rtol=0, atol=1e-12 * np.linalg.norm(buoyancy))
+        assert fluid.fluidForce(i) == O.forces.f(i, True)
+
+
+def test_without_buoyancy_the_drag_is_the_whole_fluid_force(O):
+    ids = randomCloud(O, 20, BOX, seed=6)
+    fluid = cloudEngine()
+    O.engines = standardEngines(fluid)
+    O.dt = 1e-4
+    O.run(2, True)
+    assert all(fluid.dragForce(i) == fluid.fluidForce(i) == O.forces.f(i, True) for i in ids)

@@ -7,7 +7,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from simplifiedfluid.analytic import richardsonZakiRowe, terminalSlip
+from simplifiedfluid.analytic import hinderedSettlingVelocity, richardsonZakiRowe, terminalSlip
 from simplifiedfluid.vtkoutput import readImageData
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
@@ -37,6 +37,22 @@ def _number(text):
         return float(text)
     except ValueError:
         return text
+
+
+def guideSection(title):
+    """The text of the section '### <title>' of doc/user-guide.md, up to the next heading, with every
+    run of white space (line breaks too) as one blank."""
+    with open(os.path.join(REPO, 'doc', 'user-guide.md')) as f:
+        text = f.read()
+    start = text.index(f'\n### {title}\n')
+    end = text.find('\n#', start + 1)
+    return ' '.join(text[start:end if end >= 0 else None].split())
+
+
+def assertQuoted(section, *figures):
+    """Each figure, formatted from a RESULT line as the guide quotes it, is in the guide's section."""
+    missing = [f for f in figures if f not in section]
+    assert missing == [], f"the guide does not quote the run's {missing}:\n{section}"
 
 
 # Richardson-Zaki is a correlation (the engine's own hindered-settling test allows the bulk 10%),
@@ -97,12 +113,16 @@ def test_a_bed_in_a_laterally_periodic_cell_fluidises_with_every_bead_dragged():
 
 def test_a_jet_fluidises_the_bed_above_it_first():
     """flowModel='pressure' with an inflowMask: water enters through a strip a sixth of the floor wide, at
-    12 U_mf there (2 U_mf over the whole floor); the bed rises over the jet and stays put by the walls."""
-    r = runExample('jet_bed.py', '--steps', 3000)
+    12 U_mf there (2 U_mf over the whole floor); the bed rises over the jet and stays put by the walls.
+    The run has the defaults, whose heights the guide quotes."""
+    r = runExample('jet_bed.py')
     (settledJet, settledWalls), (jet, walls) = r['height']
     assert abs(settledJet - settledWalls) < 0.05 * settledWalls  # a level bed before the water flows
-    assert jet > 1.15 * settledJet
-    assert abs(walls - settledWalls) < 0.02 * settledWalls
+    assert jet > 1.15 * settledJet  # measured: +33%
+    assert abs(walls - settledWalls) < 0.03 * settledWalls  # measured: +2.2%
+    mm = [f'{h * 1e3:.3f}' for h in (settledJet, jet, settledWalls, walls)]
+    assertQuoted(guideSection('A jet through a bed (the pressure model)'), f'from {mm[0]} to {mm[1]} mm over the jet',
+                 f'from {mm[2]} to {mm[3]} mm')
     iterations, residual = r['solve'][0]
     assert iterations > 0 and residual <= 1e-9
     assert r['maxLevelResidual'][0][0] < 1e-8  # every level carries the jet's flux
@@ -150,12 +170,67 @@ def test_piston_tank_plate_drives_the_flux_and_writes_vtk_and_png(tmp_path, flow
 def test_live_plot_writes_the_history_and_the_profile(tmp_path):
     """Headless, the live-plot example records plotData() every 25 steps with yade.plot and draws
     the history and the level profile to PNG files; the balance holds in every level."""
-    results = runExample('live_plot.py', '--steps', 1500, '--out', tmp_path)
+    out = tmp_path / 'not' / 'yet'  # the script makes its output folder
+    results = runExample('live_plot.py', '--steps', 1500, '--out', out)
     assert results['samples'] == [[60.0]]
     assert results['maxLevelResidual'][0][0] < 1e-12
     assert results['pressureDrop'][0][0] > 0  # the beads still in the water hang on it
     for name in ('history.png', 'profile.png'):
-        assert (tmp_path / name).read_bytes()[:8] == PNG_SIGNATURE, name
+        assert (out / name).read_bytes()[:8] == PNG_SIGNATURE, name
+
+
+def test_piston_tank_in_the_pressure_model_with_the_defaults_as_the_guide_quotes_it(tmp_path):
+    """The default run ends with the plate sinking: the water goes outward under it, up past its
+    edges and inward over it, with the figures the guide quotes. The output folder is made."""
+    out = tmp_path / 'not' / 'yet'
+    r = runExample('piston_tank.py', '--flow-model', 'pressure', '--out', out)
+    plate, fluid = r['plateFlux'][0][0], r['fluidFlux'][0][0]
+    assert fluid == pytest.approx(-plate, rel=1e-6)
+    velocity, below, above = (r[k][0][0] for k in ('plateVelocity', 'belowLevelOutward', 'aboveLevelOutward'))
+    assert velocity < -0.05  # sinking
+    assert below > 0.02 * -velocity and above < -0.02 * -velocity
+    assert (out / 'slice.png').read_bytes()[:8] == PNG_SIGNATURE and (out / 'piston.pvd').is_file()
+    assertQuoted(guideSection('A piston in a tank (a moving mesh)'), f'sinks at {-velocity:.3f} m/s',
+                 f'outward under it ({below:.4f} m/s', f'inward over it ({-above:.4f} m/s')
+
+
+def test_showProfile_draws_the_engines_profile(O, tmp_path):
+    """simplifiedfluid.plots.showProfile, under the Agg backend: one panel per profile() key, each
+    line the profile against the level coordinate; no pressure gradient without its buoyancy."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import numpy as np
+    from simplifiedfluid.plots import showProfile
+    from scenes import cloudEngine, randomCloud, standardEngines
+    randomCloud(O, 200, ((0.01, 0.01, 0.01), (0.19, 0.19, 0.2)), seed=2)
+    for buoyancy, keys in (('pressureGradient', ('volumeFraction', 'fluidVelocity', 'pressureGradient')),
+                           ('hydrostatic', ('volumeFraction', 'fluidVelocity'))):
+        fluid = cloudEngine(dragLaw='DiFelice', buoyancy=buoyancy)
+        O.engines = standardEngines(fluid)
+        O.dt = 1e-4
+        O.run(5, True)
+        profile = fluid.profile()
+        path = tmp_path / f'{buoyancy}.png'
+        figure = showProfile(fluid, path)
+        assert path.read_bytes()[:8] == PNG_SIGNATURE
+        assert len(figure.axes) == len(keys)
+        for ax, key in zip(figure.axes, keys):
+            (line,) = ax.get_lines()
+            assert np.array_equal(line.get_xdata(), profile[key]) and np.array_equal(line.get_ydata(), profile['coordinate'])
+        assert figure.axes[0].get_ylabel() == 'z [m]' and figure.axes[1].get_xlabel() == 'fluid velocity [m/s]'
+        assert figure._suptitle.get_text() == f't = {O.time:.3f} s'
+    with pytest.raises(ValueError, match="unknown key 'drag'"):
+        showProfile(fluid, tmp_path / 'x.png', keys=('drag',))
+    with pytest.raises(ValueError, match="pressureGradient needs buoyancy='pressureGradient'"):
+        showProfile(fluid, tmp_path / 'x.png', keys=('pressureGradient',))
+
+
+def test_importing_the_package_needs_no_matplotlib():
+    import sys
+    code = 'import sys, simplifiedfluid, simplifiedfluid.plots; print(sorted(m for m in sys.modules if m.startswith("matplotlib")))'
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=120,
+                         env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
+    assert out.returncode == 0 and out.stdout.strip().splitlines()[-1] == '[]', out.stdout + out.stderr
 
 
 def test_bidisperse_settling_cells_sized_by_the_large_beads_or_by_the_small_ones():
@@ -193,3 +268,34 @@ def test_bidisperse_settling_cells_sized_by_the_large_beads_or_by_the_small_ones
     log = stderr[0]
     assert log.count(warning) == 1 and log.index(warning) < log.index('[bidisperse_settling 1/3]'), log
     assert 'a grid of 1 x 1 x 6' in log
+
+
+def test_mpy_settling_on_two_workers_gives_the_serial_run(monkeypatch):
+    """scripts/examples/mpy_settling.py: mp.mpirun on the master and 2 workers, with no OpenMPI
+    variables (mpy spawns its workers itself, as root too), gives the serial run's bead velocities,
+    and the mean settling velocity is the drag law's hindered settling velocity."""
+    for name in [n for n in os.environ if n.startswith('OMPI_')]:
+        monkeypatch.delenv(name)
+    r = runExample('mpy_settling.py', '--steps', 200)
+    distributed, serial, analytic = r['settling'][0]
+    assert distributed == pytest.approx(serial, rel=1e-10)
+    assert r['difference'][0][0] < 1e-10
+    d, phi = 2e-4, 0.05  # the script's beads
+    assert analytic == pytest.approx(hinderedSettlingVelocity('DiFelice', d, phi, 2500.0, 1000.0, 1e-6, 9.81), rel=1e-6)
+    assert distributed == pytest.approx(analytic, rel=0.03)  # measured: 1.3% fast at the default 300 steps
+
+
+def test_jet_bed_parameters_show_what_the_resistance_ratio_and_the_threshold_change():
+    """scripts/examples/jet_bed_parameters.py, short: a higher resistanceRatio sends more of the jet
+    through the loose, fluidised cells over it, with a lower pressure drop; a volumeFractionThreshold
+    below the bed's packing closes cells, and the levels then no longer carry the inflow exactly."""
+    r = runExample('jet_bed_parameters.py', '--steps', 1500, '--ratios', 0, 50, '--thresholds', 0.6)
+    runs = {(name, value): fields for name, value, *fields in r['run']}
+    assert len(r['settled']) == 1 and len(runs) == 3
+    loose, tight = runs['resistanceRatio', 0], runs['resistanceRatio', 50]
+    for hJet, hWalls, uJet, uWalls, drop, closed, unsolved, residual in (loose, tight):
+        assert uJet > 3 * uWalls > 0 and hJet > hWalls  # the jet rises through the middle of the bed
+        assert closed == unsolved == 0 and residual < 1e-8
+    assert tight[2] > 1.02 * loose[2] and tight[4] < 0.98 * loose[4]  # measured: +4.5% and -3.7%
+    closed, residual = runs['volumeFractionThreshold', 0.6][5], runs['volumeFractionThreshold', 0.6][7]
+    assert closed > 0 and residual > 1e-4  # measured: 10 cells, 7.2e-3

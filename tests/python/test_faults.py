@@ -244,4 +244,4 @@ def test_a_failed_step_leaves_no_force_behind(O, when, drive):
     fluid.verbosity = 0
     O.step()
     for i in ids:
-        assert O.forces.f(i, True) == fluid.dragForce(i) and fluid.dragForce(i).norm() > 0
+        assert O.forces.f(i, True) == fluid.fluidForce(i) and fluid.fluidForce(i).norm() > 0

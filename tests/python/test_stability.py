@@ -75,7 +75,7 @@ def _saveLoadScene(O, interval, integration):
 def _forces(ids):
     O = wrapper.Omega()
     fluid = next(sf.engineOf(e) for e in O.engines if sf.engineOf(e))
-    return np.array([tuple(fluid.dragForce(i)) for i in ids])
+    return np.array([tuple(fluid.fluidForce(i)) for i in ids])
 
 
 @pytest.mark.parametrize('how', ['tmp', 'file'])
@@ -103,7 +103,7 @@ def test_save_and_load_keep_the_engine_and_its_forces(O, tmp_path, how, interval
     runner = next(e for e in O.engines if e.label == 'fluidToSave')
     engine = sf.engineOf(runner)  # the PyRunner the scene was loaded with, patched in place
     assert isinstance(engine, sf.SimplifiedFluidEngine) and engine.stepMode == 'native' and engine.label == 'fluidToSave'
-    assert all(O.forces.f(i, True) == engine.dragForce(i) for i in ids)  # the forces reach the loaded scene
+    assert all(O.forces.f(i, True) == engine.fluidForce(i) for i in ids)  # the forces reach the loaded scene
     assert (engine.dragLaw, engine.fieldUpdateInterval, engine.resistanceRatio, engine.buoyancy, engine.dragIntegration) == \
         ('DiFelice', interval, 3.5, 'pressureGradient', integration)
     reference, reloaded = np.array(reference), np.array(reloaded)

@@ -38,7 +38,7 @@ def record():
     fluid = next(sf.engineOf(e) for e in O.engines if sf.engineOf(e))
     # On a worker the scene arrived serialized (O.stringToScene): the engine, not its saved PyRunner, stands in O.engines.
     hosted = any(e is fluid for e in O.engines) and utils.typedEngine('SimplifiedFluidEngine') is fluid
-    step = {'iter': O.iter, 'hosted': hosted, 'forces': {b.id: tuple(fluid.dragForce(b.id)) for b in O.bodies
+    step = {'iter': O.iter, 'hosted': hosted, 'forces': {b.id: tuple(fluid.fluidForce(b.id)) for b in O.bodies
                                         if b is not None and isinstance(b.shape, wrapper.Sphere) and (not mp.O.splitted or b.subdomain == rank)}}
     step['volumeFraction'] = fluid.volumeFraction.ravel().tolist()
     step['fluidVelocity'] = fluid.fluidVelocity.reshape(fluid.volumeFraction.size, -1).tolist()  # (cells, 1) or, pressure, (cells, 3)

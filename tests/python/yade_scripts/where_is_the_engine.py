@@ -1,4 +1,5 @@
-# Prints where `import simplifiedfluid` found the package, and the bridge one step uses.
+# Prints where `import simplifiedfluid` found the package, the bridge one step uses, and the
+# model page help() names.
 from yade import O, utils
 from yade.wrapper import ForceResetter, NewtonIntegrator
 
@@ -9,3 +10,6 @@ fluid = simplifiedfluid.SimplifiedFluidEngine(region=((0, 0, 0), (1, 1, 1)), flu
 O.engines = [ForceResetter(), fluid, NewtonIntegrator()]
 O.step()
 print(f'simplifiedfluid at {simplifiedfluid.__file__}, bridge {fluid.bridgeInUse}')
+model = simplifiedfluid.documentation.documentPath('model.md')
+if model in simplifiedfluid.SimplifiedFluidEngine.__doc__:
+    print(f'simplifiedfluid help names {model}')
