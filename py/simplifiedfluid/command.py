@@ -7,6 +7,7 @@ Every keyword maps onto one engine attribute (COMMAND_KEYWORDS, doc/command-refe
 """
 import math
 
+from .combinations import closestName
 from .attributes import ATTRIBUTES, isPythonName
 
 __all__ = ['enable_simplified_fluid_model', 'SimplifiedFluidCommandError', 'COMMAND_KEYWORDS', 'STYLES']
@@ -176,7 +177,7 @@ def parseCommand(command, regions=None, meshes=None, groups=None):
     style = words.take(f"a style: {', '.join(STYLES)}")
     if style not in STYLES:
         spelling = next((f"; {style!r} is the attribute's spelling, the command's is {name}" for name, (law, _) in STYLES.items()
-                         if law == style), '')
+                         if law == style), '') or closestName(style, STYLES)
         words.fail(at, style, f"a style ({', '.join(STYLES)})" + (" or a command keyword (id, particle_group)" if at == 0 else '')
                    + spelling)
     dragLaw, obligatory = STYLES[style]

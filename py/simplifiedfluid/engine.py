@@ -621,7 +621,13 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             if largest[0] <= 0:
                 return False
             m.setReferenceDiameter(float(largest[0]))
+        wasPeriodic = tuple(m.periodicAxes()) if m.hasGrid else (False,) * 3
         sizing = m.buildGrid()
+        lost = [DIRECTIONS[a] for a in range(3) if wasPeriodic[a] and not m.periodicAxes()[a]]
+        if lost:
+            self._warnOnce('periodicAxisLost', f"{self._name()}: the region no longer spans the periodic cell along "
+                           f"{', '.join(lost)}, so the grid is no longer periodic there, and spheres beyond the region get no "
+                           "drag (plotData()['outsideRegion'] counts them); use region='cell' to follow the cell")
         fractions = None
         if v['volumeCorrection'] and v['region'].predicate is not None:
             fractions = regionFractions(v['region'].predicate, v['region'].lower, m.cellSize(), m.gridShape(), v['volumeSamples'])

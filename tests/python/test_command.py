@@ -352,3 +352,8 @@ def test_the_checks_at_the_command_leave_the_first_step_as_it_was(O):
         O.run(20, True)
         forces.append(np.array([tuple(fluid.dragForce(i)) for i in ids]))
     assert np.any(forces[0] != 0) and np.array_equal(forces[0], forces[1])
+
+
+def test_a_misspelled_style_gets_the_nearest_name(O):
+    with pytest.raises(sf.SimplifiedFluidCommandError, match=r"word 1 'Di_Felice': expected a style .*did you mean 'DiFelice'\?"):
+        sf.enable_simplified_fluid_model('Di_Felice fluid_viscosity 1e-6 fluid_density 1000 region water', regions=REGIONS)

@@ -203,3 +203,18 @@ def test_the_command_takes_the_cell_as_a_region(O):
     O.engines = standardEngines(fluid, gravity=(0, 0, 0))
     O.run(3, True)
     assert fluid.periodicAxes == (True, True, True) and np.all(np.linalg.norm(forcesOf(O, ids), axis=1) > 0)
+
+
+def test_a_box_region_that_stops_spanning_a_grown_cell_is_warned_of(O):
+    """Grown past the box, the cell leaves spheres beyond the region: they get no drag, and the
+    engine says so once (before, the periodic axis went away without a word)."""
+    periodicCell(O, (0.02, 0.02, 0.1))
+    spheres(O, 50, box=((0, 0, 0), (0.02, 0.02, 0.1)))
+    fluid = fluidEngine(region=((0, 0, 0), (0.02, 0.02, 0.1)), inflowVelocity=0.0, verbosity=1)
+    O.engines = standardEngines(fluid, gravity=(0, 0, 0))
+    O.run(3, True)
+    assert fluid.periodicAxes == (True, True, True)
+    O.cell.hSize = Matrix3(0.022, 0, 0, 0, 0.02, 0, 0, 0, 0.1)
+    with pytest.warns(sf.SimplifiedFluidWarning, match=r"the region no longer spans the periodic cell along x"):
+        O.step()
+    assert fluid.periodicAxes == (False, True, True)
