@@ -34,6 +34,8 @@ endif()
 add_library(sfcore STATIC
   pkg/core/GridGeometry.cpp
   pkg/core/CellStatistics.cpp
+  pkg/core/FieldSmoothing.cpp
+  pkg/core/FineVoidFraction.cpp
   pkg/core/SphereCellOverlap.cpp
   pkg/core/LevelFlowSolver.cpp
   pkg/core/PressureFlowSolver.cpp

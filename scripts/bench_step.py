@@ -23,7 +23,10 @@
 # (O.periodic, the region spanning it across, positions wrapped), against "native" and "pressure";
 # "cell" region='cell' in that cell (the whole cell, 1.25 times the cloud's height), and "stretching"
 # the same with the cell stretched by a diagonal velGrad (the period read at each field update, and
-# the grid rebuilt to it).
+# the grid rebuilt to it). The fields table: "trilinear" fieldInterpolation='trilinear', "hat
+# binning" volumeFractionMethod='hat' and "smoothing 1" one smoothing pass, against "native";
+# "continuous" DiFelice at cellSizeRelative 2 with fieldInterpolation='trilinear' and
+# voidFractionRefinement=2, against "DiFelice csr 2", the same with the cells' values.
 import sys
 import time
 
@@ -126,7 +129,11 @@ def runsFor(n):
             'nativeFunction': (lambda: [stepped(fluid(), False)], step), 'tall': (lambda: [fluid(box=tallBox)], step), 'whole': (wholeGrid, step),
             'tenth': (lambda: [fluid(box=tenthBox)], step),
             'periodic': (lambda: [fluid()], step), 'pressurePeriodic': (lambda: [fluid(flowModel='pressure')], step),
-            'cell': (lambda: [fluid(box='cell')], step), 'stretching': (lambda: [fluid(box='cell')], step)}
+            'cell': (lambda: [fluid(box='cell')], step), 'stretching': (lambda: [fluid(box='cell')], step),
+            'trilinear': (lambda: [fluid(fieldInterpolation='trilinear')], step), 'hat': (lambda: [fluid(volumeFractionMethod='hat')], step),
+            'smoothing': (lambda: [fluid(smoothing=1)], step), 'diFelice2': (lambda: [fluid(dragLaw='DiFelice', cellSizeRelative=2)], step),
+            'diFelice2Continuous': (lambda: [fluid(dragLaw='DiFelice', cellSizeRelative=2, fieldInterpolation='trilinear',
+                                                   voidFractionRefinement=2)], step)}
 
 
 # The sizes are interleaved too: this machine's speed drifts over minutes, and the flatness over N
@@ -182,8 +189,17 @@ for n in sizes:
                  fmt(o('pressure10') / o('interval10'), 2), fmt(o('periodic'), 0), fmt(o('periodic') / o('native'), 2),
                  fmt(o('pressurePeriodic'), 0), fmt(o('pressurePeriodic') / o('pressure'), 2), fmt(o('cell'), 0),
                  fmt(o('stretching'), 0), fmt(o('stretching') / o('cell'), 2))
+fieldsTable = Table('Own time per particle-step [ns] of what a particle sees of the fields (section 5 of doc/model.md)',
+                    ('N', 'SFE native', 'trilinear', 'trilinear/native', 'hat binning', 'hat/native', 'smoothing 1', 'smoothing/native',
+                     'DiFelice csr 2', 'continuous', 'continuous/DiFelice'))
+for n in sizes:
+    o = lambda k: own[n, k]
+    fieldsTable.add(str(n), fmt(o('native'), 0), fmt(o('trilinear'), 0), fmt(o('trilinear') / o('native'), 2), fmt(o('hat'), 0),
+                    fmt(o('hat') / o('native'), 2), fmt(o('smoothing'), 0), fmt(o('smoothing') / o('native'), 2), fmt(o('diFelice2'), 0),
+                    fmt(o('diFelice2Continuous'), 0), fmt(o('diFelice2Continuous') / o('diFelice2'), 2))
 print(wallTable.text())
 print(ownTable.text())
+print(fieldsTable.text())
 notes = []
 large = [n for n in sizes if n >= 1000]
 if len(large) > 1:
@@ -192,4 +208,4 @@ if len(large) > 1:
                  f"interval 10 {spread('interval10'):.2f}, floor {spread('floor'):.2f}, HydroForce {spread('hydro'):.2f}.")
     print('\n' + notes[-1])
 if table:
-    writeFragment(table, 'yade -n -j2 -x scripts/bench_step.py ' + ' '.join(map(str, sizes)), [ownTable, wallTable], notes)
+    writeFragment(table, 'yade -n -j2 -x scripts/bench_step.py ' + ' '.join(map(str, sizes)), [ownTable, wallTable, fieldsTable], notes)

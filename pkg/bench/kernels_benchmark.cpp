@@ -170,4 +170,6 @@ BENCHMARK_CAPTURE(drag, constCd, std::string("constCd"))->Arg(100000);
 BENCHMARK_CAPTURE(drag, SchillerNaumann, std::string("SchillerNaumann"))->Arg(100000);
 BENCHMARK_CAPTURE(drag, DiFelice, std::string("DiFelice"))->Arg(100000);
 BENCHMARK_CAPTURE(drag, Zastawny, std::string("Zastawny"))->Arg(100000);
+BENCHMARK_CAPTURE(drag, BVK, std::string("BVK"))->Arg(100000);
+BENCHMARK_CAPTURE(drag, Gidaspow, std::string("Gidaspow"))->Arg(100000);
 BENCHMARK_MAIN();

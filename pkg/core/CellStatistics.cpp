@@ -1,4 +1,6 @@
 #include "CellStatistics.hpp"
+#include "FieldInterpolation.hpp"
+#include "FieldSmoothing.hpp"
 #include "ParallelLoops.hpp"
 #include "SphereCellOverlap.hpp"
 
@@ -57,7 +59,7 @@ namespace {
 }
 
 void binParticles(const GridGeometry& grid, const ParticleSet& particles, double lambdaMax, FluidField& field, BinningMethod method,
-                  const HaloView* halo)
+                  const HaloView* halo, int smoothing)
 {
 	const std::int64_t nCells = grid.cellCount();
 	std::vector<Eigen::Vector3d> momentum(nCells, Eigen::Vector3d::Zero());
@@ -70,6 +72,18 @@ void binParticles(const GridGeometry& grid, const ParticleSet& particles, double
 			const double V = ParticleSet::volumeOf(particles.radius[p]);
 			field.particleVolume[c] += V;
 			momentum[c] += V * particles.velocity[p];
+		}
+	} else if (method == BinningMethod::hat) {
+		// The stored block is padded by at least one cell around the particles' cells, so the
+		// stencil of a particle meets the block's own edge only where it is the grid's.
+		for (std::size_t p = 0; p < particles.size(); ++p) {
+			if (particles.cell[p] < 0) continue;
+			const double V = ParticleSet::volumeOf(particles.radius[p]);
+			forEachCorner(grid, centreStencil(grid, particles.position[p]), [&](const std::array<int, 3>& ijk, double w) {
+				const std::int64_t c = grid.index(ijk);
+				field.particleVolume[c] += w * V;
+				momentum[c] += w * V * particles.velocity[p];
+			});
 		}
 	} else {
 		std::vector<std::int64_t> cells;
@@ -85,6 +99,8 @@ void binParticles(const GridGeometry& grid, const ParticleSet& particles, double
 		}
 	}
 	if (halo) halo->layout.completeCellSums(halo->reducer, field.particleVolume, momentum);
+	smoothCells(grid, smoothing, field.particleVolume);
+	smoothCells(grid, smoothing, momentum);
 	field.clippedCells = countOver(nCells, nCells >= parallelLoopFrom, [&](std::int64_t c) {
 		const double V = field.particleVolume[c];
 		// A cell (almost) wholly outside the region or inside a mesh has no room: clip what it holds.

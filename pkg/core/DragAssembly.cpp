@@ -1,5 +1,6 @@
 #include "DragAssembly.hpp"
-#include "VoidFractionInterpolation.hpp"
+#include "FieldInterpolation.hpp"
+#include "FineVoidFraction.hpp"
 
 #include <stdexcept>
 
@@ -41,7 +42,20 @@ namespace {
 			}
 			const bool stored = c >= 0; // else an empty cell off the stored block
 			Eigen::Vector3d w = -particles.velocity[p];
-			if (field.hasVelocityVector()) // the pressure model stores every cell
+			double fineEps = 0; // the finer void fraction, when there is one
+			if (field.hasFineVoidFraction()) {
+				const Eigen::Vector3d& x = particles.position[p];
+				fineEps = fineVoidFractionAt(field, x, ParticleSet::volumeOf(particles.radius[p]), grid.cellVolume());
+				if (field.hasVelocityVector())
+					w += interpolateFluidFluxVector(grid, field, x) / fineEps;
+				else
+					w[grid.axis] += interpolateFluidFlux(grid, field, x) / fineEps;
+			} else if (s.interpolation == FieldInterpolation::trilinear) {
+				if (field.hasVelocityVector())
+					w += interpolateFluidVelocityVector(grid, field, particles.position[p]);
+				else
+					w[grid.axis] += interpolateFluidVelocity(grid, field, particles.position[p]);
+			} else if (field.hasVelocityVector()) // the pressure model stores every cell
 				w += field.fluidVelocityVector[c];
 			else
 				w[grid.axis] += stored ? field.fluidVelocity[c] : field.emptyCellVelocityOfLevel(particles.level[p]);
@@ -50,7 +64,8 @@ namespace {
 			i.diameter = 2 * particles.radius[p];
 			i.slipSpeed = w.norm();
 			if constexpr (Law::usesVoidFraction) {
-				i.voidFraction = s.voidfractionCorrection ? interpolateVoidFraction(grid, field, particles.position[p])
+				i.voidFraction = fineEps > 0 ? fineEps
+				               : s.voidfractionCorrection ? interpolateVoidFraction(grid, field, particles.position[p])
 				                                          : 1.0 - (stored ? field.volumeFraction[c] : 0.0);
 			}
 			if constexpr (Law::usesOrientation) {

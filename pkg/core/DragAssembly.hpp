@@ -1,9 +1,10 @@
 // The one particle loop (doc/model.md sections 5 and 6): fluid state at the particle, slip, the law's
 // coefficient, attenuation and buoyancy. The loop is compiled once per law, so each law pays only
-// for what it uses (no Re for constCd, no void-fraction interpolation without DiFelice, no
-// orientation without Zastawny).
+// for what it uses (no Re for constCd, no void-fraction interpolation for a law that does not
+// read eps, no orientation without Zastawny).
 #pragma once
 
+#include "FieldInterpolation.hpp"
 #include "FluidField.hpp"
 #include "ImplicitDrag.hpp"
 #include "ParticleSet.hpp"
@@ -18,6 +19,7 @@ struct DragSettings {
 	FluidProperties fluid;
 	double attenuate {1};
 	bool voidfractionCorrection {true};
+	FieldInterpolation interpolation {FieldInterpolation::cell}; // of the fluid velocity (and the pressure gradient)
 	Eigen::Vector3d buoyancyPerVolume {Eigen::Vector3d::Zero()}; // -rho_f g for hydrostatic buoyancy
 	std::optional<Eigen::Vector3d> symmetryAxis;                  // in the particle frame; none: phi = 0
 	bool implicit {false};                                        // dragIntegration='implicit' (ImplicitDrag.hpp)

@@ -33,6 +33,10 @@ struct FluidField {
 	// in the level model, whose fluid moves along d only.
 	std::vector<Eigen::Vector3d> fluidVelocityVector;
 	std::vector<std::uint8_t> closed;              // 1: lambda_c >= volumeFractionThreshold
+	// voidFractionRefinement > 1: lambda on the block's cells split along each axis (FineVoidFraction),
+	// what the drag law sees at the particle; empty: lambda_c.
+	GridGeometry fineGrid;
+	std::vector<double> fineVolumeFraction;
 	// Mesh source term (sigma_c, W_c); empty means no source mesh, and the solver skips it.
 	std::vector<double> meshFraction, meshVelocity;
 	// volumeCorrection: the part of each cell inside the region (empty: 1), and whether the closed
@@ -79,9 +83,11 @@ struct FluidField {
 		fluidVelocity.assign(n, 0.0);
 		fluidVelocityVector.clear();
 		closed.assign(n, 0);
+		fineVolumeFraction.clear();
 		clippedCells = 0;
 	}
 	bool hasMesh() const { return !meshFraction.empty(); }
+	bool hasFineVoidFraction() const { return !fineVolumeFraction.empty(); }
 	bool hasVelocityVector() const { return !fluidVelocityVector.empty(); }
 	double sigma(std::int64_t c) const { return hasMesh() ? meshFraction[c] : 0.0; }
 	double meshFlux(std::int64_t c) const { return hasMesh() ? meshFraction[c] * meshVelocity[c] : 0.0; }

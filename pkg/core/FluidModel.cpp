@@ -239,15 +239,18 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 		// the others on it, and solves it: the first distributed form, whose messages grow with the
 		// grid and the square of the ranks (doc/model.md section 11).
 		if (sourceMesh && reducer->rank() != 0) throw std::invalid_argument("sourceMesh: in a distributed run only rank 0 measures the mesh");
-		if (ghostBins < 1) throw std::invalid_argument("ghostBins: must be at least 1 (overlap binning reaches the next cell)");
+		if (ghostBins < 1 + smoothing)
+			throw std::invalid_argument("ghostBins: must be at least 1 + smoothing (" + std::to_string(1 + smoothing)
+			                            + "): overlap and hat binning reach the next cell, and each smoothing pass one more");
 		const bool holdsParticles = pressure || located.hi[0] >= 0 || sourceMesh || !compactStorage;
 		halo.emplace(geometry, holdsParticles, pressure ? CellBlock(geometry) : occupiedBlock(ghostBins), sourceMesh.has_value(), *reducer);
 	} else
 		halo.reset();
 	const std::optional<HaloView> view = haloView(reducer);
-	// One cell of padding: overlap binning spreads a sphere (r <= h / 2) into the neighbours. The
-	// pressure model stores every cell: its fluid goes around the particles, through empty cells.
-	const CellBlock block = pressure ? CellBlock(geometry) : halo ? halo->storedBlock() : occupiedBlock(1);
+	// One cell of padding: overlap and hat binning spread a particle into the neighbours; and one
+	// more a smoothing pass (FieldSmoothing). The pressure model stores every cell: its fluid goes
+	// around the particles, through empty cells.
+	const CellBlock block = pressure ? CellBlock(geometry) : halo ? halo->storedBlock() : occupiedBlock(1 + smoothing);
 	const int firstLevel = halo ? halo->firstLevel() : block.firstLevel(), levels = halo ? halo->levelCount() : block.grid.levelCount();
 	if (!(block == field.block) || firstLevel != field.firstLevel || levels != field.levelCount()) {
 		field.resize(block, firstLevel, levels);
@@ -281,7 +284,10 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 			shareClosedMesh(*reducer);
 	}
 	updateEffectiveVolume();
-	binParticles(stored, particles, flow.volumeFractionMax, field, binning, view ? &*view : nullptr);
+	binParticles(stored, particles, flow.volumeFractionMax, field, binning, view ? &*view : nullptr, smoothing);
+	if (reducer && refinementInUse() > 1)
+		throw std::invalid_argument("voidFractionRefinement: a distributed run (yade.mpy) takes 1 only; the finer void fraction is not exchanged between ranks");
+	binFineVolumeFraction(stored, refinementInUse(), particles, flow.volumeFractionMax, field);
 	LevelReport report;
 	if (pressure) {
 		const PressureFieldReport solved = solvePressureField(stored, flow, inflowMask, field, pressureSolver);
@@ -422,15 +428,17 @@ void FluidModel::addPressureGradient(const FieldReducer* reducer)
 	const double hydrostatic = drag.fluid.density * (*pressureGradientGravity)[geometry.axis];
 	if (field.hasVelocityVector()) { // the pressure model: each cell's own balance, in three dimensions; the levels' for output
 		const std::vector<Eigen::Vector3d> cells =
-		        cellPressureGradient(field, particles, lastForce, drag.fluid.density, *pressureGradientGravity, view ? &*view : nullptr);
+		        cellPressureGradient(geometry, field, particles, lastForce, drag.fluid.density, *pressureGradientGravity, drag.interpolation,
+		                             smoothing, view ? &*view : nullptr);
 		lastPressureGradient = levelMeanOfCellGradient(field, cells, hydrostatic);
-		addPressureForce(particles, cells, lastForce);
+		addPressureForce(geometry, field, particles, cells, drag.interpolation, lastForce);
 		return;
 	}
 	const bool corrected = volumeCorrection && !regionFraction.empty();
 	lastPressureGradient = levelPressureGradient(geometry, field, particles, lastForce, corrected ? levelRegionCells : std::vector<double>(),
-	                                             drag.fluid.density, (*pressureGradientGravity)[geometry.axis], view ? &*view : nullptr);
-	addPressureForce(geometry, particles, lastPressureGradient, lastForce);
+	                                             drag.fluid.density, (*pressureGradientGravity)[geometry.axis], drag.interpolation,
+	                                             smoothing, view ? &*view : nullptr);
+	addPressureForce(geometry, particles, lastPressureGradient, drag.interpolation, lastForce);
 }
 
 std::vector<Eigen::Vector3d> FluidModel::otherAccelerations(const FieldReducer* reducer)
@@ -483,6 +491,12 @@ void FluidModel::beginForces()
 void FluidModel::computeForcesOf(std::int64_t first, std::int64_t last, DragReport& report)
 {
 	assembleDragRange(law, drag, geometry, field, particles, nullptr, first, last, lastForce, dragKept ? &lastDrag : nullptr, report);
+}
+
+int FluidModel::refinementInUse() const
+{
+	const bool readsVoidFraction = std::visit([](const auto& l) { return std::decay_t<decltype(l)>::usesVoidFraction; }, law);
+	return readsVoidFraction && drag.voidfractionCorrection ? voidFractionRefinement : 1;
 }
 
 bool FluidModel::needsOrientation() const

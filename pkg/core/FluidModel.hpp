@@ -7,6 +7,7 @@
 
 #include "CellStatistics.hpp"
 #include "DragAssembly.hpp"
+#include "FineVoidFraction.hpp"
 #include "LevelFlowSolver.hpp"
 #include "MeshSource.hpp"
 #include "PressureFieldUpdate.hpp"
@@ -57,6 +58,11 @@ public:
 	// levelCell order, in [0, 1] (empty: 1 everywhere).
 	std::vector<double> inflowMask;
 	BinningMethod binning {BinningMethod::centroid};
+	// Passes of FieldSmoothing over the binned sums and the drag the pressure gradient balances (>= 0).
+	int smoothing {0};
+	// The finer cells of the void fraction the laws that read it see, per axis (FineVoidFraction): 1,
+	// the cells'; 2, cells split in two. Used with voidfractionCorrection by such a law only.
+	int voidFractionRefinement {1};
 	GridRequest gridRequest; // region box, axis and cellSizeRelative; maxDiameter from the group
 	// The moving mesh that drives the flow; none: the mesh step is skipped.
 	std::optional<SourceMesh> sourceMesh;
@@ -156,6 +162,9 @@ public:
 	void computeForcesOf(std::int64_t first, std::int64_t last, DragReport& report);
 	// Whether the law reads particles.orientation (Zastawny with a symmetry axis).
 	bool needsOrientation() const;
+	// The refinement the next field update uses: voidFractionRefinement where the law reads the
+	// void fraction with voidfractionCorrection, else 1.
+	int refinementInUse() const;
 	// dp/dd per level at the last computeForces (empty without buoyancy='pressureGradient'); in the
 	// pressure model the level's own balance, for output (the forces use each cell's gradient).
 	const std::vector<double>& pressureGradient() const { return lastPressureGradient; }

@@ -48,14 +48,35 @@ namespace {
 		m.drag.attenuate = attenuate;
 	}
 	void setVoidfractionCorrection(FluidModel& m, bool on) { m.drag.voidfractionCorrection = on; }
+	void setVoidFractionRefinement(FluidModel& m, int r)
+	{
+		if (r != 1 && r != 2) throw std::invalid_argument("voidFractionRefinement: accepted values are 1, 2");
+		m.voidFractionRefinement = r;
+	}
+	void setSmoothing(FluidModel& m, int passes)
+	{
+		if (passes < 0) throw std::invalid_argument("smoothing: must be 0 or more passes");
+		m.smoothing = passes;
+	}
+	void setFieldInterpolation(FluidModel& m, const std::string& how)
+	{
+		if (how == "cell")
+			m.drag.interpolation = FieldInterpolation::cell;
+		else if (how == "trilinear")
+			m.drag.interpolation = FieldInterpolation::trilinear;
+		else
+			throw std::invalid_argument("fieldInterpolation: unknown '" + how + "'; valid: trilinear, cell");
+	}
 	void setBinning(FluidModel& m, const std::string& method)
 	{
 		if (method == "centroid")
 			m.binning = BinningMethod::centroid;
 		else if (method == "overlap")
 			m.binning = BinningMethod::overlap;
+		else if (method == "hat")
+			m.binning = BinningMethod::hat;
 		else
-			throw std::invalid_argument("volumeFractionMethod: unknown '" + method + "'; valid: centroid, overlap");
+			throw std::invalid_argument("volumeFractionMethod: unknown '" + method + "'; valid: centroid, overlap, hat");
 	}
 	void setRegionOffset(FluidModel& m, const bp::object& v) { m.setRegionOffset(toVector3(v)); }
 	// The scene's periodic cell: 3 bools (periodic along x, y, z) and its 3 lengths [m].
@@ -324,6 +345,9 @@ void registerModel()
 	        .def("setZastawnyCoefficients", &setZastawnyCoefficients)
 	        .def("setFluid", &setFluid, (bp::arg("density"), bp::arg("viscosity"), bp::arg("attenuate")))
 	        .def("setVoidfractionCorrection", &setVoidfractionCorrection)
+	        .def("setFieldInterpolation", &setFieldInterpolation)
+	        .def("setSmoothing", &setSmoothing)
+	        .def("setVoidFractionRefinement", &setVoidFractionRefinement)
 	        .def("setBinning", &setBinning)
 	        .def("setRegionOffset", &setRegionOffset)
 	        .def("setPeriodicity", &setPeriodicity, (bp::arg("axes"), bp::arg("period")),

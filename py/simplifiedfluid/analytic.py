@@ -4,7 +4,7 @@ its velocity history from rest, and hindered settling (the model's own force bal
 Richardson-Zaki with Rowe's exponent)."""
 import math
 
-__all__ = ['schillerNaumannCd', 'dallavalleCd', 'diFeliceChi', 'dragForce', 'terminalSlip', 'diameterForReynolds', 'settlingHistory',
+__all__ = ['schillerNaumannCd', 'dallavalleCd', 'diFeliceChi', 'beetstraDrag', 'dragForce', 'terminalSlip', 'diameterForReynolds', 'settlingHistory',
            'hinderedSettlingVelocity', 'roweExponent', 'richardsonZakiRowe']
 
 
@@ -20,6 +20,15 @@ def diFeliceChi(Re):
     return 3.7 - 0.65 * math.exp(-(1.5 - math.log10(Re)) ** 2 / 2.0)
 
 
+def beetstraDrag(phi, Re):
+    """Beetstra, van der Hoef and Kuipers' (2007) dimensionless drag F / (3 pi mu d U_s) at solid fraction
+    phi and Re = eps d |w| / nu on the superficial slip U_s = eps |w|."""
+    eps = 1.0 - phi
+    stokes = 10.0 * phi / eps ** 2 + eps ** 2 * (1.0 + 1.5 * math.sqrt(phi))
+    return stokes + 0.413 * Re / (24.0 * eps ** 2) * (1.0 / eps + 3.0 * phi * eps + 8.4 * Re ** -0.343) \
+        / (1.0 + 10.0 ** (3.0 * phi) * Re ** (-(1.0 + 4.0 * phi) / 2.0))
+
+
 def dragForce(law, slip, d, rhoF, nu, Cd=None, eps=1.0):
     """Magnitude of the drag [N] on a sphere of diameter d at slip speed `slip` > 0."""
     area = math.pi * d * d / 4.0
@@ -31,6 +40,18 @@ def dragForce(law, slip, d, rhoF, nu, Cd=None, eps=1.0):
     if law == 'DiFelice':
         ReEps = eps * Re
         return 0.5 * rhoF * dallavalleCd(ReEps) * area * eps ** (2.0 - diFeliceChi(ReEps)) * slip * slip
+    # The two dense-suspension laws give the drag without the pressure-gradient force (model A), to
+    # go with buoyancy='pressureGradient'.
+    if law == 'BVK':
+        return 3.0 * math.pi * rhoF * nu * d * eps * slip * beetstraDrag(1.0 - eps, eps * Re)
+    if law == 'Gidaspow':
+        # beta / phi: the coefficient per unit volume (Ergun up to eps = 0.8, Wen-Yu above) per solid
+        # fraction, so that F = (beta / phi) V_p w also holds at phi = 0
+        if eps <= 0.8:
+            perSolid = 150.0 * (1.0 - eps) * rhoF * nu / (eps * d * d) + 1.75 * rhoF * slip / d
+        else:
+            perSolid = 0.75 * schillerNaumannCd(eps * Re) * eps * rhoF * slip / d * eps ** -2.65
+        return perSolid * _sphereVolume(d) * slip
     raise ValueError(f"law: no analytic terminal velocity for {law!r}")
 
 

@@ -22,7 +22,8 @@ __all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS'
 
 DIRECTIONS = ('x', 'y', 'z')
 BUOYANCY_MODES = ('none', 'hydrostatic', 'pressureGradient')
-VOLUME_FRACTION_METHODS = ('centroid', 'overlap')
+VOLUME_FRACTION_METHODS = ('centroid', 'overlap', 'hat')
+FIELD_INTERPOLATIONS = ('trilinear', 'cell')
 BRIDGE_MODES = ('auto', 'native', 'python')
 DRAG_INTEGRATIONS = ('explicit', 'implicit')
 FLOW_MODELS = ('level', 'pressure')
@@ -259,7 +260,8 @@ def _setGridRequest(m, v):
 
 ATTRIBUTES = [
     Attribute('dragLaw', 'SchillerNaumann',
-              "Drag law [-]: 'SchillerNaumann', 'DiFelice', 'Zastawny' or 'constCd'. Input.", _dragLaw, configure=_setLaw),
+              "Drag law [-]: 'SchillerNaumann', 'DiFelice', 'Zastawny', 'constCd', or the dense-suspension laws "
+              "'BVK' (Beetstra, van der Hoef and Kuipers) and 'Gidaspow' (Ergun below eps = 0.8, Wen-Yu above). Input.", _dragLaw, configure=_setLaw),
     Attribute('Cd', None, "Drag coefficient for 'constCd' [-]; required by that law. Input.",
               _number(0, lowInclusive=False, allowNone=True), configure=_setCd),
     Attribute('fluidDensity', 0.0, "Fluid density rho_f [kg/m^3]. 0 gives zero drag (warned once). Input.", _number(0), configure=_setFluid),
@@ -304,8 +306,23 @@ ATTRIBUTES = [
     Attribute('volumeFractionMethod', 'centroid', "'centroid': a particle counts in the cell of its centre; 'overlap': "
               "spread over the cells its sphere overlaps (volume conserved to round-off, slower). Input.",
               _choice(VOLUME_FRACTION_METHODS), configure=lambda m, v: m.setBinning(v['volumeFractionMethod'])),
-    Attribute('voidfractionCorrection', True, "Interpolate the void fraction trilinearly at the particle (DiFelice only). Input.",
+    Attribute('voidfractionCorrection', True, "Interpolate the void fraction trilinearly at the particle (the laws that read it: "
+              "DiFelice, BVK, Gidaspow). Input.",
               _boolean, configure=lambda m, v: m.setVoidfractionCorrection(v['voidfractionCorrection'])),
+    Attribute('fieldInterpolation', 'cell', "What a particle sees of the fluid velocity and of the pressure gradient "
+              "[-]: 'cell', the values of the cell holding its centre (the reference's); 'trilinear', interpolated between the "
+              "cell centres around it, continuous as it crosses a face (the drag the pressure gradient balances is spread with "
+              "the same weights). Input.", _choice(FIELD_INTERPOLATIONS), configure=lambda m, v: m.setFieldInterpolation(v['fieldInterpolation'])),
+    Attribute('smoothing', 0, "Passes of the filter [1/4, 1/2, 1/4] along each axis over the binned particle volume and "
+              "momentum (and the drag the pressure gradient balances) [-]: each pass spreads a cell's content over about one "
+              "cell and removes the pattern that alternates from cell to cell; the totals are conserved to round-off. 0: none. "
+              "Input.", _integer(0), configure=lambda m, v: m.setSmoothing(v['smoothing'])),
+    Attribute('voidFractionRefinement', 1, "The void fraction the laws that read it see [-]: 1, the cells' own; 2, also "
+              "binned on the cells split in two along each axis, where a particle sees the others' part of it (its own at the "
+              "cells' scale) and the interstitial velocity of its cell's fluid flux through it, so that a layer thinner than a "
+              "cell is seen as dense as it is (the flow solve keeps the cells). Use 2 with cells of about two diameters "
+              "(fieldInterpolation='trilinear' too); serial runs only. Input.", _integer(1, allowed=(1, 2)),
+              configure=lambda m, v: m.setVoidFractionRefinement(v['voidFractionRefinement'])),
     Attribute('fieldUpdateInterval', 1, "Steps between two updates of the fluid field [-]: the field is rebuilt at the "
               "iterations that are multiples of it, and at once when there is none (first step, new group or settings, "
               "reloaded scene). Input.", _integer(1)),

@@ -63,6 +63,10 @@ def resolveChange(current, changes, defaults):
                              f"which then can never be reached; raise it, or {together}")
         raise ValueError(f"volumeFractionThreshold: {threshold} can never be reached because volume fractions are clipped "
                          f"to volumeFractionMax={clip}; lower it, use 1 (never), or {together}")
+    if values['voidFractionRefinement'] != 1 and not values['voidfractionCorrection']:
+        raise ValueError(f"voidFractionRefinement: {values['voidFractionRefinement']} refines the interpolated void fraction, "
+                         "and voidfractionCorrection=False asks for the cell's own; set voidFractionRefinement=1, or "
+                         + _TOGETHER.format("voidfractionCorrection=True, voidFractionRefinement=2"))
     if values['ids'] is not None and values['mask'] != 0:
         raise ValueError("ids, mask: give one of them; ids selects the group explicitly, mask by groupMask "
                          "(e.g. engine.set(ids=None, mask=1))")

@@ -27,7 +27,10 @@ STYLES = {
     'DiFelice': ('DiFelice', ('fluid_viscosity', 'fluid_density')),
     'Zastawny': ('Zastawny', ('fluid_viscosity', 'fluid_density')),
     'const_Cd': ('constCd', ('Cd', 'fluid_viscosity', 'fluid_density')),
+    'BVK': ('BVK', ('fluid_viscosity', 'fluid_density')),  # this project's extension
+    'Gidaspow': ('Gidaspow', ('fluid_viscosity', 'fluid_density')),  # this project's extension
 }
+EXTENSION_STYLES = ('BVK', 'Gidaspow')  # styles the reference code does not have
 STYLE_ATTRIBUTES = {'fluid_viscosity': 'fluidViscosity', 'fluid_density': 'fluidDensity', 'Cd': 'Cd'}
 
 # keyword -> (engine attribute, kind of value). Kinds: 'number', 'integer', 'direction', 'yesno',
@@ -277,7 +280,8 @@ def referenceTable():
              '', '## Styles', '', '| style | dragLaw | obligatory words |', '|---|---|---|']
     for style, (law, words) in STYLES.items():
         lines.append(f"| `{style}` | `{law}` | {', '.join(f'`{w}` value' for w in words)} |")
-    lines += ['', 'The obligatory words set `fluidViscosity` (kinematic, [m^2/s]), `fluidDensity` [kg/m^3] and `Cd` [-].',
+    lines += ['', f"{', '.join(f'`{name}`' for name in EXTENSION_STYLES)} are this project's extension, not styles of the reference code.",
+              '', 'The obligatory words set `fluidViscosity` (kinematic, [m^2/s]), `fluidDensity` [kg/m^3] and `Cd` [-].',
               'They follow the style, each with its value, in any order: `const_Cd fluid_density 1000 Cd 0.47',
               'fluid_viscosity 1e-6` is `const_Cd Cd 0.47 fluid_viscosity 1e-6 fluid_density 1000`.', '',
               'The command spells the laws as the reference code does (`Schiller_Naumann`, `const_Cd`), the attribute',

@@ -26,7 +26,7 @@ from yade.minieigenHP import Matrix3
 
 import simplifiedfluid as sf
 
-LAWS = ('SchillerNaumann', 'DiFelice', 'Zastawny', 'constCd')
+LAWS = ('SchillerNaumann', 'DiFelice', 'Zastawny', 'constCd', 'BVK', 'Gidaspow')
 BUOYANCY = ('none', 'hydrostatic', 'pressureGradient')
 STEPS = 12
 # What a step may raise, as the start of YADE's RuntimeError message or of the error itself.

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -30,6 +31,26 @@ double dragFromCd(double rho, double d, double w, double Cd) { return 0.5 * rho 
 double schillerNaumannCd(double Re) { return std::max(0.44, 24.0 / Re * (1.0 + 0.15 * std::pow(Re, 0.687))); }
 double dallavalleCd(double Re) { return std::pow(0.63 + 4.8 / std::sqrt(Re), 2); }
 double diFeliceChi(double Re) { return 3.7 - 0.65 * std::exp(-std::pow(1.5 - std::log10(Re), 2) / 2); }
+
+// BVK's dimensionless drag F_d = F / (3 pi mu d U_s), written as published (Re^-0.343 and all).
+double bvkFd(double eps, double ReEps)
+{
+	const double phi = 1 - eps;
+	double F = 10 * phi / (eps * eps) + eps * eps * (1 + 1.5 * std::sqrt(phi));
+	if (ReEps > 0)
+		F += 0.413 * ReEps / (24 * eps * eps) * (1 / eps + 3 * phi * eps + 8.4 * std::pow(ReEps, -0.343))
+		     / (1 + std::pow(10.0, 3 * phi) * std::pow(ReEps, -(1 + 4 * phi) / 2));
+	return F;
+}
+// Gidaspow's interphase coefficient per unit volume (Ergun up to eps = 0.8, Wen-Yu above) over phi,
+// turned into a force on one particle: F = (beta / phi) V_p w, which holds at phi = 0 too.
+double gidaspowForce(double rho, double nu, double d, double w, double eps)
+{
+	const double mu = rho * nu, phi = 1 - eps, ReEps = eps * d * w / nu;
+	const double perSolid = eps <= 0.8 ? 150 * phi * mu / (eps * d * d) + 1.75 * rho * w / d
+	                                   : 0.75 * schillerNaumannCd(ReEps) * eps * rho * w / d * std::pow(eps, -2.65);
+	return perSolid * (M_PI * d * d * d / 6) * w;
+}
 
 struct ZastawnySet {
 	double a[9];
@@ -122,6 +143,17 @@ std::map<std::string, std::vector<LawSetup>> lawTables()
 		                  return dragFromCd(rho, d, w, dallavalleCd(ReEps)) * std::pow(eps, 2 - diFeliceChi(ReEps));
 	                  },
 	                  {{1.0}, {0.9}, {0.7}, {0.5}, {0.35}, {0.1}},
+	                  {}}};
+	t["BVK"] = {{"default", [] { return sfe::makeDragLaw("BVK"); },
+	             [](double rho, double d, double w, double Re, const LawCase& c) {
+		             const double eps = c.voidFraction, mu = rho * d * w / Re;
+		             return 3 * M_PI * mu * d * eps * w * bvkFd(eps, eps * Re);
+	             },
+	             {{1.0}, {0.9}, {0.7}, {0.5}, {0.35}, {0.1}},
+	             {}}};
+	t["Gidaspow"] = {{"default", [] { return sfe::makeDragLaw("Gidaspow"); },
+	                  [](double rho, double d, double w, double Re, const LawCase& c) { return gidaspowForce(rho, d * w / Re, d, w, c.voidFraction); },
+	                  {{1.0}, {0.95}, {0.81}, {0.8}, {0.6}, {0.4}, {0.1}},
 	                  {}}};
 	auto zastawny = [](const char* label, const sfe::Zastawny::Coefficients& lib, const ZastawnySet& ref) {
 		return LawSetup {label, [lib] { return zastawnyWith(lib); },
@@ -368,6 +400,131 @@ TEST(DiFelice, DragGrowsAsVoidageFalls)
 		const double beta = betaOf(law, slip(1e-3, 0.05, eps), water);
 		EXPECT_GT(beta, previous) << "eps=" << eps;
 		previous = beta;
+	}
+}
+
+// ---- BVK ----------------------------------------------------------------------------------------
+
+// beta / (3 pi mu d eps^epsPower) of the law at points (eps, Re_eps), for water and d = 1 mm.
+struct ScaledPoint {
+	double eps, ReEps, expected;
+};
+void expectScaledCoefficients(const char* name, double epsPower, std::initializer_list<ScaledPoint> points)
+{
+	const DragLaw law = sfe::makeDragLaw(name);
+	const double d = 1e-3, mu = water.density * water.kinematicViscosity;
+	for (const ScaledPoint& p : points) {
+		const double w = p.ReEps * water.kinematicViscosity / (p.eps * d);
+		const double scaled = betaOf(law, slip(d, w, p.eps), water) / (3 * M_PI * mu * d * std::pow(p.eps, epsPower));
+		EXPECT_LT(relErr(scaled, p.expected), 1e-10) << name << " eps=" << p.eps << " Re_eps=" << p.ReEps;
+	}
+}
+
+// F_d at points away from every limit, from the published formula evaluated in Python (double).
+TEST(BVK, DimensionlessDragAtTablePoints)
+{
+	expectScaledCoefficients("BVK", 1, {{0.9, 0.5, 2.45892796199}, {0.7, 1.0, 7.05609444013}, {0.5, 10.0, 22.77396859},
+	                                    {0.4, 100.0, 89.7894153724}, {0.6, 500.0, 92.2795909381}, {0.36, 1000.0, 614.39614889}});
+}
+
+// In a uniform bed with the pressure-gradient force the drag per volume is eps (-dp/dx), so the
+// law's pressure drop per superficial velocity at w -> 0 is (phi / V_p) beta / eps^2: Carman-Kozeny
+// (180) times 1 + eps^4 (1 + 1.5 sqrt(phi)) / (10 phi), i.e. 1.20 to 1.25 times Ergun's viscous
+// term. The other eps convention (3 pi mu d eps^2 F_d w) would give eps times that.
+TEST(BVK, PackedBedStokesLimitIsCarmanKozeny)
+{
+	const DragLaw law = sfe::makeDragLaw("BVK");
+	const double d = 1e-3, mu = water.density * water.kinematicViscosity, Vp = M_PI * d * d * d / 6;
+	for (double eps : {0.36, 0.4, 0.444, 0.5}) {
+		const double phi = 1 - eps;
+		const double perU = phi / Vp * betaOf(law, slip(d, 0.0, eps), water) / (eps * eps);
+		const double carman = 180 * mu * phi * phi / (eps * eps * eps * d * d) * (1 + std::pow(eps, 4) * (1 + 1.5 * std::sqrt(phi)) / (10 * phi));
+		EXPECT_LT(relErr(perU, carman), 1e-12) << "eps=" << eps;
+		const double ergun = 150 * mu * phi * phi / (eps * eps * eps * d * d);
+		EXPECT_GT(perU / ergun, 1.20) << "eps=" << eps;
+		EXPECT_LT(perU / ergun, 1.25) << "eps=" << eps;
+	}
+}
+
+// At eps = 1 the law is its own single-sphere fit 1 + 0.413 Re/24 (1 + 8.4 Re^-0.343) / (1 + Re^-1/2)
+// (C_d Re / 24), and that fit's distance from SchillerNaumann, computed in Python.
+TEST(BVK, DiluteLimitIsItsOwnSingleSphereFit)
+{
+	const DragLaw law = sfe::makeDragLaw("BVK");
+	const DragLaw sn = sfe::makeDragLaw("SchillerNaumann");
+	const double d = 1e-3;
+	struct Row {
+		double Re, CdRe24, toSN;
+	};
+	for (const Row& row : {Row {0.1, 1.00806388667, 0.9779}, Row {1, 1.08087916667, 0.9399}, Row {10, 1.62926490505, 0.9420},
+	                       Row {100, 5.27224897542, 1.1590}, Row {1000, 30.7876540244, 1.6793}}) {
+		const double w = slipFor(row.Re, water, d);
+		const double fit = 1 + 0.413 * row.Re / 24 * (1 + 8.4 * std::pow(row.Re, -0.343)) / (1 + std::pow(row.Re, -0.5));
+		EXPECT_LT(relErr(fit, row.CdRe24), 1e-10) << "Re=" << row.Re;
+		EXPECT_LT(relErr(cdOf(law, water, d, w, 1.0) * row.Re / 24, fit), 1e-12) << "Re=" << row.Re;
+		EXPECT_NEAR(cdOf(law, water, d, w, 1.0) / cdOf(sn, water, d, w), row.toSN, 5e-5) << "Re=" << row.Re;
+	}
+	// A suspension thinning towards eps = 1 approaches the single-sphere fit continuously.
+	const double w = slipFor(10, water, d);
+	EXPECT_LT(relErr(betaOf(law, slip(d, w, 1 - 1e-10), water), betaOf(law, slip(d, w, 1.0), water)), 1e-4);
+}
+
+// Re -> infinity (nu -> 0) tends to the inviscid value, in which only the Re-linear term is left.
+TEST(BVK, InviscidIsTheLimitOfVanishingViscosity)
+{
+	const DragLaw law = sfe::makeDragLaw("BVK");
+	const double d = 1e-3, w = 0.3;
+	for (double eps : {1.0, 0.7, 0.4}) {
+		const double inviscid = betaOf(law, slip(d, w, eps), FluidProperties {1000, 0});
+		const double phi = 1 - eps;
+		EXPECT_LT(relErr(inviscid, 3 * M_PI * 1000 * d * eps * eps * d * w * 0.413 / (24 * eps * eps) * (1 / eps + 3 * phi * eps)), 1e-12);
+		EXPECT_LT(relErr(betaOf(law, slip(d, w, eps), FluidProperties {1000, 1e-20}), inviscid), 1e-4) << "eps=" << eps;
+	}
+}
+
+// ---- Gidaspow -----------------------------------------------------------------------------------
+
+// beta_p / (3 pi mu d) at points on both sides of the switch, from the published formulas in Python.
+TEST(Gidaspow, CoefficientAtTablePoints)
+{
+	expectScaledCoefficients("Gidaspow", 0, {{0.4, 1.0, 12.7430555556}, {0.6, 50.0, 13.6574074074}, {0.8, 10.0, 3.29861111111},
+	                                         {0.85, 10.0, 2.66065299686}, {0.95, 200.0, 7.69092497663}, {0.9, 2000.0, 48.4762236451}});
+}
+
+// With the pressure-gradient force a packed bed (eps <= 0.8) has exactly Ergun's pressure drop:
+// (phi / V_p) F / eps = 150 mu phi^2 U / (eps^3 d^2) + 1.75 rho phi U^2 / (eps^3 d), U = eps w.
+TEST(Gidaspow, PackedBedIsErgun)
+{
+	const DragLaw law = sfe::makeDragLaw("Gidaspow");
+	const double d = 1e-3, rho = water.density, mu = rho * water.kinematicViscosity, Vp = M_PI * d * d * d / 6;
+	for (double eps : {0.36, 0.444, 0.6, 0.8})
+		for (double U : {1e-5, 1e-3, 0.05, 1.0}) {
+			const double phi = 1 - eps, w = U / eps;
+			const double drop = phi / Vp * betaOf(law, slip(d, w, eps), water) * w / eps;
+			const double ergun = 150 * mu * phi * phi * U / std::pow(eps, 3) / (d * d) + 1.75 * rho * phi * U * U / std::pow(eps, 3) / d;
+			EXPECT_LT(relErr(drop, ergun), 1e-12) << "eps=" << eps << " U=" << U;
+		}
+}
+
+// The switch at eps = 0.8 is discontinuous as published: Ergun at 0.8, Wen-Yu just above. In Stokes
+// flow Wen-Yu / Ergun = 3 * 0.8^-1.65 / (25 * 0.2) = 0.86707; in the Newton regime it tends to
+// (0.44/8) 0.8^-1.65 / (1.75/6) = 0.2726. At eps = 1 Wen-Yu is SchillerNaumann.
+TEST(Gidaspow, SwitchAtPointEightAndSingleSphere)
+{
+	const DragLaw law = sfe::makeDragLaw("Gidaspow");
+	const double d = 1e-3, above = std::nextafter(0.8, 1.0);
+	auto ratio = [&](double w) { return betaOf(law, slip(d, w, above), water) / betaOf(law, slip(d, w, 0.8), water); };
+	EXPECT_LT(relErr(ratio(0.0), 3 * std::pow(0.8, -1.65) / (25 * 0.2)), 1e-12);
+	EXPECT_NEAR(ratio(0.0), 0.86707, 5e-6);
+	EXPECT_NEAR(ratio(slipFor(1e7, water, d)), 0.44 / 8 * std::pow(0.8, -1.65) / (1.75 / 6), 1e-4);
+	// Each branch is continuous on its own side of the switch.
+	const double w = slipFor(30, water, d);
+	EXPECT_LT(relErr(betaOf(law, slip(d, w, 0.8), water), betaOf(law, slip(d, w, 0.8 - 1e-12), water)), 1e-10);
+	EXPECT_LT(relErr(betaOf(law, slip(d, w, above), water), betaOf(law, slip(d, w, 0.8 + 1e-12), water)), 1e-10);
+	const DragLaw sn = sfe::makeDragLaw("SchillerNaumann");
+	for (double Re : {1e-3, 1.0, 100.0, 988.0, 2000.0}) {
+		const double slipSpeed = slipFor(Re, water, d);
+		EXPECT_LT(relErr(betaOf(law, slip(d, slipSpeed, 1.0), water), betaOf(sn, slip(d, slipSpeed), water)), 1e-12) << "Re=" << Re;
 	}
 }
 

@@ -2,7 +2,7 @@
 // updateField, computeForces. Cell statistics are re-binned here by hand, forces are recomputed
 // from the textbook formulas with the fluid velocity solved by hand for one-particle levels.
 #include "FluidModel.hpp"
-#include "VoidFractionInterpolation.hpp"
+#include "FieldInterpolation.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>

@@ -5,7 +5,7 @@
 // periodic lateral axis; the level model balances every level of a periodic flow direction; the
 // pressure model refuses one; a region longer than the period is refused.
 #include "FluidModel.hpp"
-#include "VoidFractionInterpolation.hpp"
+#include "FieldInterpolation.hpp"
 
 #include <gtest/gtest.h>
 

@@ -33,7 +33,8 @@ def runCloud(O, bridge, steps=5, **kw):
 
 @pytest.mark.parametrize('law,integration,flowModel', [('SchillerNaumann', 'explicit', 'level'), ('DiFelice', 'explicit', 'level'),
                                                        ('constCd', 'explicit', 'level'), ('SchillerNaumann', 'implicit', 'level'),
-                                                       ('DiFelice', 'explicit', 'pressure'), ('SchillerNaumann', 'implicit', 'pressure')])
+                                                       ('DiFelice', 'explicit', 'pressure'), ('SchillerNaumann', 'implicit', 'pressure'),
+                                                       ('BVK', 'explicit', 'level'), ('Gidaspow', 'implicit', 'pressure')])
 def test_native_and_python_paths_give_identical_forces(O, law, integration, flowModel):
     # the pressure model with each cell's pressure gradient, the level model with hydrostatic buoyancy
     settings = dict(dragLaw=law, Cd=0.5 if law == 'constCd' else None, dragIntegration=integration, flowModel=flowModel,
@@ -110,16 +111,74 @@ def test_the_module_binds_its_own_eigen():
     assert 'Eigen::SparseMatrix<double, 0, int>::resize' in pfv  # what the module must not bind to
 
 
-def expectedForce(fluid, O, i):
-    """Schiller-Naumann drag recomputed from the body's own state and the engine's field."""
-    b = O.bodies[i]
+def cellOf(fluid, O, i):
     origin, h = np.array(fluid.gridOrigin), np.array(fluid.cellSize)
-    cell = tuple(np.minimum(((np.array(b.state.pos) - origin) / h).astype(int), np.array(fluid.gridShape) - 1))
+    return tuple(np.minimum(((np.array(O.bodies[i].state.pos) - origin) / h).astype(int), np.array(fluid.gridShape) - 1))
+
+
+def trilinear(fluid, values, x):
+    """values (one per cell of the grid) interpolated at x between the cell centres, the nearest
+    centre's value held beyond the outermost ones (a grid that is not periodic)."""
+    s = (np.array(x) - np.array(fluid.gridOrigin)) / np.array(fluid.cellSize) - 0.5
+    shape = np.array(fluid.gridShape)
+    lo = np.clip(np.floor(s).astype(int), 0, np.maximum(shape - 2, 0))
+    t = np.where(shape > 1, np.clip(s - lo, 0, 1), 0)
+    total = 0.0
+    for corner in np.ndindex(2, 2, 2):
+        c = np.array(corner)
+        weight = np.prod(np.where(c == 1, t, 1 - t))
+        if weight:
+            total += weight * values[tuple(np.minimum(lo + c, shape - 1))]
+    return total
+
+
+def expectedForce(fluid, O, i, law='SchillerNaumann'):
+    """The law's drag recomputed from the body's own state and the engine's field: eps of the cell
+    that holds the centre (voidfractionCorrection off), u of that cell or interpolated."""
+    b = O.bodies[i]
+    cell = cellOf(fluid, O, i)
     w = -np.array(b.state.vel)
-    w[2] += fluid.fluidVelocity[cell]
+    w[2] += fluid.fluidVelocity[cell] if fluid.fieldInterpolation == 'cell' else trilinear(fluid, fluid.fluidVelocity, b.state.pos)
     speed = np.linalg.norm(w)
     d = 2 * b.shape.radius
-    return analytic.dragForce('SchillerNaumann', speed, d, fluid.fluidDensity, fluid.fluidViscosity) * w / speed
+    eps = 1 - min(fluid.volumeFraction[cell], fluid.volumeFractionMax)
+    return analytic.dragForce(law, speed, d, fluid.fluidDensity, fluid.fluidViscosity, eps=eps) * w / speed
+
+
+@pytest.mark.parametrize('law', ['DiFelice', 'BVK', 'Gidaspow'])
+def test_the_engine_gives_the_analytic_drag_of_each_dense_law(O, law):
+    """Cells of about one diameter hold volume fractions of 0.1 to 0.5, so Gidaspow is seen on both
+    sides of its switch at eps = 0.8."""
+    ids = randomCloud(O, 400, BOX, seed=5)
+    fluid = cloudEngine(dragLaw=law, cellSizeRelative=1, voidfractionCorrection=False, inflowVelocity=0.01, fieldInterpolation='cell')
+    O.engines = standardEngines(fluid, integrate=False)
+    O.step()
+    eps = [1 - fluid.volumeFraction[cellOf(fluid, O, i)] for i in ids]
+    assert min(eps) < 0.7 and max(eps) > 0.85
+    for i in ids:
+        assert np.allclose(fluid.dragForce(i), expectedForce(fluid, O, i, law), rtol=1e-10, atol=0)
+
+
+@pytest.mark.parametrize('bridge', ['native', 'python'])
+def test_the_fluid_velocity_is_interpolated_between_cell_centres(O, bridge):
+    """fieldInterpolation='trilinear': a cloud whose levels hold different volume
+    fractions in an inflow, so that u differs from cell to cell; each drag against the hand
+    interpolation of the engine's own cell velocities, and against the cell's value with 'cell'."""
+    ids = randomCloud(O, 300, BOX, seed=8)
+    fluid = cloudEngine(bridge=bridge, inflowVelocity=0.05, fieldInterpolation='trilinear')
+    O.engines = standardEngines(fluid, integrate=False)
+    O.step()
+    u = fluid.fluidVelocity
+    assert u.max() - u.min() > 1e-3  # the cells differ
+    moved = 0
+    for i in ids:
+        assert np.allclose(fluid.dragForce(i), expectedForce(fluid, O, i), rtol=1e-10, atol=0)
+        moved += abs(trilinear(fluid, u, O.bodies[i].state.pos) - u[cellOf(fluid, O, i)]) > 1e-6
+    assert moved > len(ids) / 2  # most beads see a velocity other than their cell's
+    fluid.fieldInterpolation = 'cell'
+    O.step()
+    for i in ids:
+        assert np.allclose(fluid.dragForce(i), expectedForce(fluid, O, i), rtol=1e-10, atol=0)
 
 
 @pytest.mark.parametrize('bridge,interval', [('native', 1), ('python', 1), ('native', 3)])

@@ -68,7 +68,8 @@ def test_every_keyword_round_trips(keyword):
 
 
 @pytest.mark.parametrize('style, law', [('Schiller_Naumann', 'SchillerNaumann'), ('DiFelice', 'DiFelice'),
-                                        ('Zastawny', 'Zastawny'), ('const_Cd Cd 0.47', 'constCd')])
+                                        ('Zastawny', 'Zastawny'), ('const_Cd Cd 0.47', 'constCd'), ('BVK', 'BVK'),
+                                        ('Gidaspow', 'Gidaspow')])
 def test_styles(style, law):
     e = build(f'{style} fluid_viscosity 1e-6 fluid_density 998 region water')
     assert (e.dragLaw, e.fluidViscosity, e.fluidDensity) == (law, 1e-6, 998)
@@ -120,10 +121,10 @@ MALFORMED = [
     ('DiFelice fluid_viscosity 1 region water', "word 4 'region': expected the obligatory word 'fluid_density'"),
     ('const_Cd fluid_viscosity 1 fluid_density 1 region water', "word 6 'region': expected the obligatory word 'Cd' of style const_Cd"),
     ('SchillerNaumann fluid_viscosity 1 fluid_density 1 region water',
-     "word 1 'SchillerNaumann': expected a style (Schiller_Naumann, DiFelice, Zastawny, const_Cd) or a command keyword "
+     "word 1 'SchillerNaumann': expected a style (Schiller_Naumann, DiFelice, Zastawny, const_Cd, BVK, Gidaspow) or a command keyword "
      "(id, particle_group); 'SchillerNaumann' is the attribute's spelling, the command's is Schiller_Naumann"),
     ('id a constCd Cd 1 fluid_viscosity 1 fluid_density 1 region water',
-     "word 3 'constCd': expected a style (Schiller_Naumann, DiFelice, Zastawny, const_Cd); 'constCd' is the attribute's "
+     "word 3 'constCd': expected a style (Schiller_Naumann, DiFelice, Zastawny, const_Cd, BVK, Gidaspow); 'constCd' is the attribute's "
      "spelling, the command's is const_Cd"),
     ('DiFelice fluid_viscosity 1 fluid_density 1 region water buoyancy pressureGradient',
      "word 9 'pressureGradient': expected none, hydrostatic or pressure_gradient after 'buoyancy'; 'pressureGradient' is the "

@@ -23,11 +23,11 @@ def test_defaults_are_those_of_the_model():
     assert (e.fluidDensity, e.fluidViscosity, e.cellSizeRelative, e.direction, e.resistanceRatio) == (0, 0, 5, 'z', 10)
     assert (e.volumeFractionThreshold, e.attenuate, e.voidfractionCorrection, e.fieldUpdateInterval, e.verbosity) == (1, 1, True, 1, 2)
     assert (e.dragLaw, e.buoyancy, e.bridge, e.mask, e.ids, e.region, e.Cd) == ('SchillerNaumann', 'none', 'auto', 0, None, None, None)
-    assert set(sf.dragLawNames()) == {'SchillerNaumann', 'DiFelice', 'Zastawny', 'constCd'}
+    assert set(sf.dragLawNames()) == {'SchillerNaumann', 'DiFelice', 'Zastawny', 'constCd', 'BVK', 'Gidaspow'}
 
 
 BAD_INPUT = [
-    (dict(dragLaw='Stokes'), "dragLaw: unknown 'Stokes'; valid: SchillerNaumann, DiFelice, Zastawny, constCd"),
+    (dict(dragLaw='Stokes'), "dragLaw: unknown 'Stokes'; valid: SchillerNaumann, DiFelice, Zastawny, constCd, BVK, Gidaspow"),
     (dict(fluidViscosity=-1e-6), 'fluidViscosity: must be >= 0'),
     (dict(fluidDensity=-1), 'fluidDensity: must be >= 0'),
     (dict(fluidDensity=float('nan')), 'fluidDensity: expected a finite number'),

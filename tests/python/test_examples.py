@@ -14,12 +14,12 @@ REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'
 
 
-def runExample(name, *args, stderr=None):
+def runExample(name, *args, stderr=None, timeout=300):
     """Runs scripts/examples/<name> and returns its RESULT lines: {key: [list of the fields after
     the key, numbers as float] per line}, in order. stderr: a list that gets the run's stderr."""
     env = dict(os.environ, PYTHONPATH=os.environ['SFE_PYTHONPATH'])
     command = ['yade', '-n', '-x', os.path.join('scripts', 'examples', name)] + [str(a) for a in args]
-    out = subprocess.run(command, cwd=REPO, capture_output=True, text=True, env=env, timeout=300)
+    out = subprocess.run(command, cwd=REPO, capture_output=True, text=True, env=env, timeout=timeout)
     assert out.returncode == 0, out.stdout + out.stderr
     if stderr is not None:
         stderr.append(out.stderr)
@@ -94,6 +94,39 @@ def test_fluidised_bed_carries_its_weight_above_minimum_fluidisation():
     assert hFluid > 1.1 * hFixed  # the bed expands
 
 
+BED_2400 = ('--particles', 2400, '--width', 10, '--settle-steps', 10000)
+
+
+def test_an_expanded_bed_stays_homogeneous_and_follows_the_law():
+    """Fields continuous at the bead (--continuous: fieldInterpolation='trilinear',
+    voidFractionRefinement=2): 2 400 beads of 1 mm in water in a box 10 d wide, DiFelice drag, cells
+    of 2 d, fed at 0.2 and 0.3 U_t for 4 s each. Measured: slabs a quarter of a cell thick from -32% to
+    +14% and from -16% to +26% of the interior's mean solid fraction (the default cell values:
+    -81% to +41% at 0.2 U_t), the extremes in the layer under the bed's surface; the voidage +2.8% and +4.9%
+    from the law's uniform balance. The bounds leave a margin for another CPU's bed."""
+    r = runExample('fluidised_bed.py', *BED_2400, '--continuous', '--terminal-ratios', 0.2, 0.3, '--steps', 100000, timeout=1500)
+    for (least, most, mean), (bed, law) in zip(r['slabs'], r['voidage']):
+        assert -0.35 < least < 0 < most < 0.35, (least, most, mean)
+        assert bed == pytest.approx(law, rel=0.06)
+
+
+def test_the_slab_profile_does_not_follow_the_grid():
+    """The same bed at 0.3 U_t with the grid moved down by half a cell: the same band."""
+    r = runExample('fluidised_bed.py', *BED_2400, '--continuous', '--terminal-ratios', 0.3, '--steps', 100000, '--shift', 0.5, timeout=1500)
+    (least, most, mean), = r['slabs']
+    assert -0.35 < least < 0 < most < 0.35, (least, most, mean)
+
+
+def test_gidaspow_fluidises_the_packed_bed_at_erguns_umf():
+    """U_mf measured as in an experiment (the fixed bed's pressure drop at 0.6 and 0.9 of the law's
+    balance, extrapolated to the weight) against Ergun's equation at the packing's voidage. Measured:
+    0.976 of Ergun's (DiFelice's balance is 1.13 times Ergun's at this voidage, BVK's 0.92)."""
+    r = runExample('fluidised_bed.py', *BED_2400, '--law', 'Gidaspow', '--umf', '--ratios', timeout=900)
+    (measured, ergun, packing), = r['umf']
+    assert 0.40 < packing < 0.48
+    assert measured == pytest.approx(ergun, rel=0.05)
+
+
 def test_a_bed_in_a_laterally_periodic_cell_fluidises_with_every_bead_dragged():
     """--periodic: no side walls, a laterally periodic cell on a floor of fixed beads; fed at 2 and 4
     times Wen and Yu's U_mf. Beads cross the side boundary and keep their drag."""
@@ -119,7 +152,7 @@ def test_a_jet_fluidises_the_bed_above_it_first():
     (settledJet, settledWalls), (jet, walls) = r['height']
     assert abs(settledJet - settledWalls) < 0.05 * settledWalls  # a level bed before the water flows
     assert jet > 1.15 * settledJet  # measured: +33%
-    assert abs(walls - settledWalls) < 0.03 * settledWalls  # measured: +2.2%
+    assert abs(walls - settledWalls) < 0.03 * settledWalls  # measured: +1.7%
     mm = [f'{h * 1e3:.3f}' for h in (settledJet, jet, settledWalls, walls)]
     assertQuoted(guideSection('A jet through a bed (the pressure model)'), f'from {mm[0]} to {mm[1]} mm over the jet',
                  f'from {mm[2]} to {mm[3]} mm')

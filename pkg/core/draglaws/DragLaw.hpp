@@ -2,8 +2,10 @@
 // registry of names (and the "valid: ..." list in errors) is built from this variant.
 #pragma once
 
+#include "BVK.hpp"
 #include "ConstantCd.hpp"
 #include "DiFelice.hpp"
+#include "Gidaspow.hpp"
 #include "SchillerNaumann.hpp"
 #include "Zastawny.hpp"
 
@@ -13,7 +15,7 @@
 
 namespace sfe {
 
-using DragLaw = std::variant<SchillerNaumann, DiFelice, Zastawny, ConstantCd>;
+using DragLaw = std::variant<SchillerNaumann, DiFelice, Zastawny, ConstantCd, BVK, Gidaspow>;
 
 // Names of the laws, in registry order.
 std::vector<std::string> dragLawNames();

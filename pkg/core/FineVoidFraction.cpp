@@ -1,0 +1,40 @@
+#include "FineVoidFraction.hpp"
+#include "FieldInterpolation.hpp"
+#include "FieldSmoothing.hpp"
+
+#include <cmath>
+
+namespace sfe {
+
+void binFineVolumeFraction(const GridGeometry& stored, int refinement, const ParticleSet& particles, double lambdaMax, FluidField& field)
+{
+	if (refinement <= 1) {
+		field.fineVolumeFraction.clear();
+		return;
+	}
+	GridGeometry fine = stored;
+	for (int a = 0; a < 3; ++a) {
+		fine.shape[a] = stored.shape[a] * refinement;
+		fine.cellSize[a] = stored.cellSize[a] / refinement;
+	}
+	field.fineGrid = fine;
+	std::vector<double>& lambda = field.fineVolumeFraction;
+	lambda.assign(std::size_t(fine.cellCount()), 0.0);
+	for (std::size_t p = 0; p < particles.size(); ++p) { // serial: the sums do not depend on the thread count
+		if (particles.cell[p] < 0) continue;
+		const double V = ParticleSet::volumeOf(particles.radius[p]);
+		forEachCorner(fine, centreStencil(fine, particles.position[p]),
+		              [&](const std::array<int, 3>& ijk, double w) { lambda[fine.index(ijk)] += w * V; });
+	}
+	smoothCells(fine, 1, lambda);
+	const double fineVolume = fine.cellVolume();
+	for (int i = 0; i < fine.shape[0]; ++i)
+		for (int j = 0; j < fine.shape[1]; ++j)
+			for (int k = 0; k < fine.shape[2]; ++k) {
+				double& l = lambda[fine.index(i, j, k)];
+				const double open = fineVolume * field.openFraction(stored.index(i / refinement, j / refinement, k / refinement));
+				l = l > 0 ? std::min(lambdaMax, open > 0 ? l / open : INFINITY) : 0.0;
+			}
+}
+
+} // namespace sfe

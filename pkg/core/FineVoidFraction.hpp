@@ -1,0 +1,49 @@
+// The void fraction at the particle's own scale (doc/model.md section 5, voidFractionRefinement):
+// lambda on the stored block's cells split r times along each axis, for the drag law alone. The
+// flow solve keeps the cells: a level's balance is unchanged, and the particle sees the
+// interstitial velocity of the cell's fluid flux through its finer void fraction,
+// u = (eps_c u_c, interpolated) / eps_fine, so that the fluid carried across a cell is the cell's
+// while a layer thinner than a cell is seen as dense as it is.
+// - Each particle's volume is spread with the hat kernel of the finer cells and one pass of the
+//   filter [1/4, 1/2, 1/4] per axis (FieldSmoothing), a kernel about two finer cells wide, so that
+//   it reaches the neighbours a diameter away; the particle reads it back with the hat kernel.
+// - A particle's own volume is in what it reads: alone in finer cells of its own size it would see
+//   eps of 0.5 to 0.9 by where it sits. So it sees the others' part at the finer scale and its own
+//   at the cells': the value read, less its own part in it (V_p / V_f times, per axis,
+//   ((1 - t)^2 + t^2 + (1 - t) t) / 2, the product of the reading and spreading weights), plus
+//   V_p / V_c. A lone particle then sees V_p / V_c wherever it sits; with r = 2, V_p / V_c is also
+//   its own part at a finer cell's centre, so that a lattice of one particle per finer cell sees its
+//   packing. (With r > 2 it would see less: r is 1 or 2.) At a face of the grid that is not periodic the filter keeps what
+//   would leave, and the own part there is that of the open grid (within a quarter of it).
+#pragma once
+
+#include "FieldInterpolation.hpp"
+#include "FluidField.hpp"
+#include "ParticleSet.hpp"
+
+#include <algorithm>
+
+namespace sfe {
+
+// Fills field.fineGrid and field.fineVolumeFraction (clipped to lambdaMax) from the particles whose
+// cell is set; refinement 1 clears them. The finer cell's volume open to particles is its cell's
+// fraction of it (region and mesh), as for lambda_c. The stored block must reach at least one cell
+// beyond the particles' cells (the filter's reach is one finer cell).
+void binFineVolumeFraction(const GridGeometry& stored, int refinement, const ParticleSet& particles, double lambdaMax, FluidField& field);
+
+// eps at x of a particle of volume V, on a field with a finer void fraction; cellVolume is V_c.
+inline double fineVoidFractionAt(const FluidField& field, const Eigen::Vector3d& x, double V, double cellVolume)
+{
+	const GridGeometry& fine = field.fineGrid;
+	const CentreStencil st = centreStencil(fine, x);
+	const double lambda = interpolate<double>(fine, st, [&](const std::array<int, 3>& ijk) { return field.fineVolumeFraction[fine.index(ijk)]; });
+	double own = V / fine.cellVolume();
+	for (int a = 0; a < 3; ++a) {
+		const double lo = 1 - st.t[a], hi = st.t[a];
+		if (fine.shape[a] > 1) own *= 0.5 * (lo * lo + hi * hi + lo * hi);
+	}
+	// own >= V / (8 V_f) >= V / V_c for a refinement of 2 or more: the result stays below lambda.
+	return 1.0 - std::max(0.0, lambda - own + V / cellVolume);
+}
+
+} // namespace sfe

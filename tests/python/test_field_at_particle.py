@@ -1,0 +1,66 @@
+"""What a bead sees of the fields (doc/model.md sections 2 and 5): hat binning and smoothing conserve
+the particle volume; with hat binning and trilinear interpolation the fluid's force on the particles
+is the pressure drop times the area to round-off; bad values are refused when set."""
+import math
+
+import numpy as np
+import pytest
+
+import simplifiedfluid as sf
+from scenes import cloudEngine, randomCloud, standardEngines
+
+BOX = ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39))
+
+
+def binnedVolume(fluid):
+    h = fluid.cellSize
+    return float(np.sum(fluid.volumeFraction) * h[0] * h[1] * h[2])
+
+
+@pytest.mark.parametrize('settings', [dict(volumeFractionMethod='hat'), dict(smoothing=2),
+                                      dict(volumeFractionMethod='hat', smoothing=1)])
+def test_hat_binning_and_smoothing_keep_the_particle_volume(O, settings):
+    ids = randomCloud(O, 400, BOX, seed=4)
+    fluid = cloudEngine(volumeFractionMax=0.99, **settings)
+    O.engines = standardEngines(fluid, integrate=False)
+    O.step()
+    volume = sum(4 / 3 * math.pi * O.bodies[i].shape.radius ** 3 for i in ids)
+    assert fluid.clippedCells == 0
+    assert binnedVolume(fluid) == pytest.approx(volume, rel=1e-12)
+    centroid = cloudEngine(volumeFractionMax=0.99)
+    O.engines = standardEngines(centroid, integrate=False)
+    O.step()
+    assert np.abs(centroid.volumeFraction - fluid.volumeFraction).max() > 1e-3  # it did spread
+
+
+@pytest.mark.parametrize('bridge', ['native', 'python'])
+def test_with_hat_weights_the_fluid_force_is_the_pressure_drop_times_the_area(O, bridge):
+    """Without gravity the particles' drag and pressure forces together are what the levels' pressure
+    gradient takes from the fluid, when the drag and the particle volume go to the levels with the
+    same hat weights as the pressure gradient comes back (a random cloud fed from below)."""
+    ids = randomCloud(O, 400, BOX, seed=6, speed=0.01)
+    fluid = cloudEngine(bridge=bridge, dragLaw='DiFelice', buoyancy='pressureGradient', inflowVelocity=0.02,
+                        volumeFractionMethod='hat', fieldInterpolation='trilinear', volumeFractionMax=0.99)
+    O.engines = standardEngines(fluid, gravity=(0, 0, 0))  # the forces are those of the step, before the move
+    O.step()
+    onParticles = sum(fluid.fluidForce(i)[2] for i in ids)
+    side = 0.2
+    drop = -np.sum(fluid.pressureGradient) * fluid.cellSize[2] * side * side
+    assert onParticles > 0
+    assert onParticles == pytest.approx(drop, rel=1e-10)
+
+
+@pytest.mark.parametrize('name,value,words', [('fieldInterpolation', 'linear', "did you mean 'trilinear'"),
+                                              ('voidFractionRefinement', 3, 'accepted values are 1, 2'),
+                                              ('smoothing', -1, '>= 0'),
+                                              ('volumeFractionMethod', 'hut', "did you mean 'hat'")])
+def test_bad_values_are_refused_when_set(name, value, words):
+    fluid = sf.SimplifiedFluidEngine()
+    with pytest.raises(ValueError, match=words):
+        setattr(fluid, name, value)
+
+
+def test_a_finer_void_fraction_needs_the_interpolated_one():
+    with pytest.raises(ValueError, match='voidFractionRefinement: 2 refines the interpolated void fraction'):
+        sf.SimplifiedFluidEngine(dragLaw='DiFelice', voidfractionCorrection=False, voidFractionRefinement=2)
+    sf.SimplifiedFluidEngine(dragLaw='DiFelice', voidfractionCorrection=False, voidFractionRefinement=2 - 1)
