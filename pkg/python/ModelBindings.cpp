@@ -334,11 +334,20 @@ namespace {
 		for (const auto& n : dragLawNames()) l.append(n);
 		return l;
 	}
+	// The laws whose coefficient reads the void fraction (voidfractionCorrection, voidFractionRefinement).
+	bp::list voidFractionLawList()
+	{
+		bp::list l;
+		for (const auto& n : dragLawNames())
+			if (std::visit([](const auto& law) { return std::decay_t<decltype(law)>::usesVoidFraction; }, makeDragLaw(n))) l.append(n);
+		return l;
+	}
 }
 
 void registerModel()
 {
 	bp::def("dragLawNames", &dragLawList, "Names of the registered drag laws.");
+	bp::def("voidFractionLawNames", &voidFractionLawList, "Names of the drag laws that read the void fraction.");
 	bp::class_<FluidModel, boost::noncopyable>("FluidModel", "Core of the simplified fluid model (no YADE inside).")
 	        .add_property("dragLaw", &getDragLaw, &setDragLaw)
 	        .def("setCd", &setCd)

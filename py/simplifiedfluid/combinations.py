@@ -8,6 +8,8 @@ law (or model) reads and that the same change does not set; the engine says so.
 """
 import difflib
 
+from . import _simplifiedfluid
+
 __all__ = ['LAW_PARAMETERS', 'MODEL_PARAMETERS', 'resolveChange', 'closestName']
 
 # The attributes only one drag law reads.
@@ -63,6 +65,11 @@ def resolveChange(current, changes, defaults):
                              f"which then can never be reached; raise it, or {together}")
         raise ValueError(f"volumeFractionThreshold: {threshold} can never be reached because volume fractions are clipped "
                          f"to volumeFractionMax={clip}; lower it, use 1 (never), or {together}")
+    readers = _simplifiedfluid.voidFractionLawNames()
+    if values['voidFractionRefinement'] != 1 and values['dragLaw'] not in readers:
+        raise ValueError(f"voidFractionRefinement: only the laws that read the void fraction ({', '.join(readers)}) use it, "
+                         f"and dragLaw is {values['dragLaw']!r}; set voidFractionRefinement=1, or "
+                         + _TOGETHER.format("dragLaw='DiFelice', voidFractionRefinement=2"))
     if values['voidFractionRefinement'] != 1 and not values['voidfractionCorrection']:
         raise ValueError(f"voidFractionRefinement: {values['voidFractionRefinement']} refines the interpolated void fraction, "
                          "and voidfractionCorrection=False asks for the cell's own; set voidFractionRefinement=1, or "

@@ -60,6 +60,15 @@ def test_bad_values_are_refused_when_set(name, value, words):
         setattr(fluid, name, value)
 
 
+def test_a_finer_void_fraction_needs_a_law_that_reads_it():
+    with pytest.raises(ValueError, match=r"voidFractionRefinement: only the laws that read the void fraction \(DiFelice, BVK, Gidaspow\)"):
+        sf.SimplifiedFluidEngine(voidFractionRefinement=2)  # SchillerNaumann, the default law
+    fluid = sf.SimplifiedFluidEngine(dragLaw='BVK', voidFractionRefinement=2)
+    with pytest.raises(ValueError, match="and dragLaw is 'constCd'"):
+        fluid.set(dragLaw='constCd', Cd=0.44)
+    assert fluid.dragLaw == 'BVK'  # the refused change left the engine as it was
+
+
 def test_a_finer_void_fraction_needs_the_interpolated_one():
     with pytest.raises(ValueError, match='voidFractionRefinement: 2 refines the interpolated void fraction'):
         sf.SimplifiedFluidEngine(dragLaw='DiFelice', voidfractionCorrection=False, voidFractionRefinement=2)
