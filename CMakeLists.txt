@@ -16,6 +16,10 @@ find_package(Boost 1.74 REQUIRED COMPONENTS python${Python3_VERSION_MAJOR}${Pyth
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(CGAL 5.0 REQUIRED)
+# PETSc (Debian's libpetsc-real-dev, with hypre) solves the pressure model's system with multigrid.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc>=3.18)
+find_package(MPI REQUIRED COMPONENTS CXX) # PETSc's headers include mpi.h
 
 option(SFE_BUILD_TESTS "Build the GoogleTest unit tests" ON)
 # The build runs on the machine that runs YADE (setup.sh, CI), so it may use that CPU's vector
@@ -39,6 +43,7 @@ add_library(sfcore STATIC
   pkg/core/SphereCellOverlap.cpp
   pkg/core/LevelFlowSolver.cpp
   pkg/core/PressureFlowSolver.cpp
+  pkg/core/PetscSystemSolver.cpp
   pkg/core/PressureFieldUpdate.cpp
   pkg/core/PressureGradient.cpp
   pkg/core/DragAssembly.cpp
@@ -48,7 +53,7 @@ add_library(sfcore STATIC
   pkg/core/MeshSource.cpp
   pkg/core/draglaws/DragLaw.cpp)
 target_include_directories(sfcore PUBLIC pkg/core)
-target_link_libraries(sfcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE CGAL::CGAL)
+target_link_libraries(sfcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE CGAL::CGAL PkgConfig::PETSC MPI::MPI_CXX)
 target_compile_options(sfcore PRIVATE -Wall -Wextra)
 # YADE's libraries export their own instances of Eigen's templates (libpkg_pfv: SparseMatrix,
 # built with other flags). In YADE's process those would stand in for the module's, so the

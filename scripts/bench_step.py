@@ -26,7 +26,12 @@
 # the grid rebuilt to it). The fields table: "trilinear" fieldInterpolation='trilinear', "hat
 # binning" volumeFractionMethod='hat' and "smoothing 1" one smoothing pass, against "native";
 # "continuous" DiFelice at cellSizeRelative 2 with fieldInterpolation='trilinear' and
-# voidFractionRefinement=2, against "DiFelice csr 2", the same with the cells' values.
+# voidFractionRefinement=2, against "DiFelice csr 2", the same with the cells' values. The cost
+# table: two dilute clouds of about 13 and 50 cells a sphere, the engine against HydroForceEngine
+# there and against itself visiting every cell ("every cell"); and volumeFractionMethod='overlap'
+# against 'centroid' at cellSizeRelative 5, 3 and 2. The pressure table: flowModel='pressure' with
+# the field every step at cellSizeRelative 5, 3 and 2, pressureSolver 'auto' and 'IC', against the
+# level model's "centroid" at the same cells.
 import sys
 import time
 
@@ -36,36 +41,58 @@ from yade.wrapper import ForceEngine, ForceResetter, NewtonIntegrator
 
 from simplifiedfluid import SimplifiedFluidEngine
 from simplifiedfluid.progress import Progress
-from simplifiedfluid.benchmarking import (Table, demEngines, floorEngine, hydroEngine, looseCloud, readStateThroughFunction, setWholeGrid,
-                                          tableOption, writeFragment)
+from simplifiedfluid.benchmarking import (Table, demEngines, floorEngine, heapInUse, hydroEngine, looseCloud, looseCloudBox,
+                                          readStateThroughFunction, setWholeGrid, tableOption, visitEveryCell, writeFragment)
 
 TALL = 20
+# From a million spheres the step has no collider and no contacts: the collider's first sweep along
+# the column compares each sphere's bounds with those of thousands of others (about 1e10 comparisons
+# at 1e6), an hour on this machine. The engines' own times do not depend on it.
+NO_CONTACTS_FROM = 1000000
 REPEATS = 5  # each configuration of each N is measured this many times, interleaved; the minimum is kept
 # Steps per measurement: about 2e6 particle-steps, so that a small N is timed over as long as a large
 # one, between 20 and 20 000 steps.
 steps = lambda n: max(20, min(20000, int(2e6 / n)))
 
 
-def buildCloud(n):
-    region = looseCloud(O, n)
-    O.saveTmp(f'cloud{n}')
-    side, height = region[1][0], region[1][2]
-    O.periodic = True  # periodic across, the cloud's region spanning the cell there; along z the cell is taller
-    O.cell.hSize = Matrix3(side, 0, 0, 0, side, 0, 0, 0, 1.25 * height)
-    O.saveTmp(f'periodic{n}')
-    O.cell.velGrad = Matrix3(1e-3, 0, 0, 0, 1e-3, 0, 0, 0, 0)
-    O.saveTmp(f'stretching{n}')
-    return region
+# The dilute clouds: at the default cells of 5 diameters (1e-6 m^3), about 13 and 50 cells a sphere.
+DILUTE = {'dilute13': 4.19e-3 / 13, 'dilute50': 4.19e-3 / 50}
+built = set()  # the scenes saved so far, (scene, N)
 
 
-SCENES = {'periodic': 'periodic', 'pressurePeriodic': 'periodic', 'cell': 'periodic', 'stretching': 'stretching'}
+def buildScene(scene, n):
+    """Saves the scene of n spheres as O.saveTmp(f'{scene}{n}'), at its first use: the cloud, a
+    dilute one, or the cloud in a laterally periodic cell ('periodic'; 'stretching' with a velGrad)."""
+    if (scene, n) in built:
+        return
+    print(f'[bench_step] building the scene {scene!r} of N = {n}', file=sys.stderr, flush=True)
+    if scene in DILUTE:
+        looseCloud(O, n, solidFraction=DILUTE[scene])
+    else:
+        region = looseCloud(O, n)
+        if scene != 'cloud':
+            side, height = region[1][0], region[1][2]
+            O.periodic = True  # periodic across, the cloud's region spanning the cell there; along z the cell is taller
+            O.cell.hSize = Matrix3(side, 0, 0, 0, side, 0, 0, 0, 1.25 * height)
+            if scene == 'stretching':
+                O.cell.velGrad = Matrix3(1e-3, 0, 0, 0, 1e-3, 0, 0, 0, 0)
+    O.saveTmp(f'{scene}{n}')
+    built.add((scene, n))
+
+
+SCENES = {'periodic': 'periodic', 'pressurePeriodic': 'periodic', 'cell': 'periodic', 'stretching': 'stretching',
+          **{scene + kind: scene for scene in DILUTE for kind in ('', 'Every', 'Hydro')}}
 
 
 def measure(n, extra, drive, scene='cloud'):
-    """(wall us per step, the extra engine's own ns per particle-step) with the steps driven by drive."""
+    """(wall us per step, the extra engine's own ns per particle-step, the heap it took in its warm-up
+    [bytes]) with the steps driven by drive."""
+    buildScene(scene, n)
     O.loadTmp(f'{scene}{n}')
-    O.engines = demEngines(extra)
+    O.engines = demEngines(extra, contacts=n < NO_CONTACTS_FROM)
+    heap = heapInUse()
     O.run(12, True)  # warm-up: grid build, group, collider, the engine's patch, the state layout learned once the bodies moved
+    heap = heapInUse() - heap
     count = steps(n)
     timed = drive == 'step'
     O.timingEnabled = timed
@@ -79,18 +106,20 @@ def measure(n, extra, drive, scene='cloud'):
             O.step()
     wall = (time.perf_counter() - start) / count * 1e6
     O.timingEnabled = False
-    return wall, (extra[0].execTime / count / n if extra and timed else float('nan'))
+    return wall, (extra[0].execTime / count / n if extra and timed else float('nan')), heap
 
 
 only = next((a.split('=', 1)[1] if '=' in a else sys.argv[sys.argv.index(a) + 1] for a in sys.argv[1:] if a.startswith('--only')), None)
 table = tableOption(sys.argv)
 sizes = [int(float(a)) for a in sys.argv[1:] if a[0].isdigit() and a != only and a != table] or [10, 1000, 10000, 100000]
 floors = []  # what the floor engines need while they step
+diluteCells = {}  # (scene, N): the grid's cells a sphere
+pressureCells = {}  # (cellSizeRelative, N): the grid's cells
 
 
 def runsFor(n):
     """The configurations of one N: key -> (engines to add, the drives measured)."""
-    region = buildCloud(n)
+    region = looseCloudBox(n)
     tallBox = (region[0], (region[1][0], region[1][1], TALL * region[1][2]))
     tenthBox = (region[0], (region[1][0], region[1][1], 0.1 * region[1][2]))
     fluid = lambda bridge='native', box=region, **kw: SimplifiedFluidEngine(region=box, fluidDensity=1000, fluidViscosity=1e-6,
@@ -99,6 +128,7 @@ def runsFor(n):
     def stepped(engine, throughLayout):
         """engine after 12 steps of its own on the cloud (grid, group, and the layout learned once
         the bodies moved), its state read through the layout or through the function."""
+        buildScene('cloud', n)
         O.loadTmp(f'cloud{n}')
         O.engines = [ForceResetter(), engine, NewtonIntegrator(damping=0)]
         O.run(12, True)
@@ -133,29 +163,55 @@ def runsFor(n):
             'trilinear': (lambda: [fluid(fieldInterpolation='trilinear')], step), 'hat': (lambda: [fluid(volumeFractionMethod='hat')], step),
             'smoothing': (lambda: [fluid(smoothing=1)], step), 'diFelice2': (lambda: [fluid(dragLaw='DiFelice', cellSizeRelative=2)], step),
             'diFelice2Continuous': (lambda: [fluid(dragLaw='DiFelice', cellSizeRelative=2, fieldInterpolation='trilinear',
-                                                   voidFractionRefinement=2)], step)}
+                                                   voidFractionRefinement=2)], step),
+            **{f'{method}{csr}': ((lambda m=method, c=csr: [fluid(volumeFractionMethod=m, cellSizeRelative=c)]), step)
+               for method in ('centroid', 'overlap') for csr in (5, 3, 2)},
+            **{f'pressure{solver}{csr}': ((lambda s=solver, c=csr: [fluid(flowModel='pressure', pressureSolver=s, cellSizeRelative=c)]), step)
+               for solver in ('auto', 'IC') for csr in (5, 3, 2)},
+            **{key: value for scene in DILUTE for key, value in diluteRuns(n, scene, fluid).items()}}
+
+
+def diluteRuns(n, scene, fluid):
+    """The dilute cloud `scene`: the engine skipping the empty cells, visiting every cell, and HydroForceEngine."""
+    box = looseCloudBox(n, DILUTE[scene])
+
+    def everyCell():
+        e = fluid(box=box)
+        visitEveryCell(e)
+        return [e]
+    return {scene: (lambda: [fluid(box=box)], ('step',)), scene + 'Every': (everyCell, ('step',)),
+            scene + 'Hydro': (lambda: [hydroEngine(n, box)], ('step',))}
 
 
 # The sizes are interleaved too: this machine's speed drifts over minutes, and the flatness over N
-# compares sizes that were measured in the same stretch of time.
+# compares sizes that were measured in the same stretch of time. A million spheres or more are
+# measured twice, not five times, so that the run stays within minutes; each measurement prints a
+# progress line, the first within a minute at any N.
 runs = {n: runsFor(n) for n in sizes}
 inf, nan = float('inf'), float('nan')
 wall = {(n, k, d): inf for n in sizes for k in list(runs[n]) + ['bare'] for d in ('step', 'run')}
 own = {(n, k): inf for n in sizes for k in runs[n]}
-progress = Progress('bench_step', REPEATS * len(sizes), weights=[len(runs[n]) + 1 for _ in range(REPEATS) for n in sizes])
-for repeat in range(REPEATS):
-    for n in sizes:
-        for drive in ('step', 'run'):
-            for k, (make, drives) in [('bare', (lambda: [], ('step', 'run')))] + list(runs[n].items()):
-                if drive not in drives or (only and k not in only.split(',') + ['floor', 'bare']):  # the floor always
-                    continue
-                if k == 'python' and repeat:
-                    continue  # far slower, and far from the noise: once is enough
-                w, mine = measure(n, make(), drive, SCENES.get(k, 'cloud'))
-                wall[n, k, drive] = min(wall[n, k, drive], w)
-                if drive == 'step' and k != 'bare':
-                    own[n, k] = min(own[n, k], mine)
-        progress.done(f'repeat {repeat + 1}, N = {n}')
+heap = {}  # (N, key): the least heap a warm-up took [bytes]
+wanted = lambda k: not only or k in only.split(',') + ['floor', 'bare']  # the floor always
+repeatsOf = lambda n: REPEATS if n < 1000000 else 2
+plan = [(repeat, n, drive, k, make) for repeat in range(REPEATS) for n in sizes if repeat < repeatsOf(n) for drive in ('step', 'run')
+        for k, (make, drives) in [('bare', (lambda: [], ('step', 'run')))] + list(runs[n].items())
+        if drive in drives and wanted(k) and not (k == 'python' and repeat)]  # python: far slower, and far from the noise: once is enough
+progress = Progress('bench_step', len(plan), weights=[n * (steps(n) + 40) for _, n, _, _, _ in plan])
+for repeat, n, drive, k, make in plan:
+    engines = make()
+    w, mine, took = measure(n, engines, drive, SCENES.get(k, 'cloud'))
+    if k in DILUTE:
+        shape = engines[0].gridShape
+        diluteCells[k, n] = shape[0] * shape[1] * shape[2] / n
+    if k.startswith('pressureauto'):
+        shape = engines[0].gridShape
+        pressureCells[int(k[-1]), n] = shape[0] * shape[1] * shape[2]
+    wall[n, k, drive] = min(wall[n, k, drive], w)
+    heap[n, k] = min(heap.get((n, k), inf), took)
+    if drive == 'step' and k != 'bare':
+        own[n, k] = min(own[n, k], mine)
+    progress.done(f'repeat {repeat + 1}, N = {n}, {k} ({drive})')
 # The added cost is the difference of the minima: each minimum is the least disturbed of its repeats.
 added = {key: (w - wall[key[0], 'bare', key[2]] if w < inf else nan) for key, w in wall.items()}
 bare = {(n, d): wall[n, 'bare', d] for n in sizes for d in ('step', 'run')}
@@ -197,9 +253,40 @@ for n in sizes:
     fieldsTable.add(str(n), fmt(o('native'), 0), fmt(o('trilinear'), 0), fmt(o('trilinear') / o('native'), 2), fmt(o('hat'), 0),
                     fmt(o('hat') / o('native'), 2), fmt(o('smoothing'), 0), fmt(o('smoothing') / o('native'), 2), fmt(o('diFelice2'), 0),
                     fmt(o('diFelice2Continuous'), 0), fmt(o('diFelice2Continuous') / o('diFelice2'), 2))
+costTable = Table('Own time per particle-step [ns] where the cells outnumber the spheres, and of overlap binning (doc/performance.md)',
+                  ('N', 'cells a sphere', 'HydroForce', 'SFE', 'SFE/Hydro', 'every cell', 'SFE/every cell', 'cells a sphere', 'HydroForce',
+                   'SFE', 'SFE/Hydro', 'every cell', 'SFE/every cell', 'overlap/centroid csr 5', 'csr 3', 'csr 2'))
+for n in sizes:
+    o = lambda k: own[n, k]
+    row = [str(n)]
+    for scene in DILUTE:
+        cells = diluteCells.get((scene, n), nan)
+        row += [fmt(cells, 1), fmt(o(scene + 'Hydro'), 0), fmt(o(scene), 0), fmt(o(scene) / o(scene + 'Hydro'), 2), fmt(o(scene + 'Every'), 0),
+                fmt(o(scene) / o(scene + 'Every'), 2)]
+    row += [fmt(o(f'overlap{csr}') / o(f'centroid{csr}'), 2) for csr in (5, 3, 2)]
+    costTable.add(*row)
+pressureTable = Table('Own time per particle-step [ns] of the pressure model, field every step, against the level model at the same cells',
+                      ('N', 'csr', 'cells', 'level', 'pressure (auto)', 'auto/level', 'pressure (IC)', 'IC/level', 'auto/IC'))
+for n in sizes:
+    o = lambda k: own[n, k]
+    for csr in (5, 3, 2):
+        a, ic, level = o(f'pressureauto{csr}'), o(f'pressureIC{csr}'), o(f'centroid{csr}')
+        pressureTable.add(str(n), str(csr), fmt(pressureCells.get((csr, n), nan), 0), fmt(level, 0), fmt(a, 0), fmt(a / level, 2), fmt(ic, 0),
+                          fmt(ic / level, 2), fmt(a / ic, 2))
+memoryTable = Table('Own time per particle-step [ns] and the heap an engine takes in its first 12 steps [bytes a sphere] (less the bare step\'s)',
+                    ('N', 'HydroForce', 'SFE native', 'native/Hydro', 'HydroForce heap', 'SFE heap'))
+for n in sizes:
+    o = lambda k: own[n, k]
+    # below a byte a sphere, the difference is the heap's noise: 0
+    heapOf = lambda k: (lambda b: 0.0 if abs(b) < 1 else b)((heap[n, k] - heap[n, 'bare']) / n) if (n, k) in heap and (n, 'bare') in heap else nan
+    memoryTable.add(str(n), fmt(o('hydro'), 0), fmt(o('native'), 0), fmt(o('native') / o('hydro'), 2), fmt(heapOf('hydro'), 0),
+                    fmt(heapOf('native'), 0))
 print(wallTable.text())
 print(ownTable.text())
+print(memoryTable.text())
 print(fieldsTable.text())
+print(costTable.text())
+print(pressureTable.text())
 notes = []
 large = [n for n in sizes if n >= 1000]
 if len(large) > 1:
@@ -208,4 +295,12 @@ if len(large) > 1:
                  f"interval 10 {spread('interval10'):.2f}, floor {spread('floor'):.2f}, HydroForce {spread('hydro'):.2f}.")
     print('\n' + notes[-1])
 if table:
-    writeFragment(table, 'yade -n -j2 -x scripts/bench_step.py ' + ' '.join(map(str, sizes)), [ownTable, wallTable, fieldsTable], notes)
+    # With --only, the tables that hold a measured configuration (the first two are the full run's).
+    keysOf = {id(ownTable): [], id(wallTable): [], id(memoryTable): ['native', 'hydro'],
+              id(costTable): [k for k in runs[sizes[0]] if k.startswith(('dilute', 'centroid', 'overlap'))],
+              id(pressureTable): [k for k in runs[sizes[0]] if k.startswith('pressureauto') or k.startswith('pressureIC')],
+              id(fieldsTable): ['trilinear', 'hat', 'smoothing', 'diFelice2', 'diFelice2Continuous']}
+    tables = [t for t in (ownTable, wallTable, memoryTable, fieldsTable, costTable, pressureTable)
+              if not only or any(k in only.split(',') for k in keysOf[id(t)])]
+    command = 'yade -n -j2 -x scripts/bench_step.py ' + (f'--only {only} ' if only else '') + ' '.join(map(str, sizes))
+    writeFragment(table, command, tables, notes)

@@ -18,8 +18,8 @@ struct Scene {
 	sfe::FluidField field;
 };
 
-// n particles of 1 mm at 5% solid fraction in a 1 x 1 x 4 column, cells of 5 diameters.
-Scene makeScene(std::int64_t n)
+// n particles of 1 mm at 5% solid fraction in a 1 x 1 x 4 column, cells of 5 diameters (or cellSizeRelative).
+Scene makeScene(std::int64_t n, double cellSizeRelative = 5)
 {
 	Scene s;
 	const double d = 1e-3, side = std::cbrt(n * M_PI / 6 * d * d * d / 0.05 / 4);
@@ -27,6 +27,7 @@ Scene makeScene(std::int64_t n)
 	r.lower = Eigen::Vector3d::Zero();
 	r.upper = Eigen::Vector3d(side, side, 4 * side);
 	r.maxDiameter = d;
+	r.cellSizeRelative = cellSizeRelative;
 	s.grid = sfe::sizeGrid(r).geometry;
 	s.field.resize(s.grid);
 	std::mt19937 rng(1);
@@ -40,9 +41,10 @@ Scene makeScene(std::int64_t n)
 	return s;
 }
 
+// Args: particles, cellSizeRelative.
 void binning(benchmark::State& state, sfe::BinningMethod method)
 {
-	Scene s = makeScene(state.range(0));
+	Scene s = makeScene(state.range(0), double(state.range(1)));
 	for (auto _ : state) sfe::binParticles(s.grid, s.particles, 0.9, s.field, method);
 	state.counters["ns/particle"] = benchmark::Counter(double(state.iterations() * state.range(0)), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
@@ -57,8 +59,9 @@ void levelSolve(benchmark::State& state)
 }
 
 // The pressure model's solve on a cube of `cells` cells with random volume fractions (0 to 0.5) and
-// particle velocities; warm: from the last phi of a slightly different field, cold: from phi = 0.
-void pressureSolve(benchmark::State& state, bool warm)
+// particle velocities; warm: from the last phi of a slightly different field, and the factor or
+// multigrid hierarchy kept; cold: from phi = 0, with them built.
+void pressureSolve(benchmark::State& state, bool warm, sfe::PressureLinearSolver method)
 {
 	const int side = int(std::lround(std::cbrt(double(state.range(0)))));
 	sfe::GridGeometry g;
@@ -84,6 +87,7 @@ void pressureSolve(benchmark::State& state, bool warm)
 	};
 	fill();
 	sfe::PressureFlowSolver solver;
+	solver.method = method;
 	std::vector<Eigen::Vector3d> u;
 	solver.solve(g, 0.01, cells, u);
 	double iterations = 0;
@@ -91,6 +95,7 @@ void pressureSolve(benchmark::State& state, bool warm)
 		state.PauseTiming();
 		for (std::size_t c = 0; c < n; c += 7) cells.sourceFlux[c] *= 1.01; // the next update's field
 		sfe::PressureFlowSolver cold;
+		cold.method = method;
 		state.ResumeTiming();
 		iterations += (warm ? solver : cold).solve(g, 0.01, cells, u).iterations;
 	}
@@ -161,11 +166,15 @@ void betweenUpdates(benchmark::State& state)
 
 BENCHMARK(locate)->Arg(100000);
 BENCHMARK(betweenUpdates)->Arg(10000)->Arg(100000);
-BENCHMARK_CAPTURE(binning, centroid, sfe::BinningMethod::centroid)->Arg(10000)->Arg(100000);
-BENCHMARK_CAPTURE(binning, overlap, sfe::BinningMethod::overlap)->Arg(10000);
+BENCHMARK_CAPTURE(binning, centroid, sfe::BinningMethod::centroid)->Args({10000, 5})->Args({100000, 5})->Args({30000, 3})->Args({30000, 2});
+BENCHMARK_CAPTURE(binning, overlap, sfe::BinningMethod::overlap)->Args({10000, 5})->Args({30000, 5})->Args({30000, 3})->Args({30000, 2});
 BENCHMARK(levelSolve)->Arg(10000)->Arg(100000);
-BENCHMARK_CAPTURE(pressureSolve, warm, true)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(pressureSolve, cold, false)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pressureSolve, warmIC, true, sfe::PressureLinearSolver::incompleteCholesky)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pressureSolve, coldIC, false, sfe::PressureLinearSolver::incompleteCholesky)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pressureSolve, warmGAMG, true, sfe::PressureLinearSolver::gamg)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pressureSolve, coldGAMG, false, sfe::PressureLinearSolver::gamg)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pressureSolve, warmBoomerAMG, true, sfe::PressureLinearSolver::boomerAMG)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pressureSolve, coldBoomerAMG, false, sfe::PressureLinearSolver::boomerAMG)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(drag, constCd, std::string("constCd"))->Arg(100000);
 BENCHMARK_CAPTURE(drag, SchillerNaumann, std::string("SchillerNaumann"))->Arg(100000);
 BENCHMARK_CAPTURE(drag, DiFelice, std::string("DiFelice"))->Arg(100000);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "GridGeometry.hpp"
+#include "OccupiedCells.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -44,6 +45,8 @@ struct FluidField {
 	std::vector<double> regionFraction;
 	bool meshInEffectiveVolume {false};
 	std::int64_t clippedCells {0};
+	// The cells that hold particles or lie partly off the region: the passes that skip empty cells read them.
+	OccupiedCells occupied;
 	// The range's first level, of the whole grid; level k of the per-level vectors is its level
 	// firstLevel + k.
 	int firstLevel {0};
@@ -85,6 +88,7 @@ struct FluidField {
 		closed.assign(n, 0);
 		fineVolumeFraction.clear();
 		clippedCells = 0;
+		occupied.reset(n);
 	}
 	bool hasMesh() const { return !meshFraction.empty(); }
 	bool hasFineVoidFraction() const { return !fineVolumeFraction.empty(); }

@@ -89,6 +89,7 @@ void FluidModel::setRegionFraction(std::vector<double> fraction)
 	if (!fraction.empty() && std::int64_t(fraction.size()) != geometry.cellCount())
 		throw std::invalid_argument("volumeCorrection: the region fractions do not match the grid");
 	regionFraction = std::move(fraction);
+	++regionFractionVersion;
 	levelRegionCells.assign(geometry.levelCount(), 0.0);
 	for (int k = 0; k < geometry.levelCount(); ++k)
 		geometry.forEachCellOfLevel(k, [&](std::int64_t c) { levelRegionCells[k] += regionFractionOf(c); });
@@ -284,6 +285,7 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 			shareClosedMesh(*reducer);
 	}
 	updateEffectiveVolume();
+	field.occupied.enabled = skipEmptyCells;
 	binParticles(stored, particles, flow.volumeFractionMax, field, binning, view ? &*view : nullptr, smoothing);
 	if (reducer && refinementInUse() > 1)
 		throw std::invalid_argument("voidFractionRefinement: a distributed run (yade.mpy) takes 1 only; the finer void fraction is not exchanged between ranks");
@@ -339,16 +341,26 @@ void FluidModel::updateEffectiveVolume()
 	const GridGeometry& stored = block.grid;
 	const std::int64_t n = stored.cellCount();
 	const bool corrected = volumeCorrection && !regionFraction.empty();
-	if (corrected) {
-		field.regionFraction.resize(n);
-		for (int i = 0; i < stored.shape[0]; ++i)
-			for (int j = 0; j < stored.shape[1]; ++j)
-				for (int k = 0; k < stored.shape[2]; ++k)
-					field.regionFraction[stored.index(i, j, k)] = regionFraction[geometry.index(i + block.lo[0], j + block.lo[1], k + block.lo[2])];
-	} else
-		field.regionFraction.clear();
 	field.meshInEffectiveVolume = volumeCorrection && closedMesh;
-	for (std::int64_t c = 0; c < n; ++c) field.effectiveVolume[c] = stored.cellVolume() * field.openFraction(c);
+	// Without a mesh the effective volume changes only with the region fractions and the cells.
+	const EffectiveVolumeKey key {regionFractionVersion, corrected, field.hasMesh(), stored.cellVolume()};
+	if (field.hasMesh() || !field.occupied.partialListed || !(key == effectiveVolumeKey)) {
+		if (corrected) {
+			field.regionFraction.resize(n);
+			for (int i = 0; i < stored.shape[0]; ++i)
+				for (int j = 0; j < stored.shape[1]; ++j)
+					for (int k = 0; k < stored.shape[2]; ++k)
+						field.regionFraction[stored.index(i, j, k)] = regionFraction[geometry.index(i + block.lo[0], j + block.lo[1], k + block.lo[2])];
+		} else
+			field.regionFraction.clear();
+		field.occupied.partial.clear();
+		for (std::int64_t c = 0; c < n; ++c) {
+			field.effectiveVolume[c] = stored.cellVolume() * field.openFraction(c);
+			if (field.inRegion(c) < 1) field.occupied.partial.push_back(c);
+		}
+		field.occupied.partialListed = true;
+		effectiveVolumeKey = key;
+	}
 	// The whole levels' region cells: the solve counts those that no block holds as empty open cells.
 	field.levelRegionCells.resize(field.levelCount());
 	for (int k = 0; k < field.levelCount(); ++k)

@@ -54,6 +54,8 @@ public:
 	DragSettings drag;
 	FlowParameters flow;
 	FlowModel flowModel {FlowModel::level};
+	// How the pressure model's linear system is solved (PressureLinearSolver).
+	void setPressureLinearSolver(PressureLinearSolver method) { pressureSolver.method = method; }
 	// The pressure model: the part of the inflow each cell of the whole grid's lowest level takes, in
 	// levelCell order, in [0, 1] (empty: 1 everywhere).
 	std::vector<double> inflowMask;
@@ -76,6 +78,9 @@ public:
 	void setRegionFraction(std::vector<double> fraction);
 	// false: store the whole grid (the reference the compact block is tested against).
 	bool compactStorage {true};
+	// false: the binning and the level solve visit every stored cell, not only those that hold
+	// something (OccupiedCells; the reference that skipping the empty cells is tested against).
+	bool skipEmptyCells {true};
 	// D when the group is empty or to override it (0: the group's largest diameter).
 	double referenceDiameter {0};
 	// Gravity for buoyancy='pressureGradient'; none: no pressure-gradient force.
@@ -196,6 +201,17 @@ private:
 	int lastMeshSamples {0};
 	MeshRole lastMeshRole {MeshRole::automatic};
 	std::vector<double> regionFraction, levelRegionCells; // whole grid; per level of the whole grid
+	std::uint64_t regionFractionVersion {0};              // counts the calls of setRegionFraction
+	// What the stored effective volume was built from; with a mesh it is built at every update.
+	struct EffectiveVolumeKey {
+		std::uint64_t regionFractionVersion {~std::uint64_t(0)};
+		bool corrected {false}, meshed {false};
+		double cellVolume {0};
+		bool operator==(const EffectiveVolumeKey& o) const
+		{
+			return regionFractionVersion == o.regionFractionVersion && corrected == o.corrected && meshed == o.meshed && cellVolume == o.cellVolume;
+		}
+	} effectiveVolumeKey;
 	void updateEffectiveVolume();
 	// Of the last field update: a closed mesh whose interior is solid, not a container (on any rank
 	// of a distributed run).

@@ -73,10 +73,22 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 	std::vector<double> totals(perLevel * nLevels, 0.0);
 	// Threads only pay off on large grids (the micro-benchmark: slower on 2 threads below ~1e5 cells).
 	const bool parallel = grid.cellCount() > 200000;
+	// Empty open cells wholly in the region are summed by their count (OccupiedCells): each adds 1
+	// to the open conductance (resistance 1), the region cells, the fluid volume and the open area.
+	const OccupiedCells& occupied = f.occupied;
+	const bool skipEmpty = !halo && !f.hasMesh() && !flow.closes(0.0) && occupied.listed && occupied.partialListed;
+	if (skipEmpty) f.occupied.groupByLevel(grid);
+	const auto visitLevel = [&](std::int64_t k, auto&& visit) {
+		if (skipEmpty)
+			occupied.forEachVisitedCellOfLevel(int(k), visit);
+		else
+			f.forEachCellOfLevel(int(k), visit);
+	};
 	const std::int64_t closedCells = countOver(nLevels, parallel, [&](std::int64_t k) {
 		std::int64_t closedOfLevel = 0;
-		double prescribed = 0, openConductance = 0, regionCells = 0, fluidCells = 0, openArea = 0;
-		f.forEachCellOfLevel(k, [&](std::int64_t c) {
+		const double empty = skipEmpty ? double(grid.cellsPerLevel() - occupied.visitedOfLevel(int(k))) : 0.0;
+		double prescribed = 0, openConductance = empty, regionCells = empty, fluidCells = empty, openArea = empty;
+		visitLevel(k, [&](std::int64_t c) {
 			const double lambda = f.volumeFraction[c], vd = f.particleVelocity[c][axis];
 			f.closed[c] = flow.closes(lambda);
 			if (!ownsCell(halo, c)) return;
@@ -107,15 +119,21 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 	for (int k = 0; k < nLevels; ++k) f.levelFluidVolume[k] = grid.cellVolume() * totals[perLevel * k + 3];
 	std::vector<std::uint8_t> withoutOpen(nLevels, 0);
 	std::vector<std::int64_t> unsolvedOfLevel(nLevels, 0);
-	forEachIndex(nLevels, parallel, [&](std::int64_t k) {
+	for (int k = 0; k < nLevels; ++k) {
 		const double prescribed = totals[perLevel * k], openConductance = totals[perLevel * k + 1], regionCells = totals[perLevel * k + 2];
 		// An open area of round-off size would pass the level's flux at a velocity with no physical
 		// bound: below openTolerance of the level's area in the region, the level has no open cell.
 		const bool open = openConductance > 0 && totals[perLevel * k + 4] >= openTolerance * regionCells;
 		const double G = open ? (flow.inflowVelocity * regionCells - prescribed) / openConductance : 0.0;
-		if (open && std::isfinite(G)) {
-			f.emptyCellVelocity[k] = G;
-			f.forEachCellOfLevel(k, [&](std::int64_t c) {
+		withoutOpen[k] = !(open && std::isfinite(G));
+		f.emptyCellVelocity[k] = withoutOpen[k] ? 0.0 : G;
+	}
+	// An empty cell's u is G_k / 1, and 0 in a level without an open cell (as what fills it, nothing).
+	if (skipEmpty) fillByLevel(grid, f.emptyCellVelocity, f.fluidVelocity);
+	forEachIndex(nLevels, parallel, [&](std::int64_t k) {
+		if (!withoutOpen[k]) {
+			const double G = f.emptyCellVelocity[k];
+			visitLevel(k, [&](std::int64_t c) {
 				f.fluidVelocity[c] = f.closed[c] ? f.particleVelocity[c][axis] : G / flow.resistance(f.volumeFraction[c]);
 			});
 			return;
@@ -123,9 +141,8 @@ LevelReport solveLevels(const GridGeometry& grid, const FlowParameters& flow, Fl
 		// No open cell carries fluid: the closed cells move with their particles, the others (filled
 		// by a mesh, or off the region) with what fills them, so that every u_c is defined; the
 		// balance may fail.
-		withoutOpen[k] = 1;
-		f.emptyCellVelocity[k] = 0;
-		f.forEachCellOfLevel(k, [&](std::int64_t c) {
+		if (skipEmpty) unsolvedOfLevel[k] += grid.cellsPerLevel() - occupied.visitedOfLevel(int(k)); // a non-finite G_k
+		visitLevel(k, [&](std::int64_t c) {
 			if (f.closed[c]) {
 				f.fluidVelocity[c] = f.particleVelocity[c][axis];
 				return;

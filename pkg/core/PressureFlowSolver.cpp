@@ -1,4 +1,5 @@
 #include "PressureFlowSolver.hpp"
+#include "PetscSystemSolver.hpp"
 #include "ReusedPreconditioner.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
@@ -143,12 +144,14 @@ struct PressureFlowSolver::KeptSolve {
 	int iterationsAfterRebuild {0};
 	std::vector<Eigen::Triplet<double>> entries;
 	Eigen::SparseMatrix<double> K; // the solver refers to it between compute() and solve
+	PetscSystemSolver petsc;
 };
 
 PressureFlowSolver::PressureFlowSolver() : kept(std::make_unique<KeptSolve>()) { }
 PressureFlowSolver::~PressureFlowSolver() = default;
 PressureFlowSolver::PressureFlowSolver(const PressureFlowSolver& other)
-        : phi(other.phi), phiBefore(other.phiBefore), solved(other.solved), shapeOfPhi(other.shapeOfPhi), kept(std::make_unique<KeptSolve>())
+        : method(other.method), phi(other.phi), phiBefore(other.phiBefore), solved(other.solved), shapeOfPhi(other.shapeOfPhi),
+          kept(std::make_unique<KeptSolve>())
 {
 }
 PressureFlowSolver& PressureFlowSolver::operator=(const PressureFlowSolver& other)
@@ -210,28 +213,38 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 		Eigen::SparseMatrix<double>& K = kept->K;
 		K.resize(unknowns, unknowns);
 		K.setFromTriplets(entries.begin(), entries.end());
-		auto& cg = kept->cg;
-		if (solved != kept->factoredCells) cg.preconditioner().rebuildNext(); // a factor of other unknowns
-		cg.setTolerance(tolerance);
-		cg.setMaxIterations(int(std::max<std::int64_t>(1000, 10 * unknowns)));
-		cg.compute(K);
-		if (cg.preconditioner().rebuiltLast()) kept->factoredCells = solved;
-		if (cg.info() != Eigen::Success) throw std::runtime_error("PressureFlowSolver: the preconditioner could not be built");
 		// The warm start: of the combinations of the last two solutions, the one nearest this
 		// solution in K's energy norm (a Galerkin projection, never farther than the last solution
 		// alone). A field that changes steadily between updates, as when the particles accelerate
 		// together, is then nearly solved before the first iteration.
 		const Eigen::MatrixXd Klast = K.selfadjointView<Eigen::Lower>() * last;
 		const Eigen::VectorXd weights = (last.transpose() * Klast).completeOrthogonalDecomposition().solve(last.transpose() * b);
-		const Eigen::VectorXd guess = last * weights;
-		const Eigen::VectorXd x = b.norm() > 0.0 ? Eigen::VectorXd(cg.solveWithGuess(b, guess)) : Eigen::VectorXd::Zero(unknowns);
-		report.iterations = b.norm() > 0.0 ? int(cg.iterations()) : 0;
+		Eigen::VectorXd x = last * weights;
+		report.method = method != PressureLinearSolver::automatic ? method
+		                : unknowns < multigridFromUnknowns        ? PressureLinearSolver::incompleteCholesky
+		                                                          : PressureLinearSolver::gamg;
+		if (!(b.norm() > 0.0))
+			x.setZero();
+		else if (report.method == PressureLinearSolver::incompleteCholesky) {
+			auto& cg = kept->cg;
+			if (solved != kept->factoredCells) cg.preconditioner().rebuildNext(); // a factor of other unknowns
+			cg.setTolerance(tolerance);
+			cg.setMaxIterations(int(std::max<std::int64_t>(1000, 10 * unknowns)));
+			cg.compute(K);
+			if (cg.preconditioner().rebuiltLast()) kept->factoredCells = solved;
+			if (cg.info() != Eigen::Success) throw std::runtime_error("PressureFlowSolver: the preconditioner could not be built");
+			x = cg.solveWithGuess(b, x);
+			report.iterations = int(cg.iterations());
+			if (cg.preconditioner().rebuiltLast())
+				kept->iterationsAfterRebuild = report.iterations;
+			else if (4 * report.iterations > 5 * kept->iterationsAfterRebuild + 8)
+				cg.preconditioner().rebuildNext(); // the factor has aged: rebuilt at the next solve
+		} else {
+			const auto preconditioner = report.method == PressureLinearSolver::boomerAMG ? PetscPreconditioner::hypre : PetscPreconditioner::gamg;
+			report.iterations = kept->petsc.solve(K, b, x, tolerance, preconditioner).iterations;
+		}
 		report.relativeResidual = b.norm() > 0.0 ? (b - K.selfadjointView<Eigen::Lower>() * x).norm() / b.norm() : 0.0;
 		report.converged = report.relativeResidual <= 10 * tolerance;
-		if (cg.preconditioner().rebuiltLast())
-			kept->iterationsAfterRebuild = report.iterations;
-		else if (4 * report.iterations > 5 * kept->iterationsAfterRebuild + 8)
-			cg.preconditioner().rebuildNext(); // the factor has aged: rebuilt at the next solve
 		phiBefore = phi;
 		for (std::int64_t c = 0; c < n; ++c)
 			if (solved[c]) phi[c] = x[unknown[c]];

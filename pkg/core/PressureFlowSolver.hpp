@@ -39,12 +39,23 @@ struct PressureCells {
 	std::vector<double> inflowMask;            // per cell of the lowest level, in levelCell order, in [0, 1]; empty: 1
 };
 
+// How the linear system is solved: Eigen's conjugate gradient with an incomplete Cholesky factor
+// (no library beyond Eigen; its iterations grow with the grid), or PETSc's with algebraic
+// multigrid, PETSc's smoothed aggregation or hypre's BoomerAMG (PetscSystemSolver), whose
+// iterations hardly grow. All reach the same tolerance, so the fields agree to it. automatic: the
+// factor below multigridFromUnknowns unknowns, where multigrid's setup costs more than it saves,
+// and smoothed aggregation from there (in the engine, whose field changes from step to step, its
+// solves took a fifth to a tenth of the factor's iterations and less time from 2 000 unknowns).
+enum class PressureLinearSolver { automatic, incompleteCholesky, gamg, boomerAMG };
+constexpr std::int64_t multigridFromUnknowns = 2000;
+
 struct PressureSolveReport {
 	int iterations {0};
 	double relativeResidual {0};  // of the linear system, |b - K phi| / |b|
 	bool converged {true};
 	std::int64_t unknowns {0};      // open cells connected to the upper face
 	std::int64_t isolatedCells {0}; // open cells cut off from it, moving with their particles
+	PressureLinearSolver method {PressureLinearSolver::incompleteCholesky}; // the one that solved it
 };
 
 // The outward flux of the mixture through each face of each cell, per unit area [m/s]: six per
@@ -55,6 +66,8 @@ std::vector<double> faceFluxes(const GridGeometry& grid, double inflowVelocity, 
 
 class PressureFlowSolver {
 public:
+	PressureLinearSolver method {PressureLinearSolver::automatic};
+
 	PressureFlowSolver();
 	~PressureFlowSolver();
 	// A copy keeps the last solutions (its warm start) but builds its own factor at its first solve.
@@ -62,9 +75,9 @@ public:
 	PressureFlowSolver& operator=(const PressureFlowSolver& other);
 
 	// Solves for phi, warm-started from the last two solves on a grid of the same shape, to a relative
-	// residual of `tolerance` (Eigen's conjugate gradient, preconditioned by an incomplete Cholesky
-	// factor in the grid's own order, faster to build and to apply there than a reordered one, and
-	// kept from solve to solve while it serves), and
+	// residual of `tolerance` (by `method`: the incomplete Cholesky factor is in the grid's own
+	// order, faster to build and to apply there than a reordered one; the factor or the multigrid
+	// hierarchy is kept from solve to solve while it serves), and
 	// writes the fluid velocity of every cell: vbar where the fluid moves with the particles.
 	PressureSolveReport solve(const GridGeometry& grid, double inflowVelocity, const PressureCells& cells, std::vector<Eigen::Vector3d>& fluidVelocity,
 	                          double tolerance = 1e-10);
@@ -76,9 +89,9 @@ private:
 	std::vector<double> phi, phiBefore; // the last solution and the one before it (empty: none yet)
 	std::vector<std::uint8_t> solved;
 	std::array<int, 3> shapeOfPhi {{0, 0, 0}};
-	// The matrix, the conjugate gradient and its incomplete Cholesky factor, kept between solves; the
-	// factor serves solves of the same unknowns and is rebuilt when they change or when the
-	// iterations have grown by a quarter since the last rebuild (PressureFlowSolver.cpp).
+	// The matrix, the conjugate gradient and its incomplete Cholesky factor (or PETSc's solver),
+	// kept between solves; the factor serves solves of the same unknowns and is rebuilt when they
+	// change or when the iterations have grown by a quarter since the last rebuild.
 	struct KeptSolve;
 	std::unique_ptr<KeptSolve> kept;
 };

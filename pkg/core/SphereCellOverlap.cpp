@@ -2,85 +2,191 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 
 namespace sfe {
 
 namespace {
-	constexpr double nodes[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
-	                             0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
-	constexpr double weights[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
-	                               0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+	constexpr double pi = 3.14159265358979323846;
 
-	// Antiderivative of sqrt(R^2 - x^2).
-	double halfChordIntegral(double R, double x)
+	// W(a, b, c) for a, b, c >= 0. With a <= b <= c and c > 0 it is the integral over x in [a, X],
+	// X = sqrt(1 - b^2 - c^2), of the section {y > b, z > c} of the ball at x; its antiderivative
+	// (below, with s_k = sqrt(k^2 - x^2) for rho^2 = 1 - c^2 and beta^2 = 1 - b^2) is
+	//   F(x) = c b x - c/3 [x s_rho + asin(x/rho) (rho^2 + 2)/2] - b/3 [x s_beta + asin(x/beta) (beta^2 + 2)/2]
+	//          + (x - x^3/3) phi(x) / 2 + [atan(x c / s_rho) + atan(x b / s_beta)] / 3,
+	//   phi(x) = pi/2 - asin(c / sqrt(1 - x^2)) - asin(b / sqrt(1 - x^2)),
+	// which vanishes at x = 0, and phi(X) = 0.
+	double orthantOfNonNegative(double a, double b, double c)
 	{
-		x = std::clamp(x, -R, R);
-		return 0.5 * (x * std::sqrt(std::max(0.0, R * R - x * x)) + R * R * std::asin(x / R));
+		if (a > b) std::swap(a, b);
+		if (b > c) std::swap(b, c);
+		if (a > b) std::swap(a, b);
+		const double outside = 1 - a * a - b * b - c * c;
+		if (!(outside > 0)) return 0.0;
+		if (c == 0) return pi / 6;
+		if (b == 0) return pi * (2 - 3 * c + c * c * c) / 12; // a quarter of the cap beyond z = c
+		const double rho2 = 1 - c * c, beta2 = 1 - b * b;
+		const double X = std::sqrt(std::max(0.0, beta2 - c * c));
+		// At X, s_rho = b and s_beta = c, and atan(X c / b) + atan(X b / c) = atan(X / (b c)) (1 - X^2 = b^2 + c^2).
+		double W = c * b * X - c / 3 * (X * b + std::atan2(X, b) * (rho2 + 2) / 2) - b / 3 * (X * c + std::atan2(X, c) * (beta2 + 2) / 2)
+		           + std::atan2(X, b * c) / 3;
+		if (a > 0) {
+			// Each pair of arctangents of positive arguments in one: atan(p) + atan(q) = atan2(p + q, 1 - p q), in [0, pi).
+			const double sRho = std::sqrt(std::max(0.0, rho2 - a * a)), sBeta = std::sqrt(std::max(0.0, beta2 - a * a));
+			const double phi = pi / 2 - std::atan2(c * sBeta + b * sRho, sRho * sBeta - b * c);
+			const double arctangents = std::atan2(a * (c * sBeta + b * sRho), sRho * sBeta - a * a * b * c);
+			W -= c * b * a - c / 3 * (a * sRho + std::atan2(a, sRho) * (rho2 + 2) / 2) - b / 3 * (a * sBeta + std::atan2(a, sBeta) * (beta2 + 2) / 2)
+			     + (a - a * a * a / 3) * phi / 2 + arctangents / 3;
+		}
+		return std::max(0.0, W);
 	}
+
+	// Along one axis, with the cuts t_1 < ... < t_n in units of the radius from the centre, the
+	// orthant beyond t is a combination of orthants at non-negative arguments 0, |t_1|, ..., |t_n|:
+	// beyond t >= 0 it is the one at |t|; beyond t < 0 it is twice the half ball (the one at 0) less
+	// the one at |t|. Piece k lies between cut k and cut k + 1 (the first beyond -infinity, twice
+	// the one at 0; the last below +infinity, nothing), so its coefficients are a difference.
+	struct AxisPieces {
+		std::vector<double> arguments;    // m = n + 1 non-negative arguments, the first 0
+		std::vector<double> coefficients; // (n + 1) pieces x m
+
+		void build(double centre, double radius, const std::vector<double>& cuts)
+		{
+			const std::size_t n = cuts.size(), m = n + 1;
+			arguments.assign(m, 0.0);
+			coefficients.assign((n + 1) * m, 0.0);
+			const auto orthant = [&](std::size_t k, double sign) { // the orthant beyond cut k (1-based) ends piece k - 1 and starts piece k
+				const double t = (cuts[k - 1] - centre) / radius;
+				arguments[k] = std::abs(t);
+				double* before = &coefficients[(k - 1) * m];
+				double* after = &coefficients[k * m];
+				if (t >= 0) {
+					before[k] -= sign;
+					after[k] += sign;
+				} else {
+					before[0] -= 2 * sign, before[k] += sign;
+					after[0] += 2 * sign, after[k] -= sign;
+				}
+			};
+			coefficients[0] = 2; // the first piece starts at -infinity
+			for (std::size_t k = 1; k <= n; ++k) orthant(k, 1.0);
+		}
+	};
 }
 
-double diskRectangleArea(double R, double x0, double x1, double y0, double y1)
+double unitBallOrthantVolume(double a, double b, double c)
 {
-	x0 = std::max(x0, -R);
-	x1 = std::min(x1, R);
-	if (!(x1 > x0) || !(y1 > y0) || !(R > 0)) return 0.0;
-	// Between consecutive breakpoints the chord [-h, h] meets [y0, y1] with fixed bounds.
-	std::vector<double> cuts {x0, x1};
-	for (double y : {y0, y1})
-		if (std::abs(y) < R)
-			for (double s : {-1.0, 1.0}) {
-				const double x = s * std::sqrt(R * R - y * y);
-				if (x > x0 && x < x1) cuts.push_back(x);
-			}
-	std::sort(cuts.begin(), cuts.end());
-	double area = 0;
-	for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
-		const double a = cuts[i], b = cuts[i + 1];
-		if (!(b > a)) continue;
-		const double mid = 0.5 * (a + b), h = std::sqrt(std::max(0.0, R * R - mid * mid));
-		if (std::min(y1, h) <= std::max(y0, -h)) continue;
-		const double chord = halfChordIntegral(R, b) - halfChordIntegral(R, a);
-		const double upper = y1 < h ? y1 * (b - a) : chord;
-		const double lower = y0 > -h ? y0 * (b - a) : -chord;
-		area += upper - lower;
+	const double t[3] = {a, b, c};
+	double coefficient[3][2], argument[3][2];
+	for (int axis = 0; axis < 3; ++axis) {
+		argument[axis][0] = 0, argument[axis][1] = std::abs(t[axis]);
+		if (t[axis] >= 1) return 0.0;
+		if (t[axis] <= -1) coefficient[axis][0] = 2, coefficient[axis][1] = 0;
+		else if (t[axis] >= 0) coefficient[axis][0] = 0, coefficient[axis][1] = 1;
+		else coefficient[axis][0] = 2, coefficient[axis][1] = -1;
 	}
-	return area;
+	double W = 0;
+	for (int u = 0; u < 2; ++u)
+		for (int v = 0; v < 2; ++v)
+			for (int w = 0; w < 2; ++w) {
+				const double k = coefficient[0][u] * coefficient[1][v] * coefficient[2][w];
+				if (k != 0) W += k * orthantOfNonNegative(argument[0][u], argument[1][v], argument[2][w]);
+			}
+	return W;
 }
 
 double sphereBoxOverlap(const Eigen::Vector3d& c, double r, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi)
 {
-	const double x0 = lo[0] - c[0], x1 = hi[0] - c[0], y0 = lo[1] - c[1], y1 = hi[1] - c[1];
-	const double t0 = std::asin(std::clamp((lo[2] - c[2]) / r, -1.0, 1.0)), t1 = std::asin(std::clamp((hi[2] - c[2]) / r, -1.0, 1.0));
-	if (!(t1 > t0)) return 0.0;
-	// Kinks of the section area: the disk radius r cos(theta) equals the distance to an edge line
-	// or to a corner of the rectangle.
-	std::vector<double> cuts {t0, t1};
-	for (double x : {x0, x1})
-		for (double y : {y0, y1})
-			for (double distance : {std::abs(x), std::abs(y), std::hypot(x, y)})
-				if (distance < r)
-					for (double s : {-1.0, 1.0}) {
-						const double t = s * std::acos(distance / r);
-						if (t > t0 && t < t1) cuts.push_back(t);
-					}
-	std::sort(cuts.begin(), cuts.end());
-	constexpr int subintervals = 4; // a piece can span up to pi: one 8-point rule leaves ~1e-7
+	if (!(r > 0) || (hi - lo).minCoeff() <= 0) return 0.0;
 	double volume = 0;
-	for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
-		if (!(cuts[i + 1] > cuts[i])) continue;
-		const double width = (cuts[i + 1] - cuts[i]) / subintervals;
-		for (int s = 0; s < subintervals; ++s) {
-			const double half = 0.5 * width, mid = cuts[i] + (s + 0.5) * width;
-			double sum = 0;
-			for (int q = 0; q < 8; ++q) {
-				const double t = mid + half * nodes[q], R = r * std::cos(t);
-				sum += weights[q] * diskRectangleArea(R, x0, x1, y0, y1) * R; // dz = r cos(theta) dtheta
-			}
-			volume += half * sum;
+	for (int corner = 0; corner < 8; ++corner) {
+		Eigen::Vector3d t;
+		double sign = 1;
+		for (int axis = 0; axis < 3; ++axis) {
+			const bool upper = corner >> axis & 1;
+			t[axis] = ((upper ? hi : lo)[axis] - c[axis]) / r;
+			if (upper) sign = -sign;
 		}
+		volume += sign * unitBallOrthantVolume(t[0], t[1], t[2]);
 	}
-	return volume;
+	return std::max(0.0, volume * r * r * r);
+}
+
+namespace {
+	// sphereCutVolumes where no axis has more than one cut (every sphere in cells at least as wide as
+	// itself): the same sums on fixed arrays. Along an axis cut at t (from the centre, in radii) the
+	// piece above has the coefficients (0, 1) over the orthants at (0, |t|) for t >= 0, and (2, -1)
+	// for t < 0; the piece below the rest of the ball, (2, 0) less those. An uncut axis has (2).
+	void sphereOneCutVolumes(const Eigen::Vector3d& centre, double radius, const std::vector<double> (&cuts)[3], std::vector<double>& volumes)
+	{
+		int m[3];
+		double argument[3][2] = {{0, 0}, {0, 0}, {0, 0}}, coefficient[3][2][2] = {};
+		for (int a = 0; a < 3; ++a) {
+			m[a] = int(cuts[a].size()) + 1;
+			if (m[a] == 1) {
+				coefficient[a][0][0] = 2;
+				continue;
+			}
+			const double t = (cuts[a][0] - centre[a]) / radius;
+			argument[a][1] = std::abs(t);
+			const double upper0 = t >= 0 ? 0 : 2, upper1 = t >= 0 ? 1 : -1;
+			coefficient[a][0][0] = 2 - upper0, coefficient[a][0][1] = -upper1;
+			coefficient[a][1][0] = upper0, coefficient[a][1][1] = upper1;
+		}
+		double orthant[2][2][2];
+		for (int u = 0; u < m[0]; ++u)
+			for (int v = 0; v < m[1]; ++v)
+				for (int w = 0; w < m[2]; ++w)
+					orthant[u][v][w] = u + v + w == 0 ? pi / 6 : orthantOfNonNegative(argument[0][u], argument[1][v], argument[2][w]);
+		const double scale = radius * radius * radius;
+		volumes.resize(std::size_t(m[0] * m[1] * m[2]));
+		std::size_t n = 0;
+		for (int i = 0; i < m[0]; ++i)
+			for (int j = 0; j < m[1]; ++j)
+				for (int k = 0; k < m[2]; ++k) {
+					double V = 0;
+					for (int u = 0; u < m[0]; ++u)
+						for (int v = 0; v < m[1]; ++v)
+							for (int w = 0; w < m[2]; ++w) V += coefficient[0][i][u] * coefficient[1][j][v] * coefficient[2][k][w] * orthant[u][v][w];
+					volumes[n++] = std::max(0.0, V * scale);
+				}
+	}
+}
+
+void sphereCutVolumes(const Eigen::Vector3d& centre, double radius, const std::vector<double> (&cuts)[3], std::vector<double>& volumes)
+{
+	if (cuts[0].size() <= 1 && cuts[1].size() <= 1 && cuts[2].size() <= 1) return sphereOneCutVolumes(centre, radius, cuts, volumes);
+	thread_local AxisPieces axis[3];
+	thread_local std::vector<double> orthants, partial, partial2;
+	for (int a = 0; a < 3; ++a) axis[a].build(centre[a], radius, cuts[a]);
+	const std::size_t m0 = axis[0].arguments.size(), m1 = axis[1].arguments.size(), m2 = axis[2].arguments.size();
+	const std::size_t n0 = m0, n1 = m1, n2 = m2; // pieces per axis: one more than the cuts, like the arguments
+	orthants.resize(m0 * m1 * m2);
+	for (std::size_t u = 0; u < m0; ++u)
+		for (std::size_t v = 0; v < m1; ++v)
+			for (std::size_t w = 0; w < m2; ++w)
+				orthants[(u * m1 + v) * m2 + w] = orthantOfNonNegative(axis[0].arguments[u], axis[1].arguments[v], axis[2].arguments[w]);
+	// Contract the coefficients one axis at a time: z, then y, then x.
+	partial.assign(m0 * m1 * n2, 0.0);
+	for (std::size_t uv = 0; uv < m0 * m1; ++uv)
+		for (std::size_t k = 0; k < n2; ++k)
+			for (std::size_t w = 0; w < m2; ++w) partial[uv * n2 + k] += axis[2].coefficients[k * m2 + w] * orthants[uv * m2 + w];
+	partial2.assign(m0 * n1 * n2, 0.0);
+	for (std::size_t u = 0; u < m0; ++u)
+		for (std::size_t j = 0; j < n1; ++j)
+			for (std::size_t v = 0; v < m1; ++v) {
+				const double cv = axis[1].coefficients[j * m1 + v];
+				if (cv == 0) continue;
+				for (std::size_t k = 0; k < n2; ++k) partial2[(u * n1 + j) * n2 + k] += cv * partial[(u * m1 + v) * n2 + k];
+			}
+	const double scale = radius * radius * radius;
+	volumes.assign(n0 * n1 * n2, 0.0);
+	for (std::size_t i = 0; i < n0; ++i)
+		for (std::size_t u = 0; u < m0; ++u) {
+			const double cu = axis[0].coefficients[i * m0 + u];
+			if (cu == 0) continue;
+			for (std::size_t jk = 0; jk < n1 * n2; ++jk) volumes[i * n1 * n2 + jk] += cu * partial2[u * n1 * n2 + jk];
+		}
+	for (double& v : volumes) v = std::max(0.0, v * scale);
 }
 
 } // namespace sfe

@@ -1,20 +1,26 @@
-// Volume of a sphere inside an axis-aligned box, for overlap binning (doc/model.md section 2).
-// Method: the section of the sphere at height z is a disk, whose area inside the box's x-y
-// rectangle is exact (closed form, diskRectangleArea). The z integral uses z = c_z + r sin(theta),
-// which removes the square-root behaviour at the poles, split at every theta where the disk radius
-// reaches an edge line or a corner of the rectangle. Four 8-point Gauss-Legendre rules per piece
-// give a cell's share to 1e-10 of the sphere volume where the pieces are smooth (cuts across z,
-// whole spheres) and to 1e-6 where the section meets an x or y edge, whose cut-off area grows
-// like (R - d)^1.5. The binning normalises the shares, so the total volume is exact.
+// Volume of a sphere inside axis-aligned boxes, for overlap binning (doc/model.md section 2).
+// Method, exact in closed form: the volume of the unit ball beyond three perpendicular planes,
+// W(a, b, c) = |ball ∩ {x > a, y > b, z > c}|, is an elementary function of a, b and c
+// (unitBallOrthantVolume). A box is the signed sum of the eight orthants at its corners, and the
+// cells that planes cut a sphere into are differences of orthants along each axis, so a sphere cut
+// by one face per axis costs at most seven evaluations of W, most of them with an argument zero
+// (a spherical cap or a two-plane wedge, cheaper still). The pieces sum to the sphere's volume to
+// round-off by construction: along each axis their coefficients telescope to the whole ball.
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 namespace sfe {
 
-// Area of the disk of radius R centred at the origin inside [x0, x1] x [y0, y1].
-double diskRectangleArea(double R, double x0, double x1, double y0, double y1);
+// Volume of the unit ball centred at the origin in the orthant x > a, y > b, z > c (any reals).
+double unitBallOrthantVolume(double a, double b, double c);
 
 double sphereBoxOverlap(const Eigen::Vector3d& centre, double radius, const Eigen::Vector3d& boxLower, const Eigen::Vector3d& boxUpper);
+
+// The planes cuts[axis] (ascending, each strictly between the sphere's extremes along that axis)
+// divide the sphere into (cuts[0].size() + 1) x (cuts[1].size() + 1) x (cuts[2].size() + 1)
+// pieces; their volumes are written to volumes in C order (the z piece fastest).
+void sphereCutVolumes(const Eigen::Vector3d& centre, double radius, const std::vector<double> (&cuts)[3], std::vector<double>& volumes);
 
 } // namespace sfe

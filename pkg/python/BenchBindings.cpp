@@ -35,6 +35,7 @@ namespace {
 	}
 
 	void setCompactStorage(FluidModel& m, bool on) { m.compactStorage = on; }
+	void setSkipEmptyCells(FluidModel& m, bool on) { m.skipEmptyCells = on; }
 
 	// Off: the state is read through getStateValuesFromIds only (the reference the layout is measured
 	// against); on: learned again at the next step.
@@ -86,6 +87,8 @@ void registerBench()
 	        "The native bridge's floor: read the group's state and add a zero force, in the step's parts.");
 	bp::def("benchSetCompactStorage", &setCompactStorage, (bp::arg("model"), bp::arg("on")),
 	        "False: store the whole grid (the reference the compact block is measured against).");
+	bp::def("benchSetSkipEmptyCells", &setSkipEmptyCells, (bp::arg("model"), bp::arg("on")),
+	        "False: the binning and the level solve visit every stored cell (the reference skipping the empty ones is measured against).");
 	bp::def("benchSetStateLayout", &setStateLayout, (bp::arg("bridge"), bp::arg("on")),
 	        "False: read the state through getStateValuesFromIds only; True: learn the layout again.");
 	bp::def("benchShiftStateLayout", &shiftStateLayout, (bp::arg("bridge"), bp::arg("bytes")),

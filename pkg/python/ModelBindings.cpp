@@ -271,6 +271,16 @@ namespace {
 		else
 			throw std::invalid_argument("flowModel: unknown '" + name + "'; valid: level, pressure");
 	}
+	const char* const pressureSolverNames[] = {"auto", "IC", "GAMG", "BoomerAMG"}; // in PressureLinearSolver's order
+	void setPressureSolver(FluidModel& m, const std::string& name)
+	{
+		for (int i = 0; i < 4; ++i)
+			if (name == pressureSolverNames[i]) {
+				m.setPressureLinearSolver(PressureLinearSolver(i));
+				return;
+			}
+		throw std::invalid_argument("pressureSolver: unknown '" + name + "'; valid: auto, IC, GAMG, BoomerAMG");
+	}
 	// Per cell of the lowest level, in levelCell order; None: the whole lower face.
 	void setInflowMask(FluidModel& m, const bp::object& mask)
 	{
@@ -292,6 +302,7 @@ namespace {
 		d["converged"] = r.converged;
 		d["unknowns"] = r.unknowns;
 		d["isolatedCells"] = r.isolatedCells;
+		d["solver"] = pressureSolverNames[int(r.method)];
 		return d;
 	}
 	np::ndarray effectiveVolume(const FluidModel& m) { return wholeField(m, &FluidField::effectiveVolume); }
@@ -394,6 +405,7 @@ void registerModel()
 	        .def("particleVelocity", &particleVelocity)
 	        .def("fluidVelocity", &fluidVelocity)
 	        .def("setFlowModel", &setFlowModel)
+	        .def("setPressureSolver", &setPressureSolver)
 	        .def("setInflowMask", &setInflowMask)
 	        .def("solveReport", &solveReport)
 	        .def("levelResiduals", &levelResiduals, (bp::arg("reducer") = bp::object()))

@@ -18,7 +18,7 @@ from . import _simplifiedfluid
 from .combinations import closestName
 from .region import normaliseRegion
 
-__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'CONFIGURE_STEPS', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS', 'FLOW_MODELS']
+__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'CONFIGURE_STEPS', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS', 'FLOW_MODELS', 'PRESSURE_SOLVERS']
 
 DIRECTIONS = ('x', 'y', 'z')
 BUOYANCY_MODES = ('none', 'hydrostatic', 'pressureGradient')
@@ -27,6 +27,7 @@ FIELD_INTERPOLATIONS = ('trilinear', 'cell')
 BRIDGE_MODES = ('auto', 'native', 'python')
 DRAG_INTEGRATIONS = ('explicit', 'implicit')
 FLOW_MODELS = ('level', 'pressure')
+PRESSURE_SOLVERS = ('auto', 'IC', 'GAMG', 'BoomerAMG')
 # Published coefficient sets a0..a8 (doc/model.md section 6).
 ZASTAWNY_SHAPES = {
     'ellipsoid5:4': (1.95, 18.12, 1.023, 4.26, 0.384, 21.52, 0.990, 2.86, 0.260),
@@ -332,6 +333,12 @@ ATTRIBUTES = [
               "open cells (the reference model); 'pressure', three dimensions, one potential solve on the whole grid, "
               "so that the fluid goes around obstacles and jets spread (under yade.mpy every rank solves the whole grid). Input.", _choice(FLOW_MODELS),
               configure=lambda m, v: m.setFlowModel(v['flowModel'])),
+    Attribute('pressureSolver', 'auto', "flowModel='pressure': how its linear system is solved, all to the same tolerance "
+              "[-]: 'IC', Eigen's conjugate gradient with an incomplete Cholesky factor, whose iterations grow with the grid; "
+              "'GAMG', PETSc's with smoothed-aggregation multigrid, and 'BoomerAMG', with hypre's, whose iterations hardly "
+              "grow; 'auto', IC below 2 000 unknowns (where multigrid's setup costs more than it saves) and GAMG from there. PETSc starts "
+              "at the first solve that uses it. Input.", _choice(PRESSURE_SOLVERS),
+              configure=lambda m, v: m.setPressureSolver(v['pressureSolver'])),
     Attribute('inflowMask', None, "flowModel='pressure': the part of inflowVelocity that enters at each point of the region's "
               "lower face, a callable f((x, y, z)) in [0, 1] evaluated at the face's cell centres when the grid is "
               "built (a jet: 1 inside the nozzle, 0 elsewhere); None: the whole face [-]. Input.", _inflowMask, level='grid'),

@@ -1,5 +1,6 @@
 """What only the benchmarks use (scripts/bench_*.py): hooks into an engine's model and bridge that
 are no part of the engine's interface."""
+import ctypes
 import datetime
 import os
 import random
@@ -9,34 +10,42 @@ from yade import utils, wrapper
 
 from . import _simplifiedfluid
 
-__all__ = ['looseCloud', 'demEngines', 'hydroEngine', 'floorEngine', 'setWholeGrid', 'storedBlock', 'StepTimer', 'Table', 'writeFragment',
+__all__ = ['looseCloud', 'looseCloudBox', 'heapInUse', 'demEngines', 'hydroEngine', 'floorEngine', 'setWholeGrid', 'visitEveryCell', 'storedBlock', 'StepTimer', 'Table', 'writeFragment',
            'tableOption']
 
 CLOUD_RADIUS, CLOUD_SOLID_FRACTION = 0.001, 0.05
 
 
-def looseCloud(O, n, seed=1):
-    """n spheres of radius 1 mm, uniform in a 1 x 1 x 4 column at a solid fraction of 0.05, with small
-    random velocities, in a fresh scene; returns the column's box."""
+def looseCloudBox(n, solidFraction=CLOUD_SOLID_FRACTION):
+    """The box of looseCloud(O, n, solidFraction=...)."""
+    side = (n * 4.0 / 3.0 * 3.14159 * CLOUD_RADIUS ** 3 / solidFraction / 4.0) ** (1.0 / 3.0)
+    return ((0, 0, 0), (side, side, 4 * side))
+
+
+def looseCloud(O, n, seed=1, solidFraction=CLOUD_SOLID_FRACTION):
+    """n spheres of radius 1 mm, uniform in a 1 x 1 x 4 column at a solid fraction of 0.05 (or
+    solidFraction), with small random velocities, in a fresh scene; returns the column's box."""
     O.reset()
     rng = random.Random(seed)
     r = CLOUD_RADIUS
-    side = (n * 4.0 / 3.0 * 3.14159 * r ** 3 / CLOUD_SOLID_FRACTION / 4.0) ** (1.0 / 3.0)
+    box = looseCloudBox(n, solidFraction)
+    side = box[1][0]
     mat = O.materials.append(wrapper.FrictMat(density=2500, young=1e7))
     for _ in range(n):
         b = utils.sphere((rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, 4 * side)), r, material=mat)
         b.state.vel = (rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01))
         O.bodies.append(b)
     O.dt = 1e-5
-    return ((0, 0, 0), (side, side, 4 * side))
+    return box
 
 
-def demEngines(extra):
-    """A stock DEM step (collider, contacts, NewtonIntegrator with gravity) with `extra` before the integrator."""
-    return [wrapper.ForceResetter(), wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb()]),
-            wrapper.InteractionLoop([wrapper.Ig2_Sphere_Sphere_ScGeom()], [wrapper.Ip2_FrictMat_FrictMat_FrictPhys()],
-                                    [wrapper.Law2_ScGeom_FrictPhys_CundallStrack()])] \
-        + list(extra) + [wrapper.NewtonIntegrator(gravity=(0, 0, -9.81), damping=0)]
+def demEngines(extra, contacts=True):
+    """A stock DEM step (collider, contacts, NewtonIntegrator with gravity) with `extra` before the
+    integrator; without contacts, no collider and no interaction loop."""
+    stock = [wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb()]),
+             wrapper.InteractionLoop([wrapper.Ig2_Sphere_Sphere_ScGeom()], [wrapper.Ip2_FrictMat_FrictMat_FrictPhys()],
+                                     [wrapper.Law2_ScGeom_FrictPhys_CundallStrack()])] if contacts else []
+    return [wrapper.ForceResetter()] + stock + list(extra) + [wrapper.NewtonIntegrator(gravity=(0, 0, -9.81), damping=0)]
 
 
 def hydroEngine(n, region, nCell=50):
@@ -60,6 +69,26 @@ def setWholeGrid(engine):
     """Stores the fields on the whole grid instead of the occupied block (the reference the compact
     storage is measured against)."""
     _simplifiedfluid.benchSetCompactStorage(engine._model, False)
+
+
+def visitEveryCell(engine):
+    """The binning and the level solve visit every stored cell instead of skipping the empty ones
+    (the reference that skipping them is measured against)."""
+    _simplifiedfluid.benchSetSkipEmptyCells(engine._model, False)
+
+
+class _Mallinfo2(ctypes.Structure):
+    _fields_ = [(name, ctypes.c_size_t) for name in ('arena', 'ordblks', 'smblks', 'hblks', 'hblkhd', 'usmblks', 'fsmblks', 'uordblks',
+                                                     'fordblks', 'keepcost')]
+
+
+def heapInUse():
+    """Bytes that malloc has handed out and not taken back (glibc's mallinfo2: the heap in use and
+    the mapped blocks), C++ and Python alike."""
+    libc = ctypes.CDLL(None)
+    libc.mallinfo2.restype = _Mallinfo2
+    info = libc.mallinfo2()
+    return info.uordblks + info.hblkhd
 
 
 def readStateThroughFunction(engine):

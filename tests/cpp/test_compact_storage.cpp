@@ -1,7 +1,9 @@
 // The fields are stored only on the block of cells that holds particles and mesh (FluidModel,
 // compactStorage). Against the whole-grid storage, on a tall region whose particles fill the
 // bottom: same fields everywhere, same forces and pressure gradients, also for particles that
-// leave the block between field updates, while the block holds a small part of the grid.
+// leave the block between field updates, while the block holds a small part of the grid. And the
+// passes that skip empty cells (OccupiedCells) against those that visit every cell, on the whole
+// grid of that region, over updates that empty the cells the particles leave.
 #include "FluidModel.hpp"
 
 #include <gtest/gtest.h>
@@ -20,6 +22,8 @@ struct Options {
 	bool regionFraction {false};
 	bool plate {false};
 	int axis {2};
+	double threshold {1};  // volumeFractionThreshold
+	bool pressure {false}; // flowModel pressure
 };
 
 // Region [0,1] x [0,1] x [0,20] (axis z), particles in a 0.3-wide corner of the bottom metre.
@@ -37,6 +41,8 @@ FluidModel tallModel(bool compact, const Options& o, unsigned seed)
 	m.binning = o.binning;
 	m.drag.fluid = {1000, 1e-6};
 	m.flow.inflowVelocity = 0.03;
+	m.flow.volumeFractionThreshold = o.threshold;
+	if (o.pressure) m.flowModel = sfe::FlowModel::pressure;
 	if (o.pressureGradient) m.pressureGradientGravity = Vector3d(0, 0, -9.81);
 	std::mt19937 rng(seed);
 	std::uniform_real_distribution<double> r(0.01, 0.04), x(0.05, 0.35), v(-0.2, 0.2);
@@ -86,7 +92,8 @@ void step(FluidModel& m, bool update)
 
 double relDiff(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
 
-void expectSameFields(const FluidModel& compact, const FluidModel& whole, const std::string& what)
+// The level balances hold to round-off in the level model (the pressure model's, to its solve's tolerance).
+void expectSameFields(const FluidModel& compact, const FluidModel& whole, const std::string& what, bool balancedLevels = true)
 {
 	const sfe::FluidField a = compact.expandedField(), b = whole.expandedField();
 	ASSERT_EQ(a.volumeFraction.size(), b.volumeFraction.size());
@@ -101,7 +108,8 @@ void expectSameFields(const FluidModel& compact, const FluidModel& whole, const 
 	EXPECT_LT(worst, 1e-12) << what;
 	const auto ra = compact.levelResiduals(), rb = whole.levelResiduals();
 	ASSERT_EQ(ra.size(), rb.size());
-	for (std::size_t k = 0; k < ra.size(); ++k) EXPECT_LE(std::abs(ra[k]), 1e-12) << what << " level " << k;
+	if (balancedLevels)
+		for (std::size_t k = 0; k < ra.size(); ++k) EXPECT_LE(std::abs(ra[k]), 1e-12) << what << " level " << k;
 }
 
 void expectSameForces(const FluidModel& compact, const FluidModel& whole, const std::string& what)
@@ -118,7 +126,13 @@ void expectSameForces(const FluidModel& compact, const FluidModel& whole, const 
 		EXPECT_LT(relDiff(compact.pressureGradient()[k], whole.pressureGradient()[k]), 1e-12) << what << " level " << k;
 }
 
-TEST(CompactStorage, MatchesWholeGridStorage)
+void setConstantCd(FluidModel& m)
+{
+	if (auto* c = std::get_if<sfe::ConstantCd>(&m.law)) c->Cd = 0.8;
+}
+
+// Each law, overlap binning, the pressure gradient, partly covered cells, an open plate, the other flow directions.
+std::vector<std::pair<std::string, Options>> variedCases()
 {
 	std::vector<std::pair<std::string, Options>> cases;
 	for (const char* law : {"SchillerNaumann", "DiFelice", "Zastawny", "constCd"}) {
@@ -144,10 +158,16 @@ TEST(CompactStorage, MatchesWholeGridStorage)
 		o.axis = axis;
 		cases.emplace_back("axis " + std::to_string(axis), o);
 	}
+	return cases;
+}
+
+TEST(CompactStorage, MatchesWholeGridStorage)
+{
+	const auto cases = variedCases();
 	for (const auto& [name, o] : cases)
 		for (unsigned seed : {1u, 2u}) {
 			FluidModel compact = tallModel(true, o, seed), whole = tallModel(false, o, seed);
-			if (auto* c = std::get_if<sfe::ConstantCd>(&compact.law)) c->Cd = 0.8, std::get<sfe::ConstantCd>(whole.law).Cd = 0.8;
+			setConstantCd(compact), setConstantCd(whole);
 			step(compact, true);
 			step(whole, true);
 			const std::string what = name + " seed " + std::to_string(seed);
@@ -205,3 +225,40 @@ TEST(CompactStorage, EmptyRegionStoresOneCell)
 }
 
 } // namespace
+
+// Skipping the empty cells gives the fields and forces of visiting every cell, to round-off: with
+// each law and binning, partly covered cells, closed cells, a mesh, other flow directions and the
+// pressure model, over updates where particles move on and leave cells empty.
+TEST(EmptyCells, SkippingThemMatchesVisitingEveryCell)
+{
+	auto cases = variedCases();
+	Options hat, closing, pressure;
+	hat.binning = sfe::BinningMethod::hat;
+	closing.threshold = 0.02;
+	pressure.pressure = true;
+	cases.emplace_back("hat binning", hat);
+	cases.emplace_back("closed cells", closing);
+	cases.emplace_back("pressure model", pressure);
+	for (const auto& [name, o] : cases) {
+		FluidModel skipping = tallModel(false, o, 3), visiting = tallModel(false, o, 3);
+		setConstantCd(skipping), setConstantCd(visiting);
+		visiting.skipEmptyCells = false;
+		for (int update = 0; update < 3; ++update) {
+			const std::string what = name + ", update " + std::to_string(update);
+			step(skipping, true);
+			step(visiting, true);
+			expectSameFields(skipping, visiting, what, !o.pressure);
+			expectSameForces(skipping, visiting, what);
+			EXPECT_EQ(skipping.fieldReport().closedCells, visiting.fieldReport().closedCells) << what;
+			if (o.threshold < 1 && update == 0) EXPECT_GT(visiting.fieldReport().closedCells, 0) << what;
+			// the solve visited the particles' cells (and here every cell is partly covered), not the grid
+			const auto& occupied = skipping.field.occupied;
+			if (!o.plate && !o.pressure && !o.regionFraction) {
+				EXPECT_TRUE(occupied.listed) << what;
+				EXPECT_LT(occupied.levelCells.size() * 4, std::size_t(skipping.grid().cellCount())) << what;
+			}
+			for (FluidModel* m : {&skipping, &visiting}) // on up the column: the cells they leave are empty
+				for (std::size_t p = 0; p < m->particles.size(); p += 2) m->particles.position[p][o.axis] += 0.37;
+		}
+	}
+}

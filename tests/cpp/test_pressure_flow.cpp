@@ -146,37 +146,75 @@ TEST(PressureFlow, AKeptFactorAndAWarmStartGiveTheFreshSolvesField)
 	// move, and a few cells close and open again (the unknowns change, so the factor is rebuilt). A
 	// solver that keeps its factor and starts from its last solutions gives, at every update, the
 	// field of a fresh solver, to the tolerance; so does a copy of it.
+	// With each linear solver, against a fresh incomplete Cholesky solve.
 	const GridGeometry g = makeTestGrid({{8, 5, 10}}, Vector3d(0.02, 0.03, 0.025), 2);
-	std::mt19937 rng(5);
-	std::uniform_real_distribution<double> lambda(0.0, 0.5), v(-0.3, 0.3);
-	PressureCells cells = emptyCells(g);
-	std::vector<double> base(std::size_t(g.cellCount()));
-	for (double& l : base) l = lambda(rng);
-	PressureFlowSolver kept;
-	double iterations = 0;
-	for (int update = 0; update < 12; ++update) {
-		for (std::int64_t c = 0; c < g.cellCount(); ++c) {
-			const double l = base[c] * (1 + 0.02 * std::sin(0.7 * update + c));
-			setCell(cells, c, l, Vector3d(v(rng) * 0.1, v(rng) * 0.1, -0.05 * update + 0.01 * v(rng)), 10);
-			cells.closed[c] = update % 4 == 3 && c % 37 == 0;
+	for (const auto method : {sfe::PressureLinearSolver::incompleteCholesky, sfe::PressureLinearSolver::gamg, sfe::PressureLinearSolver::boomerAMG}) {
+		std::mt19937 rng(5);
+		std::uniform_real_distribution<double> lambda(0.0, 0.5), v(-0.3, 0.3);
+		PressureCells cells = emptyCells(g);
+		std::vector<double> base(std::size_t(g.cellCount()));
+		for (double& l : base) l = lambda(rng);
+		PressureFlowSolver kept;
+		kept.method = method;
+		double iterations = 0;
+		for (int update = 0; update < 12; ++update) {
+			for (std::int64_t c = 0; c < g.cellCount(); ++c) {
+				const double l = base[c] * (1 + 0.02 * std::sin(0.7 * update + c));
+				setCell(cells, c, l, Vector3d(v(rng) * 0.1, v(rng) * 0.1, -0.05 * update + 0.01 * v(rng)), 10);
+				cells.closed[c] = update % 4 == 3 && c % 37 == 0;
+			}
+			std::vector<Vector3d> u, fresh;
+			const auto report = kept.solve(g, 0.01, cells, u);
+			PressureFlowSolver reference;
+			reference.method = sfe::PressureLinearSolver::incompleteCholesky;
+			reference.solve(g, 0.01, cells, fresh);
+			ASSERT_TRUE(report.converged) << update;
+			EXPECT_EQ(report.method, method);
+			iterations += report.iterations;
+			double scale = 0, worst = 0;
+			for (std::int64_t c = 0; c < g.cellCount(); ++c) scale = std::max(scale, fresh[c].norm());
+			for (std::int64_t c = 0; c < g.cellCount(); ++c) worst = std::max(worst, (u[c] - fresh[c]).norm());
+			EXPECT_LT(worst, 1e-8 * scale) << "update " << update;
+			if (update == 6) {
+				PressureFlowSolver copy(kept);
+				std::vector<Vector3d> fromCopy;
+				copy.solve(g, 0.01, cells, fromCopy);
+				for (std::int64_t c = 0; c < g.cellCount(); ++c) EXPECT_LT((fromCopy[c] - fresh[c]).norm(), 1e-8 * scale);
+			}
 		}
-		std::vector<Vector3d> u, fresh;
-		const auto report = kept.solve(g, 0.01, cells, u);
-		PressureFlowSolver().solve(g, 0.01, cells, fresh);
-		ASSERT_TRUE(report.converged) << update;
-		iterations += report.iterations;
-		double scale = 0, worst = 0;
-		for (std::int64_t c = 0; c < g.cellCount(); ++c) scale = std::max(scale, fresh[c].norm());
-		for (std::int64_t c = 0; c < g.cellCount(); ++c) worst = std::max(worst, (u[c] - fresh[c]).norm());
-		EXPECT_LT(worst, 1e-8 * scale) << "update " << update;
-		if (update == 6) {
-			PressureFlowSolver copy(kept);
-			std::vector<Vector3d> fromCopy;
-			copy.solve(g, 0.01, cells, fromCopy);
-			for (std::int64_t c = 0; c < g.cellCount(); ++c) EXPECT_LT((fromCopy[c] - fresh[c]).norm(), 1e-8 * scale);
-		}
+		EXPECT_GT(iterations, 0);
 	}
-	EXPECT_GT(iterations, 0);
+}
+
+// Multigrid's iterations hardly grow with the grid, the incomplete Cholesky factor's do; the
+// automatic choice takes the factor on a small grid and multigrid on a large one.
+TEST(PressureFlow, MultigridIterationsHardlyGrowWithTheGrid)
+{
+	const auto iterations = [](int side, sfe::PressureLinearSolver method, sfe::PressureLinearSolver* used = nullptr) {
+		const GridGeometry g = makeTestGrid({{side, side, side}}, Vector3d::Constant(0.01), 2);
+		std::mt19937 rng(9);
+		std::uniform_real_distribution<double> lambda(0.0, 0.5), v(-0.01, 0.01);
+		PressureCells cells = emptyCells(g);
+		for (std::int64_t c = 0; c < g.cellCount(); ++c) setCell(cells, c, lambda(rng), Vector3d(v(rng), v(rng), v(rng)), 10);
+		PressureFlowSolver solver;
+		solver.method = method;
+		std::vector<Vector3d> u;
+		const auto report = solver.solve(g, 0.01, cells, u);
+		EXPECT_TRUE(report.converged);
+		if (used) *used = report.method;
+		return report.iterations;
+	};
+	const int gamgSmall = iterations(12, sfe::PressureLinearSolver::gamg), gamgLarge = iterations(48, sfe::PressureLinearSolver::gamg);
+	const int icSmall = iterations(12, sfe::PressureLinearSolver::incompleteCholesky),
+	          icLarge = iterations(48, sfe::PressureLinearSolver::incompleteCholesky);
+	EXPECT_LE(gamgLarge, 2 * gamgSmall) << gamgSmall << " -> " << gamgLarge;
+	EXPECT_GT(icLarge, 2 * icSmall) << icSmall << " -> " << icLarge;
+	EXPECT_LT(gamgLarge, icLarge);
+	sfe::PressureLinearSolver small, large;
+	iterations(12, sfe::PressureLinearSolver::automatic, &small);
+	iterations(16, sfe::PressureLinearSolver::automatic, &large); // 4 096 unknowns
+	EXPECT_EQ(small, sfe::PressureLinearSolver::incompleteCholesky);
+	EXPECT_EQ(large, sfe::PressureLinearSolver::gamg);
 }
 
 // ---- closed cells and a partial inflow ----------------------------------------------------------

@@ -12,7 +12,7 @@ from yade import wrapper
 
 import simplifiedfluid as sf
 
-from scenes import cloudEngine, randomCloud, standardEngines
+from scenes import cloudEngine, forcesOf, randomCloud, standardEngines
 
 BOX = ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39))
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
@@ -110,6 +110,28 @@ def test_the_pressure_models_inflow_mask_and_grid_are_checked_at_the_grid(O):
     with warnings.catch_warnings():
         warnings.simplefilter('error')
         cloudEngine(**big).checkScene()
+
+
+def test_the_pressure_solvers_give_the_same_forces(O):
+    """The three linear solvers reach one tolerance: the same forces to 1e-8 of the largest; the report names
+    the one used ('auto' takes IC on a small grid), and a misspelled name is refused when set."""
+    ids = randomCloud(O, 300, BOX)
+    O.saveTmp('cloud')
+    forces = {}
+    for solver in ('IC', 'GAMG', 'BoomerAMG', 'auto'):
+        O.loadTmp('cloud')
+        fluid = cloudEngine(flowModel='pressure', inflowVelocity=0.02, pressureSolver=solver)
+        O.engines = standardEngines(fluid, integrate=False)
+        O.step()
+        assert fluid.solveReport['converged']
+        assert fluid.solveReport['solver'] == ('IC' if solver == 'auto' else solver)
+        forces[solver] = forcesOf(O, ids)
+    scale = np.abs(forces['IC']).max()
+    assert scale > 0
+    for solver in ('GAMG', 'BoomerAMG', 'auto'):
+        assert np.abs(forces[solver] - forces['IC']).max() < 1e-8 * scale, solver
+    with pytest.raises(ValueError, match=r"pressureSolver: unknown 'amg' \(did you mean 'GAMG'\?\); valid: auto, IC, GAMG, BoomerAMG"):
+        fluid.pressureSolver = 'amg'
 
 
 def test_label_and_help(O):
