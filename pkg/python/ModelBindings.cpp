@@ -302,7 +302,7 @@ namespace {
 		d["converged"] = r.converged;
 		d["unknowns"] = r.unknowns;
 		d["isolatedCells"] = r.isolatedCells;
-		d["solver"] = pressureSolverNames[int(r.method)];
+		d["solver"] = m.flowModel == FlowModel::pressure ? bp::object(pressureSolverNames[int(r.method)]) : bp::object();
 		return d;
 	}
 	np::ndarray effectiveVolume(const FluidModel& m) { return wholeField(m, &FluidField::effectiveVolume); }

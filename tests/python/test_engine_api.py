@@ -114,7 +114,8 @@ def test_the_pressure_models_inflow_mask_and_grid_are_checked_at_the_grid(O):
 
 def test_the_pressure_solvers_give_the_same_forces(O):
     """The three linear solvers reach one tolerance: the same forces to 1e-8 of the largest; the report names
-    the one used ('auto' takes IC on a small grid), and a misspelled name is refused when set."""
+    the one used ('auto' takes IC on a small grid), and none in the level model; a misspelled name is
+    refused when set."""
     ids = randomCloud(O, 300, BOX)
     O.saveTmp('cloud')
     forces = {}
@@ -132,6 +133,11 @@ def test_the_pressure_solvers_give_the_same_forces(O):
         assert np.abs(forces[solver] - forces['IC']).max() < 1e-8 * scale, solver
     with pytest.raises(ValueError, match=r"pressureSolver: unknown 'amg' \(did you mean 'GAMG'\?\); valid: auto, IC, GAMG, BoomerAMG"):
         fluid.pressureSolver = 'amg'
+    O.loadTmp('cloud')  # the level model solves no system: its report is zeros and no solver
+    level = cloudEngine(pressureSolver='GAMG')
+    O.engines = standardEngines(level, integrate=False)
+    O.step()
+    assert level.solveReport['solver'] is None and level.solveReport['iterations'] == 0
 
 
 def test_label_and_help(O):

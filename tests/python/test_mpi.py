@@ -11,9 +11,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.path.join(HERE, 'mpi', 'settling_column.py')
 
 
-def runColumn(tmp_path, np_, interval=1, mode='owners', integration='explicit', steps=50, mesh='none', presteps=0, flowModel='level'):
+def runColumn(tmp_path, np_, interval=1, mode='owners', integration='explicit', steps=50, mesh='none', presteps=0, flowModel='level',
+              solver='auto'):
     env = dict(os.environ, SFE_MPI_OUT=str(tmp_path), SFE_MPI_NP=str(np_), SFE_MPI_STEPS=str(steps), SFE_MPI_INTERVAL=str(interval),
                SFE_MPI_MODE=mode, SFE_MPI_INTEGRATION=integration, SFE_MPI_MESH=mesh, SFE_MPI_PRESTEPS=str(presteps), SFE_MPI_FLOW=flowModel,
+               SFE_MPI_SOLVER=solver,
                PYTHONPATH=os.environ['SFE_PYTHONPATH'],
                # OpenMPI as root, and more ranks than the 2 cores of CI
                OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1', OMPI_MCA_rmaps_base_oversubscribe='1')
@@ -28,20 +30,21 @@ def relativeDifference(a, b):
     return np.abs(a - b).max() / max(np.abs(b).max(), 1e-300)
 
 
-@pytest.mark.parametrize('mode, interval, integration, mesh, flowModel', [
-    ('owners', 1, 'explicit', 'none', 'level'), ('owners', 5, 'explicit', 'none', 'level'), ('owners', 1, 'implicit', 'none', 'level'),
-    ('decomposition', 1, 'explicit', 'none', 'level'), ('migration', 5, 'explicit', 'none', 'level'),
-    ('owners', 1, 'explicit', 'plate', 'level'), ('owners', 1, 'explicit', 'closed', 'level'),
-    ('owners', 1, 'explicit', 'none', 'pressure'), ('migration', 5, 'implicit', 'plate', 'pressure')])
-def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, integration, mesh, flowModel):
+@pytest.mark.parametrize('mode, interval, integration, mesh, flowModel, solver', [
+    ('owners', 1, 'explicit', 'none', 'level', 'auto'), ('owners', 5, 'explicit', 'none', 'level', 'auto'),
+    ('owners', 1, 'implicit', 'none', 'level', 'auto'), ('decomposition', 1, 'explicit', 'none', 'level', 'auto'),
+    ('migration', 5, 'explicit', 'none', 'level', 'auto'), ('owners', 1, 'explicit', 'plate', 'level', 'auto'),
+    ('owners', 1, 'explicit', 'closed', 'level', 'auto'), ('owners', 1, 'explicit', 'none', 'pressure', 'auto'),
+    ('migration', 5, 'implicit', 'plate', 'pressure', 'auto'), ('owners', 1, 'explicit', 'none', 'pressure', 'GAMG')])
+def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, integration, mesh, flowModel, solver):
     """owners: set by the script; decomposition: mpy.DOMAIN_DECOMPOSITION; migration: bodies cross
     between the workers and mpy reallocates them (REALLOCATE_FREQUENCY = 1); mesh: a rising plate of
     facets on the master drives the flow (sourceMesh), or a rising closed box whose interior leaves
     the effective volumes (volumeCorrection), which the master shares on the halo. In the pressure
     model every rank stores the whole grid, exchanges its sums with the others and solves it; rank 0
-    owns every cell."""
+    owns every cell; with pressureSolver='GAMG' PETSc starts on each rank beside mpy's MPI and solves there."""
     pressure = flowModel == 'pressure'
-    serial, ranks = runColumn(tmp_path, 3, interval, mode, integration, mesh=mesh, flowModel=flowModel)
+    serial, ranks = runColumn(tmp_path, 3, interval, mode, integration, mesh=mesh, flowModel=flowModel, solver=solver)
     assert all(len(serial) == len(r) >= 45 and [s['iter'] for s in serial] == [m['iter'] for m in r] for r in ranks)
     assert all(m['hosted'] for r in ranks for m in r), 'on every rank O.engines holds the engine from the first step on'
     for k, s in enumerate(serial):

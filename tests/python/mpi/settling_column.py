@@ -26,6 +26,7 @@ MODE = os.environ.get('SFE_MPI_MODE', 'owners')
 # just below them, rising, with volumeCorrection (its interior leaves the effective cell volumes).
 MESH = os.environ.get('SFE_MPI_MESH', 'none')
 FLOW = os.environ.get('SFE_MPI_FLOW', 'level')  # the engine's flowModel
+SOLVER = os.environ.get('SFE_MPI_SOLVER', 'auto')  # its pressureSolver
 SIDEWAYS = 4.0 if MODE == 'migration' else 0.001  # x speed [m/s]
 records = []
 
@@ -78,7 +79,7 @@ def build():
     fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.18, 0.12, 0.36)), fluidDensity=1000, fluidViscosity=1e-6,
                                      cellSizeRelative=2, inflowVelocity=0.002, buoyancy='pressureGradient', dragLaw='DiFelice',
                                      fieldUpdateInterval=INTERVAL, dragIntegration=INTEGRATION, sourceMesh=4 if facets else None,
-                                     volumeCorrection=MESH == 'closed', flowModel=FLOW,
+                                     volumeCorrection=MESH == 'closed', flowModel=FLOW, pressureSolver=SOLVER,
                                      label='fluid')
     O.engines = [wrapper.ForceResetter(),
                  wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb(), wrapper.Bo1_Wall_Aabb(), wrapper.Bo1_Facet_Aabb()],
