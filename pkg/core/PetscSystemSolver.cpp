@@ -1,4 +1,5 @@
 #include "PetscSystemSolver.hpp"
+#include "ReusedPreconditioner.hpp"
 
 #include <petscksp.h>
 
@@ -126,7 +127,7 @@ PetscSolveReport PetscSystemSolver::solve(const Eigen::SparseMatrix<double>& low
 	// The kept preconditioner has aged once the iterations grew by a quarter: rebuilt at the next solve.
 	if (s.rebuildNext)
 		s.iterationsAfterBuild = report.iterations, s.rebuildNext = false;
-	else if (4 * report.iterations > 5 * s.iterationsAfterBuild + 8)
+	else if (preconditionerHasAged(report.iterations, s.iterationsAfterBuild))
 		s.rebuildNext = true;
 	return report;
 }

@@ -237,7 +237,7 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 			report.iterations = int(cg.iterations());
 			if (cg.preconditioner().rebuiltLast())
 				kept->iterationsAfterRebuild = report.iterations;
-			else if (4 * report.iterations > 5 * kept->iterationsAfterRebuild + 8)
+			else if (preconditionerHasAged(report.iterations, kept->iterationsAfterRebuild))
 				cg.preconditioner().rebuildNext(); // the factor has aged: rebuilt at the next solve
 		} else {
 			const auto preconditioner = report.method == PressureLinearSolver::boomerAMG ? PetscPreconditioner::hypre : PetscPreconditioner::gamg;

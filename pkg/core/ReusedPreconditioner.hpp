@@ -8,6 +8,10 @@
 
 namespace sfe {
 
+// The owners' rule: a kept preconditioner has aged once a solve takes a quarter more iterations
+// (and 8 more) than the first solve after it was built.
+inline bool preconditionerHasAged(int iterations, int iterationsAfterBuild) { return 4 * iterations > 5 * iterationsAfterBuild + 8; }
+
 template <class Factor> class ReusedPreconditioner {
 public:
 	// The next compute() rebuilds the factor from its matrix.

@@ -40,11 +40,17 @@ namespace {
 		return std::max(0.0, W);
 	}
 
-	// Along one axis, with the cuts t_1 < ... < t_n in units of the radius from the centre, the
-	// orthant beyond t is a combination of orthants at non-negative arguments 0, |t_1|, ..., |t_n|:
-	// beyond t >= 0 it is the one at |t|; beyond t < 0 it is twice the half ball (the one at 0) less
-	// the one at |t|. Piece k lies between cut k and cut k + 1 (the first beyond -infinity, twice
-	// the one at 0; the last below +infinity, nothing), so its coefficients are a difference.
+	// The orthant beyond t (-1 < t < 1, in radii from the centre) over the orthants at the non-negative
+	// arguments (0, |t|): the one at |t| for t >= 0; twice the half ball less the one at |t| for t < 0.
+	struct Pair {
+		double atZero, atT;
+	};
+	Pair beyond(double t) { return t >= 0 ? Pair {0, 1} : Pair {2, -1}; }
+
+	// Along one axis, with the cuts t_1 < ... < t_n in units of the radius from the centre, each
+	// orthant is a combination of orthants at the non-negative arguments 0, |t_1|, ..., |t_n|
+	// (beyond). Piece k lies between cut k and cut k + 1 (the first beyond -infinity, twice the one
+	// at 0; the last below +infinity, nothing), so its coefficients are a difference.
 	struct AxisPieces {
 		std::vector<double> arguments;    // m = n + 1 non-negative arguments, the first 0
 		std::vector<double> coefficients; // (n + 1) pieces x m
@@ -59,13 +65,9 @@ namespace {
 				arguments[k] = std::abs(t);
 				double* before = &coefficients[(k - 1) * m];
 				double* after = &coefficients[k * m];
-				if (t >= 0) {
-					before[k] -= sign;
-					after[k] += sign;
-				} else {
-					before[0] -= 2 * sign, before[k] += sign;
-					after[0] += 2 * sign, after[k] -= sign;
-				}
+				const Pair o = beyond(t);
+				before[0] -= sign * o.atZero, before[k] -= sign * o.atT;
+				after[0] += sign * o.atZero, after[k] += sign * o.atT;
 			};
 			coefficients[0] = 2; // the first piece starts at -infinity
 			for (std::size_t k = 1; k <= n; ++k) orthant(k, 1.0);
@@ -80,9 +82,8 @@ double unitBallOrthantVolume(double a, double b, double c)
 	for (int axis = 0; axis < 3; ++axis) {
 		argument[axis][0] = 0, argument[axis][1] = std::abs(t[axis]);
 		if (t[axis] >= 1) return 0.0;
-		if (t[axis] <= -1) coefficient[axis][0] = 2, coefficient[axis][1] = 0;
-		else if (t[axis] >= 0) coefficient[axis][0] = 0, coefficient[axis][1] = 1;
-		else coefficient[axis][0] = 2, coefficient[axis][1] = -1;
+		const Pair o = t[axis] <= -1 ? Pair {2, 0} : beyond(t[axis]); // beyond -1: the whole axis
+		coefficient[axis][0] = o.atZero, coefficient[axis][1] = o.atT;
 	}
 	double W = 0;
 	for (int u = 0; u < 2; ++u)
@@ -113,9 +114,8 @@ double sphereBoxOverlap(const Eigen::Vector3d& c, double r, const Eigen::Vector3
 
 namespace {
 	// sphereCutVolumes where no axis has more than one cut (every sphere in cells at least as wide as
-	// itself): the same sums on fixed arrays. Along an axis cut at t (from the centre, in radii) the
-	// piece above has the coefficients (0, 1) over the orthants at (0, |t|) for t >= 0, and (2, -1)
-	// for t < 0; the piece below the rest of the ball, (2, 0) less those. An uncut axis has (2).
+	// itself): the same sums on fixed arrays. Along an axis cut at t the piece above is beyond(t),
+	// the piece below the rest of the ball, (2, 0) less it; an uncut axis has (2).
 	void sphereOneCutVolumes(const Eigen::Vector3d& centre, double radius, const std::vector<double> (&cuts)[3], std::vector<double>& volumes)
 	{
 		int m[3];
@@ -128,9 +128,9 @@ namespace {
 			}
 			const double t = (cuts[a][0] - centre[a]) / radius;
 			argument[a][1] = std::abs(t);
-			const double upper0 = t >= 0 ? 0 : 2, upper1 = t >= 0 ? 1 : -1;
-			coefficient[a][0][0] = 2 - upper0, coefficient[a][0][1] = -upper1;
-			coefficient[a][1][0] = upper0, coefficient[a][1][1] = upper1;
+			const Pair upper = beyond(t);
+			coefficient[a][0][0] = 2 - upper.atZero, coefficient[a][0][1] = -upper.atT;
+			coefficient[a][1][0] = upper.atZero, coefficient[a][1][1] = upper.atT;
 		}
 		double orthant[2][2][2];
 		for (int u = 0; u < m[0]; ++u)
