@@ -49,6 +49,7 @@ add_library(sfcore STATIC
   pkg/core/DragAssembly.cpp
   pkg/core/FluidModel.cpp
   pkg/core/StepPipeline.cpp
+  pkg/core/StepPlan.cpp
   pkg/core/HaloLayout.cpp
   pkg/core/MeshSource.cpp
   pkg/core/draglaws/DragLaw.cpp)
@@ -63,42 +64,53 @@ set_target_properties(sfcore PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_
 # inside Eigen's own packet code, where it is inlined into this file.
 set_source_files_properties(pkg/core/PressureFlowSolver.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
-# Bindings: the Boost.Python module, placed inside the package folder of the build tree.
+# Bindings: the Boost.Python module, placed inside the package folder of the build tree. The path to
+# YADE (its ABI and the native bridge) is one object library, which the benchmarks' module shares.
 set(SFE_PACKAGE_DIR ${CMAKE_BINARY_DIR}/py/simplifiedfluid)
+set(SFE_BOOST_PYTHON Boost::python${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR} Boost::numpy${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR})
+add_library(sfyade OBJECT pkg/python/YadeAbi.cpp pkg/python/YadeBridge.cpp)
+set_target_properties(sfyade PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(sfyade PRIVATE sfcore Python3::Module Python3::NumPy ${SFE_BOOST_PYTHON})
+target_compile_options(sfyade PRIVATE -Wall -Wextra)
 Python3_add_library(_simplifiedfluid MODULE
   pkg/python/module.cpp
   pkg/python/ReportBindings.cpp
   pkg/python/ModelBindings.cpp
   pkg/python/BridgeBindings.cpp
-  pkg/python/BenchBindings.cpp
   pkg/python/PythonBridge.cpp
-  pkg/python/YadeAbi.cpp
-  pkg/python/YadeBridge.cpp
-  pkg/python/NativeStep.cpp)
-target_link_libraries(_simplifiedfluid PRIVATE sfcore
-  Boost::python${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR}
-  Boost::numpy${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR}
-  Python3::NumPy ${CMAKE_DL_LIBS})
-target_compile_options(_simplifiedfluid PRIVATE -Wall -Wextra)
-set_target_properties(_simplifiedfluid PROPERTIES VISIBILITY_INLINES_HIDDEN ON)
-target_link_options(_simplifiedfluid PRIVATE -Wl,-Bsymbolic)
-set_target_properties(_simplifiedfluid PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SFE_PACKAGE_DIR})
+  pkg/python/NativeStep.cpp
+  $<TARGET_OBJECTS:sfyade>)
+# What only the benchmarks and tests call (BenchBindings.cpp), built beside the production module and
+# not installed: it works on the objects the production module made, found in Boost.Python's registry.
+Python3_add_library(_simplifiedfluid_bench MODULE pkg/python/BenchBindings.cpp $<TARGET_OBJECTS:sfyade>)
+foreach(module _simplifiedfluid _simplifiedfluid_bench)
+  target_link_libraries(${module} PRIVATE sfcore ${SFE_BOOST_PYTHON} Python3::NumPy ${CMAKE_DL_LIBS})
+  target_compile_options(${module} PRIVATE -Wall -Wextra)
+  set_target_properties(${module} PROPERTIES VISIBILITY_INLINES_HIDDEN ON LIBRARY_OUTPUT_DIRECTORY ${SFE_PACKAGE_DIR})
+  target_link_options(${module} PRIVATE -Wl,-Bsymbolic)
+endforeach()
 
 # The Python package is copied next to the module at every build, so build/py is importable.
 file(GLOB SFE_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/py/simplifiedfluid/*.py)
+file(GLOB SFE_PY_OUTPUT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/py/simplifiedfluid/output/*.py)
 add_custom_target(simplifiedfluid_package ALL
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${SFE_PACKAGE_DIR}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${SFE_PACKAGE_DIR}/output
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${SFE_PY_SOURCES} ${SFE_PACKAGE_DIR}
-  DEPENDS ${SFE_PY_SOURCES}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${SFE_PY_OUTPUT_SOURCES} ${SFE_PACKAGE_DIR}/output
+  DEPENDS ${SFE_PY_SOURCES} ${SFE_PY_OUTPUT_SOURCES}
   COMMENT "Copying the simplifiedfluid Python package")
 add_dependencies(_simplifiedfluid simplifiedfluid_package)
+add_dependencies(_simplifiedfluid_bench simplifiedfluid_package)
 
 # Installed into YADE's interpreter's dist-packages, so `import simplifiedfluid` works in yade.
 execute_process(COMMAND ${YADE_PYTHON} -c "import sysconfig; print(sysconfig.get_path('purelib', 'deb_system'))"
   OUTPUT_VARIABLE SFE_PY_INSTALL_DEFAULT OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(SFE_PY_INSTALL_DIR ${SFE_PY_INSTALL_DEFAULT} CACHE PATH "Where the simplifiedfluid package is installed")
 install(TARGETS _simplifiedfluid LIBRARY DESTINATION ${SFE_PY_INSTALL_DIR}/simplifiedfluid)
+# benchmarking.py drives the benchmarks' module, which is not installed.
+list(FILTER SFE_PY_SOURCES EXCLUDE REGEX "/benchmarking\\.py$")
 install(FILES ${SFE_PY_SOURCES} DESTINATION ${SFE_PY_INSTALL_DIR}/simplifiedfluid)
+install(FILES ${SFE_PY_OUTPUT_SOURCES} DESTINATION ${SFE_PY_INSTALL_DIR}/simplifiedfluid/output)
 
 # The regression checks go into YADE's checks folder, where `yade --check` runs every script.
 file(GLOB SFE_YADE_CHECKS_FOUND /usr/lib/*/yade-double/py/yade/tests/checks)

@@ -23,7 +23,7 @@ if CHILD:
     from yade import utils, wrapper
 
     import simplifiedfluid as sf
-    from simplifiedfluid.benchmarking import StepTimer, storedBlock
+    from simplifiedfluid.benchmarking import StepTimer, mpiReducer, storedBlock
 
     NP, OUT = int(os.environ['SFE_BENCH_MPI_NP']), os.environ['SFE_BENCH_MPI_OUT']
     side = round(N ** (1 / 3))
@@ -49,7 +49,7 @@ if CHILD:
     O.dt = 1e-5
     mp.mpirun(5, NP)  # warm-up: split, grid, first collision
     engine = next(sf.engineOf(e) for e in O.engines if sf.engineOf(e))
-    reducer = engine._mpi.reducer if engine._mpi else None
+    reducer = mpiReducer(engine)
     if reducer:
         reducer.calls = reducer.values = reducer.haloValues = 0
         reducer.seconds = 0.0

@@ -65,7 +65,7 @@ def timeStepMatrix():
 def reynoldsMatrix():
     """Every law from Re = 1e-6 to 1e5: finite, positive, increasing with the slip, no jumps. With 10
     points a decade, F ~ Re^1 .. Re^2 gives neighbour ratios from 1.26 to 1.58."""
-    for law in sf._simplifiedfluid.dragLawNames():
+    for law in sf.dragLawNames():
         O.reset()
         d = 1e-3
         mat = O.materials.append(wrapper.FrictMat(density=RHO_P))
@@ -141,7 +141,7 @@ def extremeGrids():
 
 def randomScenes(count=1000):
     """Random radii, velocities, regions and options through the whole engine."""
-    laws = sf._simplifiedfluid.dragLawNames()
+    laws = sf.dragLawNames()
     bad, balanced, ran = 0, 0, 0
     start = time.perf_counter()
     for seed in range(count):

@@ -1,6 +1,10 @@
-// What only the benchmarks call (simplifiedfluid.benchmarking).
+// The module _simplifiedfluid_bench: what only the benchmarks and tests call
+// (simplifiedfluid.benchmarking). Built beside _simplifiedfluid and not installed; it works on the
+// models and bridges that module made, which Boost.Python's registry hands to it.
 #include "Bindings.hpp"
 #include "YadeBridge.hpp"
+
+#include <boost/python/module.hpp>
 
 #include "../core/PartScheduler.hpp"
 
@@ -79,8 +83,11 @@ namespace {
 	};
 }
 
-void registerBench()
+}
+
+BOOST_PYTHON_MODULE(_simplifiedfluid_bench)
 {
+	using namespace sfe::py;
 	bp::class_<FloorEngine, boost::noncopyable>("BenchFloorEngine", "Patches a PyRunner so that YADE's loop runs the bridge floor natively.",
 	                                            bp::init<bp::object, bp::object, bp::object>((bp::arg("runner"), bp::arg("bridge"), bp::arg("model"))));
 	bp::def("benchFloorStep", &floorStep, (bp::arg("bridge"), bp::arg("model")),
@@ -94,5 +101,3 @@ void registerBench()
 	bp::def("benchShiftStateLayout", &shiftStateLayout, (bp::arg("bridge"), bp::arg("bytes")),
 	        "Moves the learned pos offset, so that the next check of the layout fails.");
 }
-
-} // namespace sfe::py

@@ -6,6 +6,5 @@ namespace sfe::py {
 void registerReports(); // LocateReport, LevelReport, DragReport, StepReport (ReportBindings.cpp)
 void registerModel();   // FluidModel: settings, group, grid and output fields (ModelBindings.cpp)
 void registerBridges(); // the step on either bridge, the native bridge and the native step (BridgeBindings.cpp)
-void registerBench();   // what only the benchmarks call (BenchBindings.cpp)
 
 } // namespace sfe::py

@@ -83,6 +83,22 @@ namespace {
 	{
 		if (l.lock.owns_lock()) l.lock.unlock();
 	}
+
+	// {name: count} of every StepReason (stepReasonNames), native included.
+	bp::dict stepCounts(const NativeStepper& s)
+	{
+		bp::dict d;
+		const auto& names = stepReasonNames();
+		for (std::size_t k = 0; k < names.size(); ++k) d[names[k]] = s.stepCounts()[StepReason(k)];
+		return d;
+	}
+
+	bp::list reasonNames()
+	{
+		bp::list l;
+		for (const auto& n : stepReasonNames()) l.append(n);
+		return l;
+	}
 }
 
 void registerBridges()
@@ -92,6 +108,7 @@ void registerBridges()
 	        "One step of the model on a Python bridge (readState and addForces); returns a StepReport.");
 	bp::def("withdrawWithPython", &withdrawWithPython, (bp::arg("model"), bp::arg("bridge")),
 	        "Takes back the forces of the model's last step through a Python bridge (addForces of their negatives).");
+	bp::def("stepReasonNames", &reasonNames, "How a step may run: 'native', then each reason to enter Python (StepPlan.hpp).");
 	bp::def("missingYadeSymbols", &missingSymbols, (bp::arg("wrapperPath"), bp::arg("libraryFolder")),
 	        "Symbols the native bridge needs that the loaded YADE libraries do not export.");
 
@@ -107,13 +124,17 @@ void registerBridges()
 	        .def("__enter__", &enterLock)
 	        .def("__exit__", &exitLock);
 	bp::class_<NativeStepper, boost::noncopyable>("NativeStepper", "The engine's step as YADE's loop calls it (NativeStep.hpp).",
-	                                              bp::init<bp::object>(bp::arg("engine")))
+	                                              bp::init<bp::object, bp::object>((bp::arg("engine"), bp::arg("stepper"))))
 	        .def("patchEngine", &NativeStepper::patchEngine, (bp::arg("bridge"), bp::arg("host") = bp::object()),
 	             "Patches the owning engine, or the PyRunner host YADE calls in its place; '' when patched, else why it was refused.")
 	        .add_property("patched", &NativeStepper::patched)
 	        .def("arm", &NativeStepper::arm,
 	             (bp::arg("model"), bp::arg("bridge"), bp::arg("bodyCount"), bp::arg("lastIteration"), bp::arg("interval"), bp::arg("updateNeedsPython"),
-	              bp::arg("pythonFrom")))
+	              bp::arg("pythonFrom"), bp::arg("pythonFromReason"), bp::arg("regionVelocity") = bp::object()))
+	        .def("stay", &NativeStepper::stay, bp::arg("reason"), "The steps after this full one go to Python, for reason (stepReasonNames).")
+	        .def("countCommandStep", &NativeStepper::countCommandStep, bp::arg("reason"),
+	             "Counts a full step that YADE ran through the PyRunner's command, for reason.")
+	        .def("stepCounts", &stepCounts, "{reason: count}: the steps run natively ('native') and those that entered Python, by reason.")
 	        .def("disarm", &NativeStepper::disarm)
 	        .add_property("armed", &NativeStepper::armed)
 	        .def("invalidate", &NativeStepper::invalidate)

@@ -44,60 +44,70 @@ std::string NativeStepper::patchEngine(bp::object bridgeObject, bp::object host)
 	return "";
 }
 
-void NativeStepper::arm(bp::object model, bp::object bridge, long bodyCount, long lastIteration, int interval, bool updateNeedsPython,
-                        long pythonFrom)
+void NativeStepper::arm(bp::object modelObj, bp::object bridgeObj, long bodyCount, long lastIteration, int interval, bool updateNeedsPython,
+                        long pythonFrom, const std::string& pythonFromReason, bp::object regionVelocity)
 {
-	if (interval < 1) throw std::invalid_argument("NativeStepper.arm: interval must be at least 1");
-	plan.modelObject = model;
-	plan.bridgeObject = bridge;
-	plan.model = &bp::extract<FluidModel&>(model)();
-	plan.bridge = &bp::extract<const YadeNativeBridge&>(bridge)();
-	plan.scene = plan.bridge->abi.currentScene().weak;
-	plan.bodyCount = bodyCount;
-	plan.lastIteration = lastIteration;
-	plan.interval = interval;
-	plan.updateNeedsPython = updateNeedsPython;
-	plan.pythonFrom = pythonFrom;
-	plan.version = version.load(std::memory_order_acquire);
-	plan.armed = true;
+	const StepReason why = stepReasonFromName(pythonFromReason);
+	plan.arm(bodyCount, lastIteration, interval, updateNeedsPython, pythonFrom, why, version.load(std::memory_order_acquire));
+	plan.regionMoves = !regionVelocity.is_none();
+	if (plan.regionMoves)
+		for (int a = 0; a < 3; ++a) plan.regionVelocity[a] = bp::extract<double>(regionVelocity[a]);
+	modelObject = modelObj;
+	bridgeObject = bridgeObj;
+	model = &bp::extract<FluidModel&>(modelObj)();
+	bridge = &bp::extract<const YadeNativeBridge&>(bridgeObj)();
+	scene = bridge->abi.currentScene().weak;
+}
+
+void NativeStepper::stay(const std::string& reason)
+{
+	const StepReason why = stepReasonFromName(reason);
+	disarm();
+	plan.stay(why);
 }
 
 void NativeStepper::disarm()
 {
-	plan.armed = false;
-	plan.model = nullptr;
-	plan.bridge = nullptr;
-	plan.modelObject = plan.bridgeObject = bp::object();
+	plan.stay(StepReason::unfinished);
+	model = nullptr;
+	bridge = nullptr;
+	modelObject = bridgeObject = bp::object();
 }
 
-bool NativeStepper::stepNatively()
+StepReason NativeStepper::stepNatively()
 {
-	if (!plan.armed || version.load(std::memory_order_acquire) != plan.version) return false;
-	const YadeAbi& abi = plan.bridge->abi;
-	const YadeScene scene = abi.currentScene();
+	if (!plan.armed) return plan.unarmed;
+	const YadeAbi& abi = bridge->abi;
+	const YadeScene current = abi.currentScene();
 	const long iteration = abi.iteration();
 	// A scene that died locks to null, so a new scene at the same address is never taken for it.
-	if (plan.scene.lock().get() != scene.scene || scene.bodyCount != plan.bodyCount || iteration != plan.lastIteration + 1
-	    || iteration >= plan.pythonFrom)
-		return false;
+	const bool sameScene = scene.lock().get() == current.scene;
+	const StepReason why = plan.reasonAt(iteration, sameScene, current.bodyCount, version.load(std::memory_order_acquire));
+	if (why != StepReason::native) return why;
 	StepRequest request;
-	request.updateField = iteration % plan.interval == 0;
-	if (request.updateField && plan.updateNeedsPython) return false;
+	request.updateField = StepPlan::fieldDue(iteration, plan.interval);
 	request.timeStep = abi.timeStep();
 	{
 		const std::lock_guard<std::mutex> lock(stepping);
-		report = plan.bridge->step(*plan.model, scene, request);
+		if (plan.regionMoves) model->setRegionOffset(abi.time() * plan.regionVelocity); // as Scene.regionOffset gives it in Python
+		report = bridge->step(*model, current, request);
 	}
-	if (!report.applied) return false; // bodies are gone: the full step drops them and steps again
+	if (!report.applied) return StepReason::bodiesGone; // bodies are gone: the full step drops them and steps again
 	plan.lastIteration = iteration;
-	++steps;
-	if (report.attention) callPython("_afterNativeStep");
-	return true;
+	counts.add(StepReason::native);
+	if (report.attention) {
+		counts.add(StepReason::report);
+		callPython("afterNativeStep");
+	}
+	return StepReason::native;
 }
 
 void NativeStepper::action()
 {
-	if (!stepNatively()) callPython("_step");
+	const StepReason why = stepNatively();
+	if (why == StepReason::native) return;
+	counts.add(why);
+	callPython("step");
 }
 
 void NativeStepper::callPython(const char* method)
@@ -105,7 +115,7 @@ void NativeStepper::callPython(const char* method)
 	const PyGILState_STATE gil = PyGILState_Ensure();
 	std::string error;
 	try {
-		bp::call_method<void>(engine, method);
+		bp::call_method<void>(stepper, method);
 	} catch (const bp::error_already_set&) {
 		error = takePythonError();
 	}

@@ -2,27 +2,29 @@
 // with nothing changed since the last step it runs wholly in C++, with no GIL; otherwise it enters
 // Python, through PyGILState_Ensure, for the engine's full step.
 //
-// A full step (Python) arms the stepper with what it found: the scene, its body count, the
-// iteration, the field schedule and the settings version. The next native step runs only while all
-// of these still hold and the step needs nothing of Python: then it reads the state, updates the
-// field when due, and adds the forces. Python is entered when the scene, its body count or the
-// iteration's continuity changed, a setting was set (invalidate), a field update needs Python (a
-// source mesh, gravity), bodies were found gone, or the step's report needs attention (warnings,
+// A full step (Python) arms the stepper's StepPlan (pkg/core/StepPlan.hpp) with what it found: the
+// scene, its body count, the iteration, the field schedule and the settings version, or keeps the
+// steps after it in Python for a reason. Each step asks the plan once: a step it allows reads the
+// state, updates the field when due and adds the forces; any other enters the full step, and the
+// reason is counted (StepCounts), as is each native step whose report needs Python (warnings,
 // assertions, errors).
 #pragma once
 
 #include "YadeBridge.hpp"
 
+#include "../core/StepPlan.hpp"
+
 #include <atomic>
-#include <climits>
 #include <mutex>
 
 namespace sfe::py {
 
 class NativeStepper {
 public:
-	// engine: the SimplifiedFluidEngine that owns this stepper; held without a reference.
-	explicit NativeStepper(boost::python::object engine) : engine(engine.ptr()) { }
+	// engine: the SimplifiedFluidEngine whose step this is, the object YADE's loop calls; stepper: the
+	// Python object whose step() is the full step and whose afterNativeStep() reports a native step
+	// that needs Python. Both own this stepper, and are held without a reference.
+	NativeStepper(boost::python::object engine, boost::python::object stepper) : engine(engine.ptr()), stepper(stepper.ptr()) { }
 	~NativeStepper() { YadeAbi::releasePatch(patch); }
 	NativeStepper(const NativeStepper&) = delete;
 	NativeStepper& operator=(const NativeStepper&) = delete;
@@ -38,11 +40,18 @@ public:
 	// From the full step (with the GIL): the next steps may run natively on model and bridge while
 	// the current scene keeps bodyCount bodies, the iterations follow lastIteration one by one, and
 	// the settings version is unchanged. A field update goes to Python when updateNeedsPython, and
-	// every iteration from pythonFrom on does too.
+	// every iteration from pythonFrom on does too, for pythonFromReason. regionVelocity: None, or the
+	// constant velocity (vx, vy, vz) of the region, which the native steps then move.
 	void arm(boost::python::object model, boost::python::object bridge, long bodyCount, long lastIteration, int interval, bool updateNeedsPython,
-	         long pythonFrom);
+	         long pythonFrom, const std::string& pythonFromReason, boost::python::object regionVelocity);
+	// From the full step: the steps after it go to Python for `reason` (a StepReason's name).
+	void stay(const std::string& reason);
+	// At the start of a full step: until it arms or stays, the plan says the step did not finish.
 	void disarm();
 	bool armed() const { return plan.armed; }
+	// A step that entered the full step through the PyRunner's command, not through this stepper.
+	void countCommandStep(const std::string& reason) { counts.add(stepReasonFromName(reason)); }
+	const StepCounts& stepCounts() const { return counts; }
 	// A setting changed (from any thread): the next step is a full one.
 	void invalidate() { version.fetch_add(1, std::memory_order_acq_rel); }
 
@@ -50,29 +59,27 @@ public:
 	void action();
 	const StepReport& lastReport() const { return report; }
 	long lastIteration() const { return plan.lastIteration; }
-	long nativeSteps() const { return steps; }
+	long nativeSteps() const { return counts[StepReason::native]; }
 	// Held by every native step: what reads the model from another thread takes it too.
 	std::mutex stepping;
 
 private:
 	PyObject* engine;
+	PyObject* stepper;
 	EnginePatch* patch {nullptr};
 	boost::python::object patchedWith; // the bridge whose YadeAbi patched the engine
 	boost::python::object keptEngine;  // the engine, while it steps for a host other than itself
-	struct Plan {
-		bool armed {false};
-		boost::python::object modelObject, bridgeObject; // keep the two alive (touched with the GIL only)
-		FluidModel* model {nullptr};
-		const YadeNativeBridge* bridge {nullptr};
-		boost::weak_ptr<void> scene;
-		long bodyCount {0}, lastIteration {LONG_MIN}, pythonFrom {LONG_MAX}, version {0};
-		int interval {1};
-		bool updateNeedsPython {false};
-	} plan;
+	StepPlan plan;
+	// While armed: what the plan steps on, kept alive (touched with the GIL only).
+	boost::python::object modelObject, bridgeObject;
+	FluidModel* model {nullptr};
+	const YadeNativeBridge* bridge {nullptr};
+	boost::weak_ptr<void> scene;
 	std::atomic<long> version {0};
 	StepReport report;
-	long steps {0};
-	bool stepNatively();
+	StepCounts counts;
+	// native when the step ran natively, else why it must enter the full step.
+	StepReason stepNatively();
 	void callPython(const char* method);
 };
 

@@ -26,6 +26,7 @@ namespace {
 	using GetSceneFn = const boost::shared_ptr<void>& (*)(const void* omega);
 	using IterationFn = long (*)(void* pyOmega);
 	using TimeStepFn = double (*)(void* pyOmega);
+	using TimeFn = double (*)(void* pyOmega);
 	using ContainerGetFn = void (*)(void* result, void* pyOmega); // returns a proxy by value
 
 	struct Symbol {
@@ -41,6 +42,7 @@ namespace {
 	constexpr Symbol getSceneName {"_ZNK4yade5Omega8getSceneEv", Symbol::libyade};
 	constexpr Symbol iterationName {"_ZN4yade7pyOmega4iterEv", Symbol::wrapper};
 	constexpr Symbol timeStepName {"_ZN4yade7pyOmega6dt_getEv", Symbol::wrapper};
+	constexpr Symbol timeName {"_ZN4yade7pyOmega4timeEv", Symbol::wrapper};
 	constexpr Symbol bodiesGetName {"_ZN4yade7pyOmega10bodies_getEv", Symbol::wrapper};
 	constexpr Symbol forcesGetName {"_ZN4yade7pyOmega10forces_getEv", Symbol::wrapper};
 	constexpr Symbol pyRunnerVtableName {"_ZTVN4yade8PyRunnerE", Symbol::common};
@@ -95,6 +97,7 @@ struct YadeSymbols {
 	GetSceneFn getScene {nullptr};
 	IterationFn iteration {nullptr};
 	TimeStepFn timeStep {nullptr};
+	TimeFn time {nullptr};
 	ContainerGetFn bodiesGet {nullptr}, forcesGet {nullptr};
 	void** pyRunnerVtable {nullptr}; // offset-to-top, RTTI, then the slots
 	void** stateVtable {nullptr};    // a yade::State's vptr is stateVtable + 2
@@ -120,6 +123,7 @@ struct YadeSymbols {
 		getScene = reinterpret_cast<GetSceneFn>(find(getSceneName));
 		iteration = reinterpret_cast<IterationFn>(find(iterationName));
 		timeStep = reinterpret_cast<TimeStepFn>(find(timeStepName));
+		time = reinterpret_cast<TimeFn>(find(timeName));
 		bodiesGet = reinterpret_cast<ContainerGetFn>(find(bodiesGetName));
 		forcesGet = reinterpret_cast<ContainerGetFn>(find(forcesGetName));
 		pyRunnerVtable = static_cast<void**>(find(pyRunnerVtableName));
@@ -211,6 +215,8 @@ YadeScene YadeAbi::currentScene() const
 long YadeAbi::iteration() const { return symbols->iteration(omega); }
 
 double YadeAbi::timeStep() const { return symbols->timeStep(omega); }
+
+double YadeAbi::time() const { return symbols->time(omega); }
 
 bool YadeAbi::bodyExists(int id, const YadeScene& s) const { return id >= 0 && id < s.bodyCount && symbols->bodyById(id, s.scene).get() != nullptr; }
 

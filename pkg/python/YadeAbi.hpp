@@ -65,6 +65,7 @@ public:
 	YadeScene currentScene() const;
 	long iteration() const; // O.iter
 	double timeStep() const; // O.dt
+	double time() const;     // O.time
 	// Whether body id exists in the scene (getStateValuesFromIds aborts the process on an erased id).
 	bool bodyExists(int id, const YadeScene& s) const;
 	// pos, vel, angVel, ori (x, y, z, w): 13 doubles a body, of the current scene.

@@ -22,5 +22,4 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	sfe::py::registerReports();
 	sfe::py::registerModel();
 	sfe::py::registerBridges();
-	sfe::py::registerBench();
 }

@@ -13,6 +13,7 @@ at once, not on its schedule. Every change configures the model again.
 import keyword
 import math
 from numbers import Integral, Real
+from typing import Any, Callable, Optional
 
 from . import _simplifiedfluid
 from .combinations import closestName
@@ -35,7 +36,7 @@ ZASTAWNY_SHAPES = {
 }
 
 
-LEVELS = ('settings', 'group', 'grid', 'field')
+LEVELS: tuple[str, ...] = ('settings', 'group', 'grid', 'field')
 MAX_CELLS = 8_000_000  # the grid's cell limit
 # The largest integer the C++ side takes (a C int: intervals, samples, masks, body ids).
 INT_MAX = 2**31 - 1
@@ -47,10 +48,16 @@ class Attribute:
     or the step). check(name, value) returns the checked value or raises ValueError; its `accepts`
     says in words what it accepts."""
 
-    def __init__(self, name, default, doc, check, level='field', configure=None):
+    def __init__(self, name: str, default: Any, doc: str, check: Callable[[str, Any], Any], level: str = 'field',
+                 configure: Optional[Callable[[Any, dict], None]] = None) -> None:
         if level not in LEVELS:
             raise ValueError(f"{name}: level {level!r} is not one of {LEVELS}")
-        self.name, self.default, self.doc, self.check, self.level, self.configure = name, default, doc, check, level, configure
+        self.name: str = name
+        self.default: Any = default
+        self.doc: str = doc
+        self.check = check
+        self.level: str = level
+        self.configure = configure
 
     @property
     def unit(self):
@@ -259,7 +266,7 @@ def _setGridRequest(m, v):
     m.setReferenceDiameter(v['referenceDiameter'] or 0.0)
 
 
-ATTRIBUTES = [
+ATTRIBUTES: list[Attribute] = [
     Attribute('dragLaw', 'SchillerNaumann',
               "Drag law [-]: 'SchillerNaumann', 'DiFelice', 'Zastawny', 'constCd', or the dense-suspension laws "
               "'BVK' (Beetstra, van der Hoef and Kuipers) and 'Gidaspow' (Ergun below eps = 0.8, Wen-Yu above). Input.", _dragLaw, configure=_setLaw),

@@ -1,5 +1,7 @@
-"""What only the benchmarks use (scripts/bench_*.py): hooks into an engine's model and bridge that
-are no part of the engine's interface."""
+"""What only the benchmarks and tests use (scripts/bench_*.py): scenes to measure, tables to print,
+and hooks into an engine's model and bridge that are no part of the engine's interface. The hooks
+are the module _simplifiedfluid_bench, built beside the production module and not installed, so
+this module works in the build tree only."""
 import ctypes
 import datetime
 import os
@@ -8,9 +10,11 @@ import time
 
 from yade import utils, wrapper
 
-from . import _simplifiedfluid
+from . import _simplifiedfluid_bench as bench  # type: ignore[attr-defined]
+from .hosting import stepperOf
 
-__all__ = ['looseCloud', 'looseCloudBox', 'heapInUse', 'demEngines', 'hydroEngine', 'floorEngine', 'setWholeGrid', 'visitEveryCell', 'storedBlock', 'StepTimer', 'Table', 'writeFragment',
+__all__ = ['looseCloud', 'looseCloudBox', 'heapInUse', 'demEngines', 'hydroEngine', 'floorEngine', 'setWholeGrid', 'visitEveryCell', 'storedBlock',
+           'haloValues', 'mpiReducer', 'readStateThroughFunction', 'shiftStateLayout', 'StepTimer', 'Table', 'writeFragment',
            'tableOption']
 
 CLOUD_RADIUS, CLOUD_SOLID_FRACTION = 0.001, 0.05
@@ -59,22 +63,31 @@ def floorEngine(engine):
     """(runner, floor): a PyRunner whose every step YADE's loop runs natively as the bridge floor of
     `engine`, stepped at least once: the state read of its group and a zero force on each body, in
     the parts and threads of the engine's own step. Keep `floor` while the runner steps."""
-    if engine._bridge is None or engine._bridge.name != 'native' or not engine._model.hasGrid:
-        raise RuntimeError('floorEngine: step the engine first, with the native bridge')
+    stepper = _nativeStepper(engine, 'floorEngine')
+    if not stepper.model.hasGrid:
+        raise RuntimeError('floorEngine: step the engine first')
     runner = wrapper.PyRunner(command='pass', iterPeriod=1)
-    return runner, _simplifiedfluid.BenchFloorEngine(runner, engine._bridge.impl, engine._model)
+    return runner, bench.BenchFloorEngine(runner, stepper.bridge.impl, stepper.model)
+
+
+def _nativeStepper(engine, what):
+    """The engine's Stepper, once it has stepped with the native bridge."""
+    stepper = stepperOf(engine)
+    if stepper is None or stepper.bridge is None or stepper.bridge.name != 'native':
+        raise RuntimeError(f'{what}: step the engine first, with the native bridge')
+    return stepper
 
 
 def setWholeGrid(engine):
     """Stores the fields on the whole grid instead of the occupied block (the reference the compact
     storage is measured against)."""
-    _simplifiedfluid.benchSetCompactStorage(engine._model, False)
+    bench.benchSetCompactStorage(stepperOf(engine).model, False)
 
 
 def visitEveryCell(engine):
     """The binning and the level solve visit every stored cell instead of skipping the empty ones
     (the reference that skipping them is measured against)."""
-    _simplifiedfluid.benchSetSkipEmptyCells(engine._model, False)
+    bench.benchSetSkipEmptyCells(stepperOf(engine).model, False)
 
 
 class _Mallinfo2(ctypes.Structure):
@@ -94,14 +107,29 @@ def heapInUse():
 def readStateThroughFunction(engine):
     """The native bridge of a stepped engine reads the state through getStateValuesFromIds only,
     never through the learned layout (the reference the layout read is measured against)."""
-    if engine._bridge is None or engine._bridge.name != 'native':
-        raise RuntimeError('readStateThroughFunction: step the engine first, with the native bridge')
-    _simplifiedfluid.benchSetStateLayout(engine._bridge.impl, False)
+    bench.benchSetStateLayout(_nativeStepper(engine, 'readStateThroughFunction').bridge.impl, False)
+
+
+def shiftStateLayout(engine, bytes):
+    """Moves the native bridge's learned offset of positions by `bytes`, so that its next check of
+    the layout fails (a test of the fall-back to getStateValuesFromIds)."""
+    bench.benchShiftStateLayout(_nativeStepper(engine, 'shiftStateLayout').bridge.impl, bytes)
 
 
 def storedBlock(engine):
     """(lower cell, upper cell) of the block of cells the engine stores."""
-    return engine._model.storedBlock()
+    return stepperOf(engine).model.storedBlock()
+
+
+def mpiReducer(engine):
+    """The reducer of the engine's last step under yade.mpy (its counts of collectives), None in a serial run."""
+    mpi = stepperOf(engine).mpi
+    return mpi.reducer if mpi else None
+
+
+def haloValues(engine):
+    """Values this rank sent in the halo exchanges of the last field update (under yade.mpy)."""
+    return stepperOf(engine).model.haloValues()
 
 
 class StepTimer:
@@ -110,13 +138,14 @@ class StepTimer:
 
     def __init__(self, engine):
         self.seconds = 0.0
-        full = engine._step
+        stepper = stepperOf(engine)
+        full = stepper.step
 
         def timed():
             start = time.perf_counter()
             full()
             self.seconds += time.perf_counter() - start
-        engine._step = timed
+        stepper.step = timed  # the native step calls the stepper's step by name
 
 
 class Table:

@@ -6,6 +6,7 @@ parsed word by word with the reference code's syntax and defaults into a configu
 Every keyword maps onto one engine attribute (COMMAND_KEYWORDS, doc/command-reference.md).
 """
 import math
+from typing import Any, Optional
 
 from .combinations import closestName
 from .attributes import ATTRIBUTES, isPythonName
@@ -211,7 +212,8 @@ def parseCommand(command, regions=None, meshes=None, groups=None):
     return attributes
 
 
-def enable_simplified_fluid_model(command, regions=None, meshes=None, groups=None, insert=False):
+def enable_simplified_fluid_model(command: str, regions: Optional[dict] = None, meshes: Optional[dict] = None,
+                                  groups: Optional[dict] = None, insert: bool = False) -> Any:
     """Builds a SimplifiedFluidEngine from a command line of the reference DEM code.
 
     regions, meshes, groups: dicts from the names used in the command to a region (box or

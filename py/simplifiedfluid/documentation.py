@@ -2,7 +2,10 @@
 scripts/examples/ under /usr/share/doc/yade-simplifiedfluid; a build tree uses its source tree's doc/."""
 import os
 
-__all__ = ['INSTALLED_DOC_DIR', 'documentationDir', 'documentPath']
+from .attributes import ATTRIBUTES
+from .outputs import OUTPUTS
+
+__all__ = ['INSTALLED_DOC_DIR', 'documentationDir', 'documentPath', 'engineHelp']
 
 INSTALLED_DOC_DIR = '/usr/share/doc/yade-simplifiedfluid'
 _PACKAGE = os.path.dirname(os.path.abspath(__file__))
@@ -36,3 +39,25 @@ def documentationDir():
 def documentPath(name):
     """The path of one page, e.g. documentPath('model.md')."""
     return os.path.join(documentationDir(), name)
+
+
+def engineHelp():
+    """What help(SimplifiedFluidEngine) says: the engine, then its attributes and outputs, each in one line."""
+    lines = [
+        f"Drag on particles from a simplified, one-dimensional fluid field ({documentPath('model.md')}).",
+        "",
+        "Put it in O.engines after ForceResetter and before NewtonIntegrator (its first step refuses other places), e.g.",
+        "    SimplifiedFluidEngine(region=((0,0,0),(1,1,1)), fluidDensity=1000, fluidViscosity=1e-6, label='fluid')",
+        "",
+        "Every step it bins the group's spheres on a regular grid over the region (every fieldUpdateInterval",
+        "steps), solves the mass balance of each level along `direction` for the fluid velocity (or, with",
+        "flowModel='pressure', of each cell in three dimensions), and adds",
+        "F = attenuate * 1/2 rho_f C_d (pi r^2) |w| w, w = u_f - v_p, to every group sphere inside the region.",
+        "",
+        "Attributes (set in the constructor or later; checked when set):",
+    ]
+    lines += ['  ' + a.describe() for a in ATTRIBUTES]
+    lines += ["", "Outputs and methods (name (kind; shape; [unit]): meaning; the fields after the first step):"]
+    lines += ['  ' + o.describe() for o in OUTPUTS]
+    lines += ["", f"The attributes and outputs as tables: {documentPath('attributes.md')}."]
+    return "\n".join(lines)

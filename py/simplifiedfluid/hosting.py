@@ -10,16 +10,159 @@ O.engines[k], the label, yade.utils.typedEngine('SimplifiedFluidEngine') and isi
 the engine, so that "load, change a setting, go on" works. When the package is first imported by
 the saved PyRunner's own command, inside a step, nothing is swapped (YADE would apply an O.engines
 change made during a step only at the next step, over what the script sets in between): that
-command rebuilds the engine and hosts it in the PyRunner (engine.py).
+command rebuilds the engine and hosts it in the PyRunner (runSavedEngine).
+
+This module also knows every engine made in this process and its Stepper (register, stepperOf),
+for what a change of the scene must reach (sceneChanged) and for the checks between engines.
 """
 import builtins
 import sys
+import weakref
+from typing import TYPE_CHECKING, Optional
 
 from yade import wrapper
 
-from .engine import rebuiltEngine, sceneChanged
+from .errors import SimplifiedFluidError
+from .persistence import UNSAVED, commandToken, savedSettings
+from .settings import NAMES
 
-__all__ = ['hostLoadedEngines', 'followSceneChanges']
+if TYPE_CHECKING:
+    from .stepper import Stepper
+
+__all__ = ['hostLoadedEngines', 'followSceneChanges', 'register', 'engineOf', 'stepperOf', 'sceneChanged', 'runSavedEngine',
+           'rebuiltEngine', 'makingHosted']
+
+# Every engine made in this process, with its Stepper.
+_STEPPERS: 'weakref.WeakKeyDictionary[wrapper.PyRunner, Stepper]' = weakref.WeakKeyDictionary()
+# Engines rebuilt for a reloaded scene's PyRunner, by the token in that PyRunner's command: engineOf
+# finds them from O.engines. Weak: the stepper that patched the PyRunner keeps its engine alive.
+_HOSTED: 'weakref.WeakValueDictionary[str, wrapper.PyRunner]' = weakref.WeakValueDictionary()
+# True while an engine is made to be hosted by a loaded scene's PyRunner inside a step: that
+# PyRunner, not the engine's own object, is the one to patch.
+_makingHosted = False
+
+
+def register(engine: wrapper.PyRunner, stepper: 'Stepper') -> None:
+    _STEPPERS[engine] = stepper
+
+
+def makingHosted():
+    """Whether the engine being made will be hosted by a loaded scene's PyRunner (not patched itself)."""
+    return _makingHosted
+
+
+def engineOf(entry: object) -> Optional[wrapper.PyRunner]:
+    """The SimplifiedFluidEngine behind an entry of O.engines: the entry itself, or, for the PyRunner
+    of a reloaded scene, the engine rebuilt from it at its first step; None for any other engine."""
+    if entry in _STEPPERS:
+        return entry
+    if isinstance(entry, wrapper.PyRunner):
+        token = commandToken(entry.command)
+        engine = _HOSTED.get(token) if token is not None else None
+        if engine is not None:
+            host = _STEPPERS[engine].host
+            if host is not None and host.command == entry.command:
+                return engine
+    return None
+
+
+def stepperOf(entry: object) -> 'Optional[Stepper]':
+    """The Stepper of the engine behind an entry of O.engines (engineOf); None for any other engine."""
+    engine = engineOf(entry)
+    return _STEPPERS[engine] if engine is not None else None
+
+
+def sceneChanged() -> None:
+    """A change of the scene a native step cannot see (the periodic cell): every engine's next step
+    runs in Python and reads the scene again."""
+    for stepper in list(_STEPPERS.values()):
+        stepper.scene.cellChanged = True
+        stepper.native.invalidate()
+
+
+def _engineClass():
+    from .engine import SimplifiedFluidEngine  # engine.py builds on this module
+    return SimplifiedFluidEngine
+
+
+def runSavedEngine(token):
+    """The PyRunner command, where the engine is not patched: find this engine in O.engines by its
+    token and run its full step."""
+    O = wrapper.Omega()
+    engines = O.engines
+    token = str(token)
+    for engine in engines:
+        stepper = _STEPPERS[engine] if engine in _STEPPERS else None
+        if stepper is not None and stepper.token == token:
+            # PeriodicEngine skips a step when O.iter did not grow since its last run (a new scene,
+            # O.load of an earlier state); this engine must run at every step.
+            wrapper.PyRunner.__setattr__(engine, 'iterLast', -1)
+            stepper.stepFromCommand()
+            return
+    _rebuildReloaded(O, engines, token)
+
+
+def rebuiltEngine(runner, iteration, hosted=False):
+    """The engine a loaded scene's PyRunner stands for (YADE saves the engine as that PyRunner and
+    its command), with its settings, label and token; None for any other PyRunner. What could not
+    be saved (a predicate, a callable) must be set again before the engine's first step."""
+    global _makingHosted
+    token = commandToken(runner.command)
+    settings = savedSettings(runner.command, token) if token is not None else None
+    if settings is None:
+        return None
+    unsaved = settings.pop(UNSAVED, ())
+    _makingHosted = hosted
+    try:
+        engine = _engineClass()(**settings, label=runner.label, dead=runner.dead)
+    finally:
+        _makingHosted = False
+    stepper = _STEPPERS[engine]
+    stepper.token, stepper.settings.unsaved = token, tuple(unsaved)
+    # Set on the PyRunner before the engine stood in its place (a load where nothing hosted it): the
+    # user's change, taken now. It went into the Python wrapper it was set on, mostly the one YADE
+    # maps the label to (each read of O.engines makes a wrapper of its own).
+    labelled = getattr(builtins, runner.label, None) if runner.label else None
+    wrappers = [w for w in (labelled, runner) if isinstance(w, wrapper.PyRunner) and w.command == runner.command]
+    setOnRunner = {name: value for w in wrappers for name, value in getattr(w, '__dict__', {}).items() if name in NAMES}
+    if setOnRunner:
+        engine.set(**setOnRunner)
+    stepper.saveCommand()
+    stepper.reporter.warnIfBetweenUpdates(iteration, "the scene was loaded (O.load, or yade.mpy's copy to a worker)")
+    return engine
+
+
+def _hostIn(engine, runner):
+    """Hosts the engine in a reloaded scene's PyRunner (Stepper.hostIn); its label names the engine."""
+    stepper = _STEPPERS[engine]
+    if not stepper.hostIn(runner):
+        return False
+    _HOSTED[stepper.token] = engine
+    if runner.label:
+        setattr(builtins, runner.label, engine)  # the label names the engine, as YADE maps labels
+    return True
+
+
+def _rebuildReloaded(O, engines, token):
+    """A loaded scene's PyRunner that runs inside a step, before any SimplifiedFluidEngine was put in
+    its place (the scene was loaded before this package was imported, and the step's command
+    imported it): rebuild the engine and run this step with it. With the native bridge the engine
+    patches that PyRunner in place, so O.engines stays what the script makes it. Otherwise the engine
+    takes the PyRunner's place in O.engines, from the next step on (YADE defers engine changes made
+    inside a step)."""
+    for k, runner in enumerate(engines):
+        if not isinstance(runner, wrapper.PyRunner) or commandToken(runner.command) != token:
+            continue
+        engine = rebuiltEngine(runner, O.iter, hosted=True)
+        if engine is None:
+            continue
+        if not _hostIn(engine, runner):
+            engines[k] = engine
+            O.engines = engines
+        _STEPPERS[engine].stepFromCommand()
+        return
+    raise SimplifiedFluidError('SimplifiedFluidEngine: the engine that owns this command is no longer in O.engines; '
+                               'create a new SimplifiedFluidEngine')
 
 # Changes of the periodic cell made from Python. A native step cannot read the cell, so these send
 # every engine's next step through Python, which reads it again (a cell that deforms by its velGrad
@@ -42,7 +185,7 @@ def _insideEngineCommand():
     return False
 
 
-def hostLoadedEngines(O=None):
+def hostLoadedEngines(O: Optional[wrapper.Omega] = None) -> int:
     """Puts an engine in place of every saved engine's PyRunner in the current O.engines, and maps
     each label to its engine; returns how many. Called between steps (by the scene-replacing calls,
     and at import); nothing is done inside a saved engine's own command."""
@@ -92,7 +235,7 @@ def _noticedCall(method):
     return call
 
 
-def followSceneChanges():
+def followSceneChanges() -> None:
     """Makes each of YADE's scene-replacing calls host the loaded engines, and each change of the
     periodic cell reach the engines (once per process)."""
     for name in _SCENE_REPLACING:

@@ -81,6 +81,15 @@ OUTPUTS = [
            "velocities: 'layout' (directly in YADE's memory, at offsets learned on the group and checked), 'function' "
            "(through getStateValuesFromIds: before the layout is learned, when the law needs orientations, or after a "
            "mismatch), 'python' with the Python bridge."),
+    Output('stepReasons', 'attribute', "dict: reason -> int", '-', "The engine's steps by how they ran: 'native' wholly in "
+           "C++; each other key counts the steps that entered its full step in Python for that reason: 'first', "
+           "'unfinished' (after an error), 'waiting' (no particle yet), steps kept in Python by the scene "
+           "('pythonBridge', 'notPatched', 'distributed', 'predicateRegion', 'regionMotion', 'vtkSeries'), and changes "
+           "the native step cannot follow ('settings', 'scene', 'bodyCount', 'gap', 'fieldUpdate' with a source mesh or "
+           "a deforming cell, 'gravity' read again every 100 steps, 'recorder', 'bodiesGone'); 'report' counts native "
+           "steps that then entered Python to warn, count or raise."),
+    Output('groupIds', 'attribute', 'numpy (groupSize,) of int', '-', "Ids of the group's spheres, ascending, as the last "
+           "full step read them."),
     Output('fluidForce', 'method', 'Vector3', 'N', "Force the engine added to O.forces for body id at the last step: drag, "
            "buoyancy and the pressure force; zero when it got none. Equals O.forces.f(id) when no other engine adds "
            "force."),
@@ -102,6 +111,9 @@ OUTPUTS = [
            "set(dragLaw='constCd', Cd=0.5); nothing is set if one value is refused (ValueError naming it)."),
     Output('checkScene', 'method', 'None', '-', "Runs the first step's checks against the current scene at once, "
            "raising what the step would raise."),
+    Output('fields', 'method', "dict of numpy: volumeFraction, particleVelocity, fluidVelocity, effectiveVolume, "
+           "meshFraction", '-, m/s, m/s, m^3, -', "The fields of every cell at once (as the outputs of the same names), "
+           "from one read of the model."),
     Output('writeVTK', 'method', 'None', '-', "Writes the current fields to the ImageData file path (.vti), which ParaView "
            "reads."),
 ]

@@ -21,7 +21,7 @@ _start = {}
 
 
 def go():
-    _start.update(iteration=O.iter, time=time.perf_counter(), native=getattr(extra, '_native', None) and extra._native.nativeSteps)
+    _start.update(iteration=O.iter, time=time.perf_counter(), native=extra.stepReasons['native'] if hasattr(extra, 'stepReasons') else None)
     O.run()
 
 
@@ -31,7 +31,7 @@ def stop():
     seconds, steps = time.perf_counter() - _start['time'], O.iter - _start['iteration']
     mode = getattr(extra, 'stepMode', 'C++' if extra is not None else 'no engine')
     if mode == 'native':
-        mode += f", {extra._native.nativeSteps - _start['native']} native steps"
+        mode += f", {extra.stepReasons['native'] - _start['native']} native steps"
     with open(os.environ['SFE_BENCH_RESULT'] + '.tmp', 'w') as f:
         json.dump({'steps': steps, 'seconds': seconds, 'stepsPerSecond': steps / seconds, 'stepMode': mode}, f)
     os.replace(os.environ['SFE_BENCH_RESULT'] + '.tmp', os.environ['SFE_BENCH_RESULT'])

@@ -187,8 +187,8 @@ def _checkForces(O, engine, nonFiniteBefore):
     stable time step): what counts is the state the engine read."""
     if engine is None:
         return
-    region = engine._values['region']
-    group = set(int(i) for i in engine._sortedIds)
+    region = engine.region
+    group = set(int(i) for i in engine.groupIds)
     for b in O.bodies:
         if b is None:
             continue
@@ -231,14 +231,19 @@ def _inRegion(O, region, pos, margin):
     return True
 
 
-def _documented(error):
+def fullSteps(engine):
+    """How many steps of the engine entered its full step (every step but the native ones)."""
+    return sum(n for reason, n in engine.stepReasons.items() if reason not in ('native', 'report'))
+
+
+def documented(error):
     if isinstance(error, (ValueError, sf.SimplifiedFluidError)):
         return True
     text = str(error)  # a Python error re-raised by YADE: as the native step words it, or inside PyRunner's report
     return isinstance(error, RuntimeError) and (text.startswith(DOCUMENTED) or 'PyRunner error' in text and any(d in text for d in DOCUMENTED))
 
 
-def _lateSetting(error):
+def lateSetting(error):
     """The attribute a step's error refuses, when only the settings decided it; None otherwise."""
     text = str(error)
     if not isinstance(error, ValueError):
@@ -274,15 +279,15 @@ def runScene(seed):
             try:
                 O.run(1, True) if rng.random() < 0.5 else O.step()
             except Exception as e:  # noqa: BLE001  (every exception is judged here)
-                if not _documented(e):
+                if not documented(e):
                     raise FaultFound(f"step {step} after {kind}: undocumented {type(e).__name__}: {e}") from e
-                late = _lateSetting(e)
+                late = lateSetting(e)
                 if late:
                     raise FaultFound(f"step {step} after {kind}: {late} was accepted when set and refused at the step: {e}") from e
                 errors.append(_kindOf(e))
                 continue
         current = next((sf.engineOf(e) for e in O.engines if sf.engineOf(e) is not None), None)
-        if current is not None and current._lastIter is not None:
+        if current is not None and fullSteps(current) > 0:
             _checkForces(O, current, nonFiniteBefore)
             engine = current  # a reload rebuilt it
     return {'seed': seed, 'events': log, 'errors': errors, 'law': settings['dragLaw'], 'bodies': len(O.bodies)}

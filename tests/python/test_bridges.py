@@ -9,7 +9,8 @@ import pytest
 from yade import pack, utils, wrapper
 
 import simplifiedfluid as sf
-import simplifiedfluid.engine as engineModule
+import simplifiedfluid.benchmarking as benchmarking
+import simplifiedfluid.stepper as stepperModule
 from simplifiedfluid import analytic
 
 from scenes import cloudEngine, forcesOf, randomCloud, standardEngines
@@ -78,7 +79,7 @@ def test_native_parts_give_each_body_its_force_once(O, interval):
 
 
 def test_auto_falls_back_to_python_with_one_warning(O, monkeypatch):
-    monkeypatch.setattr(engineModule, 'nativeMissingSymbols', ['_ZN4yade16pyForceContainer9force_addE_fake'])
+    monkeypatch.setattr(stepperModule, 'nativeMissingSymbols', ['_ZN4yade16pyForceContainer9force_addE_fake'])
     fluid = cloudEngine(bridge='auto')
     with pytest.warns(sf.SimplifiedFluidWarning, match='native bridge unavailable.*force_add'):
         assert fluid.bridgeInUse == 'python'
@@ -101,7 +102,7 @@ def test_the_module_binds_its_own_eigen():
     would stand in for the module's own (the pressure solve crashed in free()). The module binds every
     call to its own definitions, and exports none of the core's."""
     import subprocess
-    module = sf._simplifiedfluid.__file__
+    module = os.path.join(os.path.dirname(sf.__file__), '_simplifiedfluid.so')
     dynamic = subprocess.run(['readelf', '-d', module], capture_output=True, text=True, check=True).stdout
     assert 'SYMBOLIC' in dynamic
     exported = subprocess.run(['nm', '-D', '-C', '--defined-only', module], capture_output=True, text=True, check=True).stdout
@@ -237,10 +238,10 @@ def stepHistory(O, steady, interval, steps=6):
     history = []
     for _ in range(steps):
         if not steady:
-            fluid._native.invalidate()
+            fluid.set()  # an empty change: the next step is a full one
         O.step()
         history.append((np.array([fluid.dragForce(i) for i in ids]), np.array([O.bodies[i].state.vel for i in ids])))
-    return history, fluid._native.nativeSteps
+    return history, fluid.stepReasons['native']
 
 
 @pytest.mark.parametrize('interval', [1, 3])
@@ -262,18 +263,17 @@ def test_native_step_leaves_another_scene_or_body_count_to_python(O):
     fluid = cloudEngine()
     O.engines = standardEngines(fluid, integrate=False)
     O.run(3, True)
-    native = fluid._native
-    assert native.nativeSteps == 2
+    assert fluid.stepReasons['native'] == 2
     new = O.bodies.append(utils.sphere((0.1, 0.1, 0.2), 0.005))
     O.step()
-    assert native.nativeSteps == 2 and fluid.groupSize == 51 and fluid.dragForce(new).norm() > 0
+    assert fluid.stepReasons['native'] == 2 and fluid.groupSize == 51 and fluid.dragForce(new).norm() > 0
     O.step()
-    assert native.nativeSteps == 3
+    assert fluid.stepReasons['native'] == 3
     O.reset()
     randomCloud(O, 50, BOX, seed=4)
     O.engines = standardEngines(fluid, integrate=False)
     O.step()
-    assert native.nativeSteps == 3 and fluid.groupSize == 50
+    assert fluid.stepReasons['native'] == 3 and fluid.groupSize == 50
     for i in ids:
         assert np.allclose(fluid.dragForce(i), expectedForce(fluid, O, i), rtol=1e-10, atol=0)
 
@@ -286,16 +286,16 @@ def test_reports_of_native_steps_still_warn(O):
     O.engines = [wrapper.ForceResetter(), fluid]  # nothing integrates: the bad state stays
     O.dt = 1e-6
     O.run(3, True)
-    assert fluid._native.nativeSteps == 2
+    assert fluid.stepReasons['native'] == 2
     O.bodies[ids[3]].state.vel = (float('nan'), 0, 0)
     with pytest.warns(sf.SimplifiedFluidWarning, match='NaN or infinite'):
         O.run(1, True)
-    assert fluid._native.nativeSteps == 3 and fluid.dragForce(ids[3]).norm() == 0
+    assert fluid.stepReasons['native'] == 3 and fluid.dragForce(ids[3]).norm() == 0
     O.bodies[ids[3]].state.vel = (0, 0, 0)
     O.dt = 10.0
     with pytest.warns(sf.SimplifiedFluidWarning, match='explicit drag oscillates'):
         O.run(1, True)
-    assert fluid._native.nativeSteps == 4
+    assert fluid.stepReasons['native'] == 4
 
 
 def residentMegabytes():
@@ -320,11 +320,11 @@ def test_the_native_step_keeps_no_scene_alive(O):
         O.run(4, True)
     cycle()
     gc.collect()
-    before, steps = residentMegabytes(), fluid._native.nativeSteps
+    before, steps = residentMegabytes(), fluid.stepReasons['native']
     for _ in range(6):
         cycle()
     gc.collect()
-    assert fluid._native.nativeSteps == steps + 6 * 3
+    assert fluid.stepReasons['native'] == steps + 6 * 3
     assert (residentMegabytes() - before) / 6 < 3.0
 
 
@@ -345,7 +345,7 @@ def test_a_layout_that_stops_matching_is_dropped_with_a_warning(O):
     stateRead 'function', and the forces of the Python bridge from then on."""
     native, nf = runCloud(O, 'native', steps=150, verbosity=1)
     assert nf.stateRead == 'layout'
-    sf._simplifiedfluid.benchShiftStateLayout(nf._bridge.impl, 8)
+    benchmarking.shiftStateLayout(nf, 8)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always')
         O.run(3, True)

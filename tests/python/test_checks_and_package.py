@@ -11,7 +11,11 @@ import pytest
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, '..', '..'))
 CHECKS = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, 'scripts', 'checks', 'check*.py')))
-SOURCES = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, 'py', 'simplifiedfluid', '*.py')))
+PACKAGE_DIR = os.path.join(ROOT, 'py', 'simplifiedfluid')
+# The package's modules as installed: every one but benchmarking.py, which drives the benchmarks'
+# module (_simplifiedfluid_bench), built beside the production one and not installed.
+SOURCES = sorted(os.path.relpath(p, PACKAGE_DIR) for pattern in ('*.py', 'output/*.py') for p in glob.glob(os.path.join(PACKAGE_DIR, pattern))
+                 if os.path.basename(p) != 'benchmarking.py')
 YADE_CHECKS = glob.glob('/usr/lib/*/yade-double/py/yade/tests/checks')[0]
 DOC_DIR = '/usr/share/doc/yade-simplifiedfluid'
 DOCS = sorted(os.path.basename(p) for pattern in ('*.md', '*.png') for p in glob.glob(os.path.join(ROOT, 'doc', pattern)))
@@ -71,6 +75,7 @@ def test_the_package_holds_the_engine_and_the_checks_and_nothing_else(package):
                       + [f'{YADE_CHECKS}/{n}' for n in CHECKS]
                       + [f'{DOC_DIR}/{n}' for n in DOCS] + [f'{DOC_DIR}/examples/{n}' for n in EXAMPLES])
     assert files == expected
+    assert 'output/vtk.py' in SOURCES and not any('bench' in f for f in files if 'dist-packages' in f)
     assert {'model.md', 'user-guide.md', 'attributes.md', 'bench-runtime-vs-error-sphere.png'} <= set(DOCS) and 'piston_tank.py' in EXAMPLES
     fields = subprocess.run(['dpkg-deb', '-f', package, 'Package', 'Depends'], capture_output=True, text=True, check=True).stdout
     assert 'Package: yade-simplifiedfluid' in fields

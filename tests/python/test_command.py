@@ -253,13 +253,15 @@ def test_the_fluid_can_come_before_the_particles(O, referenceDiameter):
         O.run(3, True)
     waiting = [w for w in caught if 'has no particle yet' in str(w.message)]
     if referenceDiameter is None:
-        assert len(waiting) == 1 and not fluid._model.hasGrid
+        assert len(waiting) == 1 and fluid.stepReasons['native'] == 0
+        with pytest.raises(RuntimeError, match='grid is built'):
+            fluid.gridShape
     else:
         assert waiting == [] and fluid.cellSize[0] == pytest.approx(0.02 * 5, rel=0.5)
         assert np.abs(fluid.fluidVelocity).max() > 0  # the rising box pushes the fluid
     ids = randomCloud(O, 30, ((0.01, 0.01, 0.2), (0.19, 0.19, 0.39)))
     O.run(3, True)
-    assert fluid._model.hasGrid and fluid.groupSize == 30
+    assert len(fluid.gridShape) == 3 and fluid.groupSize == 30
     assert all(np.isfinite(fluid.dragForce(i)).all() for i in ids) and any(fluid.dragForce(i).norm() > 0 for i in ids)
 
 

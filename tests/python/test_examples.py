@@ -8,7 +8,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from simplifiedfluid.analytic import hinderedSettlingVelocity, richardsonZakiRowe, terminalSlip
-from simplifiedfluid.vtkoutput import readImageData
+from simplifiedfluid.output.vtk import readImageData
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'

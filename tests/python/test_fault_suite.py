@@ -28,10 +28,10 @@ def test_a_setting_refused_at_a_step_counts_as_a_fault():
     fault of the suite, while an error the scene decides is documented."""
     sys.path.insert(0, os.path.join(HERE, '..', '..', 'scripts', 'faults'))
     import faultscenes
-    late = faultscenes._lateSetting
+    late = faultscenes.lateSetting
     assert late(RuntimeError("ValueError: Cd: only dragLaw='constCd' reads it, and dragLaw is 'DiFelice'")) == 'Cd'
     assert late(ValueError("fieldUpdateInterval: bad numeric conversion")) == 'fieldUpdateInterval'
     assert late(RuntimeError("ValueError: inflowMask: expected a number in [0, 1] at every point of the lower face")) is None
     assert late(RuntimeError("SimplifiedFluidError: sourceMesh: 4 selects no facet in the scene")) is None
     assert late(RuntimeError("ValueError: dragIntegration='implicit' needs a positive time step")) is None
-    assert faultscenes._documented(RuntimeError("ValueError: Cd: only dragLaw='constCd' reads it"))
+    assert faultscenes.documented(RuntimeError("ValueError: Cd: only dragLaw='constCd' reads it"))

@@ -235,7 +235,7 @@ def test_a_failed_step_leaves_no_force_behind(O, when, drive):
     O.dt = 1e-4
     if when == 'native step':
         O.run(3, True)
-        assert fluid._native.nativeSteps == 2
+        assert fluid.stepReasons['native'] == 2
     for i in ids:
         O.bodies[i].state.vel = (3.0, 0, 0)  # Re above 300: the step raises at verbosity 2
     for _ in range(3):

@@ -136,7 +136,7 @@ def test_a_blocked_level_gives_no_nan_anywhere(O, tmp_path, scene, flowModel, ve
     """Levels no balance can solve: their cells move with their particles (each cell the volume-weighted
     mean of its spheres) or with the mesh that fills them, every output and force is finite, and the
     cells and levels are counted; verbosity 1 warns through the unbalancedLevel assertion."""
-    from simplifiedfluid.vtkoutput import readImageData
+    from simplifiedfluid.output.vtk import readImageData
     fluid, blocked = (_blockedLayer if scene == 'layer' else _meshFilledLevels)(O, flowModel, verbosity)
     O.engines = [wrapper.ForceResetter(), fluid]
     O.dt = 1e-5

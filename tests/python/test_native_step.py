@@ -12,7 +12,7 @@ import pytest
 from yade import wrapper
 
 import simplifiedfluid as sf
-from simplifiedfluid import _simplifiedfluid
+import simplifiedfluid.stepper as stepperModule
 
 from scenes import cloudEngine, forcesOf, randomCloud, standardEngines, stillEngines
 
@@ -25,7 +25,7 @@ def test_the_engine_patches_itself_when_it_is_made(O):
     O.engines = standardEngines(fluid)
     assert fluid.stepMode == 'native'  # patched before its first step, which runs in Python through the patch
     O.run(4, True)
-    assert fluid.stepMode == 'native' and fluid._native.nativeSteps == 3
+    assert fluid.stepMode == 'native' and fluid.stepReasons['native'] == 3
     # label, identity and class are YADE's as before
     assert O.engines[1] is fluid and isinstance(fluid, wrapper.PyRunner) and type(fluid) is sf.SimplifiedFluidEngine
     import builtins
@@ -37,7 +37,7 @@ def test_python_bridge_never_patches(O):
     fluid = cloudEngine(bridge='python')
     O.engines = stillEngines(fluid)
     O.run(3, True)
-    assert fluid.stepMode == 'python' and fluid._native.nativeSteps == 0
+    assert fluid.stepMode == 'python' and fluid.stepReasons['native'] == 0
     assert forcesOf(O, ids).any()
 
 
@@ -51,14 +51,14 @@ def test_a_refused_patch_warns_once_and_keeps_the_python_step(O, monkeypatch):
     expected = forcesOf(O, ids)
 
     foreigners = []
-    Stepper = _simplifiedfluid.NativeStepper
+    Stepper = stepperModule.NativeStepper
 
-    def patchedFirst(engine):  # another stepper patches the engine's object before the engine does
-        foreign = Stepper(engine)
+    def patchedFirst(engine, stepper):  # another stepper patches the engine's object before the engine does
+        foreign = Stepper(engine, stepper)
         assert foreign.patchEngine(sf.bridges.NativeBridge().impl) == ''
         foreigners.append(foreign)
-        return Stepper(engine)
-    monkeypatch.setattr(_simplifiedfluid, 'NativeStepper', patchedFirst)
+        return Stepper(engine, stepper)
+    monkeypatch.setattr(stepperModule, 'NativeStepper', patchedFirst)
     fluid = cloudEngine(verbosity=1)
     monkeypatch.undo()
     foreign = foreigners[0]
@@ -69,7 +69,7 @@ def test_a_refused_patch_warns_once_and_keeps_the_python_step(O, monkeypatch):
     refusals = [w for w in caught if "cannot call the native step" in str(w.message)]
     assert len(refusals) == 1 and 'not exactly a PyRunner' in str(refusals[0].message)
     assert "stepMode = 'python'" in str(refusals[0].message)
-    assert fluid.stepMode == 'python' and fluid._native.nativeSteps == 0
+    assert fluid.stepMode == 'python' and fluid.stepReasons['native'] == 0
     assert np.array_equal(forcesOf(O, ids), expected)
     del foreign
 
@@ -87,7 +87,7 @@ def test_two_engines_in_one_scene_each_drag_their_own_group(O):
     O.engines = stillEngines(a, b)
     O.run(5, True)
     assert (a.stepMode, b.stepMode) == ('native', 'native')
-    assert (a._native.nativeSteps, b._native.nativeSteps) == (4, 4)
+    assert (a.stepReasons['native'], b.stepReasons['native']) == (4, 4)
     assert np.array_equal(forcesOf(O, first), alone[1])
     assert np.allclose(forcesOf(O, second), 1.2 * alone[2], rtol=1e-12, atol=0)  # drag goes with rho_f
 
@@ -101,13 +101,13 @@ def test_a_removed_engine_stops_and_can_come_back(O):
     O.engines = stillEngines(fluid)
     O.run(3, True)
     expected = forcesOf(O, ids)
-    assert fluid._native.nativeSteps == 2 and expected.any()
+    assert fluid.stepReasons['native'] == 2 and expected.any()
     O.engines = stillEngines()
     O.run(3, True)
-    assert not forcesOf(O, ids).any() and fluid._native.nativeSteps == 2
+    assert not forcesOf(O, ids).any() and fluid.stepReasons['native'] == 2
     O.engines = stillEngines(fluid)
     O.run(3, True)
-    assert fluid._native.nativeSteps == 4
+    assert fluid.stepReasons['native'] == 4
     assert np.array_equal(forcesOf(O, ids), expected)
 
 
@@ -124,14 +124,14 @@ def test_reset_and_load_while_patched(O, tmp_path):
     O.reset()
     randomCloud(O, 30, BOX, seed=9)
     O.engines = stillEngines(fluid)
-    steps = fluid._native.nativeSteps
+    steps = fluid.stepReasons['native']
     O.step()
-    assert fluid._native.nativeSteps == steps and fluid.groupSize == 30
+    assert fluid.stepReasons['native'] == steps and fluid.groupSize == 30
     O.load(path)
     O.run(4, True)
     loaded = sf.engineOf(O.engines[1])
     assert isinstance(loaded, sf.SimplifiedFluidEngine) and loaded is not fluid
-    assert loaded.stepMode == 'native' and loaded._native.nativeSteps > 0
+    assert loaded.stepMode == 'native' and loaded.stepReasons['native'] > 0
     assert np.array_equal(forcesOf(O, ids), expected)
 
 
@@ -148,7 +148,7 @@ def zastawnyScene(O):
 def test_an_error_in_a_native_step_reaches_the_caller_and_the_scene_goes_on(O, drive):
     ids, fluid = zastawnyScene(O)
     O.run(3, True)
-    assert fluid._native.nativeSteps == 2
+    assert fluid.stepReasons['native'] == 2
     O.bodies[ids[0]].state.vel = (30.0, 0, 0)  # Re above 300: an assertion at verbosity 2
     with pytest.raises(RuntimeError, match=r'SimplifiedFluidError: Zastawny: 1 particles outside the law'):
         O.step() if drive == 'step' else O.run(5, True)
@@ -162,18 +162,18 @@ def test_plain_pyrunners_beside_it_keep_running(O):
     """Only the engine's own object gets the patched table; YADE's PyRunners keep their command and
     their period."""
     randomCloud(O, 30, BOX)
-    sys._sfeRuns = []
-    command = 'import sys, yade.wrapper; sys._sfeRuns.append(({!r}, yade.wrapper.Omega().iter))'
+    sys.sfeRuns = []
+    command = 'import sys, yade.wrapper; sys.sfeRuns.append(({!r}, yade.wrapper.Omega().iter))'
     every = wrapper.PyRunner(command=command.format('every'), iterPeriod=1, initRun=True)
     second = wrapper.PyRunner(command=command.format('second'), iterPeriod=2)  # initRun False: not at iteration 0
     fluid = cloudEngine()
     O.engines = [wrapper.ForceResetter(), every, fluid, second]
     O.run(6, True)
-    assert fluid._native.nativeSteps == 5
-    runs = sys._sfeRuns
+    assert fluid.stepReasons['native'] == 5
+    runs = sys.sfeRuns
     assert [it for name, it in runs if name == 'every'] == list(range(6))
     assert [it for name, it in runs if name == 'second'] == [2, 4]
-    del sys._sfeRuns
+    del sys.sfeRuns
 
 
 DENSITIES = (1000.0, 1300.0)
@@ -197,9 +197,9 @@ def test_settings_set_from_another_thread_take_effect_whole(O):
     assert len({e.tobytes() for e in expected.values()}) == len(combos)
 
     fluid = cloudEngine(fluidDensity=DENSITIES[0], dragLaw=LAWS[0], region=REGIONS[0])
-    sys._sfeForces = []
-    recorder = wrapper.PyRunner(command='import sys; sys._sfeForces.append(sys._sfeRead())', iterPeriod=1)
-    sys._sfeRead = lambda: forcesOf(wrapper.Omega(), sample)
+    sys.sfeForces = []
+    recorder = wrapper.PyRunner(command='import sys; sys.sfeForces.append(sys.sfeRead())', iterPeriod=1)
+    sys.sfeRead = lambda: forcesOf(wrapper.Omega(), sample)
     O.engines = [wrapper.ForceResetter(), fluid, recorder]
     stop = threading.Event()
 
@@ -217,8 +217,8 @@ def test_settings_set_from_another_thread_take_effect_whole(O):
     finally:
         stop.set()
         thread.join()
-    recorded = sys._sfeForces
-    del sys._sfeForces, sys._sfeRead
+    recorded = sys.sfeForces
+    del sys.sfeForces, sys.sfeRead
     assert len(recorded) == 2000
     seen = []
     for forces in recorded:
@@ -226,7 +226,7 @@ def test_settings_set_from_another_thread_take_effect_whole(O):
         assert len(match) == 1, 'a step ran with torn settings'
         seen.append(match[0])
     assert len(set(seen)) >= 4  # the settings did change during the run
-    assert fluid._native.nativeSteps > 0  # steps between changes ran natively
+    assert fluid.stepReasons['native'] > 0  # steps between changes ran natively
 
 
 def test_law_parameters_belong_to_their_law(O):

@@ -3,6 +3,7 @@ warning, saving and loading, scenes that change mid-run, and error paths that le
 import math
 import os
 import resource
+import warnings
 
 import numpy as np
 import pytest
@@ -14,6 +15,11 @@ from simplifiedfluid import analytic
 from scenes import cloudEngine, randomCloud, standardEngines
 
 RHO_P, RHO_F, NU, G = 2500.0, 1000.0, 1e-6, 9.81
+
+
+def _timeStepWarnings(caught):
+    """The explicit-time-step warnings among caught warnings."""
+    return [w for w in caught if 'exceeds the smallest particle response time' in str(w.message)]
 
 
 def singleSphere(O, integration, dtOverTau, steps, d=1e-4):
@@ -36,18 +42,22 @@ def singleSphere(O, integration, dtOverTau, steps, d=1e-4):
 def test_implicit_drag_reaches_the_terminal_velocity_for_any_time_step(O, dtOverTau):
     steps = max(20, int(12 / dtOverTau))
     fluid, slip, tau = singleSphere(O, 'implicit', dtOverTau, steps)
-    O.run(steps, True)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter('always')
+        O.run(steps, True)
     v = -O.bodies[0].state.vel[2]
     assert abs(v - slip) < 1e-3 * slip, (dtOverTau, v, slip)
-    assert 'explicitTimeStep' not in fluid._warned
+    assert not _timeStepWarnings(caught)
 
 
 @pytest.mark.parametrize('dtOverTau', [0.1, 0.5])
 def test_explicit_drag_below_one_response_time_gives_the_same_velocity(O, dtOverTau):
     fluid, slip, tau = singleSphere(O, 'explicit', dtOverTau, int(40 / dtOverTau))
-    O.run(int(40 / dtOverTau), True)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter('always')
+        O.run(int(40 / dtOverTau), True)
     assert abs(-O.bodies[0].state.vel[2] - slip) < 1e-3 * slip
-    assert 'explicitTimeStep' not in fluid._warned
+    assert not _timeStepWarnings(caught)
 
 
 def test_explicit_drag_above_two_response_times_warns_and_diverges(O):

@@ -3,7 +3,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from simplifiedfluid.vtkoutput import readImageData
+from simplifiedfluid.output.vtk import readImageData
 
 from scenes import cloudEngine, randomCloud, standardEngines
 
@@ -89,7 +89,7 @@ def test_the_fields_join_a_vtk_recorders_series(O, tmp_path):
         assert shape == fluid.gridShape
         assert np.abs(arrays['volumeFraction'] - centroidFractions(positions, radii, origin, spacing, shape)).max() < 1e-5
         assert arrays['volumeFraction'].max() > 0.01
-    assert fluid.stepMode == 'native' and fluid._native.nativeSteps >= 5, fluid._native.nativeSteps
+    assert fluid.stepMode == 'native' and fluid.stepReasons['native'] >= 5, fluid.stepReasons['native']
 
 
 def test_without_a_recorder_or_vtk_period_nothing_is_written(O, tmp_path, monkeypatch):

@@ -14,6 +14,7 @@ from yade import mpy as mp
 from yade import geom, utils, wrapper
 
 import simplifiedfluid as sf
+from simplifiedfluid.benchmarking import haloValues, storedBlock
 
 OUT, NP, STEPS = os.environ['SFE_MPI_OUT'], int(os.environ.get('SFE_MPI_NP', '3')), int(os.environ.get('SFE_MPI_STEPS', '50'))
 INTERVAL = int(os.environ.get('SFE_MPI_INTERVAL', '1'))
@@ -50,8 +51,8 @@ def record():
     step['levelResiduals'] = fluid.levelResiduals().tolist()
     step['profile'] = {k: v.tolist() for k, v in fluid.profile().items()}
     step['plotData'] = fluid.plotData()
-    lo, hi = fluid._model.storedBlock()
-    step['halo'] = (fluid._model.haloValues(), 4 * int(np.prod(np.array(hi) - lo + 1)))  # sent, and 4 per stored cell
+    lo, hi = storedBlock(fluid)
+    step['halo'] = (haloValues(fluid), 4 * int(np.prod(np.array(hi) - lo + 1)))  # sent, and 4 per stored cell
     records.append(step)
 
 

@@ -9,7 +9,7 @@ intrs, ...), or <fileName><k>.vtm with multiblock."""
 import os
 import re
 
-from .vtkoutput import PvdCollection
+from .vtk import PvdCollection
 
 __all__ = ['RecorderSeries', 'nextPythonStep']
 

@@ -10,7 +10,7 @@ sums are summed over the ranks, so these are collectives, as levelResiduals() is
 rank."""
 import numpy as np
 
-from .attributes import DIRECTIONS
+from ..attributes import DIRECTIONS
 
 __all__ = ['levelProfile', 'plotScalars']
 
@@ -21,7 +21,7 @@ _SUMS = 7  # V, lambda V, eps V, eps V u, and the owned cells n, n lambda, n u
 def _levelSums(engine, axis, reducer):
     """(levels, 7): per level, over the owned cells, the sums of V, lambda V, eps V and eps V u, and of
     1, lambda and u (the weights of a level with no effective or no fluid volume)."""
-    fields = engine._outputFields()
+    fields = engine.fields()
     owned = np.asarray(engine.ownedCells, dtype=float)
     V = fields['effectiveVolume'] * owned
     lam = fields['volumeFraction']
