@@ -51,7 +51,10 @@ add_library(sfcore STATIC
   pkg/core/StepPipeline.cpp
   pkg/core/HaloLayout.cpp
   pkg/core/MeshSource.cpp
-  pkg/core/draglaws/DragLaw.cpp)
+  pkg/core/draglaws/DragLaw.cpp
+  pkg/core/flow/FlowModel.cpp
+  pkg/core/flow/LevelFlow.cpp
+  pkg/core/flow/PressureFlow.cpp)
 target_include_directories(sfcore PUBLIC pkg/core)
 target_link_libraries(sfcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE CGAL::CGAL PkgConfig::PETSC MPI::MPI_CXX)
 target_compile_options(sfcore PRIVATE -Wall -Wextra)

@@ -113,7 +113,7 @@ void drag(benchmark::State& state, const std::string& lawName)
 	sfe::DragSettings settings;
 	settings.fluid = {1000, 1e-6};
 	std::vector<Eigen::Vector3d> force;
-	for (auto _ : state) benchmark::DoNotOptimize(sfe::assembleDrag(law, settings, s.grid, s.field, s.particles, nullptr, force));
+	for (auto _ : state) benchmark::DoNotOptimize(sfe::assembleDrag(law, sfe::LevelFlow {}, settings, s.grid, s.field, s.particles, nullptr, force));
 	state.counters["ns/particle"] = benchmark::Counter(double(state.iterations() * state.range(0)), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 

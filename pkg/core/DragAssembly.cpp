@@ -19,8 +19,8 @@ namespace {
 			for (int k = 0; k < count; ++k) beta[k] = law.coefficient(in[k], fluid, diag);
 	}
 
-	// One chunk of at most chunkSize particles [first, last).
-	template <class Law>
+	// One chunk of at most chunkSize particles [first, last), the fluid velocity read as the flow model Flow stores it.
+	template <class Law, class Flow>
 	void assembleChunk(const Law& law, const DragSettings& s, const GridGeometry& grid, const FluidField& field,
 	                   const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration, std::int64_t first,
 	                   std::int64_t last, std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* dragOut, DragReport& total)
@@ -46,19 +46,11 @@ namespace {
 			if (field.hasFineVoidFraction()) {
 				const Eigen::Vector3d& x = particles.position[p];
 				fineEps = fineVoidFractionAt(field, x, ParticleSet::volumeOf(particles.radius[p]), grid.cellVolume());
-				if (field.hasVelocityVector())
-					w += interpolateFluidFluxVector(grid, field, x) / fineEps;
-				else
-					w[grid.axis] += interpolateFluidFlux(grid, field, x) / fineEps;
-			} else if (s.interpolation == FieldInterpolation::trilinear) {
-				if (field.hasVelocityVector())
-					w += interpolateFluidVelocityVector(grid, field, particles.position[p]);
-				else
-					w[grid.axis] += interpolateFluidVelocity(grid, field, particles.position[p]);
-			} else if (field.hasVelocityVector()) // the pressure model stores every cell
-				w += field.fluidVelocityVector[c];
+				Flow::addFluxAt(grid, field, x, fineEps, w);
+			} else if (s.interpolation == FieldInterpolation::trilinear)
+				Flow::addVelocityAt(grid, field, particles.position[p], w);
 			else
-				w[grid.axis] += stored ? field.fluidVelocity[c] : field.emptyCellVelocityOfLevel(particles.level[p]);
+				Flow::addVelocityOfCell(grid, field, c, particles.level[p], w);
 			SlipInput& i = in[count];
 			i = SlipInput();
 			i.diameter = 2 * particles.radius[p];
@@ -102,13 +94,13 @@ namespace {
 		total.merge(report);
 	}
 
-	template <class Law>
+	template <class Law, class Flow>
 	void assembleRange(const Law& law, const DragSettings& s, const GridGeometry& grid, const FluidField& field,
 	                   const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration, std::int64_t first,
 	                   std::int64_t last, std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* dragOut, DragReport& report)
 	{
 		for (std::int64_t begin = first; begin < last; begin += chunkSize)
-			assembleChunk(law, s, grid, field, particles, otherAcceleration, begin, std::min(last, begin + chunkSize), force, dragOut, report);
+			assembleChunk<Law, Flow>(law, s, grid, field, particles, otherAcceleration, begin, std::min(last, begin + chunkSize), force, dragOut, report);
 	}
 
 	void checkSettings(const DragSettings& settings)
@@ -117,7 +109,7 @@ namespace {
 	}
 }
 
-DragReport assembleDrag(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
+DragReport assembleDrag(const DragLaw& law, const FlowModel& flowModel, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
                         const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration,
                         std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* drag)
 {
@@ -128,28 +120,35 @@ DragReport assembleDrag(const DragLaw& law, const DragSettings& settings, const 
 	const std::int64_t chunks = (n + chunkSize - 1) / chunkSize;
 	DragReport report;
 	std::visit(
-	        [&](const auto& l) {
+	        [&](const auto& l, const auto& flow) {
+		        using Law = std::decay_t<decltype(l)>;
+		        using Flow = std::decay_t<decltype(flow)>;
 #pragma omp parallel
 		        {
 			        DragReport mine;
 #pragma omp for schedule(static) nowait
 			        for (std::int64_t chunk = 0; chunk < chunks; ++chunk)
-				        assembleChunk(l, settings, grid, field, particles, otherAcceleration, chunk * chunkSize,
+				        assembleChunk<Law, Flow>(l, settings, grid, field, particles, otherAcceleration, chunk * chunkSize,
 				                      std::min(n, (chunk + 1) * chunkSize), force, drag, mine);
 #pragma omp critical(sfeDragReport)
 			        report.merge(mine);
 		        }
 	        },
-	        law);
+	        law, flowModel);
 	return report;
 }
 
-void assembleDragRange(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
+void assembleDragRange(const DragLaw& law, const FlowModel& flowModel, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
                        const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration, std::int64_t first,
                        std::int64_t last, std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* drag, DragReport& report)
 {
 	checkSettings(settings);
-	std::visit([&](const auto& l) { assembleRange(l, settings, grid, field, particles, otherAcceleration, first, last, force, drag, report); }, law);
+	std::visit(
+	        [&](const auto& l, const auto& flow) {
+		        assembleRange<std::decay_t<decltype(l)>, std::decay_t<decltype(flow)>>(l, settings, grid, field, particles, otherAcceleration, first,
+		                                                                                last, force, drag, report);
+	        },
+	        law, flowModel);
 }
 
 } // namespace sfe

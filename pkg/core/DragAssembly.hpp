@@ -1,7 +1,8 @@
 // The one particle loop (doc/model.md sections 5 and 6): fluid state at the particle, slip, the law's
-// coefficient, attenuation and buoyancy. The loop is compiled once per law, so each law pays only
-// for what it uses (no Re for constCd, no void-fraction interpolation for a law that does not
-// read eps, no orientation without Zastawny).
+// coefficient, attenuation and buoyancy. The loop is compiled once per law and flow model, so each
+// law pays only for what it uses (no Re for constCd, no void-fraction interpolation for a law that
+// does not read eps, no orientation without Zastawny), and the fluid velocity at a particle is read
+// as the flow model stores it, with no test per particle.
 #pragma once
 
 #include "FieldInterpolation.hpp"
@@ -9,6 +10,7 @@
 #include "ImplicitDrag.hpp"
 #include "ParticleSet.hpp"
 #include "draglaws/DragLaw.hpp"
+#include "flow/FlowModel.hpp"
 
 #include <algorithm>
 #include <optional>
@@ -44,13 +46,13 @@ struct DragReport {
 // Writes force[p] (drag and buoyancy) and, when drag is given, drag[p] (drag alone) for every
 // particle, zero outside the region or when gone. Each array is written once: the loop is bound by
 // memory traffic at large N. With settings.implicit, otherAcceleration[p] is a_o (nullptr: 0);
-// particles without a mass get the explicit drag.
-DragReport assembleDrag(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
+// particles without a mass get the explicit drag. flowModel is the one that wrote the field.
+DragReport assembleDrag(const DragLaw& law, const FlowModel& flowModel, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
                         const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration,
                         std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* drag = nullptr);
 // assembleDrag for the particles [first, last) only, from any thread, into arrays already sized to
 // the group; adds to report. For a bridge that applies each part as soon as it is computed.
-void assembleDragRange(const DragLaw& law, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
+void assembleDragRange(const DragLaw& law, const FlowModel& flowModel, const DragSettings& settings, const GridGeometry& grid, const FluidField& field,
                        const ParticleSet& particles, const std::vector<Eigen::Vector3d>* otherAcceleration, std::int64_t first,
                        std::int64_t last, std::vector<Eigen::Vector3d>& force, std::vector<Eigen::Vector3d>* drag, DragReport& report);
 

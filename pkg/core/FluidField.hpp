@@ -30,8 +30,8 @@ struct FluidField {
 	std::vector<double> volumeFraction;            // lambda_c, clipped to [0, volumeFractionMax]
 	std::vector<Eigen::Vector3d> particleVelocity; // vbar_c, volume-weighted [m/s]
 	std::vector<double> fluidVelocity;             // u_c along the flow direction [m/s], in both flow models
-	// The pressure model's u_c, all three components [m/s]; its d component is fluidVelocity. Empty
-	// in the level model, whose fluid moves along d only.
+	// u_c, all three components [m/s], of a flow model whose fluid moves in three dimensions (the
+	// pressure model); its d component is fluidVelocity. Empty in one whose fluid moves along d only.
 	std::vector<Eigen::Vector3d> fluidVelocityVector;
 	std::vector<std::uint8_t> closed;              // 1: lambda_c >= volumeFractionThreshold
 	// voidFractionRefinement > 1: lambda on the block's cells split along each axis (FineVoidFraction),
@@ -92,7 +92,8 @@ struct FluidField {
 	}
 	bool hasMesh() const { return !meshFraction.empty(); }
 	bool hasFineVoidFraction() const { return !fineVolumeFraction.empty(); }
-	bool hasVelocityVector() const { return !fluidVelocityVector.empty(); }
+	// Whether fluidVelocityVector holds every stored cell, as a model of three components writes it.
+	bool holdsVelocityVector() const { return fluidVelocityVector.size() == fluidVelocity.size(); }
 	double sigma(std::int64_t c) const { return hasMesh() ? meshFraction[c] : 0.0; }
 	double meshFlux(std::int64_t c) const { return hasMesh() ? meshFraction[c] * meshVelocity[c] : 0.0; }
 	double inRegion(std::int64_t c) const { return regionFraction.empty() ? 1.0 : regionFraction[c]; }

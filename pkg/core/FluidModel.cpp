@@ -35,7 +35,7 @@ GridSizing FluidModel::buildGrid()
 	}
 	GridGeometry built = sizing.geometry;
 	built.origin += offset;
-	checkPeriodicFlow(built);
+	checkFlowGrid(built);
 	geometry = built;
 	wrapAxis = cellAxes;
 	wrapPeriod = cellPeriod;
@@ -56,16 +56,15 @@ void FluidModel::setPeriodicity(const std::array<bool, 3>& axes, const Eigen::Ve
 	cellPeriod = period;
 }
 
-void FluidModel::checkPeriodicFlow(const GridGeometry& g) const
+void FluidModel::checkFlowGrid(const GridGeometry& g) const
 {
-	if (flowModel != FlowModel::pressure || !g.periodic[g.axis]) return;
-	// The potential solve is driven by its inlet and fixed by its outlet, both on the faces normal to
-	// the flow direction; a periodic flow direction has neither.
-	static const char* axisNames[] = {"x", "y", "z"};
-	const std::string d = axisNames[g.axis];
-	throw std::invalid_argument("flowModel='pressure': the region spans the periodic cell along direction '" + d
-	                            + "', where the pressure model needs an inlet and an outlet; use flowModel='level', or a region shorter than the cell along "
-	                            + d);
+	std::visit([&](const auto& model) { model.checkGrid(g); }, flowModel);
+}
+
+void FluidModel::setFlowModel(const std::string& name)
+{
+	FlowModel named = makeFlowModel(name);
+	if (flowModelName(flowModel) != name) flowModel = std::move(named);
 }
 
 void FluidModel::wrapPosition(Eigen::Vector3d& x) const
@@ -229,29 +228,29 @@ void FluidModel::placeParticles()
 LevelReport FluidModel::updateField(const FieldReducer* reducer)
 {
 	if (!gridBuilt) throw std::logic_error("FluidModel::updateField before buildGrid");
-	checkPeriodicFlow(geometry); // flowModel may have changed since buildGrid
-	const bool pressure = flowModel == FlowModel::pressure;
+	checkFlowGrid(geometry); // flowModel may have changed since buildGrid
+	const bool wholeGrid = flowStorage(flowModel) == FlowStorage::wholeGrid;
 	if (reducer) {
 		// Rank 0 alone measures the mesh: its block covers the mesh, so it owns every mesh cell and
-		// counts the mesh terms. In the level model the others need sigma only where it takes a
-		// closed mesh's interior out of the effective volume (shareClosedMesh); u and the drag
-		// depend on lambda alone.
-		// In the pressure model every rank stores the whole grid, completes its cell sums with all
-		// the others on it, and solves it: the first distributed form, whose messages grow with the
-		// grid and the square of the ranks (doc/model.md section 11).
+		// counts the mesh terms. With a model that stores the occupied block (the level model) the
+		// others need sigma only where it takes a closed mesh's interior out of the effective volume
+		// (shareClosedMesh); u and the drag depend on lambda alone.
+		// With a model that stores the whole grid (the pressure model) every rank stores it,
+		// completes its cell sums with all the others on it, and solves it: the first distributed
+		// form, whose messages grow with the grid and the square of the ranks (doc/model.md section 11).
 		if (sourceMesh && reducer->rank() != 0) throw std::invalid_argument("sourceMesh: in a distributed run only rank 0 measures the mesh");
 		if (ghostBins < 1 + smoothing)
 			throw std::invalid_argument("ghostBins: must be at least 1 + smoothing (" + std::to_string(1 + smoothing)
 			                            + "): overlap and hat binning reach the next cell, and each smoothing pass one more");
-		const bool holdsParticles = pressure || located.hi[0] >= 0 || sourceMesh || !compactStorage;
-		halo.emplace(geometry, holdsParticles, pressure ? CellBlock(geometry) : occupiedBlock(ghostBins), sourceMesh.has_value(), *reducer);
+		const bool holdsParticles = wholeGrid || located.hi[0] >= 0 || sourceMesh || !compactStorage;
+		halo.emplace(geometry, holdsParticles, wholeGrid ? CellBlock(geometry) : occupiedBlock(ghostBins), sourceMesh.has_value(), *reducer);
 	} else
 		halo.reset();
 	const std::optional<HaloView> view = haloView(reducer);
 	// One cell of padding: overlap and hat binning spread a particle into the neighbours; and one
-	// more a smoothing pass (FieldSmoothing). The pressure model stores every cell: its fluid goes
-	// around the particles, through empty cells.
-	const CellBlock block = pressure ? CellBlock(geometry) : halo ? halo->storedBlock() : occupiedBlock(1 + smoothing);
+	// more a smoothing pass (FieldSmoothing). A model that stores the whole grid stores every cell:
+	// its fluid goes around the particles, through empty cells.
+	const CellBlock block = wholeGrid ? CellBlock(geometry) : halo ? halo->storedBlock() : occupiedBlock(1 + smoothing);
 	const int firstLevel = halo ? halo->firstLevel() : block.firstLevel(), levels = halo ? halo->levelCount() : block.grid.levelCount();
 	if (!(block == field.block) || firstLevel != field.firstLevel || levels != field.levelCount()) {
 		field.resize(block, firstLevel, levels);
@@ -279,7 +278,7 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 	}
 	closedMesh = field.hasMesh() && meshGeometry.report.closed && !meshGeometry.report.container;
 	if (halo && halo->anyMesh()) {
-		if (pressure)
+		if (wholeGrid)
 			shareMesh(*reducer); // every rank solves the whole grid: it needs sigma and W everywhere
 		else if (volumeCorrection)
 			shareClosedMesh(*reducer);
@@ -290,15 +289,7 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 	if (reducer && refinementInUse() > 1)
 		throw std::invalid_argument("voidFractionRefinement: a distributed run (yade.mpy) takes 1 only; the finer void fraction is not exchanged between ranks");
 	binFineVolumeFraction(stored, refinementInUse(), particles, flow.volumeFractionMax, field);
-	LevelReport report;
-	if (pressure) {
-		const PressureFieldReport solved = solvePressureField(stored, flow, inflowMask, field, pressureSolver);
-		report = solved.levels;
-		lastSolve = solved.solve;
-	} else {
-		report = solveLevels(stored, flow, field, view ? &*view : nullptr);
-		lastSolve = PressureSolveReport();
-	}
+	LevelReport report = std::visit([&](auto& model) { return model.solve(stored, flow, field, view ? &*view : nullptr); }, flowModel);
 	if (report.firstUnbalancedLevel >= 0) report.firstUnbalancedLevel += field.firstLevel;
 	report.clippedCells = field.clippedCells;
 	lastFieldReport = report;
@@ -377,7 +368,11 @@ FluidField FluidModel::expandedField() const
 	whole.clippedCells = field.clippedCells;
 	whole.emptyLevelVelocity = field.emptyLevelVelocity;
 	whole.inflowCells = field.inflowCells;
-	if (field.hasVelocityVector()) whole.fluidVelocityVector = field.fluidVelocityVector; // the whole grid is stored
+	// A model of three components has the vector of every cell; where the field holds none (not yet
+	// solved by this model), the fluid moves along d.
+	const bool vector = fluidVelocityComponents(flowModel) == 3;
+	const bool solvedVector = field.holdsVelocityVector();
+	if (vector) whole.fluidVelocityVector.assign(std::size_t(geometry.cellCount()), Eigen::Vector3d::Zero());
 	for (int k = 0; k < geometry.levelCount(); ++k) whole.emptyCellVelocity[k] = field.emptyCellVelocityOfLevel(k);
 	const std::int64_t n = geometry.cellCount();
 	if (field.hasMesh()) {
@@ -392,6 +387,7 @@ FluidField FluidModel::expandedField() const
 				if (!field.block.contains(ijk)) {
 					whole.effectiveVolume[c] = geometry.cellVolume() * whole.openFraction(c);
 					whole.fluidVelocity[c] = whole.emptyCellVelocity[ijk[geometry.axis]];
+					if (vector) whole.fluidVelocityVector[c][geometry.axis] = whole.fluidVelocity[c];
 					continue;
 				}
 				const std::int64_t b = field.block.index(ijk);
@@ -400,6 +396,10 @@ FluidField FluidModel::expandedField() const
 				whole.volumeFraction[c] = field.volumeFraction[b];
 				whole.particleVelocity[c] = field.particleVelocity[b];
 				whole.fluidVelocity[c] = field.fluidVelocity[b];
+				if (vector && solvedVector)
+					whole.fluidVelocityVector[c] = field.fluidVelocityVector[b];
+				else if (vector)
+					whole.fluidVelocityVector[c][geometry.axis] = whole.fluidVelocity[c];
 				whole.closed[c] = field.closed[b];
 				if (field.hasMesh()) {
 					whole.meshFraction[c] = field.meshFraction[b];
@@ -437,20 +437,11 @@ void FluidModel::addPressureGradient(const FieldReducer* reducer)
 		return;
 	}
 	const std::optional<HaloView> view = haloView(reducer);
-	const double hydrostatic = drag.fluid.density * (*pressureGradientGravity)[geometry.axis];
-	if (field.hasVelocityVector()) { // the pressure model: each cell's own balance, in three dimensions; the levels' for output
-		const std::vector<Eigen::Vector3d> cells =
-		        cellPressureGradient(geometry, field, particles, lastForce, drag.fluid.density, *pressureGradientGravity, drag.interpolation,
-		                             smoothing, view ? &*view : nullptr);
-		lastPressureGradient = levelMeanOfCellGradient(field, cells, hydrostatic);
-		addPressureForce(geometry, field, particles, cells, drag.interpolation, lastForce);
-		return;
-	}
 	const bool corrected = volumeCorrection && !regionFraction.empty();
-	lastPressureGradient = levelPressureGradient(geometry, field, particles, lastForce, corrected ? levelRegionCells : std::vector<double>(),
-	                                             drag.fluid.density, (*pressureGradientGravity)[geometry.axis], drag.interpolation,
-	                                             smoothing, view ? &*view : nullptr);
-	addPressureForce(geometry, particles, lastPressureGradient, drag.interpolation, lastForce);
+	const std::vector<double> noRegionCells;
+	const PressureForceInput in {geometry,           field,      particles, corrected ? levelRegionCells : noRegionCells,
+	                             drag.fluid.density, *pressureGradientGravity, drag.interpolation, smoothing, view ? &*view : nullptr};
+	lastPressureGradient = std::visit([&](const auto& model) { return model.addPressureForce(in, lastForce); }, flowModel);
 }
 
 std::vector<Eigen::Vector3d> FluidModel::otherAccelerations(const FieldReducer* reducer)
@@ -459,7 +450,7 @@ std::vector<Eigen::Vector3d> FluidModel::otherAccelerations(const FieldReducer* 
 	// the pressure gradient depends on the drag, and at the terminal velocity the two drags agree.
 	DragSettings explicitDrag = drag;
 	explicitDrag.implicit = false;
-	assembleDrag(law, explicitDrag, geometry, field, particles, nullptr, lastForce, &lastDrag);
+	assembleDrag(law, flowModel, explicitDrag, geometry, field, particles, nullptr, lastForce, &lastDrag);
 	addPressureGradient(reducer);
 	const std::size_t n = particles.size();
 	std::vector<Eigen::Vector3d> a(n, Eigen::Vector3d::Zero());
@@ -473,12 +464,20 @@ std::vector<Eigen::Vector3d> FluidModel::otherAccelerations(const FieldReducer* 
 	return a;
 }
 
+void FluidModel::checkFieldOfFlowModel() const
+{
+	// A model of three components reads fluidVelocityVector at every cell: it must have written it.
+	if (fluidVelocityComponents(flowModel) == 3 && !field.holdsVelocityVector())
+		throw std::logic_error("FluidModel: flowModel '" + flowModelName(flowModel) + "' has not updated the field yet; updateField before the forces");
+}
+
 DragReport FluidModel::computeForces(const FieldReducer* reducer)
 {
+	checkFieldOfFlowModel();
 	const std::vector<Eigen::Vector3d> otherAcceleration = drag.implicit ? otherAccelerations(reducer) : std::vector<Eigen::Vector3d>();
 	dragKept = !drag.buoyancyPerVolume.isZero() || pressureGradientGravity.has_value();
-	const DragReport report = assembleDrag(law, drag, geometry, field, particles, drag.implicit ? &otherAcceleration : nullptr, lastForce,
-	                                       dragKept ? &lastDrag : nullptr);
+	const DragReport report = assembleDrag(law, flowModel, drag, geometry, field, particles, drag.implicit ? &otherAcceleration : nullptr,
+	                                       lastForce, dragKept ? &lastDrag : nullptr);
 	addPressureGradient(reducer);
 	return report;
 }
@@ -494,6 +493,7 @@ std::int64_t FluidModel::particlesOffOwnBlock() const
 void FluidModel::beginForces()
 {
 	if (!forcesAreLocal()) throw std::logic_error("FluidModel::beginForces: implicit drag and the pressure gradient need computeForces");
+	checkFieldOfFlowModel();
 	lastForce.resize(particles.size());
 	dragKept = !drag.buoyancyPerVolume.isZero();
 	if (dragKept) lastDrag.resize(particles.size());
@@ -502,7 +502,7 @@ void FluidModel::beginForces()
 
 void FluidModel::computeForcesOf(std::int64_t first, std::int64_t last, DragReport& report)
 {
-	assembleDragRange(law, drag, geometry, field, particles, nullptr, first, last, lastForce, dragKept ? &lastDrag : nullptr, report);
+	assembleDragRange(law, flowModel, drag, geometry, field, particles, nullptr, first, last, lastForce, dragKept ? &lastDrag : nullptr, report);
 }
 
 int FluidModel::refinementInUse() const

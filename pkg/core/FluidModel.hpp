@@ -10,17 +10,12 @@
 #include "FineVoidFraction.hpp"
 #include "LevelFlowSolver.hpp"
 #include "MeshSource.hpp"
-#include "PressureFieldUpdate.hpp"
-#include "PressureGradient.hpp"
+#include "flow/FlowModel.hpp"
 
 #include <climits>
 #include <optional>
 
 namespace sfe {
-
-// How the flow field is found: 'level', one dimension, each level's flux shared by its open cells
-// (the reference model); 'pressure', three dimensions, one potential solve on the whole grid.
-enum class FlowModel { level, pressure };
 
 struct LocateReport {
 	std::int64_t missing {0};   // bodies gone from the scene
@@ -53,12 +48,11 @@ public:
 	DragLaw law {SchillerNaumann {}};
 	DragSettings drag;
 	FlowParameters flow;
-	FlowModel flowModel {FlowModel::level};
-	// How the pressure model's linear system is solved (PressureLinearSolver).
-	void setPressureLinearSolver(PressureLinearSolver method) { pressureSolver.method = method; }
-	// The pressure model: the part of the inflow each cell of the whole grid's lowest level takes, in
-	// levelCell order, in [0, 1] (empty: 1 everywhere).
-	std::vector<double> inflowMask;
+	// How the flow field is found (flow/FlowModel.hpp), with the model's own settings and state.
+	FlowModel flowModel {LevelFlow {}};
+	// The model called `name` (flowModelNames; else throws). The model in use, named again, is kept
+	// as it is, with its settings and its solver's warm start.
+	void setFlowModel(const std::string& name);
 	BinningMethod binning {BinningMethod::centroid};
 	// Passes of FieldSmoothing over the binned sums and the drag the pressure gradient balances (>= 0).
 	int smoothing {0};
@@ -173,8 +167,11 @@ public:
 	// dp/dd per level at the last computeForces (empty without buoyancy='pressureGradient'); in the
 	// pressure model the level's own balance, for output (the forces use each cell's gradient).
 	const std::vector<double>& pressureGradient() const { return lastPressureGradient; }
-	// The pressure model's linear solve at the last field update (zero in the level model).
-	const PressureSolveReport& solveReport() const { return lastSolve; }
+	// The flow model's linear solve at its last field update; nullptr for a model that solves none.
+	const PressureSolveReport* solveReport() const
+	{
+		return std::visit([](const auto& model) { return model.solveReport(); }, flowModel);
+	}
 	// The last field update's report: unsolvedCells and unsolvedLevels say where the fluid velocity
 	// is the mean velocity of what fills a cell rather than a solution (LevelReport).
 	const LevelReport& fieldReport() const { return lastFieldReport; }
@@ -190,8 +187,10 @@ private:
 	std::array<bool, 3> wrapAxis {{false, false, false}};
 	Eigen::Vector3d wrapPeriod {Eigen::Vector3d::Zero()};
 	void wrapPosition(Eigen::Vector3d& x) const;
-	// Throws where the pressure model would run on a grid periodic along its flow direction.
-	void checkPeriodicFlow(const GridGeometry& g) const;
+	// Throws where the flow model cannot run on the grid (the pressure model along a periodic d).
+	void checkFlowGrid(const GridGeometry& g) const;
+	// Throws where the field lacks what the flow model's drag reads (a model chosen since the last update).
+	void checkFieldOfFlowModel() const;
 	Eigen::Vector3d offset {Eigen::Vector3d::Zero()};
 	// The mesh and grid origin of the last mesh update: an unmoved mesh is not recomputed.
 	MeshGeometry meshGeometry;
@@ -234,8 +233,6 @@ private:
 	std::vector<Eigen::Vector3d> otherAccelerations(const FieldReducer* reducer);
 	void addPressureGradient(const FieldReducer* reducer);
 	std::vector<double> lastPressureGradient;
-	PressureFlowSolver pressureSolver; // keeps phi between updates: the next solve starts from it
-	PressureSolveReport lastSolve;
 	LevelReport lastFieldReport;
 };
 

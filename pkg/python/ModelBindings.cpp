@@ -173,10 +173,11 @@ namespace {
 	}
 	np::ndarray meshFraction(const FluidModel& m) { return meshField(m, &FluidField::meshFraction); }
 	np::ndarray meshVelocity(const FluidModel& m) { return meshField(m, &FluidField::meshVelocity); }
-	// u per cell: (nx, ny, nz) along d in the level model, (nx, ny, nz, 3) in the pressure model.
-	np::ndarray fluidVelocityArray(const FluidField& whole, const std::vector<Py_intptr_t>& shape)
+	// u per cell: (nx, ny, nz) along d for a flow model of one component (level), (nx, ny, nz, 3)
+	// for one of three (pressure).
+	np::ndarray fluidVelocityArray(const FluidModel& m, const FluidField& whole, const std::vector<Py_intptr_t>& shape)
 	{
-		return whole.hasVelocityVector() ? toNumpy(whole.fluidVelocityVector, shape) : toNumpy(whole.fluidVelocity, shape);
+		return fluidVelocityComponents(m.flowModel) == 3 ? toNumpy(whole.fluidVelocityVector, shape) : toNumpy(whole.fluidVelocity, shape);
 	}
 	// The fields written to VTK, from a single expansion of the block.
 	bp::dict outputFields(const FluidModel& m)
@@ -186,7 +187,7 @@ namespace {
 		bp::dict d;
 		d["volumeFraction"] = toNumpy(whole.volumeFraction, shape);
 		d["particleVelocity"] = toNumpy(whole.particleVelocity, shape);
-		d["fluidVelocity"] = fluidVelocityArray(whole, shape);
+		d["fluidVelocity"] = fluidVelocityArray(m, whole, shape);
 		d["effectiveVolume"] = toNumpy(whole.effectiveVolume, shape);
 		d["meshFraction"] = meshArray(whole, &FluidField::meshFraction, shape);
 		return d;
@@ -260,49 +261,46 @@ namespace {
 	np::ndarray fluidVelocity(const FluidModel& m)
 	{
 		const auto shape = fieldShape(m);
-		return fluidVelocityArray(m.expandedField(), shape);
-	}
-	void setFlowModel(FluidModel& m, const std::string& name)
-	{
-		if (name == "level")
-			m.flowModel = FlowModel::level;
-		else if (name == "pressure")
-			m.flowModel = FlowModel::pressure;
-		else
-			throw std::invalid_argument("flowModel: unknown '" + name + "'; valid: level, pressure");
+		return fluidVelocityArray(m, m.expandedField(), shape);
 	}
 	const char* const pressureSolverNames[] = {"auto", "IC", "GAMG", "BoomerAMG"}; // in PressureLinearSolver's order
+	// Set at every configuration, whatever the model: a model other than the pressure model reads none.
 	void setPressureSolver(FluidModel& m, const std::string& name)
 	{
 		for (int i = 0; i < 4; ++i)
 			if (name == pressureSolverNames[i]) {
-				m.setPressureLinearSolver(PressureLinearSolver(i));
+				if (auto* pressure = std::get_if<PressureFlow>(&m.flowModel)) pressure->solver.method = PressureLinearSolver(i);
 				return;
 			}
 		throw std::invalid_argument("pressureSolver: unknown '" + name + "'; valid: auto, IC, GAMG, BoomerAMG");
 	}
-	// Per cell of the lowest level, in levelCell order; None: the whole lower face.
+	// Per cell of the lowest level, in levelCell order; None: the whole lower face (and no mask for a
+	// model that reads none).
 	void setInflowMask(FluidModel& m, const bp::object& mask)
 	{
+		auto* pressure = std::get_if<PressureFlow>(&m.flowModel);
 		if (mask.is_none()) {
-			m.inflowMask.clear();
+			if (pressure) pressure->inflowMask.clear();
 			return;
 		}
+		if (!pressure)
+			throw std::invalid_argument("inflowMask: only flowModel='pressure' reads it (the model is '" + flowModelName(m.flowModel) + "')");
 		const np::ndarray a = bp::extract<np::ndarray>(mask);
 		const std::size_t n = a.shape(0);
 		const double* v = checkedData<double>(a, n, 0, "inflowMask");
-		m.inflowMask.assign(v, v + n);
+		pressure->inflowMask.assign(v, v + n);
 	}
 	bp::dict solveReport(const FluidModel& m)
 	{
-		const PressureSolveReport& r = m.solveReport();
+		const PressureSolveReport* solved = m.solveReport();
+		const PressureSolveReport r = solved ? *solved : PressureSolveReport {};
 		bp::dict d;
 		d["iterations"] = r.iterations;
 		d["relativeResidual"] = r.relativeResidual;
 		d["converged"] = r.converged;
 		d["unknowns"] = r.unknowns;
 		d["isolatedCells"] = r.isolatedCells;
-		d["solver"] = m.flowModel == FlowModel::pressure ? bp::object(pressureSolverNames[int(r.method)]) : bp::object();
+		d["solver"] = solved ? bp::object(pressureSolverNames[int(r.method)]) : bp::object();
 		return d;
 	}
 	np::ndarray effectiveVolume(const FluidModel& m) { return wholeField(m, &FluidField::effectiveVolume); }
@@ -339,12 +337,14 @@ namespace {
 	std::int64_t unsolvedLevels(const FluidModel& m) { return m.fieldReport().unsolvedLevels; }
 	double maxDiameter(const FluidModel& m) { return m.particles.maxDiameter(); }
 
-	bp::list dragLawList()
+	bp::list listOf(const std::vector<std::string>& names)
 	{
 		bp::list l;
-		for (const auto& n : dragLawNames()) l.append(n);
+		for (const auto& n : names) l.append(n);
 		return l;
 	}
+	bp::list dragLawList() { return listOf(dragLawNames()); }
+	bp::list flowModelList() { return listOf(flowModelNames()); }
 	// The laws whose coefficient reads the void fraction (voidfractionCorrection, voidFractionRefinement).
 	bp::list voidFractionLawList()
 	{
@@ -359,6 +359,7 @@ void registerModel()
 {
 	bp::def("dragLawNames", &dragLawList, "Names of the registered drag laws.");
 	bp::def("voidFractionLawNames", &voidFractionLawList, "Names of the drag laws that read the void fraction.");
+	bp::def("flowModelNames", &flowModelList, "Names of the registered flow models.");
 	bp::class_<FluidModel, boost::noncopyable>("FluidModel", "Core of the simplified fluid model (no YADE inside).")
 	        .add_property("dragLaw", &getDragLaw, &setDragLaw)
 	        .def("setCd", &setCd)
@@ -404,7 +405,7 @@ void registerModel()
 	        .def("volumeFraction", &volumeFraction)
 	        .def("particleVelocity", &particleVelocity)
 	        .def("fluidVelocity", &fluidVelocity)
-	        .def("setFlowModel", &setFlowModel)
+	        .def("setFlowModel", &FluidModel::setFlowModel)
 	        .def("setPressureSolver", &setPressureSolver)
 	        .def("setInflowMask", &setInflowMask)
 	        .def("solveReport", &solveReport)

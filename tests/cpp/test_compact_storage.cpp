@@ -42,7 +42,7 @@ FluidModel tallModel(bool compact, const Options& o, unsigned seed)
 	m.drag.fluid = {1000, 1e-6};
 	m.flow.inflowVelocity = 0.03;
 	m.flow.volumeFractionThreshold = o.threshold;
-	if (o.pressure) m.flowModel = sfe::FlowModel::pressure;
+	if (o.pressure) m.flowModel = sfe::PressureFlow {};
 	if (o.pressureGradient) m.pressureGradientGravity = Vector3d(0, 0, -9.81);
 	std::mt19937 rng(seed);
 	std::uniform_real_distribution<double> r(0.01, 0.04), x(0.05, 0.35), v(-0.2, 0.2);

@@ -86,7 +86,7 @@ double maxNorm(const std::vector<Vector3d>& v)
 
 TEST(Periodic, WrappingIsExactForWholePeriodsAndStaysInThePeriod)
 {
-	FluidModel m = makeModel(6, FlowModel::level, BinningMethod::centroid, true, true);
+	FluidModel m = makeModel(6, sfe::LevelFlow {}, BinningMethod::centroid, true, true);
 	// 0.375 + k: x + k P is exact for P = 1, so the wrap is bit-identical.
 	const double o = lower[0];
 	const std::vector<double> x {0.375, 0.375 + 3.0, 0.375 - 7.0, o + 1.0, o - 1e-17, o + 1.0 - 1e-16};
@@ -146,7 +146,7 @@ void expectShiftInvariance(FlowModel flowModel, BinningMethod binning, bool peri
 		EXPECT_NEAR(fa.volumeFraction[c], fb.volumeFraction[c], 1e-12) << "cell " << c;
 		EXPECT_NEAR(fa.fluidVelocity[c], fb.fluidVelocity[c], 1e-12) << "cell " << c;
 		EXPECT_LT((fa.particleVelocity[c] - fb.particleVelocity[c]).norm(), 1e-12) << "cell " << c;
-		if (fa.hasVelocityVector()) EXPECT_LT((fa.fluidVelocityVector[c] - fb.fluidVelocityVector[c]).norm(), 1e-12) << "cell " << c;
+		if (!fa.fluidVelocityVector.empty()) EXPECT_LT((fa.fluidVelocityVector[c] - fb.fluidVelocityVector[c]).norm(), 1e-12) << "cell " << c;
 	}
 	const double scale = maxNorm(a.forces());
 	ASSERT_GT(scale, 0);
@@ -154,15 +154,15 @@ void expectShiftInvariance(FlowModel flowModel, BinningMethod binning, bool peri
 		EXPECT_LT((a.forces()[p] - b.forces()[p]).norm(), 1e-12 * scale) << "particle " << p;
 }
 
-TEST(Periodic, LevelModelCentroidIsInvariantUnderWholePeriodShifts) { expectShiftInvariance(FlowModel::level, BinningMethod::centroid, true); }
-TEST(Periodic, LevelModelOverlapIsInvariantUnderWholePeriodShifts) { expectShiftInvariance(FlowModel::level, BinningMethod::overlap, true); }
-TEST(Periodic, PressureModelCentroidIsInvariantUnderWholePeriodShifts) { expectShiftInvariance(FlowModel::pressure, BinningMethod::centroid, false); }
-TEST(Periodic, PressureModelOverlapIsInvariantUnderWholePeriodShifts) { expectShiftInvariance(FlowModel::pressure, BinningMethod::overlap, false); }
+TEST(Periodic, LevelModelCentroidIsInvariantUnderWholePeriodShifts) { expectShiftInvariance(sfe::LevelFlow {}, BinningMethod::centroid, true); }
+TEST(Periodic, LevelModelOverlapIsInvariantUnderWholePeriodShifts) { expectShiftInvariance(sfe::LevelFlow {}, BinningMethod::overlap, true); }
+TEST(Periodic, PressureModelCentroidIsInvariantUnderWholePeriodShifts) { expectShiftInvariance(sfe::PressureFlow {}, BinningMethod::centroid, false); }
+TEST(Periodic, PressureModelOverlapIsInvariantUnderWholePeriodShifts) { expectShiftInvariance(sfe::PressureFlow {}, BinningMethod::overlap, false); }
 
 TEST(Periodic, OverlapBinningSpreadsASphereAcrossTheBoundaryAndConservesItsVolume)
 {
 	// Cells of 0.25 x 0.2667 x 0.3: a sphere at a corner of the period, one on the z boundary alone.
-	FluidModel m = makeModel(2, FlowModel::level, BinningMethod::overlap, true, true);
+	FluidModel m = makeModel(2, sfe::LevelFlow {}, BinningMethod::overlap, true, true);
 	m.particles.radius = {0.1, 0.12};
 	m.particles.position = {lower + Vector3d(0.03, -0.05, 1.2 + 0.02), lower + Vector3d(0.625, 0.4, 3 * 1.2)};
 	m.particles.velocity = {Vector3d(0, 0, 0.1), Vector3d(0, 0, -0.1)};
@@ -222,7 +222,7 @@ TEST(Periodic, TheVoidFractionIsInterpolatedAcrossTheBoundary)
 // in the pressure model (lateral axes periodic, z not).
 FluidModel denseColumn(int i0, bool periodic)
 {
-	FluidModel probe = makeModel(1, FlowModel::pressure, BinningMethod::centroid, periodic, false);
+	FluidModel probe = makeModel(1, sfe::PressureFlow {}, BinningMethod::centroid, periodic, false);
 	const sfe::GridGeometry g = probe.grid();
 	Group col;
 	for (int di = 0; di < 2; ++di)
@@ -236,7 +236,7 @@ FluidModel denseColumn(int i0, bool periodic)
 				col.position.push_back(g.origin + g.cellSize.cwiseProduct(Vector3d(i, 1, k) + corner));
 				col.velocity.push_back(Vector3d(0.01 * (q % 3), 0, -0.1 + 0.02 * k));
 			}
-	FluidModel m = makeModel(col.radius.size(), FlowModel::pressure, BinningMethod::centroid, periodic, false);
+	FluidModel m = makeModel(col.radius.size(), sfe::PressureFlow {}, BinningMethod::centroid, periodic, false);
 	m.flow.resistanceRatio = 20;
 	setGroup(m, col);
 	m.pressureGradientGravity = Vector3d(0, 0, -9.81);
@@ -251,7 +251,7 @@ TEST(Periodic, PressureModelLinksTheFacesOfAPeriodicLateralAxis)
 	EXPECT_EQ(walls.periodicAxes(), (std::array<bool, 3> {{false, false, false}}));
 	for (const sfe::LevelReport* r : {&rs, &ri, &rw}) EXPECT_EQ(r->unbalancedLevels, 0);
 	for (FluidModel* m : {&straddling, &inside, &walls}) {
-		EXPECT_TRUE(m->solveReport().converged);
+		EXPECT_TRUE(m->solveReport()->converged);
 		for (double r : m->levelResiduals()) EXPECT_LT(std::abs(r), 1e-9);
 	}
 	const sfe::GridGeometry& g = straddling.grid();
@@ -277,7 +277,7 @@ TEST(Periodic, PressureModelLinksTheFacesOfAPeriodicLateralAxis)
 
 TEST(Periodic, LevelModelBalancesEveryLevelOfAPeriodicFlowDirection)
 {
-	FluidModel m = makeModel(300, FlowModel::level, BinningMethod::overlap, true, true);
+	FluidModel m = makeModel(300, sfe::LevelFlow {}, BinningMethod::overlap, true, true);
 	Group g = randomGroup(3, 300);
 	for (std::size_t p = 0; p < g.position.size(); p += 2) g.position[p][2] += (p % 7) * extent[2] - 2 * extent[2];
 	setGroup(m, g);
@@ -305,16 +305,16 @@ TEST(Periodic, PressureModelRefusesAPeriodicFlowDirection)
 	        "flowModel='pressure': the region spans the periodic cell along direction 'z', where the pressure model needs an inlet and an "
 	        "outlet; use flowModel='level', or a region shorter than the cell along z";
 	try {
-		makeModel(10, FlowModel::pressure, BinningMethod::centroid, true, true);
+		makeModel(10, sfe::PressureFlow {}, BinningMethod::centroid, true, true);
 		FAIL() << "no error";
 	} catch (const std::invalid_argument& e) {
 		EXPECT_EQ(e.what(), expected);
 	}
 	// Chosen after the grid: the first field update refuses it.
-	FluidModel m = makeModel(10, FlowModel::level, BinningMethod::centroid, true, true);
+	FluidModel m = makeModel(10, sfe::LevelFlow {}, BinningMethod::centroid, true, true);
 	setGroup(m, randomGroup(1, 10));
 	m.locate();
-	m.flowModel = FlowModel::pressure;
+	m.flowModel = sfe::PressureFlow {};
 	try {
 		m.updateField();
 		FAIL() << "no error";
@@ -349,7 +349,7 @@ TEST(Periodic, ARegionShorterThanThePeriodCountsTheParticlesOutsideIt)
 {
 	// Along z the cell is 2 m and the region 1.2 m: positions wrap into [0.3, 2.3), and those above
 	// 1.5 are outside the region.
-	FluidModel m = makeModel(4, FlowModel::level, BinningMethod::centroid, true, false);
+	FluidModel m = makeModel(4, sfe::LevelFlow {}, BinningMethod::centroid, true, false);
 	m.particles.position = {lower + Vector3d(0.5, 0.4, 0.6), lower + Vector3d(0.5, 0.4, 0.6 + 4.0), lower + Vector3d(0.5, 0.4, 1.6),
 	                        lower + Vector3d(0.5, 0.4, 1.6 - 6.0)};
 	m.particles.velocity.assign(4, Vector3d::Zero());
@@ -361,7 +361,7 @@ TEST(Periodic, ARegionShorterThanThePeriodCountsTheParticlesOutsideIt)
 	EXPECT_NEAR(m.particles.position[1][2], lower[2] + 0.6, 1e-14);
 	EXPECT_NEAR(m.particles.position[3][2], lower[2] + 1.6, 1e-14);
 	// Without a periodic cell the position is kept as given.
-	FluidModel plain = makeModel(1, FlowModel::level, BinningMethod::centroid, false, false);
+	FluidModel plain = makeModel(1, sfe::LevelFlow {}, BinningMethod::centroid, false, false);
 	plain.particles.position = {lower + Vector3d(0.5, 0.4, 4.6)};
 	plain.particles.velocity = {Vector3d::Zero()};
 	plain.locate();

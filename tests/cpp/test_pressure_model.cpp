@@ -81,15 +81,15 @@ FluidModel laterallyUniformModel(FlowModel flowModel)
 
 TEST(PressureModel, LaterallyUniformParticlesGiveTheLevelModelsFieldAndForces)
 {
-	FluidModel level = laterallyUniformModel(FlowModel::level), pressure = laterallyUniformModel(FlowModel::pressure);
+	FluidModel level = laterallyUniformModel(sfe::LevelFlow {}), pressure = laterallyUniformModel(sfe::PressureFlow {});
 	runStep(level);
 	const sfe::LevelReport report = runStep(pressure);
 	EXPECT_EQ(report.unbalancedLevels, 0);
-	EXPECT_TRUE(pressure.solveReport().converged);
-	EXPECT_GT(pressure.solveReport().iterations, 0);
+	EXPECT_TRUE(pressure.solveReport()->converged);
+	EXPECT_GT(pressure.solveReport()->iterations, 0);
 	const sfe::FluidField a = level.expandedField(), b = pressure.expandedField();
-	ASSERT_TRUE(b.hasVelocityVector());
-	ASSERT_FALSE(a.hasVelocityVector());
+	ASSERT_FALSE(b.fluidVelocityVector.empty());
+	ASSERT_TRUE(a.fluidVelocityVector.empty());
 	double uScale = 0;
 	for (double u : a.fluidVelocity) uScale = std::max(uScale, std::abs(u));
 	ASSERT_GT(uScale, 0.01);
@@ -106,7 +106,7 @@ TEST(PressureModel, LaterallyUniformParticlesGiveTheLevelModelsFieldAndForces)
 
 TEST(PressureModel, ARandomGroupBalancesEveryLevelAndIsDraggedAlongTheFluidsVector)
 {
-	FluidModel m = randomModel(7, FlowModel::pressure);
+	FluidModel m = randomModel(7, sfe::PressureFlow {});
 	const sfe::LevelReport report = runStep(m);
 	EXPECT_EQ(report.unbalancedLevels, 0);
 	for (double r : m.levelResiduals()) EXPECT_LT(std::abs(r), 1e-9);
@@ -129,7 +129,7 @@ TEST(PressureModel, ARandomGroupBalancesEveryLevelAndIsDraggedAlongTheFluidsVect
 
 TEST(PressureModel, EachCellsPressureGradientBalancesItsDrag)
 {
-	FluidModel dragOnly = randomModel(11, FlowModel::pressure), buoyant = randomModel(11, FlowModel::pressure);
+	FluidModel dragOnly = randomModel(11, sfe::PressureFlow {}), buoyant = randomModel(11, sfe::PressureFlow {});
 	const Vector3d gravity(0, 0, -9.81);
 	buoyant.pressureGradientGravity = gravity;
 	runStep(dragOnly);
@@ -149,11 +149,12 @@ TEST(PressureModel, EachCellsPressureGradientBalancesItsDrag)
 
 TEST(PressureModel, TheInflowMaskSetsWhatEveryLevelCarries)
 {
-	FluidModel m = randomModel(3, FlowModel::pressure, 150);
+	FluidModel m = randomModel(3, sfe::PressureFlow {}, 150);
 	m.flow.inflowVelocity = 0.2;
 	const sfe::GridGeometry& g = m.grid();
-	m.inflowMask.assign(std::size_t(g.cellsPerLevel()), 0.0);
-	m.inflowMask[0] = 1.0, m.inflowMask[1] = 0.5; // one and a half cells of the lower face
+	std::vector<double>& mask = std::get<sfe::PressureFlow>(m.flowModel).inflowMask;
+	mask.assign(std::size_t(g.cellsPerLevel()), 0.0);
+	mask[0] = 1.0, mask[1] = 0.5; // one and a half cells of the lower face
 	runStep(m);
 	for (double r : m.levelResiduals()) EXPECT_LT(std::abs(r), 1e-9);
 	const sfe::FluidField f = m.expandedField();
@@ -165,7 +166,7 @@ TEST(PressureModel, TheInflowMaskSetsWhatEveryLevelCarries)
 		});
 		EXPECT_NEAR(flux, 0.2 * 1.5 * g.cellArea(), 1e-9 * 0.2 * g.cellArea()) << "level " << k;
 	}
-	m.inflowMask.pop_back();
+	mask.pop_back();
 	m.locate();
 	EXPECT_THROW(m.updateField(), std::invalid_argument);
 }
@@ -176,7 +177,7 @@ TEST(PressureModel, RigidCellsThatDoNotConserveMassUnbalanceTheirLevels)
 	// conserve mass and every level carries the inflow; stacked at different speeds they do not,
 	// and the report names the levels.
 	for (const double spread : {0.0, 0.1}) {
-		FluidModel m = makeModel(std::vector<double>(4, 0.04), FlowModel::pressure);
+		FluidModel m = makeModel(std::vector<double>(4, 0.04), sfe::PressureFlow {});
 		m.flow.volumeFractionThreshold = 0.01;
 		m.flow.volumeFractionMax = 0.5;
 		const sfe::GridGeometry& g = m.grid();
@@ -202,7 +203,8 @@ TEST(PressureModel, RigidCellsThatDoNotConserveMassUnbalanceTheirLevels)
 // and force is finite, and the report counts the cells and levels.
 TEST(PressureModel, ABlockedLevelMovesWithItsParticlesInBothModels)
 {
-	for (const FlowModel flowModel : {FlowModel::level, FlowModel::pressure}) {
+	for (const std::string& what : sfe::flowModelNames()) {
+		const FlowModel flowModel = sfe::makeFlowModel(what);
 		const sfe::GridGeometry g = makeModel({0.05}, flowModel).grid();
 		const int blocked = 2;
 		std::vector<double> radii;
@@ -219,10 +221,9 @@ TEST(PressureModel, ABlockedLevelMovesWithItsParticlesInBothModels)
 		m.particles.velocity = velocity;
 		m.flow.volumeFractionThreshold = 0.01;
 		const sfe::LevelReport report = runStep(m);
-		const std::string what = flowModel == FlowModel::level ? "level" : "pressure";
 		EXPECT_EQ(report.closedCells, g.cellsPerLevel()) << what;
 		EXPECT_GT(report.unbalancedLevels, 0) << what;
-		const bool pressure = flowModel == FlowModel::pressure;
+		const bool pressure = std::holds_alternative<sfe::PressureFlow>(flowModel);
 		EXPECT_EQ(report.unsolvedLevels, pressure ? blocked + 1 : 1) << what; // the pressure model cuts off the levels below
 		EXPECT_EQ(report.unsolvedCells, pressure ? blocked * g.cellsPerLevel() : 0) << what;
 		EXPECT_EQ(m.fieldReport().unsolvedCells, report.unsolvedCells);
@@ -251,7 +252,7 @@ TEST(PressureModel, ABlockedLevelMovesWithItsParticlesInBothModels)
 // cells below it, cut off from the outlet, hold nothing and take 0, and the field stays finite.
 TEST(PressureModel, AMeshThatFillsALevelGivesItsVelocity)
 {
-	const sfe::GridGeometry g = makeModel({0.05}, FlowModel::pressure).grid();
+	const sfe::GridGeometry g = makeModel({0.05}, sfe::PressureFlow {}).grid();
 	sfe::FluidField f;
 	f.resize(g);
 	const auto n = std::size_t(g.cellCount());
@@ -277,7 +278,7 @@ TEST(PressureModel, AMeshThatFillsALevelGivesItsVelocity)
 // one that fills it does: they move with the mesh, and no cell passes a flux through the round-off.
 TEST(PressureModel, AMeshCoveringALevelToRoundOffLeavesItNoFluid)
 {
-	const sfe::GridGeometry g = makeModel({0.05}, FlowModel::pressure).grid();
+	const sfe::GridGeometry g = makeModel({0.05}, sfe::PressureFlow {}).grid();
 	sfe::FluidField f;
 	f.resize(g);
 	const auto n = std::size_t(g.cellCount());

@@ -1,0 +1,71 @@
+// The registry of flow models, built from the FlowModel variant as the drag laws' is from DragLaw:
+// every alternative is registered and named, names parse back to their model, and an unknown name
+// lists every valid one.
+#include "FluidModel.hpp"
+#include "flow/FlowModel.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <variant>
+
+namespace {
+
+using sfe::FlowModel;
+
+template <std::size_t... I> std::set<std::size_t> parsedAlternatives(std::index_sequence<I...>)
+{
+	std::set<std::size_t> indices;
+	(indices.insert(sfe::makeFlowModel(std::variant_alternative_t<I, FlowModel>::name).index()), ...);
+	return indices;
+}
+
+TEST(FlowModelRegistry, EveryAlternativeIsRegisteredAndNamed)
+{
+	const auto names = sfe::flowModelNames();
+	EXPECT_EQ(names.size(), std::variant_size_v<FlowModel>);
+	EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size()) << "a name is given twice";
+	for (const auto& name : names) {
+		EXPECT_FALSE(name.empty());
+		EXPECT_EQ(sfe::flowModelName(sfe::makeFlowModel(name)), name);
+	}
+	// Each alternative's own name parses to that alternative.
+	EXPECT_EQ(parsedAlternatives(std::make_index_sequence<std::variant_size_v<FlowModel>> {}).size(), std::variant_size_v<FlowModel>);
+	for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(sfe::makeFlowModel(names[i]).index(), i) << names[i];
+}
+
+TEST(FlowModelRegistry, NamesInOrder)
+{
+	EXPECT_EQ(sfe::flowModelNames(), (std::vector<std::string> {"level", "pressure"}));
+}
+
+TEST(FlowModelRegistry, UnknownNameListsEveryValidName)
+{
+	try {
+		sfe::makeFlowModel("x");
+		FAIL() << "makeFlowModel(\"x\") did not throw";
+	} catch (const std::invalid_argument& e) {
+		EXPECT_EQ(std::string(e.what()), "flowModel: unknown 'x'; valid: level, pressure");
+	}
+	EXPECT_THROW(sfe::makeFlowModel(""), std::invalid_argument);
+	EXPECT_THROW(sfe::makeFlowModel("Level"), std::invalid_argument); // names are exact
+}
+
+TEST(FlowModelRegistry, TheModelNamedAgainKeepsItsSettings)
+{
+	sfe::FluidModel m;
+	EXPECT_EQ(sfe::flowModelName(m.flowModel), "level"); // the default
+	m.setFlowModel("pressure");
+	std::get<sfe::PressureFlow>(m.flowModel).inflowMask = {0.5};
+	m.setFlowModel("pressure");
+	EXPECT_EQ(std::get<sfe::PressureFlow>(m.flowModel).inflowMask, std::vector<double> {0.5});
+	EXPECT_THROW(m.setFlowModel("nope"), std::invalid_argument);
+	EXPECT_TRUE(std::holds_alternative<sfe::PressureFlow>(m.flowModel)); // a refused name changes nothing
+	m.setFlowModel("level");
+	EXPECT_TRUE(std::holds_alternative<sfe::LevelFlow>(m.flowModel));
+	EXPECT_EQ(m.solveReport(), nullptr); // the level model solves no linear system
+}
+
+} // namespace
