@@ -26,7 +26,7 @@ VOLUME_FRACTION_METHODS = ('centroid', 'overlap', 'hat')
 FIELD_INTERPOLATIONS = ('trilinear', 'cell')
 BRIDGE_MODES = ('auto', 'native', 'python')
 DRAG_INTEGRATIONS = ('explicit', 'implicit')
-FLOW_MODELS = ('level', 'pressure')
+FLOW_MODELS = tuple(_simplifiedfluid.flowModelNames())
 PRESSURE_SOLVERS = ('auto', 'IC', 'GAMG', 'BoomerAMG')
 # Published coefficient sets a0..a8 (doc/model.md section 6).
 ZASTAWNY_SHAPES = {
