@@ -36,18 +36,26 @@ TEST(FlowModelRegistry, EveryAlternativeIsRegisteredAndNamed)
 	for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(sfe::makeFlowModel(names[i]).index(), i) << names[i];
 }
 
-TEST(FlowModelRegistry, NamesInOrder)
+// The reference model is the variant's first alternative: the default of a FlowModel and of FluidModel.
+TEST(FlowModelRegistry, TheLevelModelComesFirst)
 {
-	EXPECT_EQ(sfe::flowModelNames(), (std::vector<std::string> {"level", "pressure"}));
+	const auto names = sfe::flowModelNames();
+	ASSERT_GE(names.size(), 2u);
+	EXPECT_EQ(names[0], "level");
+	EXPECT_EQ(names[1], "pressure");
+	EXPECT_TRUE(std::holds_alternative<sfe::LevelFlow>(FlowModel {}));
 }
 
 TEST(FlowModelRegistry, UnknownNameListsEveryValidName)
 {
+	std::string valid;
+	for (const auto& name : sfe::flowModelNames()) valid += (valid.empty() ? "" : ", ") + name;
+	EXPECT_EQ(valid.rfind("level, pressure", 0), 0u) << valid;
 	try {
 		sfe::makeFlowModel("x");
 		FAIL() << "makeFlowModel(\"x\") did not throw";
 	} catch (const std::invalid_argument& e) {
-		EXPECT_EQ(std::string(e.what()), "flowModel: unknown 'x'; valid: level, pressure");
+		EXPECT_EQ(std::string(e.what()), "flowModel: unknown 'x'; valid: " + valid);
 	}
 	EXPECT_THROW(sfe::makeFlowModel(""), std::invalid_argument);
 	EXPECT_THROW(sfe::makeFlowModel("Level"), std::invalid_argument); // names are exact
