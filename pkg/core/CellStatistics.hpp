@@ -10,6 +10,7 @@
 #include "FluidField.hpp"
 #include "HaloLayout.hpp"
 #include "ParticleSet.hpp"
+#include "Vocabulary.hpp"
 
 namespace sfe {
 
@@ -18,6 +19,8 @@ namespace sfe {
 // order, so the sums are bitwise the same for any thread count. In a distributed run (halo) the
 // volume and momentum sums are completed on the halo before lambda and vbar are formed.
 enum class BinningMethod { centroid, overlap, hat };
+inline constexpr Vocabulary<BinningMethod, 3> binningMethods {
+        "volumeFractionMethod", {{{"centroid", BinningMethod::centroid}, {"overlap", BinningMethod::overlap}, {"hat", BinningMethod::hat}}}};
 
 // smoothing: passes of FieldSmoothing over the volume and momentum sums, before lambda and vbar are
 // formed (the stored block must reach at least that many cells beyond the particles' stencils).

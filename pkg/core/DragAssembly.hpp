@@ -9,6 +9,7 @@
 #include "FluidField.hpp"
 #include "ImplicitDrag.hpp"
 #include "ParticleSet.hpp"
+#include "Vocabulary.hpp"
 #include "draglaws/DragLaw.hpp"
 #include "flow/FlowModel.hpp"
 
@@ -16,6 +17,9 @@
 #include <optional>
 
 namespace sfe {
+
+// dragIntegration: DragSettings::implicit.
+inline constexpr Vocabulary<bool, 2> dragIntegrations {"dragIntegration", {{{"explicit", false}, {"implicit", true}}}};
 
 struct DragSettings {
 	FluidProperties fluid;

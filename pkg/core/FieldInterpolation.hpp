@@ -11,6 +11,7 @@
 #pragma once
 
 #include "FluidField.hpp"
+#include "Vocabulary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,6 +24,8 @@ namespace sfe {
 // continuous as the particle crosses a face (and spreads the drag a pressure gradient balances with
 // the same weights).
 enum class FieldInterpolation { cell, trilinear };
+inline constexpr Vocabulary<FieldInterpolation, 2> fieldInterpolations {
+        "fieldInterpolation", {{{"trilinear", FieldInterpolation::trilinear}, {"cell", FieldInterpolation::cell}}}};
 
 // The lower centre and the weight t of the upper one along one axis of the grid, at coordinate x.
 struct AxisStencil {

@@ -17,6 +17,7 @@
 #pragma once
 
 #include "FluidField.hpp"
+#include "Vocabulary.hpp"
 
 #include <vector>
 
@@ -32,6 +33,7 @@ struct SourceMesh {
 // cell centres are inside it, a solid otherwise; solid: the interior is solid whatever its size;
 // container: the mesh sweeps like an open surface whatever its shape. An open mesh always sweeps.
 enum class MeshRole { automatic, solid, container };
+inline constexpr Vocabulary<MeshRole, 3> meshRoles {"meshRole", {{{"auto", MeshRole::automatic}, {"solid", MeshRole::solid}, {"container", MeshRole::container}}}};
 
 struct MeshSourceReport {
 	bool measured {false}; // false until a field update measured the mesh: the rest then says nothing of it

@@ -20,6 +20,7 @@
 #pragma once
 
 #include "GridGeometry.hpp"
+#include "Vocabulary.hpp"
 
 #include <Eigen/Core>
 #include <array>
@@ -47,6 +48,10 @@ struct PressureCells {
 // and smoothed aggregation from there (in the engine, whose field changes from step to step, its
 // solves took a fifth to a tenth of the factor's iterations and less time from 2 000 unknowns).
 enum class PressureLinearSolver { automatic, incompleteCholesky, gamg, boomerAMG };
+inline constexpr Vocabulary<PressureLinearSolver, 4> pressureSolvers {
+        "pressureSolver",
+        {{{"auto", PressureLinearSolver::automatic}, {"IC", PressureLinearSolver::incompleteCholesky}, {"GAMG", PressureLinearSolver::gamg},
+          {"BoomerAMG", PressureLinearSolver::boomerAMG}}}};
 constexpr std::int64_t multigridFromUnknowns = 2000;
 
 struct PressureSolveReport {

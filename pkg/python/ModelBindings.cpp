@@ -38,7 +38,12 @@ namespace {
 	{
 		auto* law = std::get_if<Zastawny>(&m.law);
 		if (!law) throw std::invalid_argument("zastawnyCoefficients: only dragLaw='Zastawny' has them (the law is '" + dragLawName(m.law) + "')");
-		if (bp::len(coefficients) != 9) throw std::invalid_argument("zastawnyCoefficients: expected 9 numbers a0..a8");
+		bp::extract<std::string> name(coefficients);
+		if (name.check()) {
+			law->a = zastawnyShapes.parse(name());
+			return;
+		}
+		if (bp::len(coefficients) != 9) throw std::invalid_argument("zastawnyCoefficients: expected a published set's name or 9 numbers a0..a8");
 		for (int i = 0; i < 9; ++i) law->a[i] = bp::extract<double>(coefficients[i]);
 	}
 	void setFluid(FluidModel& m, double density, double viscosity, double attenuate)
@@ -58,26 +63,8 @@ namespace {
 		if (passes < 0) throw std::invalid_argument("smoothing: must be 0 or more passes");
 		m.smoothing = passes;
 	}
-	void setFieldInterpolation(FluidModel& m, const std::string& how)
-	{
-		if (how == "cell")
-			m.drag.interpolation = FieldInterpolation::cell;
-		else if (how == "trilinear")
-			m.drag.interpolation = FieldInterpolation::trilinear;
-		else
-			throw std::invalid_argument("fieldInterpolation: unknown '" + how + "'; valid: trilinear, cell");
-	}
-	void setBinning(FluidModel& m, const std::string& method)
-	{
-		if (method == "centroid")
-			m.binning = BinningMethod::centroid;
-		else if (method == "overlap")
-			m.binning = BinningMethod::overlap;
-		else if (method == "hat")
-			m.binning = BinningMethod::hat;
-		else
-			throw std::invalid_argument("volumeFractionMethod: unknown '" + method + "'; valid: centroid, overlap, hat");
-	}
+	void setFieldInterpolation(FluidModel& m, const std::string& how) { m.drag.interpolation = fieldInterpolations.parse(how); }
+	void setBinning(FluidModel& m, const std::string& method) { m.binning = binningMethods.parse(method); }
 	void setRegionOffset(FluidModel& m, const bp::object& v) { m.setRegionOffset(toVector3(v)); }
 	// The scene's periodic cell: 3 bools (periodic along x, y, z) and its 3 lengths [m].
 	void setPeriodicity(FluidModel& m, const bp::object& axes, const bp::object& period)
@@ -105,17 +92,7 @@ namespace {
 		m.meshSamples = samples;
 	}
 	void clearSourceMesh(FluidModel& m) { m.sourceMesh.reset(); }
-	void setMeshRole(FluidModel& m, const std::string& role)
-	{
-		if (role == "auto")
-			m.meshRole = MeshRole::automatic;
-		else if (role == "solid")
-			m.meshRole = MeshRole::solid;
-		else if (role == "container")
-			m.meshRole = MeshRole::container;
-		else
-			throw std::invalid_argument("meshRole: unknown '" + role + "'; valid: auto, solid, container");
-	}
+	void setMeshRole(FluidModel& m, const std::string& role) { m.meshRole = meshRoles.parse(role); }
 	void setVolumeCorrection(FluidModel& m, bool on, const bp::object& regionFraction)
 	{
 		m.volumeCorrection = on;
@@ -232,11 +209,7 @@ namespace {
 	}
 	void setDragGravity(FluidModel& m, const bp::object& g) { m.drag.gravity = toVector3(g); }
 	bool implicitDrag(const FluidModel& m) { return m.drag.implicit; }
-	void setDragIntegration(FluidModel& m, const std::string& mode)
-	{
-		if (mode != "explicit" && mode != "implicit") throw std::invalid_argument("dragIntegration: unknown '" + mode + "'; valid: explicit, implicit");
-		m.drag.implicit = mode == "implicit";
-	}
+	void setDragIntegration(FluidModel& m, const std::string& mode) { m.drag.implicit = dragIntegrations.parse(mode); }
 	bp::dict buildGrid(FluidModel& m)
 	{
 		const GridSizing s = m.buildGrid();
@@ -263,16 +236,11 @@ namespace {
 		const auto shape = fieldShape(m);
 		return fluidVelocityArray(m, m.expandedField(), shape);
 	}
-	const char* const pressureSolverNames[] = {"auto", "IC", "GAMG", "BoomerAMG"}; // in PressureLinearSolver's order
 	// Set at every configuration, whatever the model: a model other than the pressure model reads none.
 	void setPressureSolver(FluidModel& m, const std::string& name)
 	{
-		for (int i = 0; i < 4; ++i)
-			if (name == pressureSolverNames[i]) {
-				if (auto* pressure = std::get_if<PressureFlow>(&m.flowModel)) pressure->solver.method = PressureLinearSolver(i);
-				return;
-			}
-		throw std::invalid_argument("pressureSolver: unknown '" + name + "'; valid: auto, IC, GAMG, BoomerAMG");
+		const PressureLinearSolver method = pressureSolvers.parse(name);
+		if (auto* pressure = std::get_if<PressureFlow>(&m.flowModel)) pressure->solver.method = method;
 	}
 	// Per cell of the lowest level, in levelCell order; None: the whole lower face (and no mask for a
 	// model that reads none).
@@ -300,7 +268,7 @@ namespace {
 		d["converged"] = r.converged;
 		d["unknowns"] = r.unknowns;
 		d["isolatedCells"] = r.isolatedCells;
-		d["solver"] = solved ? bp::object(pressureSolverNames[int(r.method)]) : bp::object();
+		d["solver"] = solved ? bp::object(pressureSolvers.nameOf(r.method)) : bp::object();
 		return d;
 	}
 	np::ndarray effectiveVolume(const FluidModel& m) { return wholeField(m, &FluidField::effectiveVolume); }
@@ -344,6 +312,27 @@ namespace {
 		return l;
 	}
 	bp::list dragLawList() { return listOf(dragLawNames()); }
+	// {setting: [its words, in order]} for every setting the core names by words.
+	bp::dict vocabularies()
+	{
+		bp::dict d;
+		d["dragLaw"] = listOf(dragLawNames());
+		d["flowModel"] = listOf(flowModelNames());
+		d[binningMethods.setting] = listOf(binningMethods.names());
+		d[fieldInterpolations.setting] = listOf(fieldInterpolations.names());
+		d[pressureSolvers.setting] = listOf(pressureSolvers.names());
+		d[meshRoles.setting] = listOf(meshRoles.names());
+		d[dragIntegrations.setting] = listOf(dragIntegrations.names());
+		d[zastawnyShapes.setting] = listOf(zastawnyShapes.names());
+		return d;
+	}
+	// {name: (a0, ..., a8)}: the published Zastawny coefficient sets.
+	bp::dict zastawnyShapeList()
+	{
+		bp::dict d;
+		for (const auto& [name, a] : zastawnyShapes.words) d[name] = bp::make_tuple(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8]);
+		return d;
+	}
 	bp::list flowModelList() { return listOf(flowModelNames()); }
 	// The laws whose coefficient reads the void fraction (voidfractionCorrection, voidFractionRefinement).
 	bp::list voidFractionLawList()
@@ -360,6 +349,8 @@ void registerModel()
 	bp::def("dragLawNames", &dragLawList, "Names of the registered drag laws.");
 	bp::def("voidFractionLawNames", &voidFractionLawList, "Names of the drag laws that read the void fraction.");
 	bp::def("flowModelNames", &flowModelList, "Names of the registered flow models.");
+	bp::def("vocabularies", &vocabularies, "{setting: [words]}: the words each setting the core names by words takes, in order.");
+	bp::def("zastawnyShapes", &zastawnyShapeList, "{name: (a0, ..., a8)}: the published Zastawny coefficient sets.");
 	bp::class_<FluidModel, boost::noncopyable>("FluidModel", "Core of the simplified fluid model (no YADE inside).")
 	        .add_property("dragLaw", &getDragLaw, &setDragLaw)
 	        .def("setCd", &setCd)

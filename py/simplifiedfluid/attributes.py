@@ -19,21 +19,21 @@ from . import _simplifiedfluid
 from .combinations import closestName
 from .region import normaliseRegion
 
-__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'CONFIGURE_STEPS', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS', 'FLOW_MODELS', 'PRESSURE_SOLVERS']
+__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'CONFIGURE_STEPS', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS', 'FLOW_MODELS', 'PRESSURE_SOLVERS', 'MESH_ROLES']
 
 DIRECTIONS = ('x', 'y', 'z')
 BUOYANCY_MODES = ('none', 'hydrostatic', 'pressureGradient')
-VOLUME_FRACTION_METHODS = ('centroid', 'overlap', 'hat')
-FIELD_INTERPOLATIONS = ('trilinear', 'cell')
+# The words of the settings the core names by words, from its vocabularies (pkg/core/Vocabulary.hpp).
+_WORDS = {setting: tuple(words) for setting, words in _simplifiedfluid.vocabularies().items()}
+VOLUME_FRACTION_METHODS = _WORDS['volumeFractionMethod']
+FIELD_INTERPOLATIONS = _WORDS['fieldInterpolation']
 BRIDGE_MODES = ('auto', 'native', 'python')
-DRAG_INTEGRATIONS = ('explicit', 'implicit')
-FLOW_MODELS = tuple(_simplifiedfluid.flowModelNames())
-PRESSURE_SOLVERS = ('auto', 'IC', 'GAMG', 'BoomerAMG')
-# Published coefficient sets a0..a8 (doc/model.md section 6).
-ZASTAWNY_SHAPES = {
-    'ellipsoid5:4': (1.95, 18.12, 1.023, 4.26, 0.384, 21.52, 0.990, 2.86, 0.260),
-    'ellipsoid5:2': (2.0, 5.1, 0.48, 15.52, 1.05, 24.68, 0.98, 3.19, 0.21),
-}
+DRAG_INTEGRATIONS = _WORDS['dragIntegration']
+FLOW_MODELS = _WORDS['flowModel']
+PRESSURE_SOLVERS = _WORDS['pressureSolver']
+MESH_ROLES = _WORDS['meshRole']
+# Published coefficient sets a0..a8 (doc/model.md section 6), as the core holds them.
+ZASTAWNY_SHAPES = {name: tuple(a) for name, a in _simplifiedfluid.zastawnyShapes().items()}
 
 
 LEVELS: tuple[str, ...] = ('settings', 'group', 'grid', 'field')
@@ -247,7 +247,7 @@ def _setCd(m, v):
 def _setZastawny(m, v):
     if v['dragLaw'] == 'Zastawny':
         a = v['zastawnyCoefficients']
-        m.setZastawnyCoefficients(ZASTAWNY_SHAPES[a] if isinstance(a, str) else a)
+        m.setZastawnyCoefficients(a)  # a set's name or 9 numbers
 
 
 def _setFluid(m, v):
@@ -289,7 +289,7 @@ ATTRIBUTES: list[Attribute] = [
               "by their projected area. Input.", _sourceMesh, level='group'),
     Attribute('meshRole', 'auto', "What a closed sourceMesh's interior is [-]: 'auto', a container holding the fluid when "
               "more than half of the grid's cell centres are inside it, a solid otherwise; 'solid'; 'container' (any mesh then "
-              "sweeps by its projected area, as an open one does). Input.", _choice(('auto', 'solid', 'container')),
+              "sweeps by its projected area, as an open one does). Input.", _choice(MESH_ROLES),
               configure=lambda m, v: m.setMeshRole(v['meshRole'])),
     Attribute('meshSamples', 4, "Sub-samples per axis of each cell a closed sourceMesh cuts (error ~ cell size / meshSamples) [-]. Input.",
               _integer(1)),
@@ -376,16 +376,8 @@ ATTRIBUTES: list[Attribute] = [
 ]
 
 
-def _configureSteps():
-    steps = []
-    for a in ATTRIBUTES:
-        if a.configure is not None and a.configure not in steps:
-            steps.append(a.configure)
-    return tuple(steps)
-
-
 # Configuring the model: each step once, in the table's order (the law before its parameters).
-CONFIGURE_STEPS = _configureSteps()
+CONFIGURE_STEPS = tuple(dict.fromkeys(a.configure for a in ATTRIBUTES if a.configure is not None))
 LEVEL_OF = {a.name: LEVELS.index(a.level) for a in ATTRIBUTES}
 
 

@@ -7,6 +7,7 @@
 // at its value at 300 (quadratic drag). w = 0 gives F = 0 and is not counted.
 #pragma once
 
+#include "../Vocabulary.hpp"
 #include "DragInput.hpp"
 
 #include <array>
@@ -52,5 +53,9 @@ struct Zastawny {
 		return prefactor * Cd(Re, in.sinAngle) * in.slipSpeed;
 	}
 };
+
+// The published coefficient sets, by the name zastawnyCoefficients takes.
+inline constexpr Vocabulary<Zastawny::Coefficients, 2> zastawnyShapes {
+        "zastawnyCoefficients", {{{"ellipsoid5:4", Zastawny::ellipsoid5to4}, {"ellipsoid5:2", Zastawny::ellipsoid5to2}}}};
 
 } // namespace sfe
