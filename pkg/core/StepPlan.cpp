@@ -9,7 +9,7 @@ const std::vector<std::string>& stepReasonNames()
 	static const std::vector<std::string> names {"native",       "first",       "unfinished", "waiting",    "pythonBridge",
 	                                             "notPatched",   "distributed", "predicateRegion", "regionMotion", "vtkSeries",
 	                                             "settings",     "scene",       "bodyCount",  "gap",        "fieldUpdate",
-	                                             "gravity",      "recorder",    "bodiesGone", "report"};
+	                                             "gravity",      "periodicCell", "recorder",   "bodiesGone", "report"};
 	return names;
 }
 

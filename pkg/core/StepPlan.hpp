@@ -30,7 +30,8 @@ enum class StepReason : int {
 	bodyCount,       // the scene's body count changed
 	gap,             // the iterations did not follow one by one
 	fieldUpdate,     // a field update that reads what only Python reads (a source mesh, a deforming cell)
-	gravity,         // gravity (or the periodic cell) is read again
+	gravity,         // gravity is read again
+	periodicCell,    // the periodic cell is read again
 	recorder,        // a VTKRecorder writes, and the fields are written beside it
 	bodiesGone,      // bodies of the group were erased: the group is read again
 	report,          // a native step's report needs a warning, a count or an error

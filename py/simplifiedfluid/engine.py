@@ -203,8 +203,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
     @property
     def stateRead(self) -> str:
         bridge = self._stepper.bridge
-        if bridge is None or bridge.name != 'native':
-            return 'python' if bridge is not None else self.bridgeInUse
+        if bridge is None:  # before the first step: the layout is learned on the group
+            return 'function' if self.bridgeInUse == 'native' else 'python'
+        if bridge.name != 'native':
+            return 'python'
         return 'function' if self._stepper.model.needsOrientation() else bridge.impl.stateRead
 
     @property

@@ -53,10 +53,12 @@ OUTPUTS = [
            "empty cells no block covers)."),
     Output('pressureGradient', 'attribute', 'numpy (levels,)', 'Pa/m', "dp/dd of each level at the last step; only with "
            "buoyancy='pressureGradient' (empty otherwise)."),
-    Output('meshReport', 'attribute', "dict: measured, closed, container, outsideGrid, volume, area, sampledCells", 'm^3, m^2',
+    Output('meshReport', 'attribute', "dict: measured, closed, container, outsideGrid, volume, area, sampledCells, "
+           "nonFiniteTriangles, degenerateTriangles", 'm^3, m^2',
            "Of the last mesh update: measured (False until a field update measured the mesh; the other keys then say "
            "nothing), closed (of the mesh itself), container (a closed mesh holding the fluid, see meshRole), outsideGrid "
-           "(the mesh meets no cell), volume [m^3], area [m^2], sampledCells."),
+           "(the mesh meets no cell), volume [m^3], area [m^2], sampledCells, and the triangles left out (lists of "
+           "their indices): nonFiniteTriangles (a NaN or infinite vertex or velocity), degenerateTriangles."),
     Output('solveReport', 'attribute', "dict: iterations, relativeResidual, converged, unknowns, isolatedCells, solver", '-',
            "flowModel='pressure': the linear solve of the last field update; unknowns are the open cells connected to "
            "the outlet, isolatedCells the open cells cut off from it (they move with their particles), solver the "
@@ -86,7 +88,7 @@ OUTPUTS = [
            "'unfinished' (after an error), 'waiting' (no particle yet), steps kept in Python by the scene "
            "('pythonBridge', 'notPatched', 'distributed', 'predicateRegion', 'regionMotion', 'vtkSeries'), and changes "
            "the native step cannot follow ('settings', 'scene', 'bodyCount', 'gap', 'fieldUpdate' with a source mesh or "
-           "a deforming cell, 'gravity' read again every 100 steps, 'recorder', 'bodiesGone'); 'report' counts native "
+           "a deforming cell, 'gravity' and 'periodicCell' read again every 100 steps, 'recorder', 'bodiesGone'); 'report' counts native "
            "steps that then entered Python to warn, count or raise."),
     Output('groupIds', 'attribute', 'numpy (groupSize,) of int', '-', "Ids of the group's spheres, ascending, as the last "
            "full step read them."),

@@ -265,7 +265,7 @@ class Stepper:
         # Gravity and the periodic cell are read in Python: again at least every GRAVITY_REREAD_STEPS.
         reread = iteration + GRAVITY_REREAD_STEPS if not scene.gravityFree or scene.cell is not None else sys.maxsize
         recorder = nextPythonStep(recorders, iteration) or sys.maxsize
-        pythonFrom, why = min((reread, 'gravity'), (recorder, 'recorder'))
+        pythonFrom, why = min((reread, 'gravity' if not scene.gravityFree else 'periodicCell'), (recorder, 'recorder'))
         updateNeedsPython = bool(scene.meshIds) or (scene.cell is not None and scene.cell.deforming)
         velocity = v['regionMotion']  # a constant velocity, or None; the native steps move the region by it
         native.arm(self.model, self.bridge.impl, scene.bodyCount, iteration, v['fieldUpdateInterval'], updateNeedsPython, pythonFrom, why,

@@ -3,6 +3,7 @@ scene the tests use, the exact counts of a short run, so that a change that send
 Python than the scene needs fails here."""
 import pytest
 from yade import geom, pack, utils
+from yade.minieigenHP import Matrix3
 
 import simplifiedfluid as sf
 
@@ -41,8 +42,8 @@ def test_a_region_moved_in_native_steps_gives_the_forces_of_the_python_steps(O):
 
 def test_every_reason_is_a_key_and_native_comes_first():
     names = list(sf.stepReasonNames())
-    assert names[:2] == ['native', 'first'] and len(names) == len(set(names)) == 19
-    assert 'gravity' in names and 'fieldUpdate' in names and 'report' in names
+    assert names[:2] == ['native', 'first'] and len(names) == len(set(names)) == 20
+    assert {'gravity', 'periodicCell', 'fieldUpdate', 'report'} <= set(names)
 
 
 @pytest.mark.parametrize('settings, expected', [
@@ -57,6 +58,19 @@ def test_every_reason_is_a_key_and_native_comes_first():
 ])
 def test_the_steps_of_a_box_region_run_natively_unless_the_scene_needs_python(O, settings, expected):
     assert nonZero(run(O, 250, **settings).stepReasons) == expected
+
+
+def test_a_periodic_cell_is_read_again_every_100_steps(O):
+    O.periodic = True
+    O.cell.hSize = Matrix3(0.2, 0, 0, 0, 0.2, 0, 0, 0, 0.4)
+    fluid = run(O, 250, region='cell')
+    assert nonZero(fluid.stepReasons) == {'first': 1, 'periodicCell': 2, 'native': 247}
+
+
+def test_before_the_first_step_the_engine_says_how_it_will_step(O):
+    fluid = cloudEngine()
+    assert (fluid.stepMode, fluid.bridgeInUse, fluid.stateRead) == ('native', 'native', 'function')
+    assert cloudEngine(bridge='python').stateRead == 'python'
 
 
 def test_a_predicate_region_tests_its_particles_in_python_at_every_step(O):
