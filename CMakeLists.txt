@@ -36,26 +36,31 @@ endif()
 
 # Core: no YADE and no Python headers.
 add_library(sfcore STATIC
-  pkg/core/GridGeometry.cpp
-  pkg/core/CellStatistics.cpp
-  pkg/core/FieldSmoothing.cpp
-  pkg/core/FineVoidFraction.cpp
-  pkg/core/SphereCellOverlap.cpp
-  pkg/core/LevelFlowSolver.cpp
-  pkg/core/PressureFlowSolver.cpp
-  pkg/core/PetscSystemSolver.cpp
-  pkg/core/PressureFieldUpdate.cpp
-  pkg/core/PressureGradient.cpp
-  pkg/core/DragAssembly.cpp
-  pkg/core/FluidModel.cpp
-  pkg/core/StepPipeline.cpp
-  pkg/core/StepPlan.cpp
-  pkg/core/HaloLayout.cpp
-  pkg/core/MeshSource.cpp
-  pkg/core/draglaws/DragLaw.cpp
+  # step/: the step pipeline, its plan, and the field update with the forces
+  pkg/core/step/StepPipeline.cpp
+  pkg/core/step/StepPlan.cpp
+  pkg/core/step/FluidModel.cpp
+  # grid/: sizing, binning, interpolation and smoothing on the cells
+  pkg/core/grid/GridGeometry.cpp
+  pkg/core/grid/CellStatistics.cpp
+  pkg/core/grid/SphereCellOverlap.cpp
+  pkg/core/grid/FieldSmoothing.cpp
+  pkg/core/grid/FineVoidFraction.cpp
+  # flow/: the flow models and their solvers
   pkg/core/flow/FlowModel.cpp
   pkg/core/flow/LevelFlow.cpp
-  pkg/core/flow/PressureFlow.cpp)
+  pkg/core/flow/LevelFlowSolver.cpp
+  pkg/core/flow/PressureFlow.cpp
+  pkg/core/flow/PressureFlowSolver.cpp
+  pkg/core/flow/PetscSystemSolver.cpp
+  pkg/core/flow/PressureFieldUpdate.cpp
+  pkg/core/flow/PressureGradient.cpp
+  # drag/: the drag laws and the assembly of the forces
+  pkg/core/drag/DragLaw.cpp
+  pkg/core/drag/DragAssembly.cpp
+  # mesh/: the mesh source; parallel/: the halo of a distributed grid
+  pkg/core/mesh/MeshSource.cpp
+  pkg/core/parallel/HaloLayout.cpp)
 target_include_directories(sfcore PUBLIC pkg/core)
 target_link_libraries(sfcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE CGAL::CGAL PkgConfig::PETSC MPI::MPI_CXX)
 target_compile_options(sfcore PRIVATE -Wall -Wextra)
@@ -65,30 +70,34 @@ target_compile_options(sfcore PRIVATE -Wall -Wextra)
 set_target_properties(sfcore PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 # Eigen's incomplete Cholesky, vectorised with AVX-512, trips GCC 12's may-be-uninitialised analysis
 # inside Eigen's own packet code, where it is inlined into this file.
-set_source_files_properties(pkg/core/PressureFlowSolver.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+set_source_files_properties(pkg/core/flow/PressureFlowSolver.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
 # Bindings: the Boost.Python module, placed inside the package folder of the build tree. The path to
 # YADE (its ABI and the native bridge) is one object library, which the benchmarks' module shares.
 set(SFE_PACKAGE_DIR ${CMAKE_BINARY_DIR}/py/simplifiedfluid)
 set(SFE_BOOST_PYTHON Boost::python${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR} Boost::numpy${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR})
-add_library(sfyade OBJECT pkg/python/YadeAbi.cpp pkg/python/YadeBridge.cpp)
+add_library(sfyade OBJECT pkg/python/abi/YadeAbi.cpp pkg/python/host/YadeBridge.cpp)
 set_target_properties(sfyade PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(sfyade PRIVATE sfcore Python3::Module Python3::NumPy ${SFE_BOOST_PYTHON})
 target_compile_options(sfyade PRIVATE -Wall -Wextra)
+# pkg/python: abi/ (YadeAbi, the one place that knows YADE's symbols), host/ (the bridges and the
+# native step), bindings/ (the Boost.Python modules).
+target_include_directories(sfyade PRIVATE pkg/python)
 Python3_add_library(_simplifiedfluid MODULE
-  pkg/python/module.cpp
-  pkg/python/ReportBindings.cpp
-  pkg/python/ModelBindings.cpp
-  pkg/python/BridgeBindings.cpp
-  pkg/python/PythonBridge.cpp
-  pkg/python/NativeStep.cpp
+  pkg/python/bindings/module.cpp
+  pkg/python/bindings/ReportBindings.cpp
+  pkg/python/bindings/ModelBindings.cpp
+  pkg/python/bindings/BridgeBindings.cpp
+  pkg/python/host/PythonBridge.cpp
+  pkg/python/host/NativeStep.cpp
   $<TARGET_OBJECTS:sfyade>)
 # What only the benchmarks and tests call (BenchBindings.cpp), built beside the production module and
 # not installed: it works on the objects the production module made, found in Boost.Python's registry.
-Python3_add_library(_simplifiedfluid_bench MODULE pkg/python/BenchBindings.cpp $<TARGET_OBJECTS:sfyade>)
+Python3_add_library(_simplifiedfluid_bench MODULE pkg/python/bindings/BenchBindings.cpp $<TARGET_OBJECTS:sfyade>)
 foreach(module _simplifiedfluid _simplifiedfluid_bench)
   target_link_libraries(${module} PRIVATE sfcore ${SFE_BOOST_PYTHON} Python3::NumPy ${CMAKE_DL_LIBS})
   target_compile_options(${module} PRIVATE -Wall -Wextra)
+  target_include_directories(${module} PRIVATE pkg/python)
   set_target_properties(${module} PROPERTIES VISIBILITY_INLINES_HIDDEN ON LIBRARY_OUTPUT_DIRECTORY ${SFE_PACKAGE_DIR})
   target_link_options(${module} PRIVATE -Wl,-Bsymbolic)
 endforeach()

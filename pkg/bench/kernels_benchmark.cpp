@@ -1,11 +1,11 @@
 // Google Benchmark micro-benchmarks of the core kernels, per particle or per cell.
 // Built by the normal build (target sfcore_benchmarks), run by hand:
 //   ./build/sfcore_benchmarks --benchmark_counters_tabular=true
-#include "CellStatistics.hpp"
-#include "DragAssembly.hpp"
-#include "FluidModel.hpp"
-#include "LevelFlowSolver.hpp"
-#include "PressureFlowSolver.hpp"
+#include "grid/CellStatistics.hpp"
+#include "drag/DragAssembly.hpp"
+#include "step/FluidModel.hpp"
+#include "flow/LevelFlowSolver.hpp"
+#include "flow/PressureFlowSolver.hpp"
 
 #include <benchmark/benchmark.h>
 #include <random>

@@ -1,6 +1,6 @@
 """The engine under YADE's MPI mode (yade.mpy). Each rank bins only the bodies it owns
 (body.subdomain == rank), never mirrors, on its own block of cells: those of its particles padded
-by ghostBins layers. Over mpy.comm, with mpi4py (pkg/core/HaloLayout.hpp):
+by ghostBins layers. Over mpy.comm, with mpi4py (pkg/core/parallel/HaloLayout.hpp):
   - halo, point to point: the cells where two ranks' blocks overlap (volume and momentum sums);
   - global, a few doubles per level: the level totals of the solve (prescribed flux, open
     conductance, region cells) over the cells each rank owns, and with

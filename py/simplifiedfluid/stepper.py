@@ -1,6 +1,6 @@
 """The engine's full step, in Python, and the arming of the native step that follows it.
 
-YADE's loop calls the native step (pkg/python/NativeStep.hpp); it steps in C++ while nothing has
+YADE's loop calls the native step (pkg/python/host/NativeStep.hpp); it steps in C++ while nothing has
 changed and calls Stepper.step, the full step, when something has: new settings, another body
 count, a gap in the iterations, a field update that needs the scene (a source mesh, a deforming
 cell), or an iteration from which Python must read the scene again (gravity, a VTKRecorder's

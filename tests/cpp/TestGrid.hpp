@@ -2,7 +2,7 @@
 // no test passes only because the grid starts at 0).
 #pragma once
 
-#include "GridGeometry.hpp"
+#include "grid/GridGeometry.hpp"
 
 inline sfe::GridGeometry makeTestGrid(std::array<int, 3> shape, Eigen::Vector3d h, int axis)
 {

@@ -4,7 +4,7 @@
 // leave the block between field updates, while the block holds a small part of the grid. And the
 // passes that skip empty cells (OccupiedCells) against those that visit every cell, on the whole
 // grid of that region, over updates that empty the cells the particles leave.
-#include "FluidModel.hpp"
+#include "step/FluidModel.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // every law over a table of setups, and the reference forces are written here from the textbook
 // formulas, never taken from the library. Every law returns beta with F = beta w, so the force
 // magnitude is beta |w| and C_d = 8 beta / (pi rho d^2 |w|).
-#include "draglaws/DragLaw.hpp"
+#include "drag/DragLaw.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
 // What a particle sees of the fields (doc/model.md sections 2 and 5): hat binning and smoothing
 // conserve what they spread, the interpolated fluid velocity is continuous across faces and equals
 // the cells' at their centres, and the finer void fraction gives a lone particle the cells' value.
-#include "CellStatistics.hpp"
-#include "FieldInterpolation.hpp"
-#include "FieldSmoothing.hpp"
-#include "FineVoidFraction.hpp"
-#include "FluidModel.hpp"
+#include "grid/CellStatistics.hpp"
+#include "grid/FieldInterpolation.hpp"
+#include "grid/FieldSmoothing.hpp"
+#include "grid/FineVoidFraction.hpp"
+#include "step/FluidModel.hpp"
 
 #include <gtest/gtest.h>
 #include <random>

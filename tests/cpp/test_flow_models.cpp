@@ -1,7 +1,7 @@
 // The registry of flow models, built from the FlowModel variant as the drag laws' is from DragLaw:
 // every alternative is registered and named, names parse back to their model, and an unknown name
 // lists every valid one.
-#include "FluidModel.hpp"
+#include "step/FluidModel.hpp"
 #include "flow/FlowModel.hpp"
 
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
 // End to end through sfe::FluidModel (doc/model.md sections 2, 4, 5, 6): buildGrid, locate,
 // updateField, computeForces. Cell statistics are re-binned here by hand, forces are recomputed
 // from the textbook formulas with the fluid velocity solved by hand for one-particle levels.
-#include "FluidModel.hpp"
-#include "FieldInterpolation.hpp"
+#include "step/FluidModel.hpp"
+#include "grid/FieldInterpolation.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>

@@ -1,6 +1,6 @@
 // Grid sizing and cell lookup (doc/model.md section 1): n_i = max(1, floor(L_i / h0)), h_i = L_i / n_i,
 // h0 = cellSizeRelative * D raised to D, more than maxCells cells is an error.
-#include "GridGeometry.hpp"
+#include "grid/GridGeometry.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 // on shared memory. Against one serial model holding every particle: the same fields on each
 // rank's owned cells, the same forces on each particle, the same pressure gradient, balanced
 // levels, one owner per cell, and a halo smaller than the stored block.
-#include "FluidModel.hpp"
+#include "step/FluidModel.hpp"
 
 #include <climits>
 #include <gtest/gtest.h>

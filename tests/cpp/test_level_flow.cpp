@@ -2,7 +2,7 @@
 //   sum_c A [eps_c u_c + lambda_c vbar_c.d + sigma_c W_c] = Q_k = U * level area,
 // is recomputed here from the cell values with our own loops over (i, j, k), not through the
 // library's level enumeration or levelFluxResidual.
-#include "LevelFlowSolver.hpp"
+#include "flow/LevelFlowSolver.hpp"
 
 #include "TestGrid.hpp"
 

@@ -1,6 +1,6 @@
 // The mesh measurement on meshes it cannot wholly use: degenerate, tiny and non-finite triangles
 // are left out and reported by index; what remains is measured as if they were not there.
-#include "MeshSource.hpp"
+#include "mesh/MeshSource.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Overlap binning: the whole particle volume is binned (to round-off) for random packings and for
 // spheres larger than a cell, and a single cell's share matches the exact lens/cap geometry.
-#include "CellStatistics.hpp"
-#include "SphereCellOverlap.hpp"
+#include "grid/CellStatistics.hpp"
+#include "grid/SphereCellOverlap.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>

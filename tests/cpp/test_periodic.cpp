@@ -4,8 +4,8 @@
 // void fraction interpolation runs across the boundary; the pressure model links the faces of a
 // periodic lateral axis; the level model balances every level of a periodic flow direction; the
 // pressure model refuses one; a region longer than the period is refused.
-#include "FluidModel.hpp"
-#include "FieldInterpolation.hpp"
+#include "step/FluidModel.hpp"
+#include "grid/FieldInterpolation.hpp"
 
 #include <gtest/gtest.h>
 

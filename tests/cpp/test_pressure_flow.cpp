@@ -2,8 +2,8 @@
 // vary only along the flow direction, on all three axes; every open cell's mixture balance to
 // round-off of the flux scale on random fields (face fluxes summed here); closed cells and a partial
 // inflow face; and Maxwell's cylinder, whose interior gradient is 2 / (1 + kappa) of the far field.
-#include "LevelFlowSolver.hpp"
-#include "PressureFlowSolver.hpp"
+#include "flow/LevelFlowSolver.hpp"
+#include "flow/PressureFlowSolver.hpp"
 
 #include "TestGrid.hpp"
 

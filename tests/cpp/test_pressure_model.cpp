@@ -2,7 +2,7 @@
 // vary only along the flow direction give the level model's field and forces, buoyancy included;
 // a random group balances every level and is dragged along the fluid's 3-vector; the per-cell
 // pressure gradient balances each cell's drag; inflowMask sets what every level carries.
-#include "FluidModel.hpp"
+#include "step/FluidModel.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Numerical stability: every law over Re = 1e-6 .. 1e5 and an inviscid fluid; the
 // implicit exponential drag over dt / tau = 0.01 .. 100 against the explicit fixed point; 200
 // randomised scenes; extreme grids.
-#include "FluidModel.hpp"
+#include "step/FluidModel.hpp"
 
 #include <gtest/gtest.h>
 

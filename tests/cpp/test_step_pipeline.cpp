@@ -2,8 +2,8 @@
 // hands on equal those of the model's phases called one by one, each body gets its force once and
 // in part order from the calling thread, gone bodies stop the step before any force, and a
 // non-concurrent source is only ever called from the calling thread.
-#include "PartScheduler.hpp"
-#include "StepPipeline.hpp"
+#include "parallel/PartScheduler.hpp"
+#include "step/StepPipeline.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>

@@ -1,6 +1,6 @@
 // The step plan: which steps run natively, and why each other one enters Python, in the order
 // StepReason gives.
-#include "StepPlan.hpp"
+#include "step/StepPlan.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
 // The words of the settings the core names by words: each word parses to its value and back, the
 // error lists every word in order, and each vocabulary names every value of its enum once.
-#include "CellStatistics.hpp"
-#include "DragAssembly.hpp"
-#include "FieldInterpolation.hpp"
-#include "MeshSource.hpp"
-#include "PressureFlowSolver.hpp"
+#include "grid/CellStatistics.hpp"
+#include "drag/DragAssembly.hpp"
+#include "grid/FieldInterpolation.hpp"
+#include "mesh/MeshSource.hpp"
+#include "flow/PressureFlowSolver.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-"""Which steps enter Python, and why (engine.stepReasons, pkg/core/StepPlan.hpp): for each kind of
+"""Which steps enter Python, and why (engine.stepReasons, pkg/core/step/StepPlan.hpp): for each kind of
 scene the tests use, the exact counts of a short run, so that a change that sends more steps to
 Python than the scene needs fails here."""
 import pytest

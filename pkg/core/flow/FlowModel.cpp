@@ -1,6 +1,6 @@
 #include "FlowModel.hpp"
 
-#include "../NamedAlternatives.hpp"
+#include "NamedAlternatives.hpp"
 
 namespace sfe {
 

@@ -1,6 +1,6 @@
 #include "LevelFlow.hpp"
 
-#include "../PressureGradient.hpp"
+#include "PressureGradient.hpp"
 
 namespace sfe {
 

@@ -6,8 +6,8 @@
 #include "FlowStorage.hpp"
 #include "PressureForceInput.hpp"
 
-#include "../FieldInterpolation.hpp"
-#include "../LevelFlowSolver.hpp"
+#include "grid/FieldInterpolation.hpp"
+#include "LevelFlowSolver.hpp"
 
 namespace sfe {
 

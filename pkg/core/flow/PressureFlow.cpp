@@ -1,6 +1,6 @@
 #include "PressureFlow.hpp"
 
-#include "../PressureGradient.hpp"
+#include "PressureGradient.hpp"
 
 #include <stdexcept>
 #include <string>

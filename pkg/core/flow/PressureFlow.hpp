@@ -6,8 +6,8 @@
 #include "FlowStorage.hpp"
 #include "PressureForceInput.hpp"
 
-#include "../FieldInterpolation.hpp"
-#include "../PressureFieldUpdate.hpp"
+#include "grid/FieldInterpolation.hpp"
+#include "PressureFieldUpdate.hpp"
 
 #include <vector>
 

@@ -1,10 +1,10 @@
 // What a flow model's pressure force reads (buoyancy='pressureGradient', PressureGradient.hpp).
 #pragma once
 
-#include "../FieldInterpolation.hpp"
-#include "../FluidField.hpp"
-#include "../HaloLayout.hpp"
-#include "../ParticleSet.hpp"
+#include "grid/FieldInterpolation.hpp"
+#include "FluidField.hpp"
+#include "parallel/HaloLayout.hpp"
+#include "step/ParticleSet.hpp"
 
 #include <vector>
 

@@ -2,7 +2,7 @@
 #include "Bindings.hpp"
 #include "NumpyArrays.hpp"
 
-#include "../core/StepPipeline.hpp"
+#include "step/StepPipeline.hpp"
 
 namespace sfe::py {
 

@@ -6,10 +6,10 @@
 // hindered settling follows Richardson-Zaki only with it.
 #pragma once
 
-#include "FieldInterpolation.hpp"
+#include "grid/FieldInterpolation.hpp"
 #include "FluidField.hpp"
-#include "HaloLayout.hpp"
-#include "ParticleSet.hpp"
+#include "parallel/HaloLayout.hpp"
+#include "step/ParticleSet.hpp"
 
 #include <vector>
 

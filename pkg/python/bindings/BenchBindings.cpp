@@ -2,11 +2,11 @@
 // (simplifiedfluid.benchmarking). Built beside _simplifiedfluid and not installed; it works on the
 // models and bridges that module made, which Boost.Python's registry hands to it.
 #include "Bindings.hpp"
-#include "YadeBridge.hpp"
+#include "host/YadeBridge.hpp"
 
 #include <boost/python/module.hpp>
 
-#include "../core/PartScheduler.hpp"
+#include "parallel/PartScheduler.hpp"
 
 namespace sfe::py {
 

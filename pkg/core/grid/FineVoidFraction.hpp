@@ -18,8 +18,8 @@
 #pragma once
 
 #include "FieldInterpolation.hpp"
-#include "FluidField.hpp"
-#include "ParticleSet.hpp"
+#include "flow/FluidField.hpp"
+#include "step/ParticleSet.hpp"
 
 #include <algorithm>
 

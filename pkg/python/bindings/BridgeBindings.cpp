@@ -1,8 +1,8 @@
 // The step on either bridge, the native bridge itself and the native step.
 #include "Bindings.hpp"
-#include "NativeStep.hpp"
-#include "PythonBridge.hpp"
-#include "PythonReducer.hpp"
+#include "host/NativeStep.hpp"
+#include "host/PythonBridge.hpp"
+#include "host/PythonReducer.hpp"
 
 #include <optional>
 

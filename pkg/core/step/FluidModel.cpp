@@ -1,5 +1,5 @@
 #include "FluidModel.hpp"
-#include "ParallelLoops.hpp"
+#include "parallel/ParallelLoops.hpp"
 
 #include <climits>
 #include <cmath>

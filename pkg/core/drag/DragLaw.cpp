@@ -1,6 +1,6 @@
 #include "DragLaw.hpp"
 
-#include "../NamedAlternatives.hpp"
+#include "NamedAlternatives.hpp"
 
 namespace sfe {
 

@@ -1,11 +1,11 @@
-// The Python bridge: the two ends of the step (pkg/core/StepPipeline.hpp) on a Python object that
+// The Python bridge: the two ends of the step (pkg/core/step/StepPipeline.hpp) on a Python object that
 // uses YADE's public Python API (simplifiedfluid.bridges.PythonBridge), and a region test on a
 // Python predicate. Everything here runs with the GIL held, on the step's calling thread.
 #pragma once
 
-#include "NumpyArrays.hpp"
+#include "bindings/NumpyArrays.hpp"
 
-#include "../core/StepPipeline.hpp"
+#include "step/StepPipeline.hpp"
 
 namespace sfe::py {
 

@@ -1,5 +1,5 @@
 #include "LevelFlowSolver.hpp"
-#include "ParallelLoops.hpp"
+#include "parallel/ParallelLoops.hpp"
 
 #include <cmath>
 #include <cstdint>

@@ -1,6 +1,6 @@
 #include "PressureGradient.hpp"
-#include "FieldSmoothing.hpp"
-#include "ParallelLoops.hpp"
+#include "grid/FieldSmoothing.hpp"
+#include "parallel/ParallelLoops.hpp"
 
 namespace sfe {
 

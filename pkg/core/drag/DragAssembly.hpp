@@ -5,12 +5,12 @@
 // as the flow model stores it, with no test per particle.
 #pragma once
 
-#include "FieldInterpolation.hpp"
-#include "FluidField.hpp"
+#include "grid/FieldInterpolation.hpp"
+#include "flow/FluidField.hpp"
 #include "ImplicitDrag.hpp"
-#include "ParticleSet.hpp"
+#include "step/ParticleSet.hpp"
 #include "Vocabulary.hpp"
-#include "draglaws/DragLaw.hpp"
+#include "DragLaw.hpp"
 #include "flow/FlowModel.hpp"
 
 #include <algorithm>

@@ -5,11 +5,11 @@
 
 #include <algorithm>
 
-#include "CellStatistics.hpp"
-#include "DragAssembly.hpp"
-#include "FineVoidFraction.hpp"
-#include "LevelFlowSolver.hpp"
-#include "MeshSource.hpp"
+#include "grid/CellStatistics.hpp"
+#include "drag/DragAssembly.hpp"
+#include "grid/FineVoidFraction.hpp"
+#include "flow/LevelFlowSolver.hpp"
+#include "mesh/MeshSource.hpp"
 #include "flow/FlowModel.hpp"
 
 #include <climits>

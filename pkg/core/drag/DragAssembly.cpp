@@ -1,6 +1,6 @@
 #include "DragAssembly.hpp"
-#include "FieldInterpolation.hpp"
-#include "FineVoidFraction.hpp"
+#include "grid/FieldInterpolation.hpp"
+#include "grid/FineVoidFraction.hpp"
 
 #include <stdexcept>
 

@@ -1,11 +1,11 @@
-// The native bridge to a running YADE: the two ends of the step (pkg/core/StepPipeline.hpp) on
+// The native bridge to a running YADE: the two ends of the step (pkg/core/step/StepPipeline.hpp) on
 // YADE's exported functions (YadeAbi). It reads the state of the current scene and adds forces to
 // it; it holds no handle of any scene between calls, since the scene holds the engine.
 #pragma once
 
-#include "YadeAbi.hpp"
+#include "abi/YadeAbi.hpp"
 
-#include "../core/StepPipeline.hpp"
+#include "step/StepPipeline.hpp"
 
 namespace sfe::py {
 

@@ -10,7 +10,7 @@
 //   to round-off, and a uniform field interpolates to itself.
 #pragma once
 
-#include "FluidField.hpp"
+#include "flow/FluidField.hpp"
 #include "Vocabulary.hpp"
 
 #include <algorithm>

@@ -16,7 +16,7 @@
 //     facet, the area-weighted mean over the whole mesh.
 #pragma once
 
-#include "FluidField.hpp"
+#include "flow/FluidField.hpp"
 #include "Vocabulary.hpp"
 
 #include <vector>

@@ -19,7 +19,7 @@
 // this is the level model's u = (U - s.d) / eps, exactly.
 #pragma once
 
-#include "GridGeometry.hpp"
+#include "grid/GridGeometry.hpp"
 #include "Vocabulary.hpp"
 
 #include <Eigen/Core>

@@ -2,7 +2,7 @@
 // with nothing changed since the last step it runs wholly in C++, with no GIL; otherwise it enters
 // Python, through PyGILState_Ensure, for the engine's full step.
 //
-// A full step (Python) arms the stepper's StepPlan (pkg/core/StepPlan.hpp) with what it found: the
+// A full step (Python) arms the stepper's StepPlan (pkg/core/step/StepPlan.hpp) with what it found: the
 // scene, its body count, the iteration, the field schedule and the settings version, or keeps the
 // steps after it in Python for a reason. Each step asks the plan once: a step it allows reads the
 // state, updates the field when due and adds the forces; any other enters the full step, and the
@@ -12,7 +12,7 @@
 
 #include "YadeBridge.hpp"
 
-#include "../core/StepPlan.hpp"
+#include "step/StepPlan.hpp"
 
 #include <atomic>
 #include <mutex>

@@ -1,7 +1,7 @@
 #include "CellStatistics.hpp"
 #include "FieldInterpolation.hpp"
 #include "FieldSmoothing.hpp"
-#include "ParallelLoops.hpp"
+#include "parallel/ParallelLoops.hpp"
 #include "SphereCellOverlap.hpp"
 
 #include <algorithm>

@@ -7,7 +7,7 @@
 #pragma once
 
 #include "FluidField.hpp"
-#include "HaloLayout.hpp"
+#include "parallel/HaloLayout.hpp"
 
 #include <vector>
 

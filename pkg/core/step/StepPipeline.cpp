@@ -1,5 +1,5 @@
 #include "StepPipeline.hpp"
-#include "PartScheduler.hpp"
+#include "parallel/PartScheduler.hpp"
 
 #include <stdexcept>
 

@@ -7,7 +7,7 @@
 // at its value at 300 (quadratic drag). w = 0 gives F = 0 and is not counted.
 #pragma once
 
-#include "../Vocabulary.hpp"
+#include "Vocabulary.hpp"
 #include "DragInput.hpp"
 
 #include <array>

@@ -6,8 +6,8 @@
 // totals alike while it stores the cells of its own block only.
 #pragma once
 
-#include "GridGeometry.hpp"
-#include "OccupiedCells.hpp"
+#include "grid/GridGeometry.hpp"
+#include "grid/OccupiedCells.hpp"
 
 #include <cstdint>
 #include <vector>

@@ -2,9 +2,9 @@
 // array checks here, physics in pkg/core.
 #include "Bindings.hpp"
 #include "NumpyArrays.hpp"
-#include "PythonReducer.hpp"
+#include "host/PythonReducer.hpp"
 
-#include "../core/FluidModel.hpp"
+#include "step/FluidModel.hpp"
 
 #include <optional>
 #include <stdexcept>

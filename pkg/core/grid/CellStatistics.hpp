@@ -7,9 +7,9 @@
 // region count.
 #pragma once
 
-#include "FluidField.hpp"
-#include "HaloLayout.hpp"
-#include "ParticleSet.hpp"
+#include "flow/FluidField.hpp"
+#include "parallel/HaloLayout.hpp"
+#include "step/ParticleSet.hpp"
 #include "Vocabulary.hpp"
 
 namespace sfe {

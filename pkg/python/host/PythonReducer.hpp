@@ -2,9 +2,9 @@
 // mpi4py on YADE's mpy.comm). Runs with the GIL held.
 #pragma once
 
-#include "NumpyArrays.hpp"
+#include "bindings/NumpyArrays.hpp"
 
-#include "../core/FieldReducer.hpp"
+#include "parallel/FieldReducer.hpp"
 
 #include <optional>
 

@@ -14,7 +14,7 @@
 #pragma once
 
 #include "FieldReducer.hpp"
-#include "GridGeometry.hpp"
+#include "grid/GridGeometry.hpp"
 
 #include <Eigen/Core>
 #include <cstdint>
