@@ -192,6 +192,7 @@ inf, nan = float('inf'), float('nan')
 wall = {(n, k, d): inf for n in sizes for k in list(runs[n]) + ['bare'] for d in ('step', 'run')}
 own = {(n, k): inf for n in sizes for k in runs[n]}
 heap = {}  # (N, key): the least heap a warm-up took [bytes]
+bareWalls = {(n, d): [] for n in sizes for d in ('step', 'run')}  # every repeat of the bare step: its spread is the noise
 wanted = lambda k: not only or k in only.split(',') + ['floor', 'bare']  # the floor always
 repeatsOf = lambda n: REPEATS if n < 1000000 else 2
 plan = [(repeat, n, drive, k, make) for repeat in range(REPEATS) for n in sizes if repeat < repeatsOf(n) for drive in ('step', 'run')
@@ -208,6 +209,8 @@ for repeat, n, drive, k, make in plan:
         shape = engines[0].gridShape
         pressureCells[int(k[-1]), n] = shape[0] * shape[1] * shape[2]
     wall[n, k, drive] = min(wall[n, k, drive], w)
+    if k == 'bare':
+        bareWalls[n, drive].append(w)
     heap[n, k] = min(heap.get((n, k), inf), took)
     if drive == 'step' and k != 'bare':
         own[n, k] = min(own[n, k], mine)
@@ -217,18 +220,27 @@ added = {key: (w - wall[key[0], 'bare', key[2]] if w < inf else nan) for key, w 
 bare = {(n, d): wall[n, 'bare', d] for n in sizes for d in ('step', 'run')}
 own = {key: (v if v < inf else nan) for key, v in own.items()}
 
-fmt = lambda v, digits=1: f'{v:.{digits}f}' if v == v else 'nan'
-wallTable = Table('Wall time added to a step [us] (the minimum over interleaved repeats less the bare step\'s minimum)',
-                  ('N', 'drive', 'bare step', 'ForceEngine', 'HydroForce', 'SFE native', 'native/Hydro', 'native over one force', 'interval 10',
+fmt = lambda v, digits=1: f'{v:.{digits}f}' if v == v and abs(v) < inf else '-'  # '-': not measured
+# The bare step's own spread over its repeats (largest less smallest): an added wall time within it
+# cannot be told from the noise, and is said so rather than printed as a figure.
+noise = {key: (max(ws) - min(ws) if len(ws) > 1 else inf) for key, ws in bareWalls.items()}
+audible = lambda v, n, drive: v == v and v > noise[n, drive]  # a negative one is noise too: nothing makes the step faster
+fmtAdded = lambda v, n, drive: fmt(v) if v != v or audible(v, n, drive) else 'below noise'
+wallTable = Table('Wall time added to a step [us] (the minimum over interleaved repeats less the bare step\'s minimum; "below noise": '
+                  'within the bare step\'s spread over its repeats, in the column "bare spread")',
+                  ('N', 'drive', 'bare step', 'bare spread', 'ForceEngine', 'HydroForce', 'SFE native', 'native/Hydro', 'native over one force', 'interval 10',
                    'int10/Hydro', 'pressure 10', 'p10/int10', 'floor', 'python'))
 for n in sizes:
     for drive in ('step', 'run'):
         h, e, i, p = added[n, 'hydro', drive], added[n, 'native', drive], added[n, 'interval10', drive], added[n, 'pressure10', drive]
-        ratio = lambda a: a / h if h > 0 else nan
+        # A ratio of two added times only where both stand out of the noise.
+        ratio = lambda a, b: a / b if audible(a, n, drive) and audible(b, n, drive) else nan
         overOneForce = wall[n, 'oneForceNative', drive] - wall[n, 'oneForce', drive]
-        wallTable.add(str(n), drive, fmt(bare[n, drive]), fmt(added[n, 'forceEngine', drive]), fmt(h), fmt(e), fmt(ratio(e), 2),
-                      fmt(overOneForce if overOneForce == overOneForce and abs(overOneForce) < inf else nan), fmt(i),
-                      fmt(ratio(i), 2), fmt(p), fmt(p / i if i > 0 else nan, 2), fmt(added[n, 'floor', drive]), fmt(added[n, 'python', drive]))
+        overOneForce = overOneForce if overOneForce == overOneForce and abs(overOneForce) < inf else nan
+        shown = lambda v: fmtAdded(v, n, drive)
+        wallTable.add(str(n), drive, fmt(bare[n, drive]), fmt(noise[n, drive]), shown(added[n, 'forceEngine', drive]), shown(h), shown(e),
+                      fmt(ratio(e, h), 2), shown(overOneForce), shown(i), fmt(ratio(i, h), 2), shown(p), fmt(ratio(p, i), 2),
+                      shown(added[n, 'floor', drive]), shown(added[n, 'python', drive]))
 ownTable = Table('Own time per particle-step [ns] (Engine.execTime, loop of O.step())',
                  ('N', 'HydroForce', 'SFE native', 'native/Hydro', 'python', 'python/native', 'floor', 'floor, function', 'floor/function',
                   'native, function', 'native/function', 'tall', 'tall whole',

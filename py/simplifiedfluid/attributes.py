@@ -277,7 +277,7 @@ ATTRIBUTES: list[Attribute] = [
               "the dynamic viscosity mu). 0 gives the law's inviscid limit (warned once). Input.", _number(0), configure=_setFluid),
     Attribute('attenuate', 1.0, "Factor applied to the drag force [-]. Input.", _number(0), configure=_setFluid),
     Attribute('mask', 0, "Group by body groupMask [-]: spheres with groupMask & mask != 0; 0 means every sphere. "
-              "Ignored when ids is set. Input.", _integer(0), level='group'),
+              "Give ids or mask, not both. Input.", _integer(0), level='group'),
     Attribute('ids', None, "Explicit list of sphere ids forming the group, or None to use mask. Input.", _ids, level='group'),
     Attribute('region', None, "Where the fluid is [m]: a box ((xmin,ymin,zmin),(xmax,ymax,zmax)), a yade.pack "
               "predicate, or 'cell': the whole periodic cell, following its size. The grid fills its bounding box; only "

@@ -46,7 +46,7 @@ def engineHelp():
     lines = [
         f"Drag on particles from a simplified, one-dimensional fluid field ({documentPath('model.md')}).",
         "",
-        "Put it in O.engines after ForceResetter and before NewtonIntegrator (its first step refuses other places), e.g.",
+        "Put it in O.engines after ForceResetter and before NewtonIntegrator (O.engines refuses other places), e.g.",
         "    SimplifiedFluidEngine(region=((0,0,0),(1,1,1)), fluidDensity=1000, fluidViscosity=1e-6, label='fluid')",
         "",
         "Every step it bins the group's spheres on a regular grid over the region (every fieldUpdateInterval",

@@ -26,6 +26,7 @@ from .hosting import engineOf, runSavedEngine
 from .output.monitoring import levelProfile, plotScalars
 from .output.vtk import writeImageData
 from .outputs import OUTPUTS
+from .scenecheck import checkAgainstScene
 from .settings import ATTRIBUTE, NAMES, RUNNER_KNOBS, YADE_KEYWORDS, YADE_SETTABLE, Settings, checkKeywords, checkLabel, unknownName
 from .stepper import Stepper
 
@@ -119,7 +120,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
             raise refusal.with_traceback(None) from None
 
     def _change(self, changes: dict, stacklevel: int) -> None:
-        values, cleared = self._settings.change(changes)
+        againstScene = None if hosting.rebuilding() else lambda values, names: checkAgainstScene(self._stepper, values, names)
+        values, cleared, changed = self._settings.change(changes, againstScene)
+        if not changed:
+            return
         self._stepper.saveCommand()
         self._stepper.native.invalidate()
         if cleared and values['verbosity'] >= 1:

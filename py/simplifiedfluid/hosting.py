@@ -13,7 +13,10 @@ change made during a step only at the next step, over what the script sets in be
 command rebuilds the engine and hosts it in the PyRunner (runSavedEngine).
 
 This module also knows every engine made in this process and its Stepper (register, stepperOf),
-for what a change of the scene must reach (sceneChanged) and for the checks between engines.
+for what a change of the scene must reach (sceneChanged, enginesChanged) and for the checks between
+engines. An assignment to O.engines (or to an engine's dead flag) that puts an engine where its
+forces reach no NewtonIntegrator, lists it twice or puts it in a ParallelEngine is refused at that
+line (placement.py), whenever it is made: the native steps do not read O.engines.
 """
 import builtins
 import sys
@@ -23,6 +26,7 @@ from typing import TYPE_CHECKING, Optional
 from yade import wrapper
 
 from .errors import SimplifiedFluidError
+from .placement import misplacedEngine
 from .persistence import UNSAVED, commandToken, savedSettings
 from .settings import NAMES
 
@@ -30,7 +34,7 @@ if TYPE_CHECKING:
     from .stepper import Stepper
 
 __all__ = ['hostLoadedEngines', 'followSceneChanges', 'register', 'engineOf', 'stepperOf', 'sceneChanged', 'runSavedEngine',
-           'rebuiltEngine', 'makingHosted']
+           'rebuiltEngine', 'makingHosted', 'rebuilding', 'enginesChanged']
 
 # Every engine made in this process, with its Stepper.
 _STEPPERS: 'weakref.WeakKeyDictionary[wrapper.PyRunner, Stepper]' = weakref.WeakKeyDictionary()
@@ -40,6 +44,9 @@ _HOSTED: 'weakref.WeakValueDictionary[str, wrapper.PyRunner]' = weakref.WeakValu
 # True while an engine is made to be hosted by a loaded scene's PyRunner inside a step: that
 # PyRunner, not the engine's own object, is the one to patch.
 _makingHosted = False
+# True while an engine is rebuilt from a loaded scene's PyRunner: its settings held in the scene it
+# was saved with, so they are not tried against the scene again (scenecheck.py).
+_rebuilding = False
 
 
 def register(engine: wrapper.PyRunner, stepper: 'Stepper') -> None:
@@ -49,6 +56,11 @@ def register(engine: wrapper.PyRunner, stepper: 'Stepper') -> None:
 def makingHosted():
     """Whether the engine being made will be hosted by a loaded scene's PyRunner (not patched itself)."""
     return _makingHosted
+
+
+def rebuilding() -> bool:
+    """Whether the engine being made is rebuilt from a loaded scene (rebuiltEngine)."""
+    return _rebuilding
 
 
 def engineOf(entry: object) -> Optional[wrapper.PyRunner]:
@@ -80,6 +92,52 @@ def sceneChanged() -> None:
         stepper.native.invalidate()
 
 
+def enginesChanged() -> None:
+    """O.engines was set: every engine's next step runs in Python, which checks its place and reads
+    gravity again."""
+    for stepper in list(_STEPPERS.values()):
+        stepper.scene.enginesChanged = True
+        stepper.native.invalidate()
+
+
+def _checkedEngines(prop):
+    def set(self, engines):
+        engines = list(engines)
+        problem = misplacedEngine(engines, stepperOf)
+        if problem is not None:
+            raise SimplifiedFluidError(problem)
+        prop.fset(self, engines)
+        enginesChanged()
+    set.__wrapped__, set.checksPlacement = prop.fset, True
+    return property(prop.fget, set, prop.fdel, prop.__doc__)
+
+
+def _checkedDead(prop):
+    """Engine.dead: an integrator or a ForceResetter switched on or off moves what the engines'
+    forces reach as much as a new O.engines does, so it is checked the same way, and undone when
+    refused."""
+    def set(self, value):
+        before = prop.fget(self)
+        prop.fset(self, value)
+        if bool(value) == bool(before) or stepperOf(self) is not None:
+            return  # the fluid engine's own flag: its next step finds the gap in its iterations
+        problem = misplacedEngine(wrapper.Omega().engines, stepperOf)
+        if problem is not None:
+            prop.fset(self, before)
+            raise SimplifiedFluidError(f"{type(self).__name__}.dead = {value!r} is refused: {problem}")
+        enginesChanged()
+    set.__wrapped__, set.checksPlacement = prop.fset, True
+    return property(prop.fget, set, prop.fdel, prop.__doc__)
+
+
+def _assignEngines(O, engines):
+    """O.engines = engines, unchecked: an entry of a loaded scene takes its PyRunner's place, so the
+    positions are those the scene was saved with, and its first step checks them."""
+    fset = type(O).__dict__['engines'].fset
+    getattr(fset, '__wrapped__', fset)(O, engines)
+    enginesChanged()
+
+
 def _engineClass():
     from .engine import SimplifiedFluidEngine  # engine.py builds on this module
     return SimplifiedFluidEngine
@@ -106,17 +164,17 @@ def rebuiltEngine(runner, iteration, hosted=False):
     """The engine a loaded scene's PyRunner stands for (YADE saves the engine as that PyRunner and
     its command), with its settings, label and token; None for any other PyRunner. What could not
     be saved (a predicate, a callable) must be set again before the engine's first step."""
-    global _makingHosted
+    global _makingHosted, _rebuilding
     token = commandToken(runner.command)
     settings = savedSettings(runner.command, token) if token is not None else None
     if settings is None:
         return None
     unsaved = settings.pop(UNSAVED, ())
-    _makingHosted = hosted
+    _makingHosted, _rebuilding = hosted, True
     try:
         engine = _engineClass()(**settings, label=runner.label, dead=runner.dead)
     finally:
-        _makingHosted = False
+        _makingHosted, _rebuilding = False, False
     stepper = _STEPPERS[engine]
     stepper.token, stepper.settings.unsaved = token, tuple(unsaved)
     # Set on the PyRunner before the engine stood in its place (a load where nothing hosted it): the
@@ -158,7 +216,7 @@ def _rebuildReloaded(O, engines, token):
             continue
         if not _hostIn(engine, runner):
             engines[k] = engine
-            O.engines = engines
+            _assignEngines(O, engines)
         _STEPPERS[engine].stepFromCommand()
         return
     raise SimplifiedFluidError('SimplifiedFluidEngine: the engine that owns this command is no longer in O.engines; '
@@ -201,7 +259,7 @@ def hostLoadedEngines(O: Optional[wrapper.Omega] = None) -> int:
                 engines[k] = engine
                 rebuilt.append(engine)
     if rebuilt:
-        O.engines = engines
+        _assignEngines(O, engines)
         for engine in rebuilt:
             if engine.label:
                 setattr(builtins, engine.label, engine)  # as YADE maps the labels of a loaded scene
@@ -236,8 +294,13 @@ def _noticedCall(method):
 
 
 def followSceneChanges() -> None:
-    """Makes each of YADE's scene-replacing calls host the loaded engines, and each change of the
-    periodic cell reach the engines (once per process)."""
+    """Makes each of YADE's scene-replacing calls host the loaded engines, each change of the
+    periodic cell reach the engines, and each assignment to O.engines check the engines' places
+    (once per process)."""
+    for cls, name, checked in ((wrapper.Omega, 'engines', _checkedEngines), (wrapper.Engine, 'dead', _checkedDead)):
+        prop = cls.__dict__[name]
+        if not getattr(prop.fset, 'checksPlacement', False):
+            setattr(cls, name, checked(prop))
     for name in _SCENE_REPLACING:
         method = getattr(wrapper.Omega, name)
         if not getattr(method, 'hostsEngines', False):

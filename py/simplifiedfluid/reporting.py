@@ -6,6 +6,7 @@ import warnings
 
 import numpy as np
 
+from ._simplifiedfluid import fieldDue
 from .errors import SimplifiedFluidError, SimplifiedFluidWarning
 
 __all__ = ['Reporter', 'someIds']
@@ -54,7 +55,7 @@ class Reporter:
         """A field rebuilt between two scheduled updates is built from a later state than the one it
         replaces: the drag differs from an uninterrupted run's until the next update."""
         interval = self.stepper.values['fieldUpdateInterval']
-        if iteration % interval:
+        if not fieldDue(iteration, interval):
             nextUpdate = iteration + interval - iteration % interval
             self.warnOnce('betweenUpdates', f"SimplifiedFluidEngine: {what} at iteration {iteration}, between two field updates "
                            f"(fieldUpdateInterval={interval}); the field is rebuilt from the current state, so until the update "

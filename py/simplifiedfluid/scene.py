@@ -9,12 +9,13 @@ import numpy as np
 from yade import wrapper
 from yade.minieigenHP import Vector3
 
+from ._simplifiedfluid import fieldDue
 from .attributes import DIRECTIONS, LEVELS
 from .errors import SimplifiedFluidError
 from .periodic import readCell, sameSize
-from .placement import NO_INTEGRATOR, placementError
+from .placement import NO_INTEGRATOR, misplacedEngine, placementError
 
-__all__ = ['Scene', 'PredicateTest', 'boxesOverlap']
+__all__ = ['Scene', 'PredicateTest', 'boxesOverlap', 'idsWithoutSphere']
 
 GROUP, GRID, FIELD = (LEVELS.index(level) for level in ('group', 'grid', 'field'))
 
@@ -40,6 +41,12 @@ class PredicateTest:
         return keep
 
 
+def idsWithoutSphere(bodies, ids):
+    """The ids of `ids` that name no sphere of `bodies` (none there, erased, or another shape)."""
+    count = len(bodies)
+    return [i for i in ids if not 0 <= i < count or bodies[i] is None or not isinstance(bodies[i].shape, wrapper.Sphere)]
+
+
 class Scene:
     """The scene as the stepper's last full step read it. stepper: its values, model, MPI context,
     reporter and staleness (stepper.Stepper)."""
@@ -54,6 +61,7 @@ class Scene:
         self.ownIds = None  # under yade.mpy: mpy's list of this rank's bodies when the group was read
         self.cell = self.period = None  # the periodic cell of the last full step, and the period the model wraps into
         self.cellChanged = False  # the cell was changed from Python since the last full step
+        self.enginesChanged = False  # O.engines was set since the last full step (hosting.enginesChanged)
         self.gravityFree = False  # True: the model holds no gravity term and nothing needs one
 
     # ---- the group ---------------------------------------------------------------------------
@@ -76,6 +84,16 @@ class Scene:
             ids.append(b.id)
             radii.append(b.shape.radius)
             masses.append(b.state.mass)
+        if not ids and not mpi and count and any(b is not None and isinstance(b.shape, wrapper.Sphere) for b in bodies):
+            chosen = f"ids={list(v['ids'])!r}" if v['ids'] is not None else f"mask={mask}"
+            s.reporter.warnOnce('emptyGroup', f"{s.name()}: {chosen} selects none of the spheres in O.bodies, so none gets drag; "
+                                "give the ids or the groupMask of the spheres to drag")
+        if v['ids'] is not None and not mpi and len(ids) < len(v['ids']):
+            missing = idsWithoutSphere(bodies, v['ids'])
+            if missing:
+                s.reporter.warnOnce('idsWithoutSphere', f"{s.name()}: ids {', '.join(map(str, missing[:5]))}"
+                                    f"{' ...' if len(missing) > 5 else ''} name no sphere in O.bodies (erased, never added, or "
+                                    "another shape), so they get no drag")
         self.meshIds = self.collectMesh(bodies, count)
         if v['sourceMesh'] is not None and not self.meshIds and not (mpi and mpi.rank != 0):
             raise SimplifiedFluidError(f"sourceMesh: {v['sourceMesh']!r} selects no facet in the scene; give the ids or the "
@@ -103,9 +121,11 @@ class Scene:
         every other engine in O.engines whose group is current."""
         s = self.stepper
         mine = self.sortedIds
-        if not len(mine):
+        engines = O.engines
+        # Only an engine in O.engines drags: one made to replace another shares its bodies until it is put in.
+        if not len(mine) or not any(s.stepperOf(entry) is s for entry in engines):
             return
-        for entry in O.engines:
+        for entry in engines:
             other = s.stepperOf(entry)
             if other is None or other is s or entry.dead:
                 continue
@@ -113,7 +133,7 @@ class Scene:
             shared = np.intersect1d(mine, theirs, assume_unique=True) if len(theirs) else theirs
             if shared.size and boxesOverlap(s.values['region'], other.values['region']):
                 raise SimplifiedFluidError(f"{s.name()}: body {shared[0]} ({shared.size} in all) is also in the group of "
-                                           f"{other.name()}, inside both regions, so both would add their drag to it; give each "
+                                           f"{other.name()}, and the two regions overlap, so both would add their drag to it; give each "
                                            "body to one engine (mask, ids or region) or take one of them out of O.engines")
 
     def ownersChanged(self, O):
@@ -131,7 +151,7 @@ class Scene:
         cell = readCell(O)
         interval = s.values['fieldUpdateInterval']
         changed, self.cellChanged = self.cellChanged, False  # set from Python (sceneChanged): taken at once
-        if cell is not None and cell.deforming and self.period is not None and O.iter % interval and s.fresh and not changed:
+        if cell is not None and cell.deforming and self.period is not None and not fieldDue(O.iter, interval) and s.fresh and not changed:
             self.cell = cell
             return
         region = s.values['region']
@@ -154,14 +174,12 @@ class Scene:
         if they cannot, a warning once if there is no integrator at all."""
         s = self.stepper
         engines = O.engines
-        position = next((k for k, e in enumerate(engines) if s.isEntry(e)), None)
-        if position is None:
-            return
-        problem = placementError(engines, position, s.name())
-        if problem is NO_INTEGRATOR:
-            s.reporter.warnOnce('noIntegrator', f"{s.name()}: {NO_INTEGRATOR}")
-        elif problem:
+        problem = misplacedEngine(engines, s.stepperOf)  # any engine of this package: twice, or in a ParallelEngine
+        if problem is not None:
             raise SimplifiedFluidError(problem)
+        position = next((k for k, e in enumerate(engines) if s.isEntry(e)), None)
+        if position is not None and placementError(engines, position, s.name()) is NO_INTEGRATOR:
+            s.reporter.warnOnce('noIntegrator', f"{s.name()}: {NO_INTEGRATOR}")
 
     # ---- the source mesh ---------------------------------------------------------------------
     def collectMesh(self, bodies, count):

@@ -48,6 +48,19 @@ def checkKeywords(keywords):
     checkLabel(keywords.get('label', ''))
 
 
+def _same(value, current):
+    """Whether a checked value is the current one: equal plain values (numbers, words, tuples, None);
+    anything else (a region, a callable) only as the same object."""
+    if type(value) is not type(current):
+        return False
+    if isinstance(value, (bool, int, float, str, tuple, type(None))):
+        try:
+            return bool(value == current)
+        except (TypeError, ValueError):
+            return False
+    return value is current
+
+
 class Settings:
     """values: what the step reads (from the step's thread only). A change waits, checked, until
     takePending; given keeps each value as the user gave it, for the saved command."""
@@ -74,23 +87,39 @@ class Settings:
         with self._lock:
             return dict(self._given)
 
-    def change(self, changes):
-        """Checks `changes` (name -> value) alone and together, and records them; nothing is recorded
-        if one is refused (ValueError, AttributeError). Returns (values, cleared): the values the next
-        step will read, and what a new dragLaw or flowModel cleared to its default."""
+    def change(self, changes, againstScene=None):
+        """Checks `changes` (name -> value) alone and together, then with againstScene(values, names)
+        if given, and records them; nothing is recorded if one is refused (ValueError, AttributeError,
+        or what againstScene raises). A value equal to the one the next step reads already is no
+        change. Returns (values, cleared, changed): the values the next step will read, what a new
+        dragLaw or flowModel cleared to its default, and whether anything changed."""
         for name in changes:
             if name not in ATTRIBUTE:
                 raise AttributeError(unknownName(name))
         checked = {name: ATTRIBUTE[name].check(name, value) for name, value in changes.items()}
         with self._lock:
-            values, cleared = resolveChange({**self.values, **self._pending}, checked, DEFAULTS)
+            current = {**self.values, **self._pending}
+            checked = {name: value for name, value in checked.items() if not _same(value, current[name])}
+            if not checked:  # every value is the one the next step reads already: nothing to redo
+                return current, {}, False
+            values, cleared = resolveChange(current, checked, DEFAULTS)
+        if againstScene is not None:
+            againstScene(values, set(checked))  # outside the lock: it reads the scene, and the step takes the lock
+        with self._lock:
             self._pending.update(checked)
             self._given.update(changes)
             for name in cleared:
                 self._pending[name] = DEFAULTS[name]
                 self._given.pop(name, None)
             self.unsaved = tuple(n for n in self.unsaved if n not in changes)
-        return values, cleared
+        return values, cleared, True
+
+    @classmethod
+    def holding(cls, values):
+        """Settings whose values are `values` (a trial of a change, SceneCheck)."""
+        settings = cls()
+        settings.values.update(values)
+        return settings
 
     def takePending(self):
         """Takes the changes set since the last call into values (on the step's thread); returns the

@@ -13,7 +13,8 @@ import weakref
 
 from yade import wrapper
 
-from ._simplifiedfluid import FluidModel, NativeStepper
+from ._simplifiedfluid import FluidModel, NativeStepper, followsLast
+from ._simplifiedfluid import fieldDue as fieldDueAt
 from .attributes import CONFIGURE_STEPS, LEVELS
 from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
 from .distributed import mpiContext
@@ -168,13 +169,17 @@ class Stepper:
                                        "periodic scene serially")
         rank = mpi.rank if mpi else None
         hasMesh = self.values['sourceMesh'] is not None
-        fieldDue = iteration % self.values['fieldUpdateInterval'] == 0
-        continuous = self.lastIter is not None and iteration == self.lastIter + 1
+        fieldDue = fieldDueAt(iteration, self.values['fieldUpdateInterval'])
+        continuous = followsLast(self.lastIter, iteration)
         if rank != scene.groupRank:  # split or merged by mpy: every rank sizes the grid and the field again, together
             if self.lastIter is not None:
                 self.reporter.warnIfBetweenUpdates(iteration, 'yade.mpy split or merged the scene')
             self.invalidate(GRID)
-        if not continuous or not self.fresh:
+        if scene.enginesChanged:  # another place, or another integrator and its gravity
+            scene.enginesChanged, scene.gravityFree = False, False
+            scene.checkPlacement(O)
+            scene.setBuoyancy(O)
+        elif not continuous or not self.fresh:
             scene.checkPlacement(O)
         if self.staleFrom <= GROUP or not continuous or len(O.bodies) != scene.bodyCount or rank != scene.groupRank \
                 or (mpi and (fieldDue or (mpi.migrating and scene.ownersChanged(O)))):  # under MPI bodies change owners

@@ -1,5 +1,6 @@
 """Small scenes shared by the tests."""
 import random
+import warnings
 
 import numpy as np
 
@@ -46,3 +47,11 @@ def cloudEngine(**kw):
     settings = dict(region=((0, 0, 0), (0.2, 0.2, 0.4)), fluidDensity=1000.0, fluidViscosity=1e-6, cellSizeRelative=2)
     settings.update(kw)
     return sf.SimplifiedFluidEngine(**settings)
+
+
+def warningsSaid(action, containing):
+    """The texts of the warnings that action() gave which contain `containing`, each as often as given."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter('always')
+        action()
+    return [str(w.message) for w in caught if containing in str(w.message)]

@@ -76,12 +76,19 @@ def test_unknown_attribute_is_refused():
 
 def test_errors_at_the_first_step_leave_yade_usable(O):
     randomCloud(O, 20, BOX)
-    for bad, message in [(dict(region=None), 'region: required'),
-                         (dict(cellSizeRelative=1e-4, region=((0, 0, 0), (10, 10, 10))), 'exceeds the limit of 8000000')]:
-        fluid = cloudEngine(**bad)
-        O.engines = standardEngines(fluid)
-        with pytest.raises(RuntimeError, match=message):
-            O.step()
+    fluid = cloudEngine(region=None)
+    O.engines = standardEngines(fluid)
+    with pytest.raises(RuntimeError, match='region: required'):
+        O.step()
+    with pytest.raises(ValueError, match='exceeds the limit of 8000000'):  # the scene holds bodies: refused when set
+        fluid.set(cellSizeRelative=1e-4, region=((0, 0, 0), (10, 10, 10)))
+    fluid = cloudEngine(region=None)  # set up before the bodies: the first step finds it
+    O.bodies.clear()
+    fluid.set(cellSizeRelative=1e-4, region=((0, 0, 0), (10, 10, 10)))
+    randomCloud(O, 20, BOX)
+    O.engines = standardEngines(fluid)
+    with pytest.raises(RuntimeError, match='exceeds the limit of 8000000'):
+        O.step()
     fluid = cloudEngine()
     O.engines = standardEngines(fluid)
     O.run(3, True)
@@ -90,19 +97,17 @@ def test_errors_at_the_first_step_leave_yade_usable(O):
 
 def test_grid_limit_message_names_the_counts_and_the_fix(O):
     randomCloud(O, 5, BOX, radius=(0.001, 0.001))
-    O.engines = standardEngines(cloudEngine(cellSizeRelative=1, region=((0, 0, 0), (1, 1, 1))))
-    with pytest.raises(RuntimeError, match=r'grid: 500 x 500 x 500 = 125000000 cells exceeds the limit of 8000000; raise cellSizeRelative'):
-        O.step()
+    with pytest.raises(ValueError, match=r'^grid: 500 x 500 x 500 = 125000000 cells exceeds the limit of 8000000; raise cellSizeRelative'):
+        cloudEngine(cellSizeRelative=1, region=((0, 0, 0), (1, 1, 1)))
 
 
 def test_the_pressure_models_inflow_mask_and_grid_are_checked_at_the_grid(O):
     """A mask value outside [0, 1] is refused, naming the point of the lower face; a pressure-model grid
     of more than 1e6 cells is warned of (its solve takes seconds per update), the level model's not."""
     randomCloud(O, 20, BOX)
-    fluid = cloudEngine(flowModel='pressure', inflowMask=lambda p: 2.0 if p[0] > 0.1 else 0.0)
     with pytest.raises(ValueError, match=r'inflowMask: expected a number in \[0, 1\] at every point of the lower face; at \(0\.1\d*, '
                                          r'[\d.]+, 0\.0\) it gave 2\.0'):
-        fluid.checkScene()
+        cloudEngine(flowModel='pressure', inflowMask=lambda p: 2.0 if p[0] > 0.1 else 0.0)
     big = dict(region=((0, 0, 0), (1, 1, 1.2)), referenceDiameter=0.01, cellSizeRelative=1,  # 100 x 100 x 120 cells
                volumeFractionMethod='overlap')  # cells below the largest sphere: centroid binning would be warned of
     with pytest.warns(sf.SimplifiedFluidWarning, match=r"flowModel='pressure' on 1200000 cells: every field update solves"):

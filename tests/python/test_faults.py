@@ -183,7 +183,7 @@ def test_two_engines_on_the_same_bodies_are_refused(O, tmp_path):
     second = sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.2, 0.2, 0.4)), fluidDensity=1000.0, fluidViscosity=1e-6, label='second')
     O.engines = O.engines[:2] + [second] + O.engines[2:]
     with pytest.raises(RuntimeError, match=r"SimplifiedFluidEngine 'second': body 0 \(60 in all\) is also in the group of "
-                                           r"SimplifiedFluidEngine 'reloadedFluid', inside both regions"):
+                                           r"SimplifiedFluidEngine 'reloadedFluid', and the two regions overlap"):
         O.step()
     second.region = ((0, 0, 0.5), (0.2, 0.2, 0.9))  # apart: each body in one region only
     O.run(2, True)

@@ -54,6 +54,8 @@ def test_a_refused_patch_warns_once_and_keeps_the_python_step(O, monkeypatch):
     Stepper = stepperModule.NativeStepper
 
     def patchedFirst(engine, stepper):  # another stepper patches the engine's object before the engine does
+        if foreigners:  # a trial of the settings against the scene (scenecheck.py) makes a stepper too
+            return Stepper(engine, stepper)
         foreign = Stepper(engine, stepper)
         assert foreign.patchEngine(sf.bridges.NativeBridge().impl) == ''
         foreigners.append(foreign)

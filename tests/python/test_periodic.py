@@ -116,9 +116,9 @@ def test_a_periodic_flow_direction_balances_every_level_in_the_level_model(O):
 def test_the_pressure_model_with_a_periodic_flow_direction_does_what_the_guide_says(O):
     periodicCell(O, (0.02, 0.02, 0.1))
     spheres(O, 100, box=((0, 0, 0), (0.02, 0.02, 0.1)))
-    fluid = fluidEngine(region='cell', inflowVelocity=0.01, flowModel='pressure')
-    O.engines = standardEngines(fluid, gravity=(0, 0, 0))
     try:
+        fluid = fluidEngine(region='cell', inflowVelocity=0.01, flowModel='pressure')
+        O.engines = standardEngines(fluid, gravity=(0, 0, 0))
         O.step()
     except (RuntimeError, ValueError) as error:
         assert "the region spans the periodic cell along direction 'z'" in str(error)
@@ -147,6 +147,8 @@ def test_a_region_cell_follows_a_cell_that_stretches(O):
 
 @pytest.mark.parametrize('skew', ['hSize', 'velGrad'])
 def test_a_sheared_or_skewed_cell_is_refused_at_the_first_step(O, skew):
+    """The cell is the scene's, not a setting: an engine made in a sheared cell is refused by its
+    first step, not where a setting is set."""
     periodicCell(O)
     spheres(O, 10)
     if skew == 'hSize':
@@ -161,17 +163,14 @@ def test_a_sheared_or_skewed_cell_is_refused_at_the_first_step(O, skew):
 def test_a_region_longer_than_the_period_is_an_error_naming_the_axis(O):
     periodicCell(O, (0.02, 0.02, 0.12))
     spheres(O, 10)
-    O.engines = standardEngines(fluidEngine(region=((0, 0, 0), (0.03, 0.02, 0.1))))
-    with pytest.raises(RuntimeError, match=r"region: 0.03 m along x is longer than the periodic cell's 0.02 m"):
-        O.step()
+    with pytest.raises(ValueError, match=r"^region: 0.03 m along x is longer than the periodic cell's 0.02 m"):
+        fluidEngine(region=((0, 0, 0), (0.03, 0.02, 0.1)))
 
 
 def test_region_cell_in_a_scene_that_is_not_periodic_is_an_error(O):
     spheres(O, 10)
-    O.engines = standardEngines(fluidEngine(region='cell'))
-    with pytest.raises(RuntimeError, match=r"^SimplifiedFluidError: region: 'cell' is the whole periodic cell, and the scene "
-                                           r"is not periodic"):
-        O.step()
+    with pytest.raises(ValueError, match=r"^region: 'cell' is the whole periodic cell, and the scene is not periodic"):
+        fluidEngine(region='cell')
 
 
 def test_a_cell_resized_between_native_steps_is_read_at_the_next_step(O):

@@ -33,33 +33,30 @@ def waterEngine(**kw):
 
 
 # ---- where the engine stands in O.engines -------------------------------------------------------
-def test_an_engine_after_the_integrator_is_an_error_at_the_first_step_that_names_the_fix(O):
-    """Placed after NewtonIntegrator the drag was added after the integration and cleared by the next
-    ForceResetter: the bead free-fell (-4.905 m/s after 0.5 s). Now the first step refuses it."""
+def test_an_engine_after_the_integrator_is_refused_where_o_engines_is_set_naming_the_fix(O):
+    """Placed after NewtonIntegrator the drag is added after the integration: the bead free-fell
+    (-4.905 m/s after 0.5 s). The assignment to O.engines refuses it, and O.engines stays as it was."""
     i = glassSphere(O)
     fluid = waterEngine(label='water')
     newton = wrapper.NewtonIntegrator(gravity=(0, 0, -9.81), damping=0)
-    O.engines = [wrapper.ForceResetter(), newton, fluid]
-    with pytest.raises(RuntimeError) as error:
-        O.step()
+    with pytest.raises(sf.SimplifiedFluidError) as error:
+        O.engines = [wrapper.ForceResetter(), newton, fluid]
     text = str(error.value)
-    assert text.startswith("SimplifiedFluidError: SimplifiedFluidEngine 'water' stands at O.engines[2], after the "
-                           "NewtonIntegrator at O.engines[1]")
+    assert text.startswith("SimplifiedFluidEngine 'water' stands at O.engines[2], after the NewtonIntegrator at O.engines[1]")
     assert 'Put it after the ForceResetter and before the NewtonIntegrator' in text and 'PyRunner' not in text
-    assert O.iter == 0  # the step failed whole
+    assert len(O.engines) == 0 and O.iter == 0
     O.engines = [wrapper.ForceResetter(), fluid, newton]  # the fix the message names
     O.run(5000, True)
     vz = O.bodies[i].state.vel[2]
     assert -0.2 < vz < -0.1  # settling near its terminal velocity (0.146 m/s), not free fall (-4.9 m/s)
 
 
-def test_a_force_resetter_between_the_engine_and_the_integrator_is_an_error(O):
+def test_a_force_resetter_between_the_engine_and_the_integrator_is_refused(O):
     glassSphere(O)
-    O.engines = [waterEngine(), wrapper.ForceResetter(), wrapper.NewtonIntegrator(gravity=(0, 0, -9.81))]
-    with pytest.raises(RuntimeError, match=r"^SimplifiedFluidError: SimplifiedFluidEngine stands at O.engines\[0\], and the "
-                                           r"ForceResetter at O.engines\[1\] clears its forces before the NewtonIntegrator at "
-                                           r"O.engines\[2\] reads them"):
-        O.run(1, True)
+    with pytest.raises(sf.SimplifiedFluidError, match=r"^SimplifiedFluidEngine stands at O.engines\[0\], and the "
+                                                      r"ForceResetter at O.engines\[1\] clears its forces before the "
+                                                      r"NewtonIntegrator at O.engines\[2\] reads them"):
+        O.engines = [waterEngine(), wrapper.ForceResetter(), wrapper.NewtonIntegrator(gravity=(0, 0, -9.81))]
 
 
 def test_no_integrator_at_all_is_warned_of_once_and_implicit_drag_says_it_takes_no_gravity(O):
@@ -96,21 +93,21 @@ def test_an_error_of_a_step_reads_as_the_engines_own_under_step_and_run(O, bridg
 
 
 def test_an_error_of_a_step_is_printed_once_under_yade_x(tmp_path):
-    script = tmp_path / 'misplaced.py'
+    script = tmp_path / 'no_gravity.py'
     script.write_text(textwrap.dedent("""
         from yade import utils, wrapper
         import simplifiedfluid as sf
         O = wrapper.Omega()
         O.bodies.append(utils.sphere((0.05, 0.05, 0.05), 0.001))
-        O.engines = [wrapper.ForceResetter(), wrapper.NewtonIntegrator(gravity=(0, 0, -9.81)),
-                     sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.1, 0.1, 0.1)), fluidDensity=1000, fluidViscosity=1e-6)]
+        O.engines = [wrapper.ForceResetter(), sf.SimplifiedFluidEngine(region=((0, 0, 0), (0.1, 0.1, 0.1)), fluidDensity=1000,
+                                                                       fluidViscosity=1e-6, buoyancy='hydrostatic')]
         O.dt = 1e-5
         O.step()
         """))
     out = subprocess.run(['yade', '-n', '-x', str(script)], capture_output=True, text=True, timeout=120,
                          env={**os.environ, 'PYTHONPATH': os.environ['SFE_PYTHONPATH']})
     printed = out.stdout + out.stderr
-    assert printed.count('stands at O.engines[2], after the NewtonIntegrator') == 1, printed
+    assert printed.count("buoyancy: 'hydrostatic' needs the gravity of a NewtonIntegrator") == 1, printed
     assert 'PyRunner error' not in printed and 'COMMAND' not in printed
 
 

@@ -83,7 +83,8 @@ GridSizing sizeGrid(const GridRequest& request)
 		msg << std::fixed << std::setprecision(0) << "grid: " << count[0] << " x " << count[1] << " x " << count[2] << " = "
 		    << cells << " cells exceeds the limit of " << (axisTooLong ? std::numeric_limits<int>::max() : request.maxCells)
 		    << (axisTooLong ? " cells per axis" : "") << "; raise cellSizeRelative (now "
-		    << std::defaultfloat << std::setprecision(6) << request.cellSizeRelative << ") or shrink the region";
+		    << std::defaultfloat << std::setprecision(6) << request.cellSizeRelative << "), or the diameter the cells are sized by (D = "
+		    << request.maxDiameter << " m: referenceDiameter, else the group's largest), or shrink the region";
 		throw std::length_error(msg.str());
 	}
 	for (int a = 0; a < 3; ++a) g.shape[a] = int(count[a]);

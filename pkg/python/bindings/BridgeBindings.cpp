@@ -101,6 +101,11 @@ namespace {
 	}
 }
 
+bool followsLast(const bp::object& last, long iteration)
+{
+	return StepPlan::follows(last.is_none() ? LONG_MIN : bp::extract<long>(last)(), iteration);
+}
+
 void registerBridges()
 {
 	const auto stepArgs = (bp::arg("updateField"), bp::arg("timeStep"), bp::arg("reducer") = bp::object(), bp::arg("regionTest") = bp::object());
@@ -109,6 +114,11 @@ void registerBridges()
 	bp::def("withdrawWithPython", &withdrawWithPython, (bp::arg("model"), bp::arg("bridge")),
 	        "Takes back the forces of the model's last step through a Python bridge (addForces of their negatives).");
 	bp::def("stepReasonNames", &reasonNames, "How a step may run: 'native', then each reason to enter Python (StepPlan.hpp).");
+	// The plan's two rules of the schedule, for the full step: one rule for both drivers.
+	bp::def("fieldDue", &StepPlan::fieldDue, (bp::arg("iteration"), bp::arg("interval")),
+	        "Whether the field is updated at iteration: at multiples of the interval (StepPlan::fieldDue).");
+	bp::def("followsLast", &followsLast, (bp::arg("last"), bp::arg("iteration")),
+	        "Whether iteration follows the last one stepped one by one; last None: nothing stepped yet (StepPlan::follows).");
 	bp::def("missingYadeSymbols", &missingSymbols, (bp::arg("wrapperPath"), bp::arg("libraryFolder")),
 	        "Symbols the native bridge needs that the loaded YADE libraries do not export.");
 
