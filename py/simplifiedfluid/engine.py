@@ -210,6 +210,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         return 'function' if self._stepper.model.needsOrientation() else bridge.impl.stateRead
 
     @property
+    def gravityRead(self) -> str:
+        return self._stepper.gravityRead()
+
+    @property
     def stepMode(self) -> str:
         return 'native' if self._stepper.native.patched and self.bridgeInUse == 'native' else 'python'
 

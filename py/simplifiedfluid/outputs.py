@@ -83,12 +83,18 @@ OUTPUTS = [
            "velocities: 'layout' (directly in YADE's memory, at offsets learned on the group and checked), 'function' "
            "(through getStateValuesFromIds: before the layout is learned, when the law needs orientations, or after a "
            "mismatch), 'python' with the Python bridge."),
+    Output('gravityRead', 'attribute', "'native', 'python' or 'none'", '-', "How the engine follows NewtonIntegrator's "
+           "gravity while buoyancy or implicit drag reads it: 'native' (each native step reads the gravity and dead flag of "
+           "O.engines' NewtonIntegrators directly in YADE's memory, at offsets learned on an integrator of the engine's own "
+           "and checked against Python's reads, and a change sends that step to Python), 'python' (a full step reads it "
+           "again every 100 steps: the Python bridge, or the layout could not be learned; a warning says why), 'none' "
+           "(nothing reads gravity)."),
     Output('stepReasons', 'attribute', "dict: reason -> int", '-', "The engine's steps by how they ran: 'native' wholly in "
            "C++; each other key counts the steps that entered its full step in Python for that reason: 'first', "
            "'unfinished' (after an error), 'waiting' (no particle yet), steps kept in Python by the scene "
            "('pythonBridge', 'notPatched', 'distributed', 'predicateRegion', 'regionMotion', 'vtkSeries'), and changes "
            "the native step cannot follow ('settings', 'scene', 'bodyCount', 'gap', 'fieldUpdate' with a source mesh or "
-           "a deforming cell, 'gravity' and 'periodicCell' read again every 100 steps, 'recorder', 'bodiesGone'); 'report' counts native "
+           "a deforming cell, 'gravity' (gravity or O.engines' integrators changed, or gravity read again every 100 steps where gravityRead is 'python'), 'periodicCell' read again every 100 steps, 'recorder', 'bodiesGone'); 'report' counts native "
            "steps that then entered Python to warn, count or raise."),
     Output('groupIds', 'attribute', 'numpy (groupSize,) of int', '-', "Ids of the group's spheres, ascending, as the last "
            "full step read them."),

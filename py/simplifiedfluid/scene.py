@@ -1,7 +1,8 @@
 """What a full step reads of YADE's scene, and only there: the group of spheres (its members under
 yade.mpy, and no body shared with another fluid engine), the periodic cell, the engine's place in
-O.engines, the source mesh's facets and gravity. A native step reads positions and velocities only;
-what it cannot see of these sends the step back to Python (stepper.py)."""
+O.engines, the source mesh's facets and gravity. A native step reads positions and velocities, and
+whether O.engines or its NewtonIntegrators changed; what it cannot see of these sends the step back
+to Python (stepper.py)."""
 import math
 
 import numpy as np
@@ -210,6 +211,11 @@ class Scene:
         return vertices
 
     # ---- gravity and the region's motion -----------------------------------------------------
+    @staticmethod
+    def integrators(O):
+        """Every NewtonIntegrator of O.engines, in order: the first live one gives gravity."""
+        return [e for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)]
+
     def setBuoyancy(self, O):
         s = self.stepper
         v, m = s.values, s.model
@@ -222,7 +228,7 @@ class Scene:
         m.setDragGravity((0.0, 0.0, 0.0))
         if not needsGravity:
             return
-        gravity = next((e.gravity for e in O.engines if isinstance(e, wrapper.NewtonIntegrator) and not e.dead), None)
+        gravity = next((e.gravity for e in self.integrators(O) if not e.dead), None)
         m.setDragGravity(tuple(gravity) if gravity is not None else (0.0, 0.0, 0.0))  # in implicit drag's other acceleration
         if v['buoyancy'] == 'none':
             return

@@ -3,8 +3,9 @@
 YADE's loop calls the native step (pkg/python/host/NativeStep.hpp); it steps in C++ while nothing has
 changed and calls Stepper.step, the full step, when something has: new settings, another body
 count, a gap in the iterations, a field update that needs the scene (a source mesh, a deforming
-cell), or an iteration from which Python must read the scene again (gravity, a VTKRecorder's
-output). The full step takes the settings set since the last one, redoes what is stale, steps the
+cell), a change of gravity or of O.engines' integrators (which the native steps read through
+YADE's memory when they can), or an iteration from which Python must read the scene again (the
+periodic cell, gravity where it cannot be read natively, a VTKRecorder's output). The full step takes the settings set since the last one, redoes what is stale, steps the
 model on the bridge, reports, and arms the native step again. What is stale is one ordered level
 (attributes.LEVELS): settings < group < grid < field."""
 import contextlib
@@ -29,8 +30,8 @@ from .settings import FRESH
 __all__ = ['Stepper', 'GRAVITY_REREAD_STEPS']
 
 SETTINGS, GROUP, GRID, FIELD = range(len(LEVELS))
-# While something reads gravity (buoyancy, implicit drag), a full step reads it again at least this
-# often: native steps cannot read NewtonIntegrator's gravity.
+# A full step reads the periodic cell again at least this often, and gravity too while something
+# reads it (buoyancy, implicit drag) and the native steps cannot (gravityRead 'python').
 GRAVITY_REREAD_STEPS = 100
 
 
@@ -149,6 +150,7 @@ class Stepper:
         """The full step; YADE runs it through the command until the engine is patched, then through
         the native step whenever that does not apply."""
         native, scene = self.native, self.scene
+        integratorsChanged = native.enteredFor == 'gravity'  # O.engines or a NewtonIntegrator changed
         if native.armed:
             self.lastIter = native.lastIteration  # the native steps since the last full one
         native.disarm()
@@ -174,7 +176,7 @@ class Stepper:
             if self.lastIter is not None:
                 self.reporter.warnIfBetweenUpdates(iteration, 'yade.mpy split or merged the scene')
             self.invalidate(GRID)
-        if not continuous or not self.fresh:
+        if not continuous or not self.fresh or integratorsChanged:
             scene.checkPlacement(O)
         if self.staleFrom <= GROUP or not continuous or len(O.bodies) != scene.bodyCount or rank != scene.groupRank \
                 or (mpi and (fieldDue or (mpi.migrating and scene.ownersChanged(O)))):  # under MPI bodies change owners
@@ -236,6 +238,8 @@ class Stepper:
     def stepModel(self, O, update, mpi, offset):
         if update:
             self.scene.beforeFieldUpdate(O)
+        else:
+            self.scene.setBuoyancy(O)  # gravity as the scene has it now: a change takes effect at this step
         predicate = self.values['region'].predicate
         regionTest = None if predicate is None else PredicateTest(predicate, offset)
         return self.bridge.step(self.model, update, O.dt, mpi.reducer if mpi else None, regionTest)
@@ -262,14 +266,32 @@ class Stepper:
         if stay:
             native.stay(stay)
             return
-        # Gravity and the periodic cell are read in Python: again at least every GRAVITY_REREAD_STEPS.
-        reread = iteration + GRAVITY_REREAD_STEPS if not scene.gravityFree or scene.cell is not None else sys.maxsize
+        # The periodic cell, and gravity unless the native steps read it, are read in Python again at
+        # least every GRAVITY_REREAD_STEPS.
+        gravityInPython = not scene.gravityFree and not self.watchGravity()
+        reread = iteration + GRAVITY_REREAD_STEPS if gravityInPython or scene.cell is not None else sys.maxsize
         recorder = nextPythonStep(recorders, iteration) or sys.maxsize
-        pythonFrom, why = min((reread, 'gravity' if not scene.gravityFree else 'periodicCell'), (recorder, 'recorder'))
+        pythonFrom, why = min((reread, 'gravity' if gravityInPython else 'periodicCell'), (recorder, 'recorder'))
         updateNeedsPython = bool(scene.meshIds) or (scene.cell is not None and scene.cell.deforming)
         velocity = v['regionMotion']  # a constant velocity, or None; the native steps move the region by it
         native.arm(self.model, self.bridge.impl, scene.bodyCount, iteration, v['fieldUpdateInterval'], updateNeedsPython, pythonFrom, why,
                    velocity)
+
+    def watchGravity(self):
+        """Lets the native steps read gravity from the scene's NewtonIntegrators (GravityWatch.hpp); False,
+        warned of once, when they cannot."""
+        refusal = self.native.watchGravity(self.bridge.impl, self.scene.integrators(wrapper.Omega()))
+        if refusal:
+            self.reporter.warnOnce('gravityRead', f"SimplifiedFluidEngine: the native steps cannot read NewtonIntegrator's gravity "
+                                   f"({refusal}); a full step reads it again every {GRAVITY_REREAD_STEPS} steps (gravityRead = 'python')")
+        return not refusal
+
+    def gravityRead(self):
+        """'none', 'native' or 'python': see the outputs table (outputs.py)."""
+        v = self.values
+        if v['buoyancy'] == 'none' and v['dragIntegration'] != 'implicit':
+            return 'none'
+        return 'native' if self.native.watchesGravity else 'python'
 
     def stepFromCommand(self):
         """The full step as YADE's loop runs it through the PyRunner's command, where the native step

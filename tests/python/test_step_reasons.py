@@ -48,9 +48,9 @@ def test_every_reason_is_a_key_and_native_comes_first():
 
 @pytest.mark.parametrize('settings, expected', [
     ({}, {'first': 1, 'native': 249}),
-    # gravity is read again every 100 steps while something reads it
-    ({'buoyancy': 'hydrostatic'}, {'first': 1, 'gravity': 2, 'native': 247}),
-    ({'dragIntegration': 'implicit'}, {'first': 1, 'gravity': 2, 'native': 247}),
+    # the native steps read gravity themselves (test_gravity_read.py)
+    ({'buoyancy': 'hydrostatic'}, {'first': 1, 'native': 249}),
+    ({'dragIntegration': 'implicit'}, {'first': 1, 'native': 249}),
     # a constant velocity moves the region in the native steps; a callable is called in Python
     ({'regionMotion': (0.0, 0.0, 0.01)}, {'first': 1, 'native': 249}),
     ({'regionMotion': lambda t: (0.0, 0.0, 0.01 * t)}, {'first': 1, 'regionMotion': 249}),
@@ -116,5 +116,5 @@ def test_the_share_of_steps_in_python_by_scene_kind_is_printed(O, capsys):
         shares[kind] = 1 - reasons['native'] / sum(v for k, v in reasons.items() if k != 'report')
     with capsys.disabled():
         print('\nshare of steps in Python: ' + ', '.join(f'{k} {v:.3f}' for k, v in shares.items()))
-    assert shares['box'] == shares['moving'] == pytest.approx(0.001) and shares['gravity'] == pytest.approx(0.010)
+    assert shares['box'] == shares['moving'] == shares['gravity'] == pytest.approx(0.001)
     assert shares['callable motion'] == 1.0

@@ -1,6 +1,7 @@
 #include "YadeAbi.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <array>
 #include <cstring>
 #include <dlfcn.h>
@@ -28,10 +29,12 @@ namespace {
 	using TimeStepFn = double (*)(void* pyOmega);
 	using TimeFn = double (*)(void* pyOmega);
 	using ContainerGetFn = void (*)(void* result, void* pyOmega); // returns a proxy by value
+	using EnginesGetFn = void (*)(void* result, void* pyOmega);   // returns a std::vector<shared_ptr<Engine>> by value
+	using ComputeAccelFn = Eigen::Vector3d (*)(const void* integrator, const Eigen::Vector3d& force, const double& mass, int blockedDOFs);
 
 	struct Symbol {
 		const char* name;
-		enum Where { wrapper, libyade, common } where;
+		enum Where { wrapper, libyade, common, dem } where;
 	};
 	constexpr Symbol getStateName {"_ZNK4yade9Subdomain21getStateValuesFromIdsERKSt6vectorIiSaIiEE", Symbol::libyade};
 	constexpr Symbol lengthName {"_ZN4yade15pyBodyContainer6lengthEv", Symbol::wrapper};
@@ -47,6 +50,11 @@ namespace {
 	constexpr Symbol forcesGetName {"_ZN4yade7pyOmega10forces_getEv", Symbol::wrapper};
 	constexpr Symbol pyRunnerVtableName {"_ZTVN4yade8PyRunnerE", Symbol::common};
 	constexpr Symbol stateVtableName {"_ZTVN4yade5StateE", Symbol::libyade};
+	// The integrator read's symbols: optional, since without them gravity is read in Python.
+	constexpr Symbol enginesGetName {"_ZN4yade7pyOmega11engines_getEv", Symbol::wrapper};
+	constexpr Symbol newtonVtableName {"_ZTVN4yade16NewtonIntegratorE", Symbol::dem};
+	constexpr Symbol newtonTypeName {"_ZTSN4yade16NewtonIntegratorE", Symbol::dem};
+	constexpr Symbol computeAccelName {"_ZN4yade16NewtonIntegrator12computeAccelERKN5Eigen6MatrixIdLi3ELi1ELi0ELi3ELi1EEERKdi", Symbol::dem};
 	constexpr const char* pyRunnerActionName = "_ZN4yade8PyRunner6actionEv";
 	constexpr const char* isActivatedName = "_ZN4yade14PeriodicEngine11isActivatedEv";
 	// Boost.Python registers classes under typeid(T).name(); these symbols hold those strings.
@@ -102,6 +110,28 @@ struct YadeSymbols {
 	void** pyRunnerVtable {nullptr}; // offset-to-top, RTTI, then the slots
 	void** stateVtable {nullptr};    // a yade::State's vptr is stateVtable + 2
 	const char *subdomainType {nullptr}, *pyOmegaType {nullptr}, *pyRunnerType {nullptr};
+	EnginesGetFn enginesGet {nullptr};
+	ComputeAccelFn computeAccel {nullptr};
+	void** newtonVtable {nullptr}; // a yade::NewtonIntegrator's vptr is newtonVtable + 2
+	const char* newtonType {nullptr};
+
+	// The optional symbols of the integrator read; the missing ones.
+	std::vector<std::string> loadIntegrator(const std::string& wrapperPath, const std::string& folder)
+	{
+		const Library wrapper(wrapperPath), dem(folder + "/libpkg_dem.so");
+		std::vector<std::string> missing;
+		auto find = [&](const Symbol& s) {
+			void* p = (s.where == Symbol::wrapper ? wrapper : dem).find(s.name);
+			if (!p) missing.push_back(s.name);
+			return p;
+		};
+		enginesGet = reinterpret_cast<EnginesGetFn>(find(enginesGetName));
+		newtonVtable = static_cast<void**>(find(newtonVtableName));
+		newtonType = static_cast<const char*>(find(newtonTypeName));
+		computeAccel = reinterpret_cast<ComputeAccelFn>(find(computeAccelName));
+		if (!dem.handle) missing.insert(missing.begin(), "library not loaded: " + folder + "/libpkg_dem.so");
+		return missing;
+	}
 
 	std::vector<std::string> load(const std::string& wrapperPath, const std::string& folder)
 	{
@@ -146,6 +176,7 @@ YadeAbi::YadeAbi(const std::string& wrapperPath, const std::string& folder, bp::
 		for (const auto& m : missing) list += " " + m;
 		throw std::runtime_error("YADE bridge: missing YADE symbols:" + list);
 	}
+	integratorMissing = symbols->loadIntegrator(wrapperPath, folder);
 	omega = cppObject(omegaObj, symbols->pyOmegaType, "Omega");
 	subdomainObject = bp::import("yade.wrapper").attr("Subdomain")();
 	subdomain = cppObject(subdomainObject, symbols->subdomainType, "Subdomain");
@@ -320,6 +351,94 @@ void YadeAbi::readThroughLayout(const StateLayout& layout, const YadeScene& s, i
 	const char* state = stateIn(symbols->bodyById(id, s.scene).get(), layout.state);
 	std::memcpy(pos.data(), state + layout.pos, sizeof pos);
 	std::memcpy(vel.data(), state + layout.vel, sizeof vel);
+}
+
+// ---- the integrator layout ---------------------------------------------------------------------
+
+namespace {
+	constexpr std::size_t integratorProbe = 2048; // bytes searched in a NewtonIntegrator
+	// Gravity values no default or user scene holds, so that their one place in the object is unambiguous.
+	constexpr double firstGravity[3] = {-1.0123456789012345e-3, 7.654321098765432e2, -3.2109876543210987e-7};
+	constexpr double secondGravity[3] = {4.4444444444444443e-5, -2.7182818284590451e1, 9.8765432109876543e3};
+
+	bp::tuple gravityTuple(const double* g) { return bp::make_tuple(g[0], g[1], g[2]); }
+}
+
+IntegratorLayout YadeAbi::learnIntegratorLayout(std::string& why) const
+{
+	if (!integratorMissing.empty()) return why = "YADE does not export " + integratorMissing.front(), IntegratorLayout();
+	bp::object own = bp::import("yade.wrapper").attr("NewtonIntegrator")();
+	const void* object = integratorObject(own, why);
+	if (!object) return IntegratorLayout();
+	std::vector<unsigned char> bytes(integratorProbe);
+	// The offsets holding g once Python set it, provided computeAccel returns exactly g.
+	auto offsetsWith = [&](const double* g) {
+		own.attr("gravity") = gravityTuple(g);
+		const Eigen::Vector3d read = gravityOf(object);
+		if (std::memcmp(read.data(), g, sizeof read) != 0) return std::vector<std::ptrdiff_t>();
+		return offsetsOf(bytes, probe(object, bytes.data(), bytes.size()), g);
+	};
+	std::vector<std::ptrdiff_t> first = offsetsWith(firstGravity), second = offsetsWith(secondGravity), both;
+	std::set_intersection(first.begin(), first.end(), second.begin(), second.end(), std::back_inserter(both));
+	if (both.empty()) return why = "a NewtonIntegrator's gravity, as computeAccel returns it, is nowhere in the object", IntegratorLayout();
+	IntegratorLayout layout;
+	// Copies the conversion left on the heap after the object may hold the value too; the object's
+	// own member comes first, since the object starts at offset 0 and is contiguous.
+	layout.gravity = both.front();
+	// Engine::dead belongs to a base of NewtonIntegrator, so it lies before the gravity, within the object.
+	const std::size_t span = std::size_t(layout.gravity);
+	std::vector<unsigned char> live(span), dead(span), again(span);
+	auto snapshot = [&](bool value, std::vector<unsigned char>& out) {
+		own.attr("dead") = value;
+		return probe(object, out.data(), out.size()) == out.size();
+	};
+	if (!snapshot(false, live) || !snapshot(true, dead) || !snapshot(false, again)) return why = "a NewtonIntegrator could not be read", IntegratorLayout();
+	std::vector<std::ptrdiff_t> changed;
+	for (std::size_t o = sizeof(void*); o < span; ++o)
+		if (live[o] != dead[o] || live[o] != again[o]) changed.push_back(std::ptrdiff_t(o));
+	if (changed.size() != 1 || live[changed[0]] != 0 || dead[changed[0]] != 1 || again[changed[0]] != 0)
+		return why = "setting a NewtonIntegrator's dead flag changed " + std::to_string(changed.size()) + " bytes, not one from 0 to 1 and back", IntegratorLayout();
+	layout.dead = changed.front();
+	why.clear();
+	return layout;
+}
+
+Eigen::Vector3d YadeAbi::gravityOf(const void* integrator) const
+{
+	const Eigen::Vector3d noForce(-0.0, -0.0, -0.0); // -0.0 / 1 + g is exactly g, for g = +0.0 and -0.0 too
+	const double unitMass = 1.0;
+	return symbols->computeAccel(integrator, noForce, unitMass, 0);
+}
+
+const void* YadeAbi::integratorObject(const bp::object& integrator, std::string& why) const
+{
+	if (!integratorMissing.empty()) return why = "YADE does not export " + integratorMissing.front(), nullptr;
+	const NamedType type(symbols->newtonType);
+	const bp::converter::registration* reg = bp::converter::registry::query(bp::type_info(type));
+	const void* object = reg ? bp::converter::get_lvalue_from_python(integrator.ptr(), *reg) : nullptr;
+	const void* vptr = nullptr;
+	if (!object || probe(object, &vptr, sizeof vptr) != sizeof vptr || vptr != symbols->newtonVtable + 2)
+		return why = "an integrator is not exactly a yade::NewtonIntegrator (its vtable differs)", nullptr;
+	return object;
+}
+
+bool YadeAbi::deadFlag(const IntegratorLayout& layout, const void* integrator) const
+{
+	unsigned char flag;
+	std::memcpy(&flag, static_cast<const char*>(integrator) + layout.dead, 1);
+	return flag != 0;
+}
+
+void YadeAbi::engines(std::vector<const void*>& out) const
+{
+	out.clear();
+	if (!symbols->enginesGet) return;
+	using Engines = std::vector<boost::shared_ptr<void>>; // laid out as std::vector<shared_ptr<Engine>>
+	alignas(Engines) unsigned char result[sizeof(Engines)];
+	symbols->enginesGet(result, omega);
+	auto* list = reinterpret_cast<Engines*>(result);
+	for (const auto& e : *list) out.push_back(e.get());
+	list->~Engines();
 }
 
 // ---- the patched engine ------------------------------------------------------------------------

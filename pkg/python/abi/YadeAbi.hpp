@@ -8,7 +8,12 @@
 //     replaced lets YADE's engine loop call this project's step directly;
 //   - where a body's position and velocity lie in memory (StateLayout), found at run time on the
 //     scene's own bodies by matching what getStateValuesFromIds returns, checked against it again
-//     and only ever read.
+//     and only ever read;
+//   - a NewtonIntegrator's gravity, as its exported computeAccel returns it (no force, unit mass),
+//     and where Engine keeps its dead flag (IntegratorLayout), found on a NewtonIntegrator of this
+//     process's own by toggling the flag from Python, checked against Python's reads of each
+//     integrator before use and only ever read. These symbols are optional: without them gravity
+//     is read in Python.
 // Every call here needs no GIL. No other file names a mangled symbol.
 #pragma once
 
@@ -38,6 +43,14 @@ struct YadeScene {
 struct StateLayout {
 	std::ptrdiff_t state {-1}, pos {-1}, vel {-1};
 	bool valid() const { return state >= 0 && pos >= 0 && vel >= 0; }
+};
+
+// Offsets in bytes, in an object that is exactly a yade::NewtonIntegrator: its gravity (3 doubles,
+// the first place computeAccel's gravity appears; it bounds the search for the flag) and
+// Engine::dead (a bool). Valid only when both were found.
+struct IntegratorLayout {
+	std::ptrdiff_t gravity {-1}, dead {-1};
+	bool valid() const { return gravity >= 0 && dead >= 0; }
 };
 
 // What YADE's loop calls, through a patched engine, in place of PyRunner::action; owner is what
@@ -86,6 +99,26 @@ public:
 	// The force summed so far in this step, unsynced (the contact forces, before the engine's own).
 	Eigen::Vector3d forceOf(const YadeScene& s, int id) const;
 
+	// The optional symbols of the integrator read that the loaded libraries lack (empty: all there).
+	const std::vector<std::string>& missingIntegratorSymbols() const { return integratorMissing; }
+	// With the GIL. The layout of a NewtonIntegrator, learned on one made here for the purpose: its
+	// gravity set from Python to two distinctive values in turn must be what computeAccel returns
+	// and appear in the object both times, and its dead flag set to false, true and false must change
+	// exactly one byte before the gravity, from 0 to 1 and back. Memory is probed with
+	// process_vm_readv. Invalid, with why set, otherwise.
+	IntegratorLayout learnIntegratorLayout(std::string& why) const;
+	// With the GIL. The C++ object of a yade.wrapper.NewtonIntegrator when it is exactly one (its
+	// vptr is NewtonIntegrator's vtable), else null with why set. The caller keeps `integrator` alive
+	// for as long as it reads the object.
+	const void* integratorObject(const boost::python::object& integrator, std::string& why) const;
+	// The gravity of an integrator object (integratorObject), through NewtonIntegrator::computeAccel.
+	Eigen::Vector3d gravityOf(const void* integrator) const;
+	// Its dead flag, read through the layout.
+	bool deadFlag(const IntegratorLayout& layout, const void* integrator) const;
+	// The C++ objects of O.engines in order, as YADE's loop will run them (pyOmega::engines_get);
+	// without the GIL. Empty when the symbol is missing.
+	void engines(std::vector<const void*>& out) const;
+
 	// Makes YADE's loop call action(owner) for the engine's step, and treat the engine as active at
 	// every iteration (its dead flag still holds). Refused, with nothing changed, unless the object is
 	// exactly a PyRunner (its vptr is PyRunner's exported vtable + 2), that vtable's size is known and
@@ -102,6 +135,7 @@ private:
 	void* omega {nullptr};
 	boost::python::object subdomainObject; // a Subdomain of this process's own, for its exported state read
 	const void* subdomain {nullptr};
+	std::vector<std::string> integratorMissing; // the integrator read's symbols that are missing
 	void checkProxyLayouts() const;
 };
 

@@ -64,6 +64,7 @@ namespace {
 
 	std::string stateReadMode(const YadeNativeBridge& b) { return b.reading.mode(); }
 	std::string stateReadNote(const YadeNativeBridge& b) { return b.reading.note; }
+	std::string gravityReadNote(const YadeNativeBridge& b) { return b.integrators.note; }
 
 	// Holds NativeStepper::stepping, released by __exit__, for reading the model from another thread
 	// while YADE steps. It waits without the GIL: a native step never takes the GIL while holding it.
@@ -118,7 +119,8 @@ void registerBridges()
 	        .def("step", &stepNative, (bp::arg("model"), stepArgs), "One step of the model on the current scene; returns a StepReport.")
 	        .def("withdraw", &withdrawNative, bp::arg("model"), "Takes back the forces of the model's last step from the current scene.")
 	        .add_property("stateRead", &stateReadMode, "'layout': pos and vel are read through YADE's memory layout; 'function': through getStateValuesFromIds.")
-	        .add_property("stateReadNote", &stateReadNote, "Why the function is in use, when it is ('' before the first attempt).");
+	        .add_property("stateReadNote", &stateReadNote, "Why the function is in use, when it is ('' before the first attempt).")
+	        .add_property("gravityReadNote", &gravityReadNote, "Why gravity is not read through the integrator layout, when it is not.");
 
 	bp::class_<SteppingLock, std::shared_ptr<SteppingLock>, boost::noncopyable>("SteppingLock", bp::no_init)
 	        .def("__enter__", &enterLock)
@@ -131,6 +133,11 @@ void registerBridges()
 	        .def("arm", &NativeStepper::arm,
 	             (bp::arg("model"), bp::arg("bridge"), bp::arg("bodyCount"), bp::arg("lastIteration"), bp::arg("interval"), bp::arg("updateNeedsPython"),
 	              bp::arg("pythonFrom"), bp::arg("pythonFromReason"), bp::arg("regionVelocity") = bp::object()))
+	        .def("watchGravity", &NativeStepper::watchGravity, (bp::arg("bridge"), bp::arg("integrators")),
+	             "After arm: the native steps read the gravity and dead flag of integrators (every NewtonIntegrator of O.engines, in "
+	             "order) and go to Python when O.engines or any of them changed; '' when watched, else why not.")
+	        .add_property("watchesGravity", &NativeStepper::watchesGravity)
+	        .add_property("enteredFor", &NativeStepper::enteredFor, "Why the last step that entered the full step did (stepReasonNames).")
 	        .def("stay", &NativeStepper::stay, bp::arg("reason"), "The steps after this full one go to Python, for reason (stepReasonNames).")
 	        .def("countCommandStep", &NativeStepper::countCommandStep, bp::arg("reason"),
 	             "Counts a full step that YADE ran through the PyRunner's command, for reason.")

@@ -59,6 +59,14 @@ void NativeStepper::arm(bp::object modelObj, bp::object bridgeObj, long bodyCoun
 	scene = bridge->abi.currentScene().weak;
 }
 
+std::string NativeStepper::watchGravity(bp::object bridgeObj, bp::list integrators)
+{
+	const YadeNativeBridge& b = bp::extract<const YadeNativeBridge&>(bridgeObj);
+	std::string refusal = gravity.watch(b, integrators);
+	gravityBridge = refusal.empty() ? bridgeObj : bp::object();
+	return refusal;
+}
+
 void NativeStepper::stay(const std::string& reason)
 {
 	const StepReason why = stepReasonFromName(reason);
@@ -71,7 +79,8 @@ void NativeStepper::disarm()
 	plan.stay(StepReason::unfinished);
 	model = nullptr;
 	bridge = nullptr;
-	modelObject = bridgeObject = bp::object();
+	gravity.clear();
+	modelObject = bridgeObject = gravityBridge = bp::object();
 }
 
 StepReason NativeStepper::stepNatively()
@@ -84,6 +93,7 @@ StepReason NativeStepper::stepNatively()
 	const bool sameScene = scene.lock().get() == current.scene;
 	const StepReason why = plan.reasonAt(iteration, sameScene, current.bodyCount, version.load(std::memory_order_acquire));
 	if (why != StepReason::native) return why;
+	if (gravity.active() && gravity.changed()) return StepReason::gravity;
 	StepRequest request;
 	request.updateField = StepPlan::fieldDue(iteration, plan.interval);
 	request.timeStep = abi.timeStep();
@@ -107,6 +117,7 @@ void NativeStepper::action()
 	const StepReason why = stepNatively();
 	if (why == StepReason::native) return;
 	counts.add(why);
+	lastEntered = why;
 	callPython("step");
 }
 

@@ -10,6 +10,7 @@
 // assertions, errors).
 #pragma once
 
+#include "GravityWatch.hpp"
 #include "YadeBridge.hpp"
 
 #include "step/StepPlan.hpp"
@@ -44,6 +45,13 @@ public:
 	// constant velocity (vx, vy, vz) of the region, which the native steps then move.
 	void arm(boost::python::object model, boost::python::object bridge, long bodyCount, long lastIteration, int interval, bool updateNeedsPython,
 	         long pythonFrom, const std::string& pythonFromReason, boost::python::object regionVelocity);
+	// From the full step, after arm: the native steps read gravity (GravityWatch) of integrators, every
+	// NewtonIntegrator of O.engines in order, and go to Python for StepReason::gravity when it changed.
+	// "" when watched, else why not: then the full step reads gravity again itself.
+	std::string watchGravity(boost::python::object bridge, boost::python::list integrators);
+	bool watchesGravity() const { return gravity.active(); }
+	// Why the last step that entered the full step did (a StepReason's name).
+	std::string enteredFor() const { return stepReasonNames()[std::size_t(lastEntered)]; }
 	// From the full step: the steps after it go to Python for `reason` (a StepReason's name).
 	void stay(const std::string& reason);
 	// At the start of a full step: until it arms or stays, the plan says the step did not finish.
@@ -78,6 +86,9 @@ private:
 	std::atomic<long> version {0};
 	StepReport report;
 	StepCounts counts;
+	GravityWatch gravity;
+	boost::python::object gravityBridge; // the bridge whose YadeAbi the watch reads through
+	StepReason lastEntered {StepReason::first};
 	// native when the step ran natively, else why it must enter the full step.
 	StepReason stepNatively();
 	void callPython(const char* method);

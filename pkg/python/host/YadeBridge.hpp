@@ -55,6 +55,15 @@ struct StateReading {
 	const char* mode() const { return layout.valid() && enabled ? "layout" : "function"; }
 };
 
+// How gravity is read: the integrator layout (YadeAbi::IntegratorLayout), learned once, at the first
+// full step that watches gravity (GravityWatch), and dropped for good when it reads another value
+// than Python on an integrator of the scene; without it gravity is read in Python (note says why).
+struct IntegratorReading {
+	IntegratorLayout layout;
+	bool tried {false};
+	std::string note;
+};
+
 class YadeNativeBridge {
 public:
 	// See YadeAbi's constructor; omega is a yade.wrapper.Omega.
@@ -65,6 +74,8 @@ public:
 	const YadeAbi abi;
 	// Held by the step's thread (the stepper's lock, or the GIL for a full step).
 	mutable StateReading reading;
+	// Touched with the GIL only.
+	mutable IntegratorReading integrators;
 
 private:
 	// Before the step's read: learns or checks the layout as StateReading says; true when it was dropped.
