@@ -76,7 +76,7 @@ set_source_files_properties(pkg/core/flow/PressureFlowSolver.cpp PROPERTIES COMP
 # YADE (its ABI and the native bridge) is one object library, which the benchmarks' module shares.
 set(SFE_PACKAGE_DIR ${CMAKE_BINARY_DIR}/py/simplifiedfluid)
 set(SFE_BOOST_PYTHON Boost::python${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR} Boost::numpy${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR})
-add_library(sfyade OBJECT pkg/python/abi/YadeAbi.cpp pkg/python/host/YadeBridge.cpp pkg/python/host/GravityWatch.cpp)
+add_library(sfyade OBJECT pkg/python/abi/YadeAbi.cpp pkg/python/host/YadeBridge.cpp pkg/python/host/GravityWatch.cpp pkg/python/host/NativeMesh.cpp)
 set_target_properties(sfyade PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(sfyade PRIVATE sfcore Python3::Module Python3::NumPy ${SFE_BOOST_PYTHON})
 target_compile_options(sfyade PRIVATE -Wall -Wextra)

@@ -214,6 +214,10 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
         return self._stepper.gravityRead()
 
     @property
+    def meshRead(self) -> str:
+        return self._stepper.meshRead()
+
+    @property
     def stepMode(self) -> str:
         return 'native' if self._stepper.native.patched and self.bridgeInUse == 'native' else 'python'
 

@@ -89,12 +89,18 @@ OUTPUTS = [
            "and checked against Python's reads, and a change sends that step to Python), 'python' (a full step reads it "
            "again every 100 steps: the Python bridge, or the layout could not be learned; a warning says why), 'none' "
            "(nothing reads gravity)."),
+    Output('meshRead', 'attribute', "'native', 'python' or 'none'", '-', "How the field updates read the sourceMesh: 'native' "
+           "(each native field update reads the facets' local vertices directly in YADE's memory, at offsets learned on a facet "
+           "of the engine's own and on the mesh's bodies and checked against Python's reads, and their states through "
+           "getStateValuesFromIds; a facet erased, given another shape or other vertices sends the update to Python), "
+           "'python' (each field update is a step in Python: the Python bridge, a periodic cell, or the layout could not be "
+           "learned; a warning says why), 'none' (no sourceMesh)."),
     Output('stepReasons', 'attribute', "dict: reason -> int", '-', "The engine's steps by how they ran: 'native' wholly in "
            "C++; each other key counts the steps that entered its full step in Python for that reason: 'first', "
            "'unfinished' (after an error), 'waiting' (no particle yet), steps kept in Python by the scene "
            "('pythonBridge', 'notPatched', 'distributed', 'predicateRegion', 'regionMotion', 'vtkSeries'), and changes "
-           "the native step cannot follow ('settings', 'scene', 'bodyCount', 'gap', 'fieldUpdate' with a source mesh or "
-           "a deforming cell, 'gravity' (gravity or O.engines' integrators changed, or gravity read again every 100 steps where gravityRead is 'python'), 'periodicCell' read again every 100 steps, 'recorder', 'bodiesGone'); 'report' counts native "
+           "the native step cannot follow ('settings', 'scene', 'bodyCount', 'gap', 'fieldUpdate' with a deforming cell, "
+           "or a source mesh where meshRead is 'python' or a facet changed, 'gravity' (gravity or O.engines' integrators changed, or gravity read again every 100 steps where gravityRead is 'python'), 'periodicCell' read again every 100 steps, 'recorder', 'bodiesGone'); 'report' counts native "
            "steps that then entered Python to warn, count or raise."),
     Output('groupIds', 'attribute', 'numpy (groupSize,) of int', '-', "Ids of the group's spheres, ascending, as the last "
            "full step read them."),

@@ -2,12 +2,13 @@
 
 YADE's loop calls the native step (pkg/python/host/NativeStep.hpp); it steps in C++ while nothing has
 changed and calls Stepper.step, the full step, when something has: new settings, another body
-count, a gap in the iterations, a field update that needs the scene (a source mesh, a deforming
-cell), a change of gravity or of O.engines' integrators (which the native steps read through
-YADE's memory when they can), or an iteration from which Python must read the scene again (the
-periodic cell, gravity where it cannot be read natively, a VTKRecorder's output). The full step takes the settings set since the last one, redoes what is stale, steps the
-model on the bridge, reports, and arms the native step again. What is stale is one ordered level
-(attributes.LEVELS): settings < group < grid < field."""
+count, a gap in the iterations, a field update that needs the scene (a deforming cell, a source
+mesh whose facets changed or that the native steps cannot read), a change of gravity or of
+O.engines' integrators (which the native steps read through YADE's memory when they can), or an
+iteration from which Python must read the scene again (the periodic cell, gravity where it cannot
+be read natively, a VTKRecorder's output). The full step takes the settings set since the last
+one, redoes what is stale, steps the model on the bridge, reports, and arms the native step again.
+What is stale is one ordered level (attributes.LEVELS): settings < group < grid < field."""
 import contextlib
 import sys
 import weakref
@@ -15,7 +16,7 @@ import weakref
 from yade import wrapper
 
 from ._simplifiedfluid import FluidModel, NativeStepper
-from .attributes import CONFIGURE_STEPS, LEVELS
+from .attributes import CONFIGURE_STEPS, DIRECTIONS, LEVELS
 from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
 from .distributed import mpiContext
 from .errors import SimplifiedFluidError
@@ -272,7 +273,8 @@ class Stepper:
         reread = iteration + GRAVITY_REREAD_STEPS if gravityInPython or scene.cell is not None else sys.maxsize
         recorder = nextPythonStep(recorders, iteration) or sys.maxsize
         pythonFrom, why = min((reread, 'gravity' if gravityInPython else 'periodicCell'), (recorder, 'recorder'))
-        updateNeedsPython = bool(scene.meshIds) or (scene.cell is not None and scene.cell.deforming)
+        meshInPython = bool(scene.meshIds) and not self.handMesh()
+        updateNeedsPython = meshInPython or (scene.cell is not None and scene.cell.deforming)
         velocity = v['regionMotion']  # a constant velocity, or None; the native steps move the region by it
         native.arm(self.model, self.bridge.impl, scene.bodyCount, iteration, v['fieldUpdateInterval'], updateNeedsPython, pythonFrom, why,
                    velocity)
@@ -286,12 +288,34 @@ class Stepper:
                                    f"({refusal}); a full step reads it again every {GRAVITY_REREAD_STEPS} steps (gravityRead = 'python')")
         return not refusal
 
+    def handMesh(self):
+        """Lets the native field updates build the source mesh (NativeMesh.hpp) of the facets the model's
+        mesh was last built of; False, warned of once, when they cannot. A mesh moved by whole
+        periods (Scene.meshInPeriod) stays in Python."""
+        scene = self.scene
+        if scene.period is not None or not scene.meshFacetIds:
+            return False
+        bodies, facets = wrapper.Omega().bodies, scene.meshFacetIds
+        absent = sorted(set(scene.meshIds) - set(facets))  # erased since the group was read
+        refusal = self.native.handMesh(self.bridge.impl, facets, [bodies[i].shape for i in facets], absent,
+                                       DIRECTIONS.index(self.values['direction']), self.values['meshSamples'])
+        if refusal:
+            self.reporter.warnOnce('meshRead', f"SimplifiedFluidEngine: the native field updates cannot read the source mesh "
+                                   f"({refusal}); each field update reads it in Python (meshRead = 'python')")
+        return not refusal
+
     def gravityRead(self):
         """'none', 'native' or 'python': see the outputs table (outputs.py)."""
         v = self.values
         if v['buoyancy'] == 'none' and v['dragIntegration'] != 'implicit':
             return 'none'
         return 'native' if self.native.watchesGravity else 'python'
+
+    def meshRead(self):
+        """'none', 'native' or 'python': see the outputs table (outputs.py)."""
+        if self.values['sourceMesh'] is None:
+            return 'none'
+        return 'native' if self.native.buildsMesh else 'python'
 
     def stepFromCommand(self):
         """The full step as YADE's loop runs it through the PyRunner's command, where the native step
@@ -302,8 +326,11 @@ class Stepper:
     def afterNativeStep(self):
         """A native step whose report needs a warning, a count or an error."""
         self.lastIter = self.native.lastIteration
+        report = self.native.lastReport()
         with self.forcesTakenBackOnError():
-            self.reporter.report(self.native.lastReport(), wrapper.Omega().dt)
+            if report.fieldUpdated and self.scene.meshIds:
+                self.reporter.checkMesh()
+            self.reporter.report(report, wrapper.Omega().dt)
 
     @contextlib.contextmanager
     def forcesTakenBackOnError(self):

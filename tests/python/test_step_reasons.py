@@ -83,14 +83,14 @@ def test_a_vtk_series_is_written_from_python(O, tmp_path):
     assert nonZero(fluid.stepReasons) == {'first': 1, 'vtkSeries': 9}
 
 
-def test_a_source_mesh_is_read_in_python_at_each_field_update_only(O):
+def test_a_source_mesh_is_read_natively_at_each_field_update(O):
     randomCloud(O, 60, BOX)
     box = O.bodies.append(geom.facetBox((0.1, 0.1, 0.2), (0.03, 0.03, 0.03), wallMask=63))
     fluid = cloudEngine(sourceMesh=box, fieldUpdateInterval=5)
     O.engines = standardEngines(fluid)
     O.dt = 1e-5
     O.run(20, True)
-    assert nonZero(fluid.stepReasons) == {'first': 1, 'fieldUpdate': 3, 'native': 16}
+    assert nonZero(fluid.stepReasons) == {'first': 1, 'native': 19} and fluid.meshRead == 'native'
 
 
 def test_changes_the_native_step_cannot_follow_are_counted_once_each(O):

@@ -29,8 +29,8 @@ enum class StepReason : int {
 	scene,           // another scene
 	bodyCount,       // the scene's body count changed
 	gap,             // the iterations did not follow one by one
-	fieldUpdate,     // a field update that reads what only Python reads (a source mesh, a deforming cell)
-	gravity,         // gravity is read again
+	fieldUpdate,     // a field update that reads what only Python reads (a deforming cell, a changed or Python-read mesh)
+	gravity,         // gravity or the integrators changed, or gravity is read again where no native step can
 	periodicCell,    // the periodic cell is read again
 	recorder,        // a VTKRecorder writes, and the fields are written beside it
 	bodiesGone,      // bodies of the group were erased: the group is read again

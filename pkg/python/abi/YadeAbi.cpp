@@ -55,6 +55,9 @@ namespace {
 	constexpr Symbol newtonVtableName {"_ZTVN4yade16NewtonIntegratorE", Symbol::dem};
 	constexpr Symbol newtonTypeName {"_ZTSN4yade16NewtonIntegratorE", Symbol::dem};
 	constexpr Symbol computeAccelName {"_ZN4yade16NewtonIntegrator12computeAccelERKN5Eigen6MatrixIdLi3ELi1ELi0ELi3ELi1EEERKdi", Symbol::dem};
+	// The facet read's symbols: optional, since without them the source mesh is read in Python.
+	constexpr Symbol facetVtableName {"_ZTVN4yade5FacetE", Symbol::common};
+	constexpr Symbol facetTypeName {"_ZTSN4yade5FacetE", Symbol::common};
 	constexpr const char* pyRunnerActionName = "_ZN4yade8PyRunner6actionEv";
 	constexpr const char* isActivatedName = "_ZN4yade14PeriodicEngine11isActivatedEv";
 	// Boost.Python registers classes under typeid(T).name(); these symbols hold those strings.
@@ -112,6 +115,8 @@ struct YadeSymbols {
 	const char *subdomainType {nullptr}, *pyOmegaType {nullptr}, *pyRunnerType {nullptr};
 	EnginesGetFn enginesGet {nullptr};
 	ComputeAccelFn computeAccel {nullptr};
+	void** facetVtable {nullptr}; // a yade::Facet's vptr is facetVtable + 2
+	const char* facetType {nullptr};
 	void** newtonVtable {nullptr}; // a yade::NewtonIntegrator's vptr is newtonVtable + 2
 	const char* newtonType {nullptr};
 
@@ -130,6 +135,22 @@ struct YadeSymbols {
 		newtonType = static_cast<const char*>(find(newtonTypeName));
 		computeAccel = reinterpret_cast<ComputeAccelFn>(find(computeAccelName));
 		if (!dem.handle) missing.insert(missing.begin(), "library not loaded: " + folder + "/libpkg_dem.so");
+		return missing;
+	}
+
+	// The optional symbols of the facet read; the missing ones.
+	std::vector<std::string> loadFacet(const std::string& folder)
+	{
+		const Library common(folder + "/libpkg_common.so");
+		std::vector<std::string> missing;
+		auto find = [&](const Symbol& s) {
+			void* p = common.find(s.name);
+			if (!p) missing.push_back(s.name);
+			return p;
+		};
+		facetVtable = static_cast<void**>(find(facetVtableName));
+		facetType = static_cast<const char*>(find(facetTypeName));
+		if (!common.handle) missing.insert(missing.begin(), "library not loaded: " + folder + "/libpkg_common.so");
 		return missing;
 	}
 
@@ -177,6 +198,7 @@ YadeAbi::YadeAbi(const std::string& wrapperPath, const std::string& folder, bp::
 		throw std::runtime_error("YADE bridge: missing YADE symbols:" + list);
 	}
 	integratorMissing = symbols->loadIntegrator(wrapperPath, folder);
+	facetMissing = symbols->loadFacet(folder);
 	omega = cppObject(omegaObj, symbols->pyOmegaType, "Omega");
 	subdomainObject = bp::import("yade.wrapper").attr("Subdomain")();
 	subdomain = cppObject(subdomainObject, symbols->subdomainType, "Subdomain");
@@ -362,6 +384,24 @@ namespace {
 	constexpr double secondGravity[3] = {4.4444444444444443e-5, -2.7182818284590451e1, 9.8765432109876543e3};
 
 	bp::tuple gravityTuple(const double* g) { return bp::make_tuple(g[0], g[1], g[2]); }
+
+	// The C++ object of a Python object registered under typeName whose vptr is exactly vtable + 2; else null.
+	const void* exactObject(const bp::object& o, const char* typeName, void* const* vtable)
+	{
+		const NamedType type(typeName);
+		const bp::converter::registration* reg = bp::converter::registry::query(bp::type_info(type));
+		const void* object = reg ? bp::converter::get_lvalue_from_python(o.ptr(), *reg) : nullptr;
+		const void* vptr = nullptr;
+		return object && probe(object, &vptr, sizeof vptr) == sizeof vptr && vptr == vtable + 2 ? object : nullptr;
+	}
+
+	// The two offsets lists' common offsets: a place that held each of two values in turn.
+	std::vector<std::ptrdiff_t> common(const std::vector<std::ptrdiff_t>& a, const std::vector<std::ptrdiff_t>& b)
+	{
+		std::vector<std::ptrdiff_t> both;
+		std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(both));
+		return both;
+	}
 }
 
 IntegratorLayout YadeAbi::learnIntegratorLayout(std::string& why) const
@@ -378,8 +418,7 @@ IntegratorLayout YadeAbi::learnIntegratorLayout(std::string& why) const
 		if (std::memcmp(read.data(), g, sizeof read) != 0) return std::vector<std::ptrdiff_t>();
 		return offsetsOf(bytes, probe(object, bytes.data(), bytes.size()), g);
 	};
-	std::vector<std::ptrdiff_t> first = offsetsWith(firstGravity), second = offsetsWith(secondGravity), both;
-	std::set_intersection(first.begin(), first.end(), second.begin(), second.end(), std::back_inserter(both));
+	const std::vector<std::ptrdiff_t> both = common(offsetsWith(firstGravity), offsetsWith(secondGravity));
 	if (both.empty()) return why = "a NewtonIntegrator's gravity, as computeAccel returns it, is nowhere in the object", IntegratorLayout();
 	IntegratorLayout layout;
 	// Copies the conversion left on the heap after the object may hold the value too; the object's
@@ -413,12 +452,8 @@ Eigen::Vector3d YadeAbi::gravityOf(const void* integrator) const
 const void* YadeAbi::integratorObject(const bp::object& integrator, std::string& why) const
 {
 	if (!integratorMissing.empty()) return why = "YADE does not export " + integratorMissing.front(), nullptr;
-	const NamedType type(symbols->newtonType);
-	const bp::converter::registration* reg = bp::converter::registry::query(bp::type_info(type));
-	const void* object = reg ? bp::converter::get_lvalue_from_python(integrator.ptr(), *reg) : nullptr;
-	const void* vptr = nullptr;
-	if (!object || probe(object, &vptr, sizeof vptr) != sizeof vptr || vptr != symbols->newtonVtable + 2)
-		return why = "an integrator is not exactly a yade::NewtonIntegrator (its vtable differs)", nullptr;
+	const void* object = exactObject(integrator, symbols->newtonType, symbols->newtonVtable);
+	if (!object) why = "an integrator is not exactly a yade::NewtonIntegrator (its vtable differs)";
 	return object;
 }
 
@@ -439,6 +474,103 @@ void YadeAbi::engines(std::vector<const void*>& out) const
 	auto* list = reinterpret_cast<Engines*>(result);
 	for (const auto& e : *list) out.push_back(e.get());
 	list->~Engines();
+}
+
+// ---- the facet layout --------------------------------------------------------------------------
+
+namespace {
+	constexpr std::size_t facetProbe = 1024; // bytes searched in a Facet
+	constexpr std::size_t triangleBytes = 9 * sizeof(double);
+	constexpr double firstTriangle[9] = {1.0123456789012345e-2, -2.3456789012345678e-1, 3.4567890123456789e0,
+	                                     -4.5678901234567890e-2, 5.6789012345678901e-1, -6.7890123456789012e0,
+	                                     7.8901234567890123e-2, -8.9012345678901234e-1, 9.0123456789012345e0};
+	constexpr double secondTriangle[9] = {-9.8765432109876543e-3, 8.7654321098765432e-1, -7.6543210987654321e0,
+	                                      6.5432109876543210e-3, -5.4321098765432109e-1, 4.3210987654321098e0,
+	                                      -3.2109876543210987e-3, 2.1098765432109876e-1, -1.0987654321098765e0};
+
+	bp::list triangleList(const double* v)
+	{
+		bp::list l;
+		for (int k = 0; k < 3; ++k) l.append(bp::make_tuple(v[3 * k], v[3 * k + 1], v[3 * k + 2]));
+		return l;
+	}
+
+	// The offsets in bytes (multiples of 8) holding a vector (begin, end) of exactly the 9 doubles v.
+	std::vector<std::ptrdiff_t> vectorsOf(const std::vector<unsigned char>& bytes, std::size_t valid, const double* v)
+	{
+		std::vector<std::ptrdiff_t> found;
+		for (std::size_t o = 0; o + 2 * sizeof(char*) <= valid; o += sizeof(char*)) {
+			const char *begin, *end;
+			std::memcpy(&begin, bytes.data() + o, sizeof begin);
+			std::memcpy(&end, bytes.data() + o + sizeof begin, sizeof end);
+			double held[9];
+			if (end - begin == std::ptrdiff_t(triangleBytes) && probe(begin, held, triangleBytes) == triangleBytes
+			    && std::memcmp(held, v, triangleBytes) == 0)
+				found.push_back(std::ptrdiff_t(o));
+		}
+		return found;
+	}
+}
+
+const void* YadeAbi::facetObject(const bp::object& facet, std::string& why) const
+{
+	if (!facetMissing.empty()) return why = "YADE does not export " + facetMissing.front(), nullptr;
+	const void* object = exactObject(facet, symbols->facetType, symbols->facetVtable);
+	if (!object) why = "a facet's shape is not exactly a yade::Facet (its vtable differs)";
+	return object;
+}
+
+FacetLayout YadeAbi::learnFacetLayout(const std::vector<std::pair<int, bp::object>>& facets, std::string& why) const
+{
+	if (!facetMissing.empty()) return why = "YADE does not export " + facetMissing.front(), FacetLayout();
+	if (facets.empty()) return why = "no facet to learn the layout on", FacetLayout();
+	bp::object own = bp::import("yade.wrapper").attr("Facet")();
+	const void* object = facetObject(own, why);
+	if (!object) return FacetLayout();
+	std::vector<unsigned char> bytes(facetProbe);
+	auto offsetsWith = [&](const double* v) {
+		own.attr("vertices") = triangleList(v);
+		return vectorsOf(bytes, probe(object, bytes.data(), bytes.size()), v);
+	};
+	const std::vector<std::ptrdiff_t> both = common(offsetsWith(firstTriangle), offsetsWith(secondTriangle));
+	if (both.empty()) return why = "a Facet's vertices, as Python set them, are nowhere in the object", FacetLayout();
+	FacetLayout layout;
+	layout.vertices = both.front(); // the object's own member comes first (see learnIntegratorLayout)
+	const YadeScene scene = currentScene();
+	std::vector<std::ptrdiff_t> shapes; // where every body so far holds its shape's object
+	for (std::size_t k = 0; k < facets.size(); ++k) {
+		const void* facet = facetObject(facets[k].second, why);
+		if (!facet) return FacetLayout();
+		if (!bodyExists(facets[k].first, scene)) return why = "facet " + std::to_string(facets[k].first) + " does not exist", FacetLayout();
+		std::vector<unsigned char> body(bodyProbe);
+		const std::size_t valid = probe(symbols->bodyById(facets[k].first, scene.scene).get(), body.data(), body.size());
+		std::vector<std::ptrdiff_t> holding;
+		for (std::size_t o = 0; o + sizeof(void*) <= valid; o += sizeof(void*))
+			if (std::memcmp(body.data() + o, &facet, sizeof facet) == 0) holding.push_back(std::ptrdiff_t(o));
+		if (k == 0)
+			shapes = holding;
+		else
+			shapes.erase(std::remove_if(shapes.begin(), shapes.end(),
+			                            [&](std::ptrdiff_t o) { return std::find(holding.begin(), holding.end(), o) == holding.end(); }),
+			             shapes.end());
+	}
+	if (shapes.empty()) return why = "the facets' bodies hold their shape's object at no common offset", FacetLayout();
+	layout.shape = shapes.front(); // the body's own member comes first: what lies beyond the body may hold it too
+	why.clear();
+	return layout;
+}
+
+bool YadeAbi::facetVertices(const FacetLayout& layout, const YadeScene& s, int id, const void* facet, double* out) const
+{
+	if (!bodyExists(id, s)) return false;
+	const char* body = static_cast<const char*>(symbols->bodyById(id, s.scene).get());
+	const void* shape;
+	std::memcpy(&shape, body + layout.shape, sizeof shape);
+	if (shape != facet) return false;
+	const char *begin, *end;
+	std::memcpy(&begin, static_cast<const char*>(facet) + layout.vertices, sizeof begin);
+	std::memcpy(&end, static_cast<const char*>(facet) + layout.vertices + sizeof begin, sizeof end);
+	return end - begin == std::ptrdiff_t(triangleBytes) && probe(begin, out, triangleBytes) == triangleBytes;
 }
 
 // ---- the patched engine ------------------------------------------------------------------------

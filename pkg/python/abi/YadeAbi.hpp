@@ -13,8 +13,14 @@
 //     and where Engine keeps its dead flag (IntegratorLayout), found on a NewtonIntegrator of this
 //     process's own by toggling the flag from Python, checked against Python's reads of each
 //     integrator before use and only ever read. These symbols are optional: without them gravity
-//     is read in Python.
-// Every call here needs no GIL. No other file names a mangled symbol.
+//     is read in Python;
+//   - where a Body keeps its Shape and a Facet its vertices (FacetLayout), the one learned on a
+//     Facet of this process's own by setting distinctive vertices from Python, the other on the
+//     scene's facets by matching the object Boost.Python gives for body.shape; both checked
+//     against Python's reads of each facet before use and only ever read. Optional likewise:
+//     without them the source mesh is read in Python.
+// Every call here needs no GIL, except those said to be made with it. No other file names a mangled
+// symbol.
 #pragma once
 
 #include <Eigen/Core>
@@ -51,6 +57,13 @@ struct StateLayout {
 struct IntegratorLayout {
 	std::ptrdiff_t gravity {-1}, dead {-1};
 	bool valid() const { return gravity >= 0 && dead >= 0; }
+};
+
+// Offsets in bytes: Body::shape (a shared_ptr<Shape>) in a Body, and Facet::vertices (a
+// std::vector of 3 Vector3r) in an object that is exactly a yade::Facet. Valid only when both were found.
+struct FacetLayout {
+	std::ptrdiff_t shape {-1}, vertices {-1};
+	bool valid() const { return shape >= 0 && vertices >= 0; }
 };
 
 // What YADE's loop calls, through a patched engine, in place of PyRunner::action; owner is what
@@ -119,6 +132,21 @@ public:
 	// without the GIL. Empty when the symbol is missing.
 	void engines(std::vector<const void*>& out) const;
 
+	// With the GIL. The facet layout: Facet::vertices on a Facet made here, whose vertices set from
+	// Python to two distinctive triangles in turn must be found both times at one offset as a
+	// vector (begin, end = begin + 9 doubles) holding them; Body::shape on facets, pairs (body id,
+	// yade.wrapper.Facet of that body's shape) of existing bodies of the current scene, the offset
+	// at which every body holds its shape's object. Where memory beyond the object matches too, the
+	// first offset is the object's own member (the object is contiguous from offset 0). Invalid,
+	// with why set, when nothing fits.
+	FacetLayout learnFacetLayout(const std::vector<std::pair<int, boost::python::object>>& facets, std::string& why) const;
+	// With the GIL. The C++ object of a yade.wrapper.Facet when it is exactly one, else null with why.
+	const void* facetObject(const boost::python::object& facet, std::string& why) const;
+	// Without the GIL. The local vertices (9 doubles) of body id of the current scene, when it exists
+	// and its shape is still `facet` (a facetObject the caller keeps alive); the vertices are
+	// probed with process_vm_readv. False otherwise.
+	bool facetVertices(const FacetLayout& layout, const YadeScene& s, int id, const void* facet, double* out) const;
+
 	// Makes YADE's loop call action(owner) for the engine's step, and treat the engine as active at
 	// every iteration (its dead flag still holds). Refused, with nothing changed, unless the object is
 	// exactly a PyRunner (its vptr is PyRunner's exported vtable + 2), that vtable's size is known and
@@ -136,6 +164,7 @@ private:
 	boost::python::object subdomainObject; // a Subdomain of this process's own, for its exported state read
 	const void* subdomain {nullptr};
 	std::vector<std::string> integratorMissing; // the integrator read's symbols that are missing
+	std::vector<std::string> facetMissing;      // the facet read's symbols that are missing
 	void checkProxyLayouts() const;
 };
 

@@ -65,6 +65,7 @@ namespace {
 	std::string stateReadMode(const YadeNativeBridge& b) { return b.reading.mode(); }
 	std::string stateReadNote(const YadeNativeBridge& b) { return b.reading.note; }
 	std::string gravityReadNote(const YadeNativeBridge& b) { return b.integrators.note; }
+	std::string meshReadNote(const YadeNativeBridge& b) { return b.facets.note; }
 
 	// Holds NativeStepper::stepping, released by __exit__, for reading the model from another thread
 	// while YADE steps. It waits without the GIL: a native step never takes the GIL while holding it.
@@ -120,7 +121,8 @@ void registerBridges()
 	        .def("withdraw", &withdrawNative, bp::arg("model"), "Takes back the forces of the model's last step from the current scene.")
 	        .add_property("stateRead", &stateReadMode, "'layout': pos and vel are read through YADE's memory layout; 'function': through getStateValuesFromIds.")
 	        .add_property("stateReadNote", &stateReadNote, "Why the function is in use, when it is ('' before the first attempt).")
-	        .add_property("gravityReadNote", &gravityReadNote, "Why gravity is not read through the integrator layout, when it is not.");
+	        .add_property("gravityReadNote", &gravityReadNote, "Why gravity is not read through the integrator layout, when it is not.")
+	        .add_property("meshReadNote", &meshReadNote, "Why the source mesh is not read through the facet layout, when it is not.");
 
 	bp::class_<SteppingLock, std::shared_ptr<SteppingLock>, boost::noncopyable>("SteppingLock", bp::no_init)
 	        .def("__enter__", &enterLock)
@@ -137,6 +139,10 @@ void registerBridges()
 	             "After arm: the native steps read the gravity and dead flag of integrators (every NewtonIntegrator of O.engines, in "
 	             "order) and go to Python when O.engines or any of them changed; '' when watched, else why not.")
 	        .add_property("watchesGravity", &NativeStepper::watchesGravity)
+	        .def("handMesh", &NativeStepper::handMesh, (bp::arg("bridge"), bp::arg("ids"), bp::arg("shapes"), bp::arg("absent"), bp::arg("axis"), bp::arg("samples")),
+	             "After arm: the native field updates build the source mesh of the facets ids (shapes: their Facet shapes; absent: "
+	             "the erased ids sourceMesh names) themselves; '' when they do, else why not.")
+	        .add_property("buildsMesh", &NativeStepper::buildsMesh)
 	        .add_property("enteredFor", &NativeStepper::enteredFor, "Why the last step that entered the full step did (stepReasonNames).")
 	        .def("stay", &NativeStepper::stay, bp::arg("reason"), "The steps after this full one go to Python, for reason (stepReasonNames).")
 	        .def("countCommandStep", &NativeStepper::countCommandStep, bp::arg("reason"),

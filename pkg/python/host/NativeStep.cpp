@@ -67,6 +67,14 @@ std::string NativeStepper::watchGravity(bp::object bridgeObj, bp::list integrato
 	return refusal;
 }
 
+std::string NativeStepper::handMesh(bp::object bridgeObj, bp::list ids, bp::list shapes, bp::list absent, int axis, int samples)
+{
+	const YadeNativeBridge& b = bp::extract<const YadeNativeBridge&>(bridgeObj);
+	std::string refusal = mesh.hand(b, ids, shapes, absent, axis, samples);
+	meshBridge = refusal.empty() ? bridgeObj : bp::object();
+	return refusal;
+}
+
 void NativeStepper::stay(const std::string& reason)
 {
 	const StepReason why = stepReasonFromName(reason);
@@ -80,7 +88,8 @@ void NativeStepper::disarm()
 	model = nullptr;
 	bridge = nullptr;
 	gravity.clear();
-	modelObject = bridgeObject = gravityBridge = bp::object();
+	mesh.clear();
+	modelObject = bridgeObject = gravityBridge = meshBridge = bp::object();
 }
 
 StepReason NativeStepper::stepNatively()
@@ -99,8 +108,14 @@ StepReason NativeStepper::stepNatively()
 	request.timeStep = abi.timeStep();
 	{
 		const std::lock_guard<std::mutex> lock(stepping);
+		// A facet changed since the mesh was handed over: the full step reads the mesh.
+		if (request.updateField && mesh.active() && !mesh.update(current, *model)) return StepReason::fieldUpdate;
 		if (plan.regionMoves) model->setRegionOffset(abi.time() * plan.regionVelocity); // as Scene.regionOffset gives it in Python
 		report = bridge->step(*model, current, request);
+		// Facets the measurement left out are named (and counted) in Python, as after a full step's update.
+		const MeshSourceReport& measured = model->meshReport();
+		if (report.fieldUpdated && mesh.active() && (!measured.nonFiniteTriangles.empty() || !measured.degenerateTriangles.empty()))
+			report.attention = true;
 	}
 	if (!report.applied) return StepReason::bodiesGone; // bodies are gone: the full step drops them and steps again
 	plan.lastIteration = iteration;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "GravityWatch.hpp"
+#include "NativeMesh.hpp"
 #include "YadeBridge.hpp"
 
 #include "step/StepPlan.hpp"
@@ -50,6 +51,13 @@ public:
 	// "" when watched, else why not: then the full step reads gravity again itself.
 	std::string watchGravity(boost::python::object bridge, boost::python::list integrators);
 	bool watchesGravity() const { return gravity.active(); }
+	// From the full step, after arm: the native field updates build the source mesh of the facets
+	// ids (their shapes: shapes; absent: the erased ids sourceMesh names) themselves (NativeMesh),
+	// along axis with meshSamples samples. "" when they do, else why not: then the field updates
+	// with the mesh go to Python.
+	std::string handMesh(boost::python::object bridge, boost::python::list ids, boost::python::list shapes, boost::python::list absent, int axis,
+	                     int samples);
+	bool buildsMesh() const { return mesh.active(); }
 	// Why the last step that entered the full step did (a StepReason's name).
 	std::string enteredFor() const { return stepReasonNames()[std::size_t(lastEntered)]; }
 	// From the full step: the steps after it go to Python for `reason` (a StepReason's name).
@@ -88,6 +96,8 @@ private:
 	StepCounts counts;
 	GravityWatch gravity;
 	boost::python::object gravityBridge; // the bridge whose YadeAbi the watch reads through
+	NativeMesh mesh;
+	boost::python::object meshBridge; // the bridge whose YadeAbi the mesh reads through
 	StepReason lastEntered {StepReason::first};
 	// native when the step ran natively, else why it must enter the full step.
 	StepReason stepNatively();

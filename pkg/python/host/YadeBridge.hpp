@@ -64,6 +64,15 @@ struct IntegratorReading {
 	std::string note;
 };
 
+// How the source mesh is read: the facet layout (YadeAbi::FacetLayout), learned once, on the first
+// mesh handed to the native steps (NativeMesh), and dropped for good when it reads other vertices
+// than Python on a facet of the scene; without it the mesh is read in Python (note says why).
+struct FacetReading {
+	FacetLayout layout;
+	bool tried {false};
+	std::string note;
+};
+
 class YadeNativeBridge {
 public:
 	// See YadeAbi's constructor; omega is a yade.wrapper.Omega.
@@ -76,6 +85,7 @@ public:
 	mutable StateReading reading;
 	// Touched with the GIL only.
 	mutable IntegratorReading integrators;
+	mutable FacetReading facets;
 
 private:
 	// Before the step's read: learns or checks the layout as StateReading says; true when it was dropped.
