@@ -56,6 +56,8 @@ class Scene:
         self.cell = self.period = None  # the periodic cell of the last full step, and the period the model wraps into
         self.cellChanged = False  # the cell was changed from Python since the last full step
         self.gravityFree = False  # True: the model holds no gravity term and nothing needs one
+        # What setBuoyancy read: O.engines' NewtonIntegrators and, for each, its (gravity, dead).
+        self.integratorsSeen, self.gravitySeen = [], []
 
     # ---- the group ---------------------------------------------------------------------------
     def refreshGroup(self, O):
@@ -226,9 +228,12 @@ class Scene:
         m.setBuoyancyPerVolume((0.0, 0.0, 0.0))
         m.setPressureGradientGravity(None)
         m.setDragGravity((0.0, 0.0, 0.0))
+        self.integratorsSeen, self.gravitySeen = [], []
         if not needsGravity:
             return
-        gravity = next((e.gravity for e in self.integrators(O) if not e.dead), None)
+        self.integratorsSeen = self.integrators(O)
+        self.gravitySeen = [(tuple(e.gravity), bool(e.dead)) for e in self.integratorsSeen]  # each read once
+        gravity = next((g for g, dead in self.gravitySeen if not dead), None)
         m.setDragGravity(tuple(gravity) if gravity is not None else (0.0, 0.0, 0.0))  # in implicit drag's other acceleration
         if v['buoyancy'] == 'none':
             return

@@ -282,7 +282,7 @@ class Stepper:
     def watchGravity(self):
         """Lets the native steps read gravity from the scene's NewtonIntegrators (GravityWatch.hpp); False,
         warned of once, when they cannot."""
-        refusal = self.native.watchGravity(self.bridge.impl, self.scene.integrators(wrapper.Omega()))
+        refusal = self.native.watchGravity(self.bridge.impl, self.scene.integratorsSeen, self.scene.gravitySeen)
         if refusal:
             self.reporter.warnOnce('gravityRead', f"SimplifiedFluidEngine: the native steps cannot read NewtonIntegrator's gravity "
                                    f"({refusal}); a full step reads it again every {GRAVITY_REREAD_STEPS} steps (gravityRead = 'python')")

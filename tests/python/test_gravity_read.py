@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from yade import wrapper
 
+import simplifiedfluid.scene as sceneModule
 import simplifiedfluid.stepper as stepperModule
 
 from scenes import cloudEngine, randomCloud
@@ -102,6 +103,21 @@ def test_a_dead_integrator_before_the_live_one_coming_alive_gives_its_gravity(O)
     nextStepHas(O, {'buoyancy': 'hydrostatic'}, swap, G2, setUp=insertDead)
 
 
+def test_gravity_changed_between_the_full_steps_read_and_its_end_reaches_the_next_step(O, monkeypatch):
+    """As another thread may: the native steps compare with what the model was configured with, not
+    with what the scene holds when the full step ends."""
+    read = sceneModule.Scene.setBuoyancy
+
+    def readThenChange(scene, O):
+        read(scene, O)
+        if O.iter == 0:
+            O.engines[2].gravity = G2
+    monkeypatch.setattr(sceneModule.Scene, 'setBuoyancy', readThenChange)
+    settings = {'buoyancy': 'hydrostatic'}
+    fluid, ids = nextStepHas(O, settings, lambda O: None, G2)
+    assert fluid.stepReasons['gravity'] == 1
+
+
 def test_a_dead_integrator_leaves_buoyancy_without_gravity_an_error_at_the_next_step(O):
     ids, fluid = scene(O, G1, {'buoyancy': 'hydrostatic'})
     O.run(10, True)
@@ -144,7 +160,7 @@ def test_gravity_read_says_how_gravity_is_followed(O):
 def test_without_the_native_read_gravity_is_read_again_every_100_steps_and_said_once(O, monkeypatch):
     """Where the layout cannot be learned, the full step reads gravity again as before, and a warning
     says why once."""
-    monkeypatch.setattr(stepperModule.NativeStepper, 'watchGravity', lambda self, bridge, integrators: 'refused by the test')
+    monkeypatch.setattr(stepperModule.NativeStepper, 'watchGravity', lambda self, *args: 'refused by the test')
     ids, fluid = scene(O, G1, {'buoyancy': 'hydrostatic', 'verbosity': 1})
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always')

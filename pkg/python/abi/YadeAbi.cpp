@@ -457,6 +457,12 @@ const void* YadeAbi::integratorObject(const bp::object& integrator, std::string&
 	return object;
 }
 
+bool YadeAbi::isIntegrator(const void* engine) const
+{
+	const void* vptr = nullptr;
+	return symbols->newtonVtable && probe(engine, &vptr, sizeof vptr) == sizeof vptr && vptr == symbols->newtonVtable + 2;
+}
+
 bool YadeAbi::deadFlag(const IntegratorLayout& layout, const void* integrator) const
 {
 	unsigned char flag;

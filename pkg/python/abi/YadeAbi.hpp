@@ -126,6 +126,8 @@ public:
 	const void* integratorObject(const boost::python::object& integrator, std::string& why) const;
 	// The gravity of an integrator object (integratorObject), through NewtonIntegrator::computeAccel.
 	Eigen::Vector3d gravityOf(const void* integrator) const;
+	// Whether an object of O.engines (engines()) is exactly a yade::NewtonIntegrator; probed.
+	bool isIntegrator(const void* engine) const;
 	// Its dead flag, read through the layout.
 	bool deadFlag(const IntegratorLayout& layout, const void* integrator) const;
 	// The C++ objects of O.engines in order, as YADE's loop will run them (pyOmega::engines_get);

@@ -135,9 +135,9 @@ void registerBridges()
 	        .def("arm", &NativeStepper::arm,
 	             (bp::arg("model"), bp::arg("bridge"), bp::arg("bodyCount"), bp::arg("lastIteration"), bp::arg("interval"), bp::arg("updateNeedsPython"),
 	              bp::arg("pythonFrom"), bp::arg("pythonFromReason"), bp::arg("regionVelocity") = bp::object()))
-	        .def("watchGravity", &NativeStepper::watchGravity, (bp::arg("bridge"), bp::arg("integrators")),
-	             "After arm: the native steps read the gravity and dead flag of integrators (every NewtonIntegrator of O.engines, in "
-	             "order) and go to Python when O.engines or any of them changed; '' when watched, else why not.")
+	        .def("watchGravity", &NativeStepper::watchGravity, (bp::arg("bridge"), bp::arg("integrators"), bp::arg("seen")),
+	             "The native steps read the gravity and dead flag of integrators (every NewtonIntegrator of O.engines, in order) and "
+	             "go to Python when O.engines or any of them differs from seen ((gravity, dead) of each); '' when watched, else why not.")
 	        .add_property("watchesGravity", &NativeStepper::watchesGravity)
 	        .def("handMesh", &NativeStepper::handMesh, (bp::arg("bridge"), bp::arg("ids"), bp::arg("shapes"), bp::arg("absent"), bp::arg("axis"), bp::arg("samples")),
 	             "After arm: the native field updates build the source mesh of the facets ids (shapes: their Facet shapes; absent: "

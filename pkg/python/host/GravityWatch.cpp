@@ -1,12 +1,13 @@
 #include "GravityWatch.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace sfe::py {
 
 namespace bp = boost::python;
 
-std::string GravityWatch::watch(const YadeNativeBridge& bridge, const bp::list& integrators)
+std::string GravityWatch::watch(const YadeNativeBridge& bridge, const bp::list& integrators, const bp::list& seen)
 {
 	clear();
 	IntegratorReading& r = bridge.integrators;
@@ -18,26 +19,37 @@ std::string GravityWatch::watch(const YadeNativeBridge& bridge, const bp::list& 
 	std::vector<bp::object> objects;
 	std::vector<Watched> found;
 	const long n = bp::len(integrators);
+	if (bp::len(seen) != n) return "the integrators and what was read of them differ in number";
 	for (long k = 0; k < n; ++k) {
 		bp::object integrator = integrators[k];
 		std::string why;
 		const void* object = bridge.abi.integratorObject(integrator, why);
 		if (!object) return why;
-		const Watched w {object, bridge.abi.gravityOf(object), bridge.abi.deadFlag(r.layout, object)};
+		const Eigen::Vector3d gravityNow = bridge.abi.gravityOf(object);
+		const bool deadNow = bridge.abi.deadFlag(r.layout, object);
 		const bp::object g = integrator.attr("gravity");
 		Eigen::Vector3d python;
 		for (int a = 0; a < 3; ++a) python[a] = bp::extract<double>(g[a]);
 		const bool pythonDead = bp::extract<bool>(integrator.attr("dead"));
-		if (std::memcmp(python.data(), w.gravity.data(), sizeof python) != 0 || pythonDead != w.dead) {
+		if (std::memcmp(python.data(), gravityNow.data(), sizeof python) != 0 || pythonDead != deadNow) {
 			r.layout = IntegratorLayout(); // dropped for good: the learned layout does not hold on the scene's integrators
 			r.note = "computeAccel or the integrator layout read another gravity or dead flag than Python on a NewtonIntegrator of O.engines";
 			return r.note;
 		}
+		const bp::object then = seen[k];
+		Watched w {object, Eigen::Vector3d::Zero(), bp::extract<bool>(then[1])};
+		for (int a = 0; a < 3; ++a) w.gravity[a] = bp::extract<double>(then[0][a]);
 		objects.push_back(integrator);
 		found.push_back(w);
 	}
 	bridge.abi.engines(engines);
 	if (engines.empty()) return "O.engines could not be read";
+	std::vector<const void*> exact; // O.engines' exact NewtonIntegrators now
+	for (const void* e : engines) {
+		if (bridge.abi.isIntegrator(e)) exact.push_back(e);
+	}
+	changedBefore = exact.size() != found.size()
+	                || !std::equal(exact.begin(), exact.end(), found.begin(), [](const void* e, const Watched& w) { return e == w.object; });
 	abi = &bridge.abi;
 	layout = r.layout;
 	kept = std::move(objects);
@@ -55,6 +67,7 @@ void GravityWatch::clear()
 
 bool GravityWatch::changed() const
 {
+	if (changedBefore) return true;
 	abi->engines(current);
 	if (current != engines) return true;
 	for (const Watched& w : watched) {

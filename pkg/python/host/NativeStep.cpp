@@ -59,10 +59,10 @@ void NativeStepper::arm(bp::object modelObj, bp::object bridgeObj, long bodyCoun
 	scene = bridge->abi.currentScene().weak;
 }
 
-std::string NativeStepper::watchGravity(bp::object bridgeObj, bp::list integrators)
+std::string NativeStepper::watchGravity(bp::object bridgeObj, bp::list integrators, bp::list seen)
 {
 	const YadeNativeBridge& b = bp::extract<const YadeNativeBridge&>(bridgeObj);
-	std::string refusal = gravity.watch(b, integrators);
+	std::string refusal = gravity.watch(b, integrators, seen);
 	gravityBridge = refusal.empty() ? bridgeObj : bp::object();
 	return refusal;
 }

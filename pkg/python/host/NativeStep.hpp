@@ -46,10 +46,11 @@ public:
 	// constant velocity (vx, vy, vz) of the region, which the native steps then move.
 	void arm(boost::python::object model, boost::python::object bridge, long bodyCount, long lastIteration, int interval, bool updateNeedsPython,
 	         long pythonFrom, const std::string& pythonFromReason, boost::python::object regionVelocity);
-	// From the full step, after arm: the native steps read gravity (GravityWatch) of integrators, every
-	// NewtonIntegrator of O.engines in order, and go to Python for StepReason::gravity when it changed.
+	// From the full step: the native steps read gravity (GravityWatch) of integrators, every
+	// NewtonIntegrator of O.engines in order, and go to Python for StepReason::gravity when O.engines
+	// or any of them differs from seen, what the model was configured with: (gravity, dead) each.
 	// "" when watched, else why not: then the full step reads gravity again itself.
-	std::string watchGravity(boost::python::object bridge, boost::python::list integrators);
+	std::string watchGravity(boost::python::object bridge, boost::python::list integrators, boost::python::list seen);
 	bool watchesGravity() const { return gravity.active(); }
 	// From the full step, after arm: the native field updates build the source mesh of the facets
 	// ids (their shapes: shapes; absent: the erased ids sourceMesh names) themselves (NativeMesh),
