@@ -16,8 +16,10 @@ def nonZero(reasons):
     return {k: v for k, v in reasons.items() if v}
 
 
-def run(O, steps, **settings):
+def run(O, steps, withMesh=False, **settings):
     randomCloud(O, 60, BOX)
+    if withMesh:  # a facet box among the spheres, its field updates every 5 steps
+        settings.update(sourceMesh=O.bodies.append(geom.facetBox((0.1, 0.1, 0.2), (0.03, 0.03, 0.03), wallMask=63)), fieldUpdateInterval=5)
     fluid = cloudEngine(**settings)
     O.engines = standardEngines(fluid)
     O.dt = 1e-5
@@ -84,12 +86,7 @@ def test_a_vtk_series_is_written_from_python(O, tmp_path):
 
 
 def test_a_source_mesh_is_read_natively_at_each_field_update(O):
-    randomCloud(O, 60, BOX)
-    box = O.bodies.append(geom.facetBox((0.1, 0.1, 0.2), (0.03, 0.03, 0.03), wallMask=63))
-    fluid = cloudEngine(sourceMesh=box, fieldUpdateInterval=5)
-    O.engines = standardEngines(fluid)
-    O.dt = 1e-5
-    O.run(20, True)
+    fluid = run(O, 20, withMesh=True)
     assert nonZero(fluid.stepReasons) == {'first': 1, 'native': 19} and fluid.meshRead == 'native'
 
 
@@ -110,11 +107,11 @@ def test_the_share_of_steps_in_python_by_scene_kind_is_printed(O, capsys):
     """The figures the notes quote: the share of steps that entered Python in 1000 steps."""
     shares = {}
     for kind, settings in [('box', {}), ('gravity', {'buoyancy': 'hydrostatic'}), ('moving', {'regionMotion': (0, 0, 0.01)}),
-                           ('callable motion', {'regionMotion': lambda t: (0, 0, 0.01 * t)})]:
+                           ('mesh', {'withMesh': True}), ('callable motion', {'regionMotion': lambda t: (0, 0, 0.01 * t)})]:
         O.reset()
         reasons = run(O, 1000, **settings).stepReasons
         shares[kind] = 1 - reasons['native'] / sum(v for k, v in reasons.items() if k != 'report')
     with capsys.disabled():
         print('\nshare of steps in Python: ' + ', '.join(f'{k} {v:.3f}' for k, v in shares.items()))
-    assert shares['box'] == shares['moving'] == shares['gravity'] == pytest.approx(0.001)
+    assert shares['box'] == shares['moving'] == shares['gravity'] == shares['mesh'] == pytest.approx(0.001)
     assert shares['callable motion'] == 1.0
