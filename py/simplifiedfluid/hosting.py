@@ -89,7 +89,7 @@ def sceneChanged() -> None:
     runs in Python and reads the scene again."""
     for stepper in list(_STEPPERS.values()):
         stepper.scene.cellChanged = True
-        stepper.native.invalidate()
+        stepper.native.invalidate('periodicCell')
 
 
 def enginesChanged() -> None:
@@ -97,7 +97,7 @@ def enginesChanged() -> None:
     gravity again."""
     for stepper in list(_STEPPERS.values()):
         stepper.scene.enginesChanged = True
-        stepper.native.invalidate()
+        stepper.native.invalidate('engines')
 
 
 def _checkedEngines(prop):

@@ -1,7 +1,8 @@
 """What a full step reads of YADE's scene, and only there: the group of spheres (its members under
 yade.mpy, and no body shared with another fluid engine), the periodic cell, the engine's place in
-O.engines, the source mesh's facets and gravity. A native step reads positions and velocities only;
-what it cannot see of these sends the step back to Python (stepper.py)."""
+O.engines, the source mesh's facets and gravity. A native step reads positions and velocities, and
+whether O.engines or its NewtonIntegrators changed; what it cannot see of these sends the step back
+to Python (stepper.py)."""
 import math
 
 import numpy as np
@@ -63,6 +64,8 @@ class Scene:
         self.cellChanged = False  # the cell was changed from Python since the last full step
         self.enginesChanged = False  # O.engines was set since the last full step (hosting.enginesChanged)
         self.gravityFree = False  # True: the model holds no gravity term and nothing needs one
+        # What setBuoyancy read: O.engines' NewtonIntegrators and, for each, its (gravity, dead).
+        self.integratorsSeen, self.gravitySeen = [], []
 
     # ---- the group ---------------------------------------------------------------------------
     def refreshGroup(self, O):
@@ -228,6 +231,11 @@ class Scene:
         return vertices
 
     # ---- gravity and the region's motion -----------------------------------------------------
+    @staticmethod
+    def integrators(O):
+        """Every NewtonIntegrator of O.engines, in order: the first live one gives gravity."""
+        return [e for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)]
+
     def setBuoyancy(self, O):
         s = self.stepper
         v, m = s.values, s.model
@@ -238,9 +246,12 @@ class Scene:
         m.setBuoyancyPerVolume((0.0, 0.0, 0.0))
         m.setPressureGradientGravity(None)
         m.setDragGravity((0.0, 0.0, 0.0))
+        self.integratorsSeen, self.gravitySeen = [], []
         if not needsGravity:
             return
-        gravity = next((e.gravity for e in O.engines if isinstance(e, wrapper.NewtonIntegrator) and not e.dead), None)
+        self.integratorsSeen = self.integrators(O)
+        self.gravitySeen = [(tuple(e.gravity), bool(e.dead)) for e in self.integratorsSeen]  # each read once
+        gravity = next((g for g, dead in self.gravitySeen if not dead), None)
         m.setDragGravity(tuple(gravity) if gravity is not None else (0.0, 0.0, 0.0))  # in implicit drag's other acceleration
         if v['buoyancy'] == 'none':
             return

@@ -46,7 +46,7 @@ def test_setting_o_engines_sends_the_next_step_through_python_once(O):
     O.engines = list(O.engines)  # the same engines, set again: checked, and read again by the next step
     O.run(10, True)
     after = fluid.stepReasons
-    assert after['settings'] - before['settings'] == 1 and after['native'] - before['native'] == 9
+    assert after['engines'] - before['engines'] == 1 and after['native'] - before['native'] == 9
 
 
 def test_gravity_of_a_new_integrator_is_taken_at_the_next_step(O):
@@ -149,7 +149,7 @@ def test_switching_an_integrator_or_a_resetter_on_or_off_is_checked_like_o_engin
     assert resetter.dead
     spare.dead = True
     O.run(5, True)
-    assert O.iter == 15 and fluid.stepReasons['settings'] == 1  # the changes taken before a step send it through Python once
+    assert O.iter == 15 and fluid.stepReasons['engines'] == 1  # the changes taken before a step send it through Python once
 
 
 def test_an_engine_listed_twice_or_in_a_parallel_engine_is_refused(O):

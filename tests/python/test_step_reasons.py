@@ -16,8 +16,10 @@ def nonZero(reasons):
     return {k: v for k, v in reasons.items() if v}
 
 
-def run(O, steps, **settings):
+def run(O, steps, withMesh=False, **settings):
     randomCloud(O, 60, BOX)
+    if withMesh:  # a facet box among the spheres, its field updates every 5 steps
+        settings.update(sourceMesh=O.bodies.append(geom.facetBox((0.1, 0.1, 0.2), (0.03, 0.03, 0.03), wallMask=63)), fieldUpdateInterval=5)
     fluid = cloudEngine(**settings)
     O.engines = standardEngines(fluid)
     O.dt = 1e-5
@@ -42,15 +44,15 @@ def test_a_region_moved_in_native_steps_gives_the_forces_of_the_python_steps(O):
 
 def test_every_reason_is_a_key_and_native_comes_first():
     names = list(sf.stepReasonNames())
-    assert names[:2] == ['native', 'first'] and len(names) == len(set(names)) == 20
-    assert {'gravity', 'periodicCell', 'fieldUpdate', 'report'} <= set(names)
+    assert names[:2] == ['native', 'first'] and len(names) == len(set(names)) == 21
+    assert {'settings', 'engines', 'gravity', 'periodicCell', 'fieldUpdate', 'report'} <= set(names)
 
 
 @pytest.mark.parametrize('settings, expected', [
     ({}, {'first': 1, 'native': 249}),
-    # gravity is read again every 100 steps while something reads it
-    ({'buoyancy': 'hydrostatic'}, {'first': 1, 'gravity': 2, 'native': 247}),
-    ({'dragIntegration': 'implicit'}, {'first': 1, 'gravity': 2, 'native': 247}),
+    # the native steps read gravity themselves (test_gravity_read.py)
+    ({'buoyancy': 'hydrostatic'}, {'first': 1, 'native': 249}),
+    ({'dragIntegration': 'implicit'}, {'first': 1, 'native': 249}),
     # a constant velocity moves the region in the native steps; a callable is called in Python
     ({'regionMotion': (0.0, 0.0, 0.01)}, {'first': 1, 'native': 249}),
     ({'regionMotion': lambda t: (0.0, 0.0, 0.01 * t)}, {'first': 1, 'regionMotion': 249}),
@@ -83,14 +85,9 @@ def test_a_vtk_series_is_written_from_python(O, tmp_path):
     assert nonZero(fluid.stepReasons) == {'first': 1, 'vtkSeries': 9}
 
 
-def test_a_source_mesh_is_read_in_python_at_each_field_update_only(O):
-    randomCloud(O, 60, BOX)
-    box = O.bodies.append(geom.facetBox((0.1, 0.1, 0.2), (0.03, 0.03, 0.03), wallMask=63))
-    fluid = cloudEngine(sourceMesh=box, fieldUpdateInterval=5)
-    O.engines = standardEngines(fluid)
-    O.dt = 1e-5
-    O.run(20, True)
-    assert nonZero(fluid.stepReasons) == {'first': 1, 'fieldUpdate': 3, 'native': 16}
+def test_a_source_mesh_is_read_natively_at_each_field_update(O):
+    fluid = run(O, 20, withMesh=True)
+    assert nonZero(fluid.stepReasons) == {'first': 1, 'native': 19} and fluid.meshRead == 'native'
 
 
 def test_changes_the_native_step_cannot_follow_are_counted_once_each(O):
@@ -110,11 +107,11 @@ def test_the_share_of_steps_in_python_by_scene_kind_is_printed(O, capsys):
     """The figures the notes quote: the share of steps that entered Python in 1000 steps."""
     shares = {}
     for kind, settings in [('box', {}), ('gravity', {'buoyancy': 'hydrostatic'}), ('moving', {'regionMotion': (0, 0, 0.01)}),
-                           ('callable motion', {'regionMotion': lambda t: (0, 0, 0.01 * t)})]:
+                           ('mesh', {'withMesh': True}), ('callable motion', {'regionMotion': lambda t: (0, 0, 0.01 * t)})]:
         O.reset()
         reasons = run(O, 1000, **settings).stepReasons
         shares[kind] = 1 - reasons['native'] / sum(v for k, v in reasons.items() if k != 'report')
     with capsys.disabled():
         print('\nshare of steps in Python: ' + ', '.join(f'{k} {v:.3f}' for k, v in shares.items()))
-    assert shares['box'] == shares['moving'] == pytest.approx(0.001) and shares['gravity'] == pytest.approx(0.010)
+    assert shares['box'] == shares['moving'] == shares['gravity'] == shares['mesh'] == pytest.approx(0.001)
     assert shares['callable motion'] == 1.0

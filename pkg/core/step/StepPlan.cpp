@@ -8,7 +8,7 @@ const std::vector<std::string>& stepReasonNames()
 {
 	static const std::vector<std::string> names {"native",       "first",       "unfinished", "waiting",    "pythonBridge",
 	                                             "notPatched",   "distributed", "predicateRegion", "regionMotion", "vtkSeries",
-	                                             "settings",     "scene",       "bodyCount",  "gap",        "fieldUpdate",
+	                                             "settings",     "engines",     "scene",      "bodyCount",  "gap",        "fieldUpdate",
 	                                             "gravity",      "periodicCell", "recorder",   "bodiesGone", "report"};
 	return names;
 }

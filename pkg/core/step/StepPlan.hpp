@@ -25,12 +25,13 @@ enum class StepReason : int {
 	predicateRegion, // the region is a yade.pack predicate, tested in Python
 	regionMotion,    // the region moves by a callable regionMotion
 	vtkSeries,       // vtkPeriod writes a series from Python
-	settings,        // a setting, or something of the scene Python follows, changed
+	settings,        // a setting changed
+	engines,         // O.engines, or an engine's dead flag, was set from Python
 	scene,           // another scene
 	bodyCount,       // the scene's body count changed
 	gap,             // the iterations did not follow one by one
-	fieldUpdate,     // a field update that reads what only Python reads (a source mesh, a deforming cell)
-	gravity,         // gravity is read again
+	fieldUpdate,     // a field update that reads what only Python reads (a deforming cell, a changed or Python-read mesh)
+	gravity,         // gravity or the integrators changed, or gravity is read again where no native step can
 	periodicCell,    // the periodic cell is read again
 	recorder,        // a VTKRecorder writes, and the fields are written beside it
 	bodiesGone,      // bodies of the group were erased: the group is read again

@@ -48,6 +48,7 @@ void NativeStepper::arm(bp::object modelObj, bp::object bridgeObj, long bodyCoun
                         long pythonFrom, const std::string& pythonFromReason, bp::object regionVelocity)
 {
 	const StepReason why = stepReasonFromName(pythonFromReason);
+	changedFor.store(stepReasonCount, std::memory_order_release);
 	plan.arm(bodyCount, lastIteration, interval, updateNeedsPython, pythonFrom, why, version.load(std::memory_order_acquire));
 	plan.regionMoves = !regionVelocity.is_none();
 	if (plan.regionMoves)
@@ -57,6 +58,22 @@ void NativeStepper::arm(bp::object modelObj, bp::object bridgeObj, long bodyCoun
 	model = &bp::extract<FluidModel&>(modelObj)();
 	bridge = &bp::extract<const YadeNativeBridge&>(bridgeObj)();
 	scene = bridge->abi.currentScene().weak;
+}
+
+std::string NativeStepper::watchGravity(bp::object bridgeObj, bp::list integrators, bp::list seen)
+{
+	const YadeNativeBridge& b = bp::extract<const YadeNativeBridge&>(bridgeObj);
+	std::string refusal = gravity.watch(b, integrators, seen);
+	gravityBridge = refusal.empty() ? bridgeObj : bp::object();
+	return refusal;
+}
+
+std::string NativeStepper::handMesh(bp::object bridgeObj, bp::list ids, bp::list shapes, bp::list absent, int axis, int samples)
+{
+	const YadeNativeBridge& b = bp::extract<const YadeNativeBridge&>(bridgeObj);
+	std::string refusal = mesh.hand(b, ids, shapes, absent, axis, samples);
+	meshBridge = refusal.empty() ? bridgeObj : bp::object();
+	return refusal;
 }
 
 void NativeStepper::stay(const std::string& reason)
@@ -71,7 +88,18 @@ void NativeStepper::disarm()
 	plan.stay(StepReason::unfinished);
 	model = nullptr;
 	bridge = nullptr;
-	modelObject = bridgeObject = bp::object();
+	gravity.clear();
+	mesh.clear();
+	modelObject = bridgeObject = gravityBridge = meshBridge = bp::object();
+}
+
+void NativeStepper::invalidate(const std::string& why)
+{
+	const int reason = int(stepReasonFromName(why));
+	int earlier = changedFor.load(std::memory_order_acquire);
+	while (reason < earlier && !changedFor.compare_exchange_weak(earlier, reason, std::memory_order_acq_rel)) {
+	}
+	version.fetch_add(1, std::memory_order_acq_rel);
 }
 
 StepReason NativeStepper::stepNatively()
@@ -83,14 +111,25 @@ StepReason NativeStepper::stepNatively()
 	// A scene that died locks to null, so a new scene at the same address is never taken for it.
 	const bool sameScene = scene.lock().get() == current.scene;
 	const StepReason why = plan.reasonAt(iteration, sameScene, current.bodyCount, version.load(std::memory_order_acquire));
+	if (why == StepReason::settings) {
+		const int changed = changedFor.load(std::memory_order_acquire);
+		return changed < stepReasonCount ? StepReason(changed) : why;
+	}
 	if (why != StepReason::native) return why;
+	if (gravity.active() && gravity.changed()) return StepReason::gravity;
 	StepRequest request;
 	request.updateField = StepPlan::fieldDue(iteration, plan.interval);
 	request.timeStep = abi.timeStep();
 	{
 		const std::lock_guard<std::mutex> lock(stepping);
+		// A facet changed since the mesh was handed over: the full step reads the mesh.
+		if (request.updateField && mesh.active() && !mesh.update(current, *model)) return StepReason::fieldUpdate;
 		if (plan.regionMoves) model->setRegionOffset(abi.time() * plan.regionVelocity); // as Scene.regionOffset gives it in Python
 		report = bridge->step(*model, current, request);
+		// Facets the measurement left out are named (and counted) in Python, as after a full step's update.
+		const MeshSourceReport& measured = model->meshReport();
+		if (report.fieldUpdated && mesh.active() && (!measured.nonFiniteTriangles.empty() || !measured.degenerateTriangles.empty()))
+			report.attention = true;
 	}
 	if (!report.applied) return StepReason::bodiesGone; // bodies are gone: the full step drops them and steps again
 	plan.lastIteration = iteration;
@@ -107,6 +146,7 @@ void NativeStepper::action()
 	const StepReason why = stepNatively();
 	if (why == StepReason::native) return;
 	counts.add(why);
+	lastEntered = why;
 	callPython("step");
 }
 

@@ -10,6 +10,8 @@
 // assertions, errors).
 #pragma once
 
+#include "GravityWatch.hpp"
+#include "NativeMesh.hpp"
 #include "YadeBridge.hpp"
 
 #include "step/StepPlan.hpp"
@@ -44,6 +46,21 @@ public:
 	// constant velocity (vx, vy, vz) of the region, which the native steps then move.
 	void arm(boost::python::object model, boost::python::object bridge, long bodyCount, long lastIteration, int interval, bool updateNeedsPython,
 	         long pythonFrom, const std::string& pythonFromReason, boost::python::object regionVelocity);
+	// From the full step: the native steps read gravity (GravityWatch) of integrators, every
+	// NewtonIntegrator of O.engines in order, and go to Python for StepReason::gravity when O.engines
+	// or any of them differs from seen, what the model was configured with: (gravity, dead) each.
+	// "" when watched, else why not: then the full step reads gravity again itself.
+	std::string watchGravity(boost::python::object bridge, boost::python::list integrators, boost::python::list seen);
+	bool watchesGravity() const { return gravity.active(); }
+	// From the full step, after arm: the native field updates build the source mesh of the facets
+	// ids (their shapes: shapes; absent: the erased ids sourceMesh names) themselves (NativeMesh),
+	// along axis with meshSamples samples. "" when they do, else why not: then the field updates
+	// with the mesh go to Python.
+	std::string handMesh(boost::python::object bridge, boost::python::list ids, boost::python::list shapes, boost::python::list absent, int axis,
+	                     int samples);
+	bool buildsMesh() const { return mesh.active(); }
+	// Why the last step that entered the full step did (a StepReason's name).
+	std::string enteredFor() const { return stepReasonNames()[std::size_t(lastEntered)]; }
 	// From the full step: the steps after it go to Python for `reason` (a StepReason's name).
 	void stay(const std::string& reason);
 	// At the start of a full step: until it arms or stays, the plan says the step did not finish.
@@ -52,8 +69,9 @@ public:
 	// A step that entered the full step through the PyRunner's command, not through this stepper.
 	void countCommandStep(const std::string& reason) { counts.add(stepReasonFromName(reason)); }
 	const StepCounts& stepCounts() const { return counts; }
-	// A setting changed (from any thread): the next step is a full one.
-	void invalidate() { version.fetch_add(1, std::memory_order_acq_rel); }
+	// A setting changed (from any thread), or what `why` names: the next step is a full one, counted
+	// for the first reason, in StepReason's order, of those given since the plan was armed.
+	void invalidate(const std::string& why = "settings");
 
 	// YADE's loop, without the GIL.
 	void action();
@@ -76,8 +94,14 @@ private:
 	const YadeNativeBridge* bridge {nullptr};
 	boost::weak_ptr<void> scene;
 	std::atomic<long> version {0};
+	std::atomic<int> changedFor {stepReasonCount}; // why the version changed since arm; stepReasonCount: not yet
 	StepReport report;
 	StepCounts counts;
+	GravityWatch gravity;
+	boost::python::object gravityBridge; // the bridge whose YadeAbi the watch reads through
+	NativeMesh mesh;
+	boost::python::object meshBridge; // the bridge whose YadeAbi the mesh reads through
+	StepReason lastEntered {StepReason::first};
 	// native when the step ran natively, else why it must enter the full step.
 	StepReason stepNatively();
 	void callPython(const char* method);
