@@ -39,6 +39,7 @@ add_library(sfcore STATIC
   # step/: the step pipeline, its plan, and the field update with the forces
   pkg/core/step/StepPipeline.cpp
   pkg/core/step/StepPlan.cpp
+  pkg/core/step/ModelSettings.cpp
   pkg/core/step/FluidModel.cpp
   # grid/: sizing, binning, interpolation and smoothing on the cells
   pkg/core/grid/GridGeometry.cpp
@@ -86,6 +87,7 @@ target_include_directories(sfyade PRIVATE pkg/python)
 Python3_add_library(_simplifiedfluid MODULE
   pkg/python/bindings/module.cpp
   pkg/python/bindings/ReportBindings.cpp
+  pkg/python/bindings/SettingsBindings.cpp
   pkg/python/bindings/ModelBindings.cpp
   pkg/python/bindings/BridgeBindings.cpp
   pkg/python/host/PythonBridge.cpp

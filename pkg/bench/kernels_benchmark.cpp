@@ -122,10 +122,12 @@ sfe::FluidModel makeModel(std::int64_t n)
 {
 	Scene s = makeScene(n);
 	sfe::FluidModel m;
-	m.gridRequest.lower = Eigen::Vector3d::Zero();
-	m.gridRequest.upper = s.grid.origin + Eigen::Vector3d(s.grid.shape[0], s.grid.shape[1], s.grid.shape[2]).cwiseProduct(s.grid.cellSize);
+	sfe::ModelSettings settings;
+	settings.grid.lower = Eigen::Vector3d::Zero();
+	settings.grid.upper = s.grid.origin + Eigen::Vector3d(s.grid.shape[0], s.grid.shape[1], s.grid.shape[2]).cwiseProduct(s.grid.cellSize);
+	settings.drag.fluid = {1000, 1e-6};
+	m.apply(settings);
 	m.setMembers(std::vector<int>(n), std::vector<double>(n, 0.5e-3));
-	m.drag.fluid = {1000, 1e-6};
 	m.buildGrid();
 	m.particles.position = s.particles.position;
 	m.particles.velocity = s.particles.velocity;

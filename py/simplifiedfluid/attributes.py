@@ -1,9 +1,10 @@
-"""The engine's attributes: name, default, unit and doc, the check applied when one is set, what a
-change makes stale, and where the value goes in the model.
+"""The engine's attributes: name, default, unit and doc, the check applied when one is set, and what a
+change makes stale.
 
 This table is the single source of the engine's defaults (doc/model.md section 9), of the errors for
-bad values, of the attribute docs that ``help(SimplifiedFluidEngine)`` shows, and of configuring
-the model: the engine runs CONFIGURE_STEPS in order on the current values.
+bad values and of the attribute docs that ``help(SimplifiedFluidEngine)`` shows. The drag laws' own
+attributes take their defaults and checks from the laws' declarations in the core (lawParameters()).
+The model's settings are built from the current values whole and applied at once (configureModel).
 
 What is stale is one ordered level (LEVELS): settings < group < grid < field. A change at one level
 makes that level and every later one stale; the step redoes them in that order. 'settings' makes a
@@ -13,13 +14,13 @@ at once, not on its schedule. Every change configures the model again.
 import keyword
 import math
 from numbers import Integral, Real
-from typing import Any, Callable, Optional
+from typing import Any, Callable
 
 from . import _simplifiedfluid
 from .combinations import closestName
 from .region import normaliseRegion
 
-__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'CONFIGURE_STEPS', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS', 'FLOW_MODELS', 'PRESSURE_SOLVERS', 'MESH_ROLES']
+__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'configureModel', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS', 'FLOW_MODELS', 'PRESSURE_SOLVERS', 'MESH_ROLES']
 
 DIRECTIONS = ('x', 'y', 'z')
 BUOYANCY_MODES = ('none', 'hydrostatic', 'pressureGradient')
@@ -43,13 +44,10 @@ INT_MAX = 2**31 - 1
 
 
 class Attribute:
-    """level: the first level a change makes stale. configure(model, values): where the value goes in
-    the model (None: the engine reads it where it acts: the group, the grid build, the field update
-    or the step). check(name, value) returns the checked value or raises ValueError; its `accepts`
-    says in words what it accepts."""
+    """level: the first level a change makes stale. check(name, value) returns the checked value or
+    raises ValueError; its `accepts` says in words what it accepts."""
 
-    def __init__(self, name: str, default: Any, doc: str, check: Callable[[str, Any], Any], level: str = 'field',
-                 configure: Optional[Callable[[Any, dict], None]] = None) -> None:
+    def __init__(self, name: str, default: Any, doc: str, check: Callable[[str, Any], Any], level: str = 'field') -> None:
         if level not in LEVELS:
             raise ValueError(f"{name}: level {level!r} is not one of {LEVELS}")
         self.name: str = name
@@ -57,7 +55,6 @@ class Attribute:
         self.doc: str = doc
         self.check = check
         self.level: str = level
-        self.configure = configure
 
     @property
     def unit(self):
@@ -208,74 +205,63 @@ def _inflowMask(name, v):
                      f"of the lower face, got {v!r}")
 
 
-@_accepting("'ellipsoid5:4', 'ellipsoid5:2', or 9 numbers a0..a8")
-def _zastawnyCoefficients(name, v):
-    if isinstance(v, str):
-        return _choice(tuple(ZASTAWNY_SHAPES))(name, v)
-    try:
-        a = tuple(float(x) for x in v)
-    except (TypeError, ValueError):
-        a = ()
-    if len(a) != 9 or not all(math.isfinite(x) for x in a):
-        raise ValueError(f"{name}: expected one of {', '.join(ZASTAWNY_SHAPES)} or 9 finite numbers a0..a8, got {v!r}")
-    return a
+def _lawParameterCheck(default, accepted):
+    """The check of a drag law's parameter from the law's declaration: one number, one of its words or
+    its numbers, or a vector; None (the value when another law is chosen) where the default is None."""
+    count, words, label, allowNone = accepted['count'], tuple(accepted['words']), accepted['numbersName'], default is None
+    if count == 1:
+        low = accepted['lower'] if math.isfinite(accepted['lower']) else None
+        return _number(low, lowInclusive=accepted['lowerInclusive'], allowNone=allowNone)
+    vector = ('a non-zero vector' if accepted['nonZero'] else 'a vector')
+    text = ', '.join(repr(w) for w in words) + f', or {count} numbers {label}' if words else \
+        ('None, or ' if allowNone else '') + f'{vector} {label}'
+    expected = f"one of {', '.join(words)} or {count} finite numbers {label}" if words else \
+        ('None or ' if allowNone else '') + f'{vector} of {count} numbers'
+
+    @_accepting(text)
+    def check(name, v):
+        if v is None and allowNone:
+            return None
+        if isinstance(v, str) and words:
+            return _choice(words)(name, v)
+        try:
+            numbers = tuple(float(x) for x in v)
+        except (TypeError, ValueError):
+            numbers = ()
+        if len(numbers) != count or not all(math.isfinite(x) and (x > accepted['lower'] or (x == accepted['lower'] and accepted['lowerInclusive']))
+                                            for x in numbers) or (accepted['nonZero'] and not any(numbers)):
+            raise ValueError(f"{name}: expected {expected}, got {v!r}")
+        return numbers
+    return check
 
 
-@_accepting('None, or a non-zero vector (x, y, z)')
-def _axis(name, v):
-    if v is None:
-        return None
-    try:
-        a = tuple(float(x) for x in v)
-    except (TypeError, ValueError):
-        a = ()
-    if len(a) != 3 or not all(math.isfinite(x) for x in a) or not any(a):
-        raise ValueError(f"{name}: expected None or a non-zero vector of 3 numbers, got {v!r}")
-    return a
+# {parameter: (default, check)} of every drag law's own parameters, as the laws declare them.
+_LAW_PARAMETERS = {name: (default, _lawParameterCheck(default, accepted))
+                   for parameters in _simplifiedfluid.lawParameters().values() for name, default, accepted in parameters}
 
 
-def _setLaw(m, v):
-    if m.dragLaw != v['dragLaw']:
-        m.dragLaw = v['dragLaw']
+def _law(name, doc):
+    """The attribute of a drag law's parameter: its default and check from the law's declaration."""
+    default, check = _LAW_PARAMETERS[name]
+    return Attribute(name, default, doc, check)
 
 
-def _setCd(m, v):
-    if v['dragLaw'] == 'constCd':
-        m.setCd(v['Cd'])
-
-
-def _setZastawny(m, v):
-    if v['dragLaw'] == 'Zastawny':
-        a = v['zastawnyCoefficients']
-        m.setZastawnyCoefficients(a)  # a set's name or 9 numbers
-
-
-def _setFluid(m, v):
-    m.setFluid(density=v['fluidDensity'], viscosity=v['fluidViscosity'], attenuate=v['attenuate'])
-
-
-def _setFlow(m, v):
-    m.setFlow(resistanceRatio=v['resistanceRatio'], threshold=v['volumeFractionThreshold'],
-              volumeFractionMax=v['volumeFractionMax'], inflowVelocity=v['inflowVelocity'])
-
-
-def _setGridRequest(m, v):
+def configureModel(model, v):
+    """The model's settings from the current values `v`, taken whole (FluidModel.apply reads the
+    engine's keywords, the drag law's own parameters and the region's box)."""
     region = v['region']
-    m.setGridRequest(lower=region.lower, upper=region.upper, axis=DIRECTIONS.index(v['direction']),
-                     cellSizeRelative=v['cellSizeRelative'], maxCells=MAX_CELLS)
-    m.setReferenceDiameter(v['referenceDiameter'] or 0.0)
+    model.apply({**v, 'lower': region.lower, 'upper': region.upper, 'axis': DIRECTIONS.index(v['direction']), 'maxCells': MAX_CELLS})
 
 
 ATTRIBUTES: list[Attribute] = [
     Attribute('dragLaw', 'SchillerNaumann',
               "Drag law [-]: 'SchillerNaumann', 'DiFelice', 'Zastawny', 'constCd', or the dense-suspension laws "
-              "'BVK' (Beetstra, van der Hoef and Kuipers) and 'Gidaspow' (Ergun below eps = 0.8, Wen-Yu above). Input.", _dragLaw, configure=_setLaw),
-    Attribute('Cd', None, "Drag coefficient for 'constCd' [-]; required by that law. Input.",
-              _number(0, lowInclusive=False, allowNone=True), configure=_setCd),
-    Attribute('fluidDensity', 0.0, "Fluid density rho_f [kg/m^3]. 0 gives zero drag (warned once). Input.", _number(0), configure=_setFluid),
+              "'BVK' (Beetstra, van der Hoef and Kuipers) and 'Gidaspow' (Ergun below eps = 0.8, Wen-Yu above). Input.", _dragLaw),
+    _law('Cd', "Drag coefficient for 'constCd' [-]; required by that law. Input."),
+    Attribute('fluidDensity', 0.0, "Fluid density rho_f [kg/m^3]. 0 gives zero drag (warned once). Input.", _number(0)),
     Attribute('fluidViscosity', 0.0, "Kinematic fluid viscosity nu = mu / rho_f [m^2/s] (water: 1e-6; HydroForceEngine's viscoDyn is "
-              "the dynamic viscosity mu). 0 gives the law's inviscid limit (warned once). Input.", _number(0), configure=_setFluid),
-    Attribute('attenuate', 1.0, "Factor applied to the drag force [-]. Input.", _number(0), configure=_setFluid),
+              "the dynamic viscosity mu). 0 gives the law's inviscid limit (warned once). Input.", _number(0)),
+    Attribute('attenuate', 1.0, "Factor applied to the drag force [-]. Input.", _number(0)),
     Attribute('mask', 0, "Group by body groupMask [-]: spheres with groupMask & mask != 0; 0 means every sphere. "
               "Ignored when ids is set. Input.", _integer(0), level='group'),
     Attribute('ids', None, "Explicit list of sphere ids forming the group, or None to use mask. Input.", _ids, level='group'),
@@ -283,69 +269,65 @@ ATTRIBUTES: list[Attribute] = [
               "predicate, or 'cell': the whole periodic cell, following its size. The grid fills its bounding box; only "
               "particles whose centre is inside get drag (in a periodic scene, their position wrapped into the region's "
               "period). Along an axis where it spans the periodic cell, the grid itself is periodic. Required. Input.",
-              _region, level='grid', configure=_setGridRequest),
+              _region, level='grid'),
     Attribute('sourceMesh', None, "Facet bodies whose motion along direction drives the flow: a list of ids, or an integer "
               "groupMask; None: no mesh source (and no mesh work). Closed meshes act by their interior, open ones "
               "by their projected area. Input.", _sourceMesh, level='group'),
     Attribute('meshRole', 'auto', "What a closed sourceMesh's interior is [-]: 'auto', a container holding the fluid when "
               "more than half of the grid's cell centres are inside it, a solid otherwise; 'solid'; 'container' (any mesh then "
-              "sweeps by its projected area, as an open one does). Input.", _choice(MESH_ROLES),
-              configure=lambda m, v: m.setMeshRole(v['meshRole'])),
+              "sweeps by its projected area, as an open one does). Input.", _choice(MESH_ROLES)),
     Attribute('meshSamples', 4, "Sub-samples per axis of each cell a closed sourceMesh cuts (error ~ cell size / meshSamples) [-]. Input.",
               _integer(1)),
     Attribute('referenceDiameter', None, "Diameter D that sizes the cells [m]; None: the group's largest diameter (needed "
               "when the group is empty, e.g. a mesh moving through fluid alone). Input.",
-              _number(0, lowInclusive=False, allowNone=True), level='grid', configure=_setGridRequest),
+              _number(0, lowInclusive=False, allowNone=True), level='grid'),
     Attribute('regionMotion', None, "How the region (and its grid, rigidly) moves: None, a constant velocity (vx, vy, vz) "
               "[m/s] from O.time = 0, or a callable f(t) returning the offset [m] at time t. Input.", _regionMotion),
     Attribute('cellSizeRelative', 5.0, "Requested cell size in largest particle diameters [-]; raised to 1 if smaller. Input.",
-              _number(0, lowInclusive=False), level='grid', configure=_setGridRequest),
-    Attribute('direction', 'z', "Direction d of the fluid velocity: 'x', 'y' or 'z'. Input.", _choice(DIRECTIONS), level='grid', configure=_setGridRequest),
+              _number(0, lowInclusive=False), level='grid'),
+    Attribute('direction', 'z', "Direction d of the fluid velocity: 'x', 'y' or 'z'. Input.", _choice(DIRECTIONS), level='grid'),
     Attribute('resistanceRatio', 10.0, "Resistance gain of a cell per unit volume fraction, R = R0 (1 + lambda ratio) [-]. Input.",
-              _number(0), configure=_setFlow),
+              _number(0)),
     Attribute('volumeFractionThreshold', 1.0, "Volume fraction at or above which a cell moves with its particles [-]; "
-              "1 or more: never. Input.", _number(0, lowInclusive=False), configure=_setFlow),
+              "1 or more: never. Input.", _number(0, lowInclusive=False)),
     Attribute('volumeFractionMax', 0.9, "Upper clip of the volume fraction before it enters any formula [-]; "
-              "clipped cells are counted in clippedCells. Input.", _number(0, lowInclusive=False, below=1), configure=_setFlow),
+              "clipped cells are counted in clippedCells. Input.", _number(0, lowInclusive=False, below=1)),
     Attribute('volumeCorrection', False, "Use the effective cell volume: the part of each cell inside the region and outside "
               "a closed sourceMesh (computed when the grid is built and when the mesh moves). Input.", _boolean, level='grid'),
     Attribute('volumeSamples', 4, "Sub-samples per axis of each cell the region's surface cuts, for volumeCorrection [-]. Input.",
               _integer(1), level='grid'),
     Attribute('volumeFractionMethod', 'centroid', "'centroid': a particle counts in the cell of its centre; 'overlap': "
               "spread over the cells its sphere overlaps (volume conserved to round-off, slower). Input.",
-              _choice(VOLUME_FRACTION_METHODS), configure=lambda m, v: m.setBinning(v['volumeFractionMethod'])),
+              _choice(VOLUME_FRACTION_METHODS)),
     Attribute('voidfractionCorrection', True, "Interpolate the void fraction trilinearly at the particle (the laws that read it: "
               "DiFelice, BVK, Gidaspow). Input.",
-              _boolean, configure=lambda m, v: m.setVoidfractionCorrection(v['voidfractionCorrection'])),
+              _boolean),
     Attribute('fieldInterpolation', 'cell', "What a particle sees of the fluid velocity and of the pressure gradient "
               "[-]: 'cell', the values of the cell holding its centre (the reference's); 'trilinear', interpolated between the "
               "cell centres around it, continuous as it crosses a face (the drag the pressure gradient balances is spread with "
-              "the same weights). Input.", _choice(FIELD_INTERPOLATIONS), configure=lambda m, v: m.setFieldInterpolation(v['fieldInterpolation'])),
+              "the same weights). Input.", _choice(FIELD_INTERPOLATIONS)),
     Attribute('smoothing', 0, "Passes of the filter [1/4, 1/2, 1/4] along each axis over the binned particle volume and "
               "momentum (and the drag the pressure gradient balances) [-]: each pass spreads a cell's content over about one "
               "cell and removes the pattern that alternates from cell to cell; the totals are conserved to round-off. 0: none. "
-              "Input.", _integer(0), configure=lambda m, v: m.setSmoothing(v['smoothing'])),
+              "Input.", _integer(0)),
     Attribute('voidFractionRefinement', 1, "The void fraction the laws that read it see [-]: 1, the cells' own; 2, also "
               "binned on the cells split in two along each axis, where a particle sees the others' part of it (its own at the "
               "cells' scale) and the interstitial velocity of its cell's fluid flux through it, so that a layer thinner than a "
               "cell is seen as dense as it is (the flow solve keeps the cells). Use 2 with cells of about two diameters "
-              "(fieldInterpolation='trilinear' too); serial runs only. Input.", _integer(1, allowed=(1, 2)),
-              configure=lambda m, v: m.setVoidFractionRefinement(v['voidFractionRefinement'])),
+              "(fieldInterpolation='trilinear' too); serial runs only. Input.", _integer(1, allowed=(1, 2))),
     Attribute('fieldUpdateInterval', 1, "Steps between two updates of the fluid field [-]: the field is rebuilt at the "
               "iterations that are multiples of it, and at once when there is none (first step, new group or settings, "
               "reloaded scene). Input.", _integer(1)),
     Attribute('inflowVelocity', 0.0, "Superficial inflow velocity U along direction [m/s]; 0 for a closed vessel. Input.",
-              _number(), configure=_setFlow),
+              _number()),
     Attribute('flowModel', 'level', "How the flow field is found: 'level', one dimension, each level's flux shared by its "
               "open cells (the reference model); 'pressure', three dimensions, one potential solve on the whole grid, "
-              "so that the fluid goes around obstacles and jets spread (under yade.mpy every rank solves the whole grid). Input.", _choice(FLOW_MODELS),
-              configure=lambda m, v: m.setFlowModel(v['flowModel'])),
+              "so that the fluid goes around obstacles and jets spread (under yade.mpy every rank solves the whole grid). Input.", _choice(FLOW_MODELS)),
     Attribute('pressureSolver', 'auto', "flowModel='pressure': how its linear system is solved, all to the same tolerance "
               "[-]: 'IC', Eigen's conjugate gradient with an incomplete Cholesky factor, whose iterations grow with the grid; "
               "'GAMG', PETSc's with smoothed-aggregation multigrid, and 'BoomerAMG', with hypre's, whose iterations hardly "
               "grow; 'auto', IC below 2 000 unknowns (where multigrid's setup costs more than it saves) and GAMG from there. PETSc starts "
-              "at the first solve that uses it. Input.", _choice(PRESSURE_SOLVERS),
-              configure=lambda m, v: m.setPressureSolver(v['pressureSolver'])),
+              "at the first solve that uses it. Input.", _choice(PRESSURE_SOLVERS)),
     Attribute('inflowMask', None, "flowModel='pressure': the part of inflowVelocity that enters at each point of the region's "
               "lower face, a callable f((x, y, z)) in [0, 1] evaluated at the face's cell centres when the grid is "
               "built (a jet: 1 inside the nozzle, 0 elsewhere); None: the whole face [-]. Input.", _inflowMask, level='grid'),
@@ -354,11 +336,10 @@ ATTRIBUTES: list[Attribute] = [
               _choice(BUOYANCY_MODES)),
     Attribute('dragIntegration', 'explicit', "'explicit': F = beta w, stable for O.dt below about 2 tau_p (warned once when "
               "O.dt > tau_p = m/beta); 'implicit': the exact exponential response over the step, stable for any O.dt, "
-              "with the particle's other acceleration taken from its last step. Input.", _choice(DRAG_INTEGRATIONS), configure=lambda m, v: m.setDragIntegration(v['dragIntegration'])),
-    Attribute('zastawnyCoefficients', 'ellipsoid5:4', "Zastawny a0..a8: 'ellipsoid5:4', 'ellipsoid5:2' or 9 numbers [-]. Input.",
-              _zastawnyCoefficients, configure=_setZastawny),
-    Attribute('symmetryAxis', None, "Zastawny: the particle's symmetry axis in its own frame, rotated by its orientation; "
-              "None gives phi = 0 (spheres). Input.", _axis, configure=lambda m, v: m.setSymmetryAxis(v['symmetryAxis'])),
+              "with the particle's other acceleration taken from its last step. Input.", _choice(DRAG_INTEGRATIONS)),
+    _law('zastawnyCoefficients', "Zastawny a0..a8: 'ellipsoid5:4', 'ellipsoid5:2' or 9 numbers [-]. Input."),
+    _law('symmetryAxis', "Zastawny: the particle's symmetry axis in its own frame, rotated by its orientation; "
+         "None gives phi = 0 (spheres). Input."),
     Attribute('vtkPeriod', 0, "Write the fields every vtkPeriod steps to vtkPrefix<iter>.vti and vtkPrefix.pvd; 0: never. Input.",
               _integer(0)),
     Attribute('vtkPrefix', 'simplifiedFluid', "Path prefix of the VTK files written every vtkPeriod steps. Input.", _string),
@@ -369,15 +350,13 @@ ATTRIBUTES: list[Attribute] = [
               "(nbins_comm of the reference command) [-]: each rank keeps the cells of its own particles padded by ghostBins "
               "layers, stores only these, and exchanges the cells where the blocks overlap. A particle that leaves its "
               "rank's block between field updates sees its cell as empty, so keep ghostBins above the cells a "
-              "particle crosses in fieldUpdateInterval steps. No effect in a serial run. Input.", _integer(1), configure=lambda m, v: m.setGhostBins(v['ghostBins'])),
+              "particle crosses in fieldUpdateInterval steps. No effect in a serial run. Input.", _integer(1)),
     Attribute('verbosity', 2, "Model assertions: 2 raises an error, 1 warns, 0 is silent. Input.", _integer(0, (0, 1, 2))),
     Attribute('bridge', 'auto', "How the engine reaches YADE: 'native' (exported YADE functions), 'python' (public "
               "Python API) or 'auto' (native if available, else python with a warning). Input.", _choice(BRIDGE_MODES), level='settings'),
 ]
 
 
-# Configuring the model: each step once, in the table's order (the law before its parameters).
-CONFIGURE_STEPS = tuple(dict.fromkeys(a.configure for a in ATTRIBUTES if a.configure is not None))
 LEVEL_OF = {a.name: LEVELS.index(a.level) for a in ATTRIBUTES}
 
 

@@ -12,8 +12,8 @@ from . import _simplifiedfluid
 
 __all__ = ['LAW_PARAMETERS', 'MODEL_PARAMETERS', 'resolveChange', 'closestName']
 
-# The attributes only one drag law reads.
-LAW_PARAMETERS = {'Cd': 'constCd', 'zastawnyCoefficients': 'Zastawny', 'symmetryAxis': 'Zastawny'}
+# The attributes only one drag law reads: the parameters each law declares (lawParameters()).
+LAW_PARAMETERS = {name: law for law, parameters in _simplifiedfluid.lawParameters().items() for name, _, _ in parameters}
 # The attributes only one flow model reads.
 MODEL_PARAMETERS = {'inflowMask': 'pressure'}
 # Set together: one call that gives several values at once.

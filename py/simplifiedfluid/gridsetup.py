@@ -16,14 +16,15 @@ PRESSURE_CELLS_WARNING = 1_000_000
 def buildGrid(stepper, mpi=None):
     """Sizes the grid; False when there is nothing to size it by (under MPI: on no rank)."""
     v, m = stepper.values, stepper.model
+    groupDiameter = 0.0  # the model's own group's
     if mpi and not v['referenceDiameter']:  # D is the largest diameter of the whole group, on every rank
         largest = np.array([m.maxDiameter()])
         mpi.reducer.max(largest)
         if largest[0] <= 0:
             return False
-        m.setReferenceDiameter(float(largest[0]))
+        groupDiameter = float(largest[0])
     wasPeriodic = tuple(m.periodicAxes()) if m.hasGrid else (False,) * 3
-    sizing = m.buildGrid()
+    sizing = m.buildGrid(groupDiameter)
     lost = [DIRECTIONS[a] for a in range(3) if wasPeriodic[a] and not m.periodicAxes()[a]]
     if lost:
         stepper.reporter.warnOnce('periodicAxisLost', f"{stepper.name()}: the region no longer spans the periodic cell along "
@@ -32,7 +33,7 @@ def buildGrid(stepper, mpi=None):
     fractions = None
     if v['volumeCorrection'] and v['region'].predicate is not None:
         fractions = regionFractions(v['region'].predicate, v['region'].lower, m.cellSize(), m.gridShape(), v['volumeSamples'])
-    m.setVolumeCorrection(v['volumeCorrection'], fractions)
+    m.setRegionFraction(fractions)
     mask = v['inflowMask']
     m.setInflowMask(None if mask is None else inflowMaskValues(mask, m.gridOrigin(), m.cellSize(), m.gridShape(),
                                                                DIRECTIONS.index(v['direction'])))

@@ -192,7 +192,7 @@ class Scene:
             vertices[3 * n:3 * n + 3] = world
         if self.period is not None and len(vertices):
             vertices = self.meshInPeriod(vertices)
-        s.model.setSourceMesh(vertices, velocity, s.values['meshSamples'])
+        s.model.setSourceMesh(vertices, velocity)
 
     def meshInPeriod(self, vertices):
         """The mesh moved whole by whole periods, so that its centroid lies in the region's period (the

@@ -14,7 +14,7 @@ import weakref
 from yade import wrapper
 
 from ._simplifiedfluid import FluidModel, NativeStepper
-from .attributes import CONFIGURE_STEPS, LEVELS
+from .attributes import LEVELS, configureModel
 from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
 from .distributed import mpiContext
 from .errors import SimplifiedFluidError
@@ -105,7 +105,7 @@ class Stepper:
         self.invalidate(self.settings.takePending())
 
     def configure(self):
-        """The model from the current values (CONFIGURE_STEPS); the levels from staleFrom on are redone by the step.
+        """The model's settings from the current values, taken whole (configureModel); the levels from staleFrom on are redone by the step.
         The values were checked, alone and together, when they were set; only the region can be missing."""
         v, unsaved = self.values, self.settings.unsaved
         if unsaved:
@@ -114,8 +114,7 @@ class Stepper:
                                        f"{self.engine.label or 'engine'}.{unsaved[0]} = ..., before the next step")
         if v['region'] is None:
             raise ValueError("region: required; give a box ((xmin,ymin,zmin),(xmax,ymax,zmax)) or a yade.pack predicate")
-        for configure in CONFIGURE_STEPS:
-            configure(self.model, v)
+        configureModel(self.model, v)
         if v['fluidDensity'] == 0:
             self.reporter.warnOnce('zeroDensity', 'fluidDensity is 0, so the drag is zero; set fluidDensity [kg/m^3]')
         if v['fluidViscosity'] == 0 and v['dragLaw'] != 'constCd':

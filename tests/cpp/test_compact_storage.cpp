@@ -5,6 +5,7 @@
 // passes that skip empty cells (OccupiedCells) against those that visit every cell, on the whole
 // grid of that region, over updates that empty the cells the particles leave.
 #include "step/FluidModel.hpp"
+#include "ChangeSettings.hpp"
 
 #include <gtest/gtest.h>
 
@@ -33,16 +34,18 @@ FluidModel tallModel(bool compact, const Options& o, unsigned seed)
 	m.compactStorage = compact;
 	Vector3d upper(1, 1, 1);
 	upper[o.axis] = 20;
-	m.gridRequest.lower = Vector3d::Zero();
-	m.gridRequest.upper = upper;
-	m.gridRequest.axis = o.axis;
-	m.gridRequest.cellSizeRelative = 1.25; // h = 0.125: the cells of a 20 and a 40 high region are the same
-	m.law = sfe::makeDragLaw(o.law);
-	m.binning = o.binning;
-	m.drag.fluid = {1000, 1e-6};
-	m.flow.inflowVelocity = 0.03;
-	m.flow.volumeFractionThreshold = o.threshold;
-	if (o.pressure) m.flowModel = sfe::PressureFlow {};
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.grid.lower = Vector3d::Zero();
+		s.grid.upper = upper;
+		s.grid.axis = o.axis;
+		s.grid.cellSizeRelative = 1.25; // h = 0.125: the cells of a 20 and a 40 high region are the same
+		s.law = lawWithCd(o.law, 0.8);
+		s.binning = o.binning;
+		s.drag.fluid = {1000, 1e-6};
+		s.flow.inflowVelocity = 0.03;
+		s.flow.volumeFractionThreshold = o.threshold;
+	});
+	if (o.pressure) changeSettings(m, [&](sfe::ModelSettings& s) { s.flowModel = "pressure"; });
 	if (o.pressureGradient) m.pressureGradientGravity = Vector3d(0, 0, -9.81);
 	std::mt19937 rng(seed);
 	std::uniform_real_distribution<double> r(0.01, 0.04), x(0.05, 0.35), v(-0.2, 0.2);
@@ -63,7 +66,7 @@ FluidModel tallModel(bool compact, const Options& o, unsigned seed)
 	if (o.regionFraction) {
 		std::vector<double> f(m.grid().cellCount());
 		for (double& c : f) c = std::uniform_real_distribution<double>(0.3, 1.0)(rng);
-		m.volumeCorrection = true;
+		changeSettings(m, [&](sfe::ModelSettings& s) { s.volumeCorrection = true; });
 		m.setRegionFraction(f);
 	}
 	if (o.plate) { // an open plate across d at 0.6, moving along d
@@ -126,11 +129,6 @@ void expectSameForces(const FluidModel& compact, const FluidModel& whole, const 
 		EXPECT_LT(relDiff(compact.pressureGradient()[k], whole.pressureGradient()[k]), 1e-12) << what << " level " << k;
 }
 
-void setConstantCd(FluidModel& m)
-{
-	if (auto* c = std::get_if<sfe::ConstantCd>(&m.law)) c->Cd = 0.8;
-}
-
 // Each law, overlap binning, the pressure gradient, partly covered cells, an open plate, the other flow directions.
 std::vector<std::pair<std::string, Options>> variedCases()
 {
@@ -167,7 +165,6 @@ TEST(CompactStorage, MatchesWholeGridStorage)
 	for (const auto& [name, o] : cases)
 		for (unsigned seed : {1u, 2u}) {
 			FluidModel compact = tallModel(true, o, seed), whole = tallModel(false, o, seed);
-			setConstantCd(compact), setConstantCd(whole);
 			step(compact, true);
 			step(whole, true);
 			const std::string what = name + " seed " + std::to_string(seed);
@@ -203,7 +200,7 @@ TEST(CompactStorage, BlockDoesNotGrowWithEmptyRegion)
 	Options o;
 	FluidModel low = tallModel(true, o, 3);
 	FluidModel high = tallModel(true, o, 3);
-	high.gridRequest.upper[2] = 40;
+	changeSettings(high, [&](sfe::ModelSettings& s) { s.grid.upper[2] = 40; });
 	high.buildGrid();
 	step(low, true);
 	step(high, true);
@@ -221,7 +218,7 @@ TEST(CompactStorage, EmptyRegionStoresOneCell)
 	for (auto& x : m.particles.position) x = Vector3d(5, 5, 5);
 	step(m, true);
 	EXPECT_EQ(m.field.block.grid.cellCount(), 1);
-	for (double u : m.expandedField().fluidVelocity) EXPECT_EQ(u, m.flow.inflowVelocity);
+	for (double u : m.expandedField().fluidVelocity) EXPECT_EQ(u, m.settings().flow.inflowVelocity);
 }
 
 } // namespace
@@ -241,7 +238,6 @@ TEST(EmptyCells, SkippingThemMatchesVisitingEveryCell)
 	cases.emplace_back("pressure model", pressure);
 	for (const auto& [name, o] : cases) {
 		FluidModel skipping = tallModel(false, o, 3), visiting = tallModel(false, o, 3);
-		setConstantCd(skipping), setConstantCd(visiting);
 		visiting.skipEmptyCells = false;
 		for (int update = 0; update < 3; ++update) {
 			const std::string what = name + ", update " + std::to_string(update);

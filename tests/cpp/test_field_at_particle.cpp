@@ -6,6 +6,7 @@
 #include "grid/FieldSmoothing.hpp"
 #include "grid/FineVoidFraction.hpp"
 #include "step/FluidModel.hpp"
+#include "ChangeSettings.hpp"
 
 #include <gtest/gtest.h>
 #include <random>
@@ -145,11 +146,13 @@ TEST(FineVoidFraction, ALoneParticleSeesTheCellsValueAndALatticeItsOwnPacking)
 {
 	sfe::FluidModel m;
 	const double d = 0.01;
-	m.gridRequest.lower = Eigen::Vector3d::Zero();
-	m.gridRequest.upper = Eigen::Vector3d(0.08, 0.08, 0.16);
-	m.gridRequest.cellSizeRelative = 2;
-	m.law = sfe::DiFelice {};
-	m.voidFractionRefinement = 2; // cells of 2 d, finer cells of d
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.grid.lower = Eigen::Vector3d::Zero();
+		s.grid.upper = Eigen::Vector3d(0.08, 0.08, 0.16);
+		s.grid.cellSizeRelative = 2;
+		s.law = sfe::DiFelice {};
+		s.voidFractionRefinement = 2; // cells of 2 d, finer cells of d
+	});
 	m.setMembers({0}, {d / 2});
 	m.buildGrid();
 	const auto& g = m.grid();

@@ -2,6 +2,7 @@
 // every alternative is registered and named, names parse back to their model, and an unknown name
 // lists every valid one.
 #include "step/FluidModel.hpp"
+#include "ChangeSettings.hpp"
 #include "flow/FlowModel.hpp"
 
 #include <gtest/gtest.h>
@@ -64,15 +65,17 @@ TEST(FlowModelRegistry, UnknownNameListsEveryValidName)
 TEST(FlowModelRegistry, TheModelNamedAgainKeepsItsSettings)
 {
 	sfe::FluidModel m;
-	EXPECT_EQ(sfe::flowModelName(m.flowModel), "level"); // the default
-	m.setFlowModel("pressure");
-	std::get<sfe::PressureFlow>(m.flowModel).inflowMask = {0.5};
-	m.setFlowModel("pressure");
-	EXPECT_EQ(std::get<sfe::PressureFlow>(m.flowModel).inflowMask, std::vector<double> {0.5});
-	EXPECT_THROW(m.setFlowModel("nope"), std::invalid_argument);
-	EXPECT_TRUE(std::holds_alternative<sfe::PressureFlow>(m.flowModel)); // a refused name changes nothing
-	m.setFlowModel("level");
-	EXPECT_TRUE(std::holds_alternative<sfe::LevelFlow>(m.flowModel));
+	EXPECT_EQ(sfe::flowModelName(m.flowModel()), "level"); // the default
+	auto name = [&](const char* flowModel) { changeSettings(m, [&](sfe::ModelSettings& s) { s.flowModel = flowModel; }); };
+	name("pressure");
+	m.setInflowMask({0.5});
+	name("pressure");
+	EXPECT_EQ(std::get<sfe::PressureFlow>(m.flowModel()).inflowMask, std::vector<double> {0.5});
+	EXPECT_THROW(name("nope"), std::invalid_argument);
+	EXPECT_TRUE(std::holds_alternative<sfe::PressureFlow>(m.flowModel())); // a refused name changes nothing
+	EXPECT_EQ(m.settings().flowModel, "pressure");
+	name("level");
+	EXPECT_TRUE(std::holds_alternative<sfe::LevelFlow>(m.flowModel()));
 	EXPECT_EQ(m.solveReport(), nullptr); // the level model solves no linear system
 }
 

@@ -3,6 +3,7 @@
 // from the textbook formulas with the fluid velocity solved by hand for one-particle levels.
 #include "step/FluidModel.hpp"
 #include "grid/FieldInterpolation.hpp"
+#include "ChangeSettings.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -28,14 +29,16 @@ double snCd(double Re) { return std::max(0.44, 24.0 / Re * (1.0 + 0.15 * std::po
 FluidModel makeModel(const std::vector<double>& radii)
 {
 	FluidModel m;
-	m.gridRequest.lower = Vector3d(0, 0, 0);
-	m.gridRequest.upper = Vector3d(1, 0.8, 1.2);
-	m.gridRequest.axis = 2;
-	m.gridRequest.cellSizeRelative = 2.5;
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.grid.lower = Vector3d(0, 0, 0);
+		s.grid.upper = Vector3d(1, 0.8, 1.2);
+		s.grid.axis = 2;
+		s.grid.cellSizeRelative = 2.5;
+	});
 	std::vector<int> ids(radii.size());
 	for (std::size_t p = 0; p < ids.size(); ++p) ids[p] = int(100 + p);
 	m.setMembers(ids, radii);
-	m.drag.fluid = {rho, nu};
+	changeSettings(m, [&](sfe::ModelSettings& s) { s.drag.fluid = {rho, nu}; });
 	m.buildGrid();
 	return m;
 }
@@ -91,8 +94,10 @@ TEST(FluidModel, BuildGridFromGroupDiameter)
 	EXPECT_EQ(m.expandedField().volumeFraction.size(), std::size_t(48));
 	// No particle with a positive radius: the cell size is undefined.
 	FluidModel empty;
-	empty.gridRequest.lower = Vector3d(0, 0, 0);
-	empty.gridRequest.upper = Vector3d(1, 1, 1);
+	changeSettings(empty, [&](sfe::ModelSettings& s) {
+		s.grid.lower = Vector3d(0, 0, 0);
+		s.grid.upper = Vector3d(1, 1, 1);
+	});
 	empty.setMembers({1}, {0.0});
 	EXPECT_THROW(empty.buildGrid(), std::invalid_argument);
 	EXPECT_THROW(FluidModel().locate(), std::logic_error);
@@ -134,7 +139,7 @@ TEST(FluidModel, CellStatisticsMatchHandBinning)
 		}
 		// And the levels it feeds balance mass, on the block and over the whole grid.
 		for (double r : m.levelResiduals()) EXPECT_LE(std::abs(r), 1e-12);
-		for (double r : sfe::levelFluxResidual(g, m.flow, f)) EXPECT_LE(std::abs(r), 1e-12);
+		for (double r : sfe::levelFluxResidual(g, m.settings().flow, f)) EXPECT_LE(std::abs(r), 1e-12);
 	}
 }
 
@@ -142,16 +147,18 @@ TEST(FluidModel, CellStatisticsMatchHandBinning)
 TEST(FluidModel, VolumeFractionClipped)
 {
 	FluidModel m;
-	m.gridRequest.lower = Vector3d(0, 0, 0);
-	m.gridRequest.upper = Vector3d(0.2, 0.1, 0.1);
-	m.gridRequest.cellSizeRelative = 1; // 2 x 1 x 1 cells of 0.1^3
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.grid.lower = Vector3d(0, 0, 0);
+		s.grid.upper = Vector3d(0.2, 0.1, 0.1);
+		s.grid.cellSizeRelative = 1; // 2 x 1 x 1 cells of 0.1^3
+	});
 	m.setMembers({1, 2, 3}, {0.05, 0.05, 0.05});
 	m.buildGrid();
 	for (int p = 0; p < 3; ++p) m.particles.position[p] = Vector3d(0.05, 0.05, 0.05); // 1.57 cell volumes
 	m.locate();
 	m.updateField();
 	const sfe::FluidField f = m.expandedField();
-	EXPECT_EQ(f.volumeFraction[0], m.flow.volumeFractionMax);
+	EXPECT_EQ(f.volumeFraction[0], m.settings().flow.volumeFractionMax);
 	EXPECT_EQ(f.volumeFraction[1], 0.0);
 	EXPECT_EQ(f.clippedCells, 1);
 	EXPECT_NEAR(f.particleVolume[0], 3 * sphereVolume(0.05), 1e-15);
@@ -162,7 +169,7 @@ TEST(FluidModel, VolumeFractionClipped)
 TEST(FluidModel, OutsideParticleIsNotBinnedAndGetsNoForce)
 {
 	FluidModel m = randomModel(4, 50);
-	m.flow.inflowVelocity = 0.2; // so that particles inside do feel drag
+	changeSettings(m, [&](sfe::ModelSettings& s) { s.flow.inflowVelocity = 0.2; }); // so that particles inside do feel drag
 	m.particles.position[7] = Vector3d(1.5, 0.4, 0.6);
 	m.particles.position[8] = Vector3d(0.5, 0.4, -1e-9);
 	const double V7 = sphereVolume(m.particles.radius[7]), V8 = sphereVolume(m.particles.radius[8]);
@@ -206,8 +213,10 @@ TEST(FluidModel, NonFiniteParticlesAreExcluded)
 {
 	for (const char* lawName : {"SchillerNaumann", "DiFelice", "Zastawny"}) {
 		FluidModel m = randomModel(6, 60);
-		m.law = sfe::makeDragLaw(lawName);
-		m.flow.inflowVelocity = 0.1;
+		changeSettings(m, [&](sfe::ModelSettings& s) {
+			s.law = sfe::makeDragLaw(lawName);
+			s.flow.inflowVelocity = 0.1;
+		});
 		m.particles.velocity[5] = Vector3d(0, nan, 0);
 		m.particles.position[9] = Vector3d(nan, 0.4, 0.6);
 		m.particles.velocity[13] = Vector3d(0, 0, INFINITY);
@@ -236,14 +245,13 @@ TEST(FluidModel, ParticleAtRestInFluidAtRest)
 	const double r = 0.05;
 	for (const auto& name : sfe::dragLawNames()) {
 		FluidModel m = makeModel({r});
-		m.law = sfe::makeDragLaw(name);
-		if (auto* c = std::get_if<sfe::ConstantCd>(&m.law)) c->Cd = 1.0;
+		changeSettings(m, [&](sfe::ModelSettings& s) { s.law = lawWithCd(name, 1.0); });
 		m.particles.position[0] = Vector3d(0.4, 0.3, 0.7);
 		runStep(m);
 		EXPECT_EQ(m.forces()[0], Vector3d::Zero()) << name;
 
 		const Vector3d g(0, 0, -9.81);
-		m.drag.buoyancyPerVolume = -rho * g;
+		m.setBuoyancyPerVolume(-rho * g);
 		m.computeForces();
 		const Vector3d expected = -rho * g * sphereVolume(r);
 		EXPECT_LT((m.forces()[0] - expected).norm(), 1e-12 * expected.norm()) << name;
@@ -256,7 +264,7 @@ TEST(FluidModel, SingleParticleInInflowMatchesHandSolution)
 {
 	const double r = 0.05, U = 0.02;
 	FluidModel m = makeModel({r});
-	m.flow.inflowVelocity = U;
+	changeSettings(m, [&](sfe::ModelSettings& s) { s.flow.inflowVelocity = U; });
 	m.particles.position[0] = Vector3d(0.4, 0.3, 0.7);
 	runStep(m);
 	const auto& g = m.grid();
@@ -277,15 +285,15 @@ TEST(FluidModel, SingleParticleInInflowMatchesHandSolution)
 TEST(FluidModel, AttenuateScalesDragLinearly)
 {
 	FluidModel m = randomModel(7, 120);
-	m.flow.inflowVelocity = 0.3;
-	m.drag.buoyancyPerVolume = Vector3d(0, 0, 9810);
+	changeSettings(m, [&](sfe::ModelSettings& s) { s.flow.inflowVelocity = 0.3; });
+	m.setBuoyancyPerVolume(Vector3d(0, 0, 9810));
 	runStep(m);
 	const auto full = m.forces();
 	for (double a : {0.0, 0.25, 0.6, 2.0}) {
-		m.drag.attenuate = a;
+		changeSettings(m, [&](sfe::ModelSettings& s) { s.drag.attenuate = a; });
 		m.computeForces();
 		for (std::size_t p = 0; p < full.size(); ++p) {
-			const Vector3d B = m.drag.buoyancyPerVolume * sphereVolume(m.particles.radius[p]);
+			const Vector3d B = m.dragSettings().buoyancyPerVolume * sphereVolume(m.particles.radius[p]);
 			const Vector3d expected = a * (full[p] - B) + B;
 			EXPECT_LT((m.forces()[p] - expected).norm(), 1e-12 * std::max(1e-30, full[p].norm())) << "a=" << a << " p=" << p;
 		}
@@ -296,11 +304,11 @@ TEST(FluidModel, AttenuateScalesDragLinearly)
 TEST(FluidModel, DragsAreTheForcesLessTheBuoyancy)
 {
 	FluidModel m = randomModel(7, 120);
-	m.flow.inflowVelocity = 0.3;
+	changeSettings(m, [&](sfe::ModelSettings& s) { s.flow.inflowVelocity = 0.3; });
 	runStep(m);
 	EXPECT_EQ(&m.drags(), &m.forces());
 	for (bool parts : {false, true}) {
-		m.drag.buoyancyPerVolume = Vector3d(0, 0, 9810);
+		m.setBuoyancyPerVolume(Vector3d(0, 0, 9810));
 		sfe::DragReport report;
 		if (parts) {
 			m.beginForces();
@@ -310,7 +318,7 @@ TEST(FluidModel, DragsAreTheForcesLessTheBuoyancy)
 		}
 		ASSERT_EQ(m.drags().size(), m.forces().size());
 		for (std::size_t p = 0; p < m.forces().size(); ++p) {
-			const Vector3d B = m.particles.inRegion(p) ? Vector3d(m.drag.buoyancyPerVolume * sphereVolume(m.particles.radius[p])) : Vector3d::Zero();
+			const Vector3d B = m.particles.inRegion(p) ? Vector3d(m.dragSettings().buoyancyPerVolume * sphereVolume(m.particles.radius[p])) : Vector3d::Zero();
 			EXPECT_LT((m.forces()[p] - m.drags()[p] - B).norm(), 1e-12 * B.norm() + 1e-300) << "parts=" << parts << " p=" << p;
 		}
 	}
@@ -323,8 +331,9 @@ TEST(FluidModel, ZastawnyIncidenceFromOrientation)
 	const double r = 0.05, d = 2 * r, w = 1.0 * nu / d; // Re = 1
 	auto force = [&](const Eigen::Quaterniond& q, const Vector3d& v, bool withAxis) {
 		FluidModel m = makeModel({r});
-		m.law = sfe::makeDragLaw("Zastawny");
-		if (withAxis) m.drag.symmetryAxis = Vector3d(0, 0, 1);
+		sfe::Zastawny law;
+		if (withAxis) law.symmetryAxis = Vector3d(0, 0, 1);
+		changeSettings(m, [&](sfe::ModelSettings& s) { s.law = law; });
 		m.particles.position[0] = Vector3d(0.4, 0.3, 0.7);
 		m.particles.velocity[0] = v; // across d = z: no back-flow, slip = -v
 		m.particles.orientation[0] = q;
@@ -458,7 +467,7 @@ TEST(FluidModel, DiFeliceUsesVoidFractionAtParticle)
 {
 	const double r = 0.05, d = 2 * r;
 	FluidModel m = makeModel({r, 0.04, 0.04, 0.03});
-	m.law = sfe::makeDragLaw("DiFelice");
+	changeSettings(m, [&](sfe::ModelSettings& s) { s.law = sfe::makeDragLaw("DiFelice"); });
 	m.particles.position[0] = Vector3d(0.33, 0.31, 0.52); // off-centre
 	m.particles.position[1] = Vector3d(0.12, 0.4, 0.5);   // neighbours, so eps varies
 	m.particles.position[2] = Vector3d(0.4, 0.6, 0.6);
@@ -477,7 +486,7 @@ TEST(FluidModel, DiFeliceUsesVoidFractionAtParticle)
 	const double epsCell = 1 - f.volumeFraction[m.grid().cellOf(m.particles.position[0])];
 	ASSERT_GT(std::abs(epsInterp - epsCell), 1e-3); // the two modes really differ here
 	EXPECT_LT(relErr(m.forces()[0].norm(), expectedForce(epsInterp)), 1e-12);
-	m.drag.voidfractionCorrection = false;
+	changeSettings(m, [&](sfe::ModelSettings& s) { s.drag.voidfractionCorrection = false; });
 	m.computeForces();
 	EXPECT_LT(relErr(m.forces()[0].norm(), expectedForce(epsCell)), 1e-12);
 	EXPECT_LT((m.forces()[0].normalized() + m.particles.velocity[0].normalized()).norm(), 1e-14); // along w = -v
@@ -496,8 +505,10 @@ TEST(FluidModel, BitwiseReproducible)
 	auto run = [](int threads, const char* law) {
 		omp_set_num_threads(threads);
 		FluidModel m = randomModel(8, 400);
-		m.law = sfe::makeDragLaw(law);
-		m.flow.inflowVelocity = 0.05;
+		changeSettings(m, [&](sfe::ModelSettings& s) {
+			s.law = sfe::makeDragLaw(law);
+			s.flow.inflowVelocity = 0.05;
+		});
 		runStep(m);
 		return m;
 	};

@@ -4,6 +4,7 @@
 // rank's owned cells, the same forces on each particle, the same pressure gradient, balanced
 // levels, one owner per cell, and a halo smaller than the stored block.
 #include "step/FluidModel.hpp"
+#include "ChangeSettings.hpp"
 
 #include <climits>
 #include <gtest/gtest.h>
@@ -147,21 +148,27 @@ Particles column(unsigned seed)
 
 void configure(FluidModel& m, const Options& o)
 {
-	m.gridRequest.lower = Vector3d::Zero();
-	m.gridRequest.upper = Vector3d(1, 0.5, 2);
-	m.gridRequest.cellSizeRelative = 1;
-	m.referenceDiameter = 0.1; // every rank sizes the same grid (the engine reduces D with a max)
-	m.law = sfe::makeDragLaw(o.law);
-	m.binning = o.binning;
-	m.drag.fluid = {1000, 1e-6};
-	m.drag.implicit = o.implicit;
-	m.drag.timeStep = 1e-3;
-	m.drag.gravity = Vector3d(0, 0, -9.81);
-	m.flow.inflowVelocity = 0.02;
-	m.flow.volumeFractionThreshold = 0.4; // some closed cells at the bottom
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.grid.lower = Vector3d::Zero();
+		s.grid.upper = Vector3d(1, 0.5, 2);
+		s.grid.cellSizeRelative = 1;
+		s.referenceDiameter = 0.1; // every rank sizes the same grid (the engine reduces D with a max)
+		s.law = sfe::makeDragLaw(o.law);
+		s.binning = o.binning;
+		s.drag.fluid = {1000, 1e-6};
+		s.drag.implicit = o.implicit;
+	});
+	m.setTimeStep(1e-3);
+	m.setDragGravity(Vector3d(0, 0, -9.81));
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.flow.inflowVelocity = 0.02;
+		s.flow.volumeFractionThreshold = 0.4; // some closed cells at the bottom
+	});
 	m.pressureGradientGravity = Vector3d(0, 0, -9.81);
-	m.ghostBins = o.ghostBins;
-	m.volumeCorrection = o.closedMesh;
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.ghostBins = o.ghostBins;
+		s.volumeCorrection = o.closedMesh;
+	});
 }
 
 void load(FluidModel& m, const Particles& s, const std::vector<std::size_t>& members)

@@ -6,6 +6,7 @@
 // pressure model refuses one; a region longer than the period is refused.
 #include "step/FluidModel.hpp"
 #include "grid/FieldInterpolation.hpp"
+#include "ChangeSettings.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,18 +28,22 @@ const Vector3d lower(0.1, -0.2, 0.3), extent(1.0, 0.8, 1.2);
 FluidModel makeModel(std::size_t n, FlowModel flowModel, BinningMethod binning, bool periodic, bool periodicZ)
 {
 	FluidModel m;
-	m.gridRequest.lower = lower;
-	m.gridRequest.upper = lower + extent;
-	m.gridRequest.axis = 2;
-	m.gridRequest.cellSizeRelative = 2.5;
-	m.referenceDiameter = 0.1;
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.grid.lower = lower;
+		s.grid.upper = lower + extent;
+		s.grid.axis = 2;
+		s.grid.cellSizeRelative = 2.5;
+		s.referenceDiameter = 0.1;
+	});
 	std::vector<int> ids(n);
 	for (std::size_t p = 0; p < n; ++p) ids[p] = int(p);
 	m.setMembers(ids, std::vector<double>(n, 0.03));
-	m.drag.fluid = {1000, 1e-6};
-	m.flow.inflowVelocity = 0.05;
-	m.flowModel = flowModel;
-	m.binning = binning;
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.drag.fluid = {1000, 1e-6};
+		s.flow.inflowVelocity = 0.05;
+		s.flowModel = sfe::flowModelName(flowModel);
+		s.binning = binning;
+	});
 	if (periodic) m.setPeriodicity({{true, true, true}}, Vector3d(extent[0], extent[1], periodicZ ? extent[2] : 2.0));
 	m.buildGrid();
 	return m;
@@ -126,8 +131,10 @@ void expectShiftInvariance(FlowModel flowModel, BinningMethod binning, bool peri
 	ASSERT_GT(shifted, 50);
 	FluidModel a = makeModel(300, flowModel, binning, true, periodicZ), b = makeModel(300, flowModel, binning, true, periodicZ);
 	for (FluidModel* m : {&a, &b}) {
-		m->law = sfe::makeDragLaw("DiFelice");
-		m->drag.voidfractionCorrection = true; // the interpolation at every particle
+		changeSettings(*m, [&](sfe::ModelSettings& s) {
+			s.law = sfe::makeDragLaw("DiFelice");
+			s.drag.voidfractionCorrection = true; // the interpolation at every particle
+		});
 		m->pressureGradientGravity = Vector3d(0, 0, -9.81);
 	}
 	setGroup(a, base);
@@ -237,7 +244,7 @@ FluidModel denseColumn(int i0, bool periodic)
 				col.velocity.push_back(Vector3d(0.01 * (q % 3), 0, -0.1 + 0.02 * k));
 			}
 	FluidModel m = makeModel(col.radius.size(), sfe::PressureFlow {}, BinningMethod::centroid, periodic, false);
-	m.flow.resistanceRatio = 20;
+	changeSettings(m, [&](sfe::ModelSettings& s) { s.flow.resistanceRatio = 20; });
 	setGroup(m, col);
 	m.pressureGradientGravity = Vector3d(0, 0, -9.81);
 	return m;
@@ -295,7 +302,7 @@ TEST(Periodic, LevelModelBalancesEveryLevelOfAPeriodicFlowDirection)
 			const double lambda = f.volumeFraction[c];
 			flux += (1 - lambda) * f.fluidVelocity[c] + lambda * f.particleVelocity[c][2];
 		});
-		EXPECT_NEAR(flux / grid.cellsPerLevel(), m.flow.inflowVelocity, 1e-12) << "level " << k;
+		EXPECT_NEAR(flux / grid.cellsPerLevel(), m.settings().flow.inflowVelocity, 1e-12) << "level " << k;
 	}
 }
 
@@ -314,7 +321,7 @@ TEST(Periodic, PressureModelRefusesAPeriodicFlowDirection)
 	FluidModel m = makeModel(10, sfe::LevelFlow {}, BinningMethod::centroid, true, true);
 	setGroup(m, randomGroup(1, 10));
 	m.locate();
-	m.flowModel = sfe::PressureFlow {};
+	changeSettings(m, [&](sfe::ModelSettings& s) { s.flowModel = "pressure"; });
 	try {
 		m.updateField();
 		FAIL() << "no error";
@@ -326,9 +333,11 @@ TEST(Periodic, PressureModelRefusesAPeriodicFlowDirection)
 TEST(Periodic, ARegionLongerThanThePeriodIsRefused)
 {
 	FluidModel m;
-	m.gridRequest.lower = Vector3d(0, 0, 0);
-	m.gridRequest.upper = Vector3d(0.03, 0.02, 0.02);
-	m.referenceDiameter = 0.005;
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.grid.lower = Vector3d(0, 0, 0);
+		s.grid.upper = Vector3d(0.03, 0.02, 0.02);
+		s.referenceDiameter = 0.005;
+	});
 	m.setPeriodicity({{true, true, true}}, Vector3d(0.02, 0.02, 0.02));
 	try {
 		m.buildGrid();
@@ -339,7 +348,7 @@ TEST(Periodic, ARegionLongerThanThePeriodIsRefused)
 	EXPECT_FALSE(m.hasGrid());
 	EXPECT_THROW(m.setPeriodicity({{true, false, false}}, Vector3d(0, 1, 1)), std::invalid_argument);
 	// Within the tolerance the axis is periodic, and its cells fill the period exactly.
-	m.gridRequest.upper = Vector3d(0.02 * (1 + 1e-10), 0.02, 0.015);
+	changeSettings(m, [&](sfe::ModelSettings& s) { s.grid.upper = Vector3d(0.02 * (1 + 1e-10), 0.02, 0.015); });
 	m.buildGrid();
 	EXPECT_EQ(m.periodicAxes(), (std::array<bool, 3> {{true, true, false}}));
 	EXPECT_EQ(m.grid().cellSize[0], 0.02 / m.grid().shape[0]);

@@ -3,6 +3,7 @@
 // a random group balances every level and is dragged along the fluid's 3-vector; the per-cell
 // pressure gradient balances each cell's drag; inflowMask sets what every level carries.
 #include "step/FluidModel.hpp"
+#include "ChangeSettings.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,17 +22,21 @@ double sphereVolume(double r) { return 4.0 / 3.0 * M_PI * r * r * r; }
 FluidModel makeModel(const std::vector<double>& radii, FlowModel flowModel)
 {
 	FluidModel m;
-	m.gridRequest.lower = Vector3d(0, 0, 0);
-	m.gridRequest.upper = Vector3d(1, 0.8, 1.2);
-	m.gridRequest.axis = 2;
-	m.gridRequest.cellSizeRelative = 2.5;
-	m.referenceDiameter = 0.1;
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.grid.lower = Vector3d(0, 0, 0);
+		s.grid.upper = Vector3d(1, 0.8, 1.2);
+		s.grid.axis = 2;
+		s.grid.cellSizeRelative = 2.5;
+		s.referenceDiameter = 0.1;
+	});
 	std::vector<int> ids(radii.size());
 	for (std::size_t p = 0; p < ids.size(); ++p) ids[p] = int(p);
 	m.setMembers(ids, radii);
-	m.drag.fluid = {1000, 1e-6};
-	m.flow.inflowVelocity = 0.05;
-	m.flowModel = flowModel;
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.drag.fluid = {1000, 1e-6};
+		s.flow.inflowVelocity = 0.05;
+		s.flowModel = sfe::flowModelName(flowModel);
+	});
 	m.buildGrid();
 	return m;
 }
@@ -150,11 +155,11 @@ TEST(PressureModel, EachCellsPressureGradientBalancesItsDrag)
 TEST(PressureModel, TheInflowMaskSetsWhatEveryLevelCarries)
 {
 	FluidModel m = randomModel(3, sfe::PressureFlow {}, 150);
-	m.flow.inflowVelocity = 0.2;
+	changeSettings(m, [&](sfe::ModelSettings& s) { s.flow.inflowVelocity = 0.2; });
 	const sfe::GridGeometry& g = m.grid();
-	std::vector<double>& mask = std::get<sfe::PressureFlow>(m.flowModel).inflowMask;
-	mask.assign(std::size_t(g.cellsPerLevel()), 0.0);
+	std::vector<double> mask(std::size_t(g.cellsPerLevel()), 0.0);
 	mask[0] = 1.0, mask[1] = 0.5; // one and a half cells of the lower face
+	m.setInflowMask(mask);
 	runStep(m);
 	for (double r : m.levelResiduals()) EXPECT_LT(std::abs(r), 1e-9);
 	const sfe::FluidField f = m.expandedField();
@@ -167,6 +172,7 @@ TEST(PressureModel, TheInflowMaskSetsWhatEveryLevelCarries)
 		EXPECT_NEAR(flux, 0.2 * 1.5 * g.cellArea(), 1e-9 * 0.2 * g.cellArea()) << "level " << k;
 	}
 	mask.pop_back();
+	m.setInflowMask(mask);
 	m.locate();
 	EXPECT_THROW(m.updateField(), std::invalid_argument);
 }
@@ -178,8 +184,10 @@ TEST(PressureModel, RigidCellsThatDoNotConserveMassUnbalanceTheirLevels)
 	// and the report names the levels.
 	for (const double spread : {0.0, 0.1}) {
 		FluidModel m = makeModel(std::vector<double>(4, 0.04), sfe::PressureFlow {});
-		m.flow.volumeFractionThreshold = 0.01;
-		m.flow.volumeFractionMax = 0.5;
+		changeSettings(m, [&](sfe::ModelSettings& s) {
+			s.flow.volumeFractionThreshold = 0.01;
+			s.flow.volumeFractionMax = 0.5;
+		});
 		const sfe::GridGeometry& g = m.grid();
 		for (int k = 0; k < 4; ++k) {
 			m.particles.position[k] = g.origin + Vector3d(0.5 * g.cellSize[0], 0.5 * g.cellSize[1], (k + 0.5) * g.cellSize[2]);
@@ -219,7 +227,7 @@ TEST(PressureModel, ABlockedLevelMovesWithItsParticlesInBothModels)
 		FluidModel m = makeModel(radii, flowModel);
 		m.particles.position = position;
 		m.particles.velocity = velocity;
-		m.flow.volumeFractionThreshold = 0.01;
+		changeSettings(m, [&](sfe::ModelSettings& s) { s.flow.volumeFractionThreshold = 0.01; });
 		const sfe::LevelReport report = runStep(m);
 		EXPECT_EQ(report.closedCells, g.cellsPerLevel()) << what;
 		EXPECT_GT(report.unbalancedLevels, 0) << what;

@@ -2,6 +2,7 @@
 // implicit exponential drag over dt / tau = 0.01 .. 100 against the explicit fixed point; 200
 // randomised scenes; extreme grids.
 #include "step/FluidModel.hpp"
+#include "ChangeSettings.hpp"
 
 #include <gtest/gtest.h>
 
@@ -82,14 +83,18 @@ double settle(bool implicit, double dtOverTau, int steps, double* tauOut = nullp
 	const double tau = m / (3 * M_PI * rhoF * nu * 2 * r); // Stokes response time
 	if (tauOut) *tauOut = tau;
 	FluidModel model;
-	model.gridRequest.lower = Vector3d(0, 0, 0);
-	model.gridRequest.upper = Vector3d(0.01, 0.01, 0.01);
-	model.gridRequest.cellSizeRelative = 5;
+	changeSettings(model, [&](sfe::ModelSettings& s) {
+		s.grid.lower = Vector3d(0, 0, 0);
+		s.grid.upper = Vector3d(0.01, 0.01, 0.01);
+		s.grid.cellSizeRelative = 5;
+	});
 	model.setMembers({0}, {r}, {m});
-	model.drag.fluid = {rhoF, nu};
-	model.drag.implicit = implicit;
-	model.drag.timeStep = dtOverTau * tau;
-	model.drag.gravity = Vector3d(0, 0, -g); // the other acceleration implicit drag integrates with
+	changeSettings(model, [&](sfe::ModelSettings& s) {
+		s.drag.fluid = {rhoF, nu};
+		s.drag.implicit = implicit;
+	});
+	model.setTimeStep(dtOverTau * tau);
+	model.setDragGravity(Vector3d(0, 0, -g)); // the other acceleration implicit drag integrates with
 	model.buildGrid();
 	Vector3d v = Vector3d::Zero();
 	for (int n = 0; n < steps; ++n) {
@@ -98,7 +103,7 @@ double settle(bool implicit, double dtOverTau, int steps, double* tauOut = nullp
 		model.locate();
 		model.updateField();
 		model.computeForces();
-		v += model.drag.timeStep * (model.forces()[0] / m + Vector3d(0, 0, -g));
+		v += model.dragSettings().timeStep * (model.forces()[0] / m + Vector3d(0, 0, -g));
 		if (!v.allFinite() || v.norm() > 1e3) return NAN;
 	}
 	return -v[2];
@@ -133,14 +138,18 @@ TEST(Stability, ImplicitDragUsesThisStepsOtherForces)
 	EXPECT_LT(std::abs(settle(true, 100.0, 25) - reference), 1e-9 * reference);
 	for (double dt : {1e-6, 1e-3, 1.0}) {
 		FluidModel m;
-		m.gridRequest.lower = Vector3d(0, 0, 0);
-		m.gridRequest.upper = Vector3d(0.01, 0.01, 0.01);
+		changeSettings(m, [&](sfe::ModelSettings& s) {
+			s.grid.lower = Vector3d(0, 0, 0);
+			s.grid.upper = Vector3d(0.01, 0.01, 0.01);
+		});
 		const double r = 1e-4, mass = 2500 * 4.0 / 3.0 * M_PI * r * r * r;
 		m.setMembers({0}, {r}, {mass});
-		m.drag.fluid = {1000, 1e-6};
-		m.drag.implicit = true;
-		m.drag.timeStep = dt;
-		m.drag.gravity = Vector3d(0, 0, -9.81);
+		changeSettings(m, [&](sfe::ModelSettings& s) {
+			s.drag.fluid = {1000, 1e-6};
+			s.drag.implicit = true;
+		});
+		m.setTimeStep(dt);
+		m.setDragGravity(Vector3d(0, 0, -9.81));
 		m.buildGrid();
 		m.particles.position[0] = Vector3d(0.005, 0.005, 0.005);
 		m.particles.otherForce = {Vector3d(0, 0, 9.81 * mass)};
@@ -158,11 +167,13 @@ TEST(Stability, ImplicitDragUsesThisStepsOtherForces)
 TEST(Stability, ResponseTimeIsReported)
 {
 	FluidModel m;
-	m.gridRequest.lower = Vector3d(0, 0, 0);
-	m.gridRequest.upper = Vector3d(0.01, 0.01, 0.01);
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.grid.lower = Vector3d(0, 0, 0);
+		s.grid.upper = Vector3d(0.01, 0.01, 0.01);
+	});
 	const double r = 1e-4, mass = 2500 * 4.0 / 3.0 * M_PI * r * r * r;
 	m.setMembers({0, 1}, {r, r}, {mass, 0.0});
-	m.drag.fluid = {1000, 1e-6};
+	changeSettings(m, [&](sfe::ModelSettings& s) { s.drag.fluid = {1000, 1e-6}; });
 	m.buildGrid();
 	for (int p = 0; p < 2; ++p) m.particles.position[p] = Vector3d(0.005, 0.005, 0.002 + 0.006 * p);
 	m.particles.velocity[0] = Vector3d(0, 0, -1e-6);
@@ -187,27 +198,31 @@ TEST(Stability, RandomisedScenesStayFiniteAndBalanced)
 		m.compactStorage = pick(2);
 		const Vector3d lower(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
 		const Vector3d size(uniform(0.05, 1), uniform(0.05, 1), uniform(0.05, 1));
-		m.gridRequest.lower = lower;
-		m.gridRequest.upper = lower + size;
-		m.gridRequest.axis = pick(3);
-		m.gridRequest.cellSizeRelative = uniform(0.5, 6);
-		m.law = namedLaw(laws[pick(int(laws.size()))]);
-		m.binning = pick(2) ? sfe::BinningMethod::overlap : sfe::BinningMethod::centroid;
-		m.drag.fluid = {uniform(0, 2000), pick(5) ? std::pow(10.0, uniform(-7, -2)) : 0.0};
-		m.drag.voidfractionCorrection = pick(2);
-		m.drag.implicit = pick(2);
-		m.drag.timeStep = std::pow(10.0, uniform(-7, -2));
-		m.drag.attenuate = uniform(0, 2);
-		m.flow.inflowVelocity = pick(2) ? uniform(-0.5, 0.5) : 0.0;
-		m.flow.resistanceRatio = uniform(0, 50);
-		m.flow.volumeFractionThreshold = pick(3) ? 1.0 : uniform(0.3, 0.9);
-		m.flow.volumeFractionMax = uniform(std::min(0.95, m.flow.volumeFractionThreshold), 0.95);
+		changeSettings(m, [&](sfe::ModelSettings& s) {
+			s.grid.lower = lower;
+			s.grid.upper = lower + size;
+			s.grid.axis = pick(3);
+			s.grid.cellSizeRelative = uniform(0.5, 6);
+			s.law = namedLaw(laws[pick(int(laws.size()))]);
+			s.binning = pick(2) ? sfe::BinningMethod::overlap : sfe::BinningMethod::centroid;
+			s.drag.fluid = {uniform(0, 2000), pick(5) ? std::pow(10.0, uniform(-7, -2)) : 0.0};
+			s.drag.voidfractionCorrection = pick(2);
+			s.drag.implicit = pick(2);
+		});
+		m.setTimeStep(std::pow(10.0, uniform(-7, -2)));
+		changeSettings(m, [&](sfe::ModelSettings& s) {
+			s.drag.attenuate = uniform(0, 2);
+			s.flow.inflowVelocity = pick(2) ? uniform(-0.5, 0.5) : 0.0;
+			s.flow.resistanceRatio = uniform(0, 50);
+			s.flow.volumeFractionThreshold = pick(3) ? 1.0 : uniform(0.3, 0.9);
+			s.flow.volumeFractionMax = uniform(std::min(0.95, s.flow.volumeFractionThreshold), 0.95);
+		});
 		if (pick(2)) m.pressureGradientGravity = Vector3d(0, 0, -9.81);
 		const int n = 1 + pick(300);
 		const double rMax = size.minCoeff() * uniform(0.02, 0.3);
 		std::vector<int> ids(n);
 		std::vector<double> radius(n), mass(n);
-		m.drag.gravity = Vector3d(uniform(-10, 10), uniform(-10, 10), uniform(-10, 10));
+		m.setDragGravity(Vector3d(uniform(-10, 10), uniform(-10, 10), uniform(-10, 10)));
 		for (int p = 0; p < n; ++p) {
 			ids[p] = p;
 			radius[p] = rMax * uniform(0.2, 1.0);
@@ -224,7 +239,7 @@ TEST(Stability, RandomisedScenesStayFiniteAndBalanced)
 		if (pick(2)) {
 			std::vector<double> f(m.grid().cellCount());
 			for (double& c : f) c = pick(4) ? 1.0 : uniform(0, 1);
-			m.volumeCorrection = true;
+			changeSettings(m, [&](sfe::ModelSettings& s) { s.volumeCorrection = true; });
 			m.setRegionFraction(f);
 		}
 		for (int step = 0; step < 3; ++step) {
@@ -261,13 +276,17 @@ TEST(Stability, ExtremeGrids)
 	auto run = [](const Vector3d& upper, double r, double cellSizeRelative, int axis, Vector3d span = Vector3d::Zero()) {
 		if (span == Vector3d::Zero()) span = upper;
 		FluidModel m;
-		m.gridRequest.lower = Vector3d::Zero();
-		m.gridRequest.upper = upper;
-		m.gridRequest.axis = axis;
-		m.gridRequest.cellSizeRelative = cellSizeRelative;
+		changeSettings(m, [&](sfe::ModelSettings& s) {
+			s.grid.lower = Vector3d::Zero();
+			s.grid.upper = upper;
+			s.grid.axis = axis;
+			s.grid.cellSizeRelative = cellSizeRelative;
+		});
 		m.setMembers({0, 1, 2}, {r, r, r}, {1e-3, 1e-3, 1e-3});
-		m.drag.fluid = {1000, 1e-6};
-		m.flow.inflowVelocity = 0.01;
+		changeSettings(m, [&](sfe::ModelSettings& s) {
+			s.drag.fluid = {1000, 1e-6};
+			s.flow.inflowVelocity = 0.01;
+		});
 		m.buildGrid();
 		for (int p = 0; p < 3; ++p) {
 			m.particles.position[p] = span * (0.25 + 0.25 * p);

@@ -4,6 +4,7 @@
 // non-concurrent source is only ever called from the calling thread.
 #include "parallel/PartScheduler.hpp"
 #include "step/StepPipeline.hpp"
+#include "ChangeSettings.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -101,13 +102,15 @@ FluidModel makeModel(int n, MemoryScene& scene, unsigned seed)
 		scene.contactForce[ids[p]] = Vector3d(0, 0, 1e-4 * u01(rng));
 	}
 	FluidModel m;
-	m.gridRequest.lower = Vector3d(0, 0, 0);
-	m.gridRequest.upper = Vector3d(1, 0.8, 1.2);
-	m.gridRequest.axis = 2;
-	m.gridRequest.cellSizeRelative = 2.5;
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.grid.lower = Vector3d(0, 0, 0);
+		s.grid.upper = Vector3d(1, 0.8, 1.2);
+		s.grid.axis = 2;
+		s.grid.cellSizeRelative = 2.5;
+	});
 	m.setMembers(ids, radius, mass);
-	m.drag.fluid = {1000, 1e-6};
-	m.drag.gravity = Vector3d(0, 0, -9.81);
+	changeSettings(m, [&](sfe::ModelSettings& s) { s.drag.fluid = {1000, 1e-6}; });
+	m.setDragGravity(Vector3d(0, 0, -9.81));
 	m.buildGrid();
 	return m;
 }
@@ -116,16 +119,16 @@ FluidModel makeModel(int n, MemoryScene& scene, unsigned seed)
 std::vector<Vector3d> phaseByPhase(FluidModel& m, const MemoryScene& scene, bool update, double dt)
 {
 	auto& ps = m.particles;
-	ps.otherForce.assign(m.drag.implicit ? ps.size() : 0, Vector3d::Zero());
+	ps.otherForce.assign(m.settings().drag.implicit ? ps.size() : 0, Vector3d::Zero());
 	for (std::size_t p = 0; p < ps.size(); ++p) {
 		ps.present[p] = 1;
 		ps.position[p] = scene.position.at(ps.ids[p]);
 		ps.velocity[p] = scene.velocity.at(ps.ids[p]);
-		if (m.drag.implicit) ps.otherForce[p] = scene.contactForce.at(ps.ids[p]);
+		if (m.settings().drag.implicit) ps.otherForce[p] = scene.contactForce.at(ps.ids[p]);
 	}
 	m.locate();
 	if (update) m.updateField();
-	m.drag.timeStep = dt;
+	m.setTimeStep(dt);
 	m.computeForces();
 	return m.forces();
 }
@@ -142,7 +145,7 @@ TEST_P(StepPipeline, HandsOnTheForcesOfThePhasesOnceEachInPartOrder)
 	const double dt = 1e-4;
 	MemoryScene scene, reference;
 	FluidModel piped = makeModel(3000, scene, 7), phased = makeModel(3000, reference, 7);
-	piped.drag.implicit = phased.drag.implicit = c.implicit;
+	for (FluidModel* m : {&piped, &phased}) changeSettings(*m, [&](sfe::ModelSettings& s) { s.drag.implicit = c.implicit; });
 	for (int step = 0; step < 4; ++step) { // a field update, then steps between updates (the fused parts)
 		const bool update = step % 2 == 0;
 		scene.added.clear(), scene.additions.clear();

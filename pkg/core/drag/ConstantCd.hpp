@@ -2,6 +2,7 @@
 #pragma once
 
 #include "DragInput.hpp"
+#include "LawParameter.hpp"
 
 namespace sfe {
 
@@ -11,7 +12,13 @@ struct ConstantCd {
 	static constexpr bool usesOrientation = false;
 	static constexpr bool batched = false; // one particle at a time (DragAssembly)
 
-	double Cd {0};
+	double Cd {0}; // 0: not given (the law has no default; it must be given)
+
+	static inline const LawParameters<ConstantCd, 1> parameters {{
+	        {{"Cd", {}, {1, 0.0, false}},
+	         [](ConstantCd& law, const ParameterValue& v) { law.Cd = v.numbers[0]; },
+	         [](const ConstantCd& law) { return law.Cd > 0 ? ParameterValue {{}, {law.Cd}} : ParameterValue {}; }},
+	}};
 
 	double coefficient(const SlipInput& in, const FluidProperties& fluid, LawDiagnostics&) const
 	{

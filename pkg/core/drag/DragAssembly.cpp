@@ -61,8 +61,8 @@ namespace {
 				                                          : 1.0 - (stored ? field.volumeFraction[c] : 0.0);
 			}
 			if constexpr (Law::usesOrientation) {
-				if (s.symmetryAxis && i.slipSpeed > 0) {
-					const Eigen::Vector3d axis = particles.orientation[p] * *s.symmetryAxis;
+				if (law.symmetryAxis && i.slipSpeed > 0) {
+					const Eigen::Vector3d axis = particles.orientation[p] * *law.symmetryAxis;
 					i.sinAngle = std::min(1.0, axis.cross(w).norm() / (axis.norm() * i.slipSpeed));
 				}
 			}

@@ -18,17 +18,21 @@
 
 namespace sfe {
 
-// dragIntegration: DragSettings::implicit.
+// dragIntegration: DragOptions::implicit.
 inline constexpr Vocabulary<bool, 2> dragIntegrations {"dragIntegration", {{{"explicit", false}, {"implicit", true}}}};
 
-struct DragSettings {
+// What the user chooses of the drag (part of the model's settings, ModelSettings.hpp).
+struct DragOptions {
 	FluidProperties fluid;
 	double attenuate {1};
 	bool voidfractionCorrection {true};
 	FieldInterpolation interpolation {FieldInterpolation::cell}; // of the fluid velocity (and the pressure gradient)
-	Eigen::Vector3d buoyancyPerVolume {Eigen::Vector3d::Zero()}; // -rho_f g for hydrostatic buoyancy
-	std::optional<Eigen::Vector3d> symmetryAxis;                  // in the particle frame; none: phi = 0
 	bool implicit {false};                                        // dragIntegration='implicit' (ImplicitDrag.hpp)
+};
+
+// The options with what the scene gives a step: gravity's terms and the time step.
+struct DragSettings : DragOptions {
+	Eigen::Vector3d buoyancyPerVolume {Eigen::Vector3d::Zero()}; // -rho_f g for hydrostatic buoyancy
 	double timeStep {0};                                          // dt of the step the force acts over [s]
 	Eigen::Vector3d gravity {Eigen::Vector3d::Zero()};            // part of the other acceleration, implicit only
 };

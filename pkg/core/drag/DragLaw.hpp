@@ -1,5 +1,6 @@
 // The set of drag laws. Adding a law means adding its header and one entry to DragLaw below; the
-// registry of names (and the "valid: ..." list in errors) is built from this variant.
+// registry of names (and the "valid: ..." list in errors) and of the laws' parameters (each law's
+// static `parameters`, LawParameter.hpp) is built from this variant.
 #pragma once
 
 #include "BVK.hpp"
@@ -10,6 +11,7 @@
 #include "Zastawny.hpp"
 
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -22,5 +24,18 @@ std::vector<std::string> dragLawNames();
 // Default-constructed law by name; throws std::invalid_argument "dragLaw: unknown 'X'; valid: ...".
 DragLaw makeDragLaw(const std::string& name);
 std::string dragLawName(const DragLaw& law);
+
+// Each law's name with the parameters it declares (none for a law that declares no `parameters`),
+// in registry order.
+using LawParameterTable = std::vector<std::pair<std::string, std::vector<ParameterDeclaration>>>;
+LawParameterTable lawParameters();
+// Checks `value` against the law's declaration of `name` and sets it. Throws std::invalid_argument
+// naming the keyword: a value out of its range, or a keyword the law does not declare.
+void setLawParameter(DragLaw& law, const std::string& name, const ParameterValue& value);
+// The law's value of `name` (unset where it holds none); throws as setLawParameter for a keyword
+// the law does not declare.
+ParameterValue lawParameter(const DragLaw& law, const std::string& name);
+// Checks every parameter the law declares against its range (a required one not given, too).
+void checkLawParameters(const DragLaw& law);
 
 } // namespace sfe

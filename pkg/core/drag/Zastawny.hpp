@@ -9,8 +9,13 @@
 
 #include "Vocabulary.hpp"
 #include "DragInput.hpp"
+#include "LawParameter.hpp"
 
+#include <Eigen/Core>
+
+#include <algorithm>
 #include <array>
+#include <optional>
 
 namespace sfe {
 
@@ -28,6 +33,10 @@ struct Zastawny {
 	static constexpr Coefficients ellipsoid5to2 {{2.0, 5.1, 0.48, 15.52, 1.05, 24.68, 0.98, 3.19, 0.21}};
 
 	Coefficients a {ellipsoid5to4};
+	// In the particle frame, rotated by its orientation; none: phi = 0 (spheres).
+	std::optional<Eigen::Vector3d> symmetryAxis;
+
+	static const LawParameters<Zastawny, 2> parameters;
 
 	double Cd(double Re, double sinAngle) const
 	{
@@ -57,5 +66,25 @@ struct Zastawny {
 // The published coefficient sets, by the name zastawnyCoefficients takes.
 inline constexpr Vocabulary<Zastawny::Coefficients, 2> zastawnyShapes {
         "zastawnyCoefficients", {{{"ellipsoid5:4", Zastawny::ellipsoid5to4}, {"ellipsoid5:2", Zastawny::ellipsoid5to2}}}};
+
+inline const LawParameters<Zastawny, 2> Zastawny::parameters {{
+        {{"zastawnyCoefficients", {"ellipsoid5:4", {}}, {9, -INFINITY, true, false, zastawnyShapes.names(), false, "a0..a8"}},
+         [](Zastawny& law, const ParameterValue& v) {
+	         if (!v.word.empty())
+		         law.a = zastawnyShapes.parse(v.word);
+	         else
+		         std::copy(v.numbers.begin(), v.numbers.end(), law.a.begin());
+         },
+         [](const Zastawny& law) { return ParameterValue {{}, {law.a.begin(), law.a.end()}}; }},
+        {{"symmetryAxis", {}, {3, -INFINITY, true, true, {}, true, "(x, y, z)"}},
+         [](Zastawny& law, const ParameterValue& v) {
+	         law.symmetryAxis = v.unset() ? std::nullopt : std::optional<Eigen::Vector3d>(Eigen::Vector3d(v.numbers[0], v.numbers[1], v.numbers[2]));
+         },
+         [](const Zastawny& law) {
+	         if (!law.symmetryAxis) return ParameterValue {};
+	         const Eigen::Vector3d& x = *law.symmetryAxis;
+	         return ParameterValue {{}, {x[0], x[1], x[2]}};
+         }},
+}};
 
 } // namespace sfe

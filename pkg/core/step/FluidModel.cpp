@@ -8,10 +8,10 @@
 
 namespace sfe {
 
-GridSizing FluidModel::buildGrid()
+GridSizing FluidModel::buildGrid(double groupDiameter)
 {
-	GridRequest request = gridRequest;
-	request.maxDiameter = referenceDiameter > 0 ? referenceDiameter : particles.maxDiameter();
+	GridRequest request = applied.grid;
+	request.maxDiameter = applied.referenceDiameter > 0 ? applied.referenceDiameter : groupDiameter > 0 ? groupDiameter : particles.maxDiameter();
 	if (!(request.maxDiameter > 0))
 		throw std::invalid_argument("grid: the group has no particle with a positive radius and no referenceDiameter is set, so the cell size is undefined");
 	GridSizing sizing = sizeGrid(request);
@@ -58,13 +58,25 @@ void FluidModel::setPeriodicity(const std::array<bool, 3>& axes, const Eigen::Ve
 
 void FluidModel::checkFlowGrid(const GridGeometry& g) const
 {
-	std::visit([&](const auto& model) { model.checkGrid(g); }, flowModel);
+	std::visit([&](const auto& model) { model.checkGrid(g); }, activeFlow);
 }
 
-void FluidModel::setFlowModel(const std::string& name)
+void FluidModel::apply(const ModelSettings& settings)
 {
-	FlowModel named = makeFlowModel(name);
-	if (flowModelName(flowModel) != name) flowModel = std::move(named);
+	settings.check();
+	if (flowModelName(activeFlow) != settings.flowModel) activeFlow = makeFlowModel(settings.flowModel);
+	// A model other than the pressure model reads no linear solver.
+	if (auto* pressure = std::get_if<PressureFlow>(&activeFlow)) pressure->solver.method = settings.pressureSolver;
+	applied = settings;
+	static_cast<DragOptions&>(drag) = settings.drag;
+}
+
+void FluidModel::setInflowMask(std::vector<double> mask)
+{
+	auto* pressure = std::get_if<PressureFlow>(&activeFlow);
+	if (!pressure && !mask.empty())
+		throw std::invalid_argument("inflowMask: only flowModel='pressure' reads it (the model is '" + flowModelName(activeFlow) + "')");
+	if (pressure) pressure->inflowMask = std::move(mask);
 }
 
 void FluidModel::wrapPosition(Eigen::Vector3d& x) const
@@ -98,7 +110,7 @@ void FluidModel::setRegionOffset(const Eigen::Vector3d& newOffset)
 {
 	offset = newOffset;
 	if (!gridBuilt) return;
-	geometry.origin = gridRequest.lower + offset;
+	geometry.origin = applied.grid.lower + offset;
 	field.block = CellBlock(geometry, field.block.lo, field.block.hi); // moves with the grid; the data stay
 }
 
@@ -229,7 +241,7 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 {
 	if (!gridBuilt) throw std::logic_error("FluidModel::updateField before buildGrid");
 	checkFlowGrid(geometry); // flowModel may have changed since buildGrid
-	const bool wholeGrid = flowStorage(flowModel) == FlowStorage::wholeGrid;
+	const bool wholeGrid = flowStorage(activeFlow) == FlowStorage::wholeGrid;
 	if (reducer) {
 		// Rank 0 alone measures the mesh: its block covers the mesh, so it owns every mesh cell and
 		// counts the mesh terms. With a model that stores the occupied block (the level model) the
@@ -239,18 +251,18 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 		// completes its cell sums with all the others on it, and solves it: the first distributed
 		// form, whose messages grow with the grid and the square of the ranks (doc/model.md section 11).
 		if (sourceMesh && reducer->rank() != 0) throw std::invalid_argument("sourceMesh: in a distributed run only rank 0 measures the mesh");
-		if (ghostBins < 1 + smoothing)
-			throw std::invalid_argument("ghostBins: must be at least 1 + smoothing (" + std::to_string(1 + smoothing)
+		if (applied.ghostBins < 1 + applied.smoothing)
+			throw std::invalid_argument("ghostBins: must be at least 1 + smoothing (" + std::to_string(1 + applied.smoothing)
 			                            + "): overlap and hat binning reach the next cell, and each smoothing pass one more");
 		const bool holdsParticles = wholeGrid || located.hi[0] >= 0 || sourceMesh || !compactStorage;
-		halo.emplace(geometry, holdsParticles, wholeGrid ? CellBlock(geometry) : occupiedBlock(ghostBins), sourceMesh.has_value(), *reducer);
+		halo.emplace(geometry, holdsParticles, wholeGrid ? CellBlock(geometry) : occupiedBlock(applied.ghostBins), sourceMesh.has_value(), *reducer);
 	} else
 		halo.reset();
 	const std::optional<HaloView> view = haloView(reducer);
 	// One cell of padding: overlap and hat binning spread a particle into the neighbours; and one
 	// more a smoothing pass (FieldSmoothing). A model that stores the whole grid stores every cell:
 	// its fluid goes around the particles, through empty cells.
-	const CellBlock block = wholeGrid ? CellBlock(geometry) : halo ? halo->storedBlock() : occupiedBlock(1 + smoothing);
+	const CellBlock block = wholeGrid ? CellBlock(geometry) : halo ? halo->storedBlock() : occupiedBlock(1 + applied.smoothing);
 	const int firstLevel = halo ? halo->firstLevel() : block.firstLevel(), levels = halo ? halo->levelCount() : block.grid.levelCount();
 	if (!(block == field.block) || firstLevel != field.firstLevel || levels != field.levelCount()) {
 		field.resize(block, firstLevel, levels);
@@ -264,15 +276,15 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 		lastMeshVertices.clear();
 	} else {
 		if (sourceMesh->vertices != lastMeshVertices || stored.origin != lastMeshOrigin || !(field.block == lastMeshBlock)
-		    || meshSamples != lastMeshSamples || meshRole != lastMeshRole || meshGeometry.fraction.size() != std::size_t(stored.cellCount())) {
+		    || applied.meshSamples != lastMeshSamples || applied.meshRole != lastMeshRole || meshGeometry.fraction.size() != std::size_t(stored.cellCount())) {
 			// The stored block holds every cell the mesh meets or encloses (occupiedBlock), so the
 			// container rule counts the whole grid's cells from it.
-			meshGeometry = measureMesh(stored, *sourceMesh, meshSamples, meshRole, geometry.cellCount());
+			meshGeometry = measureMesh(stored, *sourceMesh, applied.meshSamples, applied.meshRole, geometry.cellCount());
 			lastMeshVertices = sourceMesh->vertices;
 			lastMeshOrigin = stored.origin;
 			lastMeshBlock = field.block;
-			lastMeshSamples = meshSamples;
-			lastMeshRole = meshRole;
+			lastMeshSamples = applied.meshSamples;
+			lastMeshRole = applied.meshRole;
 		}
 		applyMeshVelocity(meshGeometry, *sourceMesh, field); // velocities change while a mesh stands still
 	}
@@ -280,16 +292,16 @@ LevelReport FluidModel::updateField(const FieldReducer* reducer)
 	if (halo && halo->anyMesh()) {
 		if (wholeGrid)
 			shareMesh(*reducer); // every rank solves the whole grid: it needs sigma and W everywhere
-		else if (volumeCorrection)
+		else if (applied.volumeCorrection)
 			shareClosedMesh(*reducer);
 	}
 	updateEffectiveVolume();
 	field.occupied.enabled = skipEmptyCells;
-	binParticles(stored, particles, flow.volumeFractionMax, field, binning, view ? &*view : nullptr, smoothing);
+	binParticles(stored, particles, applied.flow.volumeFractionMax, field, applied.binning, view ? &*view : nullptr, applied.smoothing);
 	if (reducer && refinementInUse() > 1)
 		throw std::invalid_argument("voidFractionRefinement: a distributed run (yade.mpy) takes 1 only; the finer void fraction is not exchanged between ranks");
-	binFineVolumeFraction(stored, refinementInUse(), particles, flow.volumeFractionMax, field);
-	LevelReport report = std::visit([&](auto& model) { return model.solve(stored, flow, field, view ? &*view : nullptr); }, flowModel);
+	binFineVolumeFraction(stored, refinementInUse(), particles, applied.flow.volumeFractionMax, field);
+	LevelReport report = std::visit([&](auto& model) { return model.solve(stored, applied.flow, field, view ? &*view : nullptr); }, activeFlow);
 	if (report.firstUnbalancedLevel >= 0) report.firstUnbalancedLevel += field.firstLevel;
 	report.clippedCells = field.clippedCells;
 	lastFieldReport = report;
@@ -331,8 +343,8 @@ void FluidModel::updateEffectiveVolume()
 	const CellBlock& block = field.block;
 	const GridGeometry& stored = block.grid;
 	const std::int64_t n = stored.cellCount();
-	const bool corrected = volumeCorrection && !regionFraction.empty();
-	field.meshInEffectiveVolume = volumeCorrection && closedMesh;
+	const bool corrected = applied.volumeCorrection && !regionFraction.empty();
+	field.meshInEffectiveVolume = applied.volumeCorrection && closedMesh;
 	// Without a mesh the effective volume changes only with the region fractions and the cells.
 	const EffectiveVolumeKey key {regionFractionVersion, corrected, field.hasMesh(), stored.cellVolume()};
 	if (field.hasMesh() || !field.occupied.partialListed || !(key == effectiveVolumeKey)) {
@@ -363,14 +375,14 @@ FluidField FluidModel::expandedField() const
 	if (!gridBuilt) throw std::logic_error("FluidModel::expandedField before buildGrid");
 	FluidField whole;
 	whole.resize(geometry);
-	whole.regionFraction = volumeCorrection ? regionFraction : std::vector<double>();
+	whole.regionFraction = applied.volumeCorrection ? regionFraction : std::vector<double>();
 	whole.meshInEffectiveVolume = field.meshInEffectiveVolume;
 	whole.clippedCells = field.clippedCells;
 	whole.emptyLevelVelocity = field.emptyLevelVelocity;
 	whole.inflowCells = field.inflowCells;
 	// A model of three components has the vector of every cell; where the field holds none (not yet
 	// solved by this model), the fluid moves along d.
-	const bool vector = fluidVelocityComponents(flowModel) == 3;
+	const bool vector = fluidVelocityComponents(activeFlow) == 3;
 	const bool solvedVector = field.holdsVelocityVector();
 	if (vector) whole.fluidVelocityVector.assign(std::size_t(geometry.cellCount()), Eigen::Vector3d::Zero());
 	for (int k = 0; k < geometry.levelCount(); ++k) whole.emptyCellVelocity[k] = field.emptyCellVelocityOfLevel(k);
@@ -425,7 +437,7 @@ std::vector<double> FluidModel::levelResiduals(const FieldReducer* reducer) cons
 	if (!gridBuilt) throw std::logic_error("FluidModel::levelResiduals before buildGrid");
 	std::vector<double> whole(geometry.levelCount(), 0.0);
 	const std::optional<HaloView> view = haloView(reducer);
-	const std::vector<double> stored = levelFluxResidual(field.block.grid, flow, field, view ? &*view : nullptr);
+	const std::vector<double> stored = levelFluxResidual(field.block.grid, applied.flow, field, view ? &*view : nullptr);
 	for (std::size_t k = 0; k < stored.size(); ++k) whole[k + field.firstLevel] = stored[k];
 	return whole;
 }
@@ -437,11 +449,11 @@ void FluidModel::addPressureGradient(const FieldReducer* reducer)
 		return;
 	}
 	const std::optional<HaloView> view = haloView(reducer);
-	const bool corrected = volumeCorrection && !regionFraction.empty();
+	const bool corrected = applied.volumeCorrection && !regionFraction.empty();
 	const std::vector<double> noRegionCells;
 	const PressureForceInput in {geometry,           field,      particles, corrected ? levelRegionCells : noRegionCells,
-	                             drag.fluid.density, *pressureGradientGravity, drag.interpolation, smoothing, view ? &*view : nullptr};
-	lastPressureGradient = std::visit([&](const auto& model) { return model.addPressureForce(in, lastForce); }, flowModel);
+	                             drag.fluid.density, *pressureGradientGravity, drag.interpolation, applied.smoothing, view ? &*view : nullptr};
+	lastPressureGradient = std::visit([&](const auto& model) { return model.addPressureForce(in, lastForce); }, activeFlow);
 }
 
 std::vector<Eigen::Vector3d> FluidModel::otherAccelerations(const FieldReducer* reducer)
@@ -450,7 +462,7 @@ std::vector<Eigen::Vector3d> FluidModel::otherAccelerations(const FieldReducer* 
 	// the pressure gradient depends on the drag, and at the terminal velocity the two drags agree.
 	DragSettings explicitDrag = drag;
 	explicitDrag.implicit = false;
-	assembleDrag(law, flowModel, explicitDrag, geometry, field, particles, nullptr, lastForce, &lastDrag);
+	assembleDrag(applied.law, activeFlow, explicitDrag, geometry, field, particles, nullptr, lastForce, &lastDrag);
 	addPressureGradient(reducer);
 	const std::size_t n = particles.size();
 	std::vector<Eigen::Vector3d> a(n, Eigen::Vector3d::Zero());
@@ -467,8 +479,8 @@ std::vector<Eigen::Vector3d> FluidModel::otherAccelerations(const FieldReducer* 
 void FluidModel::checkFieldOfFlowModel() const
 {
 	// A model of three components reads fluidVelocityVector at every cell: it must have written it.
-	if (fluidVelocityComponents(flowModel) == 3 && !field.holdsVelocityVector())
-		throw std::logic_error("FluidModel: flowModel '" + flowModelName(flowModel) + "' has not updated the field yet; updateField before the forces");
+	if (fluidVelocityComponents(activeFlow) == 3 && !field.holdsVelocityVector())
+		throw std::logic_error("FluidModel: flowModel '" + flowModelName(activeFlow) + "' has not updated the field yet; updateField before the forces");
 }
 
 DragReport FluidModel::computeForces(const FieldReducer* reducer)
@@ -476,7 +488,7 @@ DragReport FluidModel::computeForces(const FieldReducer* reducer)
 	checkFieldOfFlowModel();
 	const std::vector<Eigen::Vector3d> otherAcceleration = drag.implicit ? otherAccelerations(reducer) : std::vector<Eigen::Vector3d>();
 	dragKept = !drag.buoyancyPerVolume.isZero() || pressureGradientGravity.has_value();
-	const DragReport report = assembleDrag(law, flowModel, drag, geometry, field, particles, drag.implicit ? &otherAcceleration : nullptr,
+	const DragReport report = assembleDrag(applied.law, activeFlow, drag, geometry, field, particles, drag.implicit ? &otherAcceleration : nullptr,
 	                                       lastForce, dragKept ? &lastDrag : nullptr);
 	addPressureGradient(reducer);
 	return report;
@@ -502,18 +514,25 @@ void FluidModel::beginForces()
 
 void FluidModel::computeForcesOf(std::int64_t first, std::int64_t last, DragReport& report)
 {
-	assembleDragRange(law, flowModel, drag, geometry, field, particles, nullptr, first, last, lastForce, dragKept ? &lastDrag : nullptr, report);
+	assembleDragRange(applied.law, activeFlow, drag, geometry, field, particles, nullptr, first, last, lastForce, dragKept ? &lastDrag : nullptr, report);
 }
 
 int FluidModel::refinementInUse() const
 {
-	const bool readsVoidFraction = std::visit([](const auto& l) { return std::decay_t<decltype(l)>::usesVoidFraction; }, law);
-	return readsVoidFraction && drag.voidfractionCorrection ? voidFractionRefinement : 1;
+	const bool readsVoidFraction = std::visit([](const auto& l) { return std::decay_t<decltype(l)>::usesVoidFraction; }, applied.law);
+	return readsVoidFraction && drag.voidfractionCorrection ? applied.voidFractionRefinement : 1;
 }
 
 bool FluidModel::needsOrientation() const
 {
-	return drag.symmetryAxis && std::visit([](const auto& l) { return std::decay_t<decltype(l)>::usesOrientation; }, law);
+	return std::visit(
+	        [](const auto& l) {
+		        if constexpr (std::decay_t<decltype(l)>::usesOrientation)
+			        return l.symmetryAxis.has_value();
+		        else
+			        return false;
+	        },
+	        applied.law);
 }
 
 } // namespace sfe

@@ -11,6 +11,7 @@
 #include "flow/LevelFlowSolver.hpp"
 #include "mesh/MeshSource.hpp"
 #include "flow/FlowModel.hpp"
+#include "step/ModelSettings.hpp"
 
 #include <climits>
 #include <optional>
@@ -45,29 +46,29 @@ struct LocateReport {
 
 class FluidModel {
 public:
-	DragLaw law {SchillerNaumann {}};
-	DragSettings drag;
-	FlowParameters flow;
-	// How the flow field is found (flow/FlowModel.hpp), with the model's own settings and state.
-	FlowModel flowModel {LevelFlow {}};
-	// The model called `name` (flowModelNames; else throws). The model in use, named again, is kept
-	// as it is, with its settings and its solver's warm start.
-	void setFlowModel(const std::string& name);
-	BinningMethod binning {BinningMethod::centroid};
-	// Passes of FieldSmoothing over the binned sums and the drag the pressure gradient balances (>= 0).
-	int smoothing {0};
-	// The finer cells of the void fraction the laws that read it see, per axis (FineVoidFraction): 1,
-	// the cells'; 2, cells split in two. Used with voidfractionCorrection by such a law only.
-	int voidFractionRefinement {1};
-	GridRequest gridRequest; // region box, axis and cellSizeRelative; maxDiameter from the group
+	// Takes the settings whole once they pass ModelSettings::check (else throws, and nothing changes).
+	// The flow model in use, named again, is kept as it is, with its own state and its solver's warm
+	// start; a new one starts from its defaults. They take effect at the next buildGrid (the grid
+	// request) or field update (the rest).
+	void apply(const ModelSettings& settings);
+	const ModelSettings& settings() const { return applied; }
+	// The drag as the forces use it: the settings' options with the scene's terms below.
+	const DragSettings& dragSettings() const { return drag; }
+	// Gravity's terms, from the scene: -rho_f g for hydrostatic buoyancy, and gravity in implicit
+	// drag's other acceleration.
+	void setBuoyancyPerVolume(const Eigen::Vector3d& perVolume) { drag.buoyancyPerVolume = perVolume; }
+	void setDragGravity(const Eigen::Vector3d& gravity) { drag.gravity = gravity; }
+	// The time step the forces of the next step act over [s].
+	void setTimeStep(double dt) { drag.timeStep = dt; }
+	// How the flow field is found (flow/FlowModel.hpp), with the model's own state (the inflow mask,
+	// the solver's warm start): the model settings().flowModel names.
+	const FlowModel& flowModel() const { return activeFlow; }
+	// The pressure model's inflow per cell of the lowest level, in levelCell order (empty: the whole
+	// lower face). Throws for a non-empty mask under a model that reads none.
+	void setInflowMask(std::vector<double> mask);
 	// The moving mesh that drives the flow; none: the mesh step is skipped.
 	std::optional<SourceMesh> sourceMesh;
-	int meshSamples {4};
-	MeshRole meshRole {MeshRole::automatic}; // a closed mesh: solid, or the container of the fluid
 	const MeshSourceReport& meshReport() const { return meshGeometry.report; }
-	// volumeCorrection: V_c^eff = the part of the cell inside the region (setRegionFraction) and
-	// outside a closed source mesh that is not a container.
-	bool volumeCorrection {false};
 	// The part of each cell of the whole grid inside the region (empty: every cell wholly inside).
 	void setRegionFraction(std::vector<double> fraction);
 	// false: store the whole grid (the reference the compact block is tested against).
@@ -75,8 +76,6 @@ public:
 	// false: the binning and the level solve visit every stored cell, not only those that hold
 	// something (OccupiedCells; the reference that skipping the empty cells is tested against).
 	bool skipEmptyCells {true};
-	// D when the group is empty or to override it (0: the group's largest diameter).
-	double referenceDiameter {0};
 	// Gravity for buoyancy='pressureGradient'; none: no pressure-gradient force.
 	std::optional<Eigen::Vector3d> pressureGradientGravity;
 	ParticleSet particles;
@@ -89,8 +88,10 @@ public:
 		particles.setMembers(std::move(ids), std::move(radius), std::move(mass));
 	}
 
-	// Sizes the grid from the region box and the group's largest diameter; allocates the fields.
-	GridSizing buildGrid();
+	// Sizes the grid from the region box and the group's largest diameter (groupDiameter when given:
+	// the largest over the ranks of a distributed group; referenceDiameter overrides both); allocates
+	// the fields.
+	GridSizing buildGrid(double groupDiameter = 0);
 	bool hasGrid() const { return gridBuilt; }
 	const GridGeometry& grid() const { return geometry; }
 	// Moves the grid rigidly with its region: origin = region lower corner + offset.
@@ -123,7 +124,6 @@ public:
 	// by ghostBins, with the levels of all ranks' blocks; HaloLayout says what is exchanged.
 	// Collective then.
 	LevelReport updateField(const FieldReducer* reducer = nullptr);
-	int ghostBins {2}; // >= 1: overlap binning spreads a sphere into the next cell
 	// The fields over the whole grid, the cells off the block filled in as empty ones (O(grid): for
 	// output, not for the step).
 	FluidField expandedField() const;
@@ -170,13 +170,16 @@ public:
 	// The flow model's linear solve at its last field update; nullptr for a model that solves none.
 	const PressureSolveReport* solveReport() const
 	{
-		return std::visit([](const auto& model) { return model.solveReport(); }, flowModel);
+		return std::visit([](const auto& model) { return model.solveReport(); }, activeFlow);
 	}
 	// The last field update's report: unsolvedCells and unsolvedLevels say where the fluid velocity
 	// is the mean velocity of what fills a cell rather than a solution (LevelReport).
 	const LevelReport& fieldReport() const { return lastFieldReport; }
 
 private:
+	ModelSettings applied;
+	FlowModel activeFlow {LevelFlow {}};
+	DragSettings drag; // applied.drag with the scene's terms
 	GridGeometry geometry;
 	bool gridBuilt {false};
 	// The periodic cell as set (setPeriodicity) and as the built grid applies it: wrapPositions is

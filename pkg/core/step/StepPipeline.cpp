@@ -18,7 +18,7 @@ namespace {
 		const LevelReport& f = r.field;
 		const DragReport& d = r.drag;
 		return r.located.nonFinite || (r.fieldUpdated && (f.clippedCells || f.unbalancedLevels)) || d.nonFinite || d.law.outOfRange
-		       || r.offOwnBlock || (!model.drag.implicit && timeStep > d.minResponseTime);
+		       || r.offOwnBlock || (!model.dragSettings().implicit && timeStep > d.minResponseTime);
 	}
 }
 
@@ -26,10 +26,10 @@ StepReport stepModel(FluidModel& model, const StateSource& source, ForceSink& si
 {
 	if (!model.hasGrid()) throw std::logic_error("stepModel: step before the grid is built");
 	StepReport r;
-	model.drag.timeStep = request.timeStep;
+	model.setTimeStep(request.timeStep);
 	ParticleSet& ps = model.particles;
 	const auto n = std::int64_t(ps.size());
-	const ReadRequest what {model.needsOrientation(), model.drag.implicit};
+	const ReadRequest what {model.needsOrientation(), model.dragSettings().implicit};
 	// otherForce is sized to the group exactly when the read fills it.
 	if (what.contactForces)
 		ps.otherForce.assign(ps.size(), Eigen::Vector3d::Zero());

@@ -1,7 +1,8 @@
-// The bindings of FluidModel: settings, the group, the grid and the output fields. Argument and
+// The bindings of FluidModel: its settings (taken whole), the group, the grid and the output fields. Argument and
 // array checks here, physics in pkg/core.
 #include "Bindings.hpp"
 #include "NumpyArrays.hpp"
+#include "SettingsBindings.hpp"
 #include "host/PythonReducer.hpp"
 
 #include "step/FluidModel.hpp"
@@ -26,45 +27,6 @@ namespace {
 		return {s[0], s[1], s[2]};
 	}
 
-	void setDragLaw(FluidModel& m, const std::string& name) { m.law = makeDragLaw(name); }
-	std::string getDragLaw(const FluidModel& m) { return dragLawName(m.law); }
-	void setCd(FluidModel& m, double cd)
-	{
-		auto* law = std::get_if<ConstantCd>(&m.law);
-		if (!law) throw std::invalid_argument("Cd: only dragLaw='constCd' has a drag coefficient (the law is '" + dragLawName(m.law) + "')");
-		law->Cd = cd;
-	}
-	void setZastawnyCoefficients(FluidModel& m, const bp::object& coefficients)
-	{
-		auto* law = std::get_if<Zastawny>(&m.law);
-		if (!law) throw std::invalid_argument("zastawnyCoefficients: only dragLaw='Zastawny' has them (the law is '" + dragLawName(m.law) + "')");
-		bp::extract<std::string> name(coefficients);
-		if (name.check()) {
-			law->a = zastawnyShapes.parse(name());
-			return;
-		}
-		if (bp::len(coefficients) != 9) throw std::invalid_argument("zastawnyCoefficients: expected a published set's name or 9 numbers a0..a8");
-		for (int i = 0; i < 9; ++i) law->a[i] = bp::extract<double>(coefficients[i]);
-	}
-	void setFluid(FluidModel& m, double density, double viscosity, double attenuate)
-	{
-		m.drag.fluid.density = density;
-		m.drag.fluid.kinematicViscosity = viscosity;
-		m.drag.attenuate = attenuate;
-	}
-	void setVoidfractionCorrection(FluidModel& m, bool on) { m.drag.voidfractionCorrection = on; }
-	void setVoidFractionRefinement(FluidModel& m, int r)
-	{
-		if (r != 1 && r != 2) throw std::invalid_argument("voidFractionRefinement: accepted values are 1, 2");
-		m.voidFractionRefinement = r;
-	}
-	void setSmoothing(FluidModel& m, int passes)
-	{
-		if (passes < 0) throw std::invalid_argument("smoothing: must be 0 or more passes");
-		m.smoothing = passes;
-	}
-	void setFieldInterpolation(FluidModel& m, const std::string& how) { m.drag.interpolation = fieldInterpolations.parse(how); }
-	void setBinning(FluidModel& m, const std::string& method) { m.binning = binningMethods.parse(method); }
 	void setRegionOffset(FluidModel& m, const bp::object& v) { m.setRegionOffset(toVector3(v)); }
 	// The scene's periodic cell: 3 bools (periodic along x, y, z) and its 3 lengths [m].
 	void setPeriodicity(FluidModel& m, const bp::object& axes, const bp::object& period)
@@ -78,9 +40,8 @@ namespace {
 		const auto& a = m.periodicAxes();
 		return bp::make_tuple(a[0], a[1], a[2]);
 	}
-	void setReferenceDiameter(FluidModel& m, double d) { m.referenceDiameter = d; }
 	// Triangle soup: vertices (3n x 3), velocity along d (n).
-	void setSourceMesh(FluidModel& m, const np::ndarray& vertices, const np::ndarray& velocity, int samples)
+	void setSourceMesh(FluidModel& m, const np::ndarray& vertices, const np::ndarray& velocity)
 	{
 		const std::size_t n = velocity.shape(0);
 		const double* x = checkedData<double>(vertices, 3 * n, 3, "vertices");
@@ -89,13 +50,11 @@ namespace {
 		mesh.velocity.assign(w, w + n);
 		for (std::size_t i = 0; i < 3 * n; ++i) mesh.vertices.emplace_back(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
 		m.sourceMesh = std::move(mesh);
-		m.meshSamples = samples;
 	}
 	void clearSourceMesh(FluidModel& m) { m.sourceMesh.reset(); }
-	void setMeshRole(FluidModel& m, const std::string& role) { m.meshRole = meshRoles.parse(role); }
-	void setVolumeCorrection(FluidModel& m, bool on, const bp::object& regionFraction)
+	// The region's part of each cell, of the grid's shape; None: every cell wholly inside.
+	void setRegionFraction(FluidModel& m, const bp::object& regionFraction)
 	{
-		m.volumeCorrection = on;
 		if (regionFraction.is_none()) {
 			if (m.hasGrid()) m.setRegionFraction({});
 			return;
@@ -107,7 +66,6 @@ namespace {
 		const double* f = checkedData<double>(a.reshape(bp::make_tuple(Py_intptr_t(n))), n, 0, "regionFraction");
 		m.setRegionFraction(std::vector<double>(f, f + n));
 	}
-	void setGhostBins(FluidModel& m, int layers) { m.ghostBins = layers; }
 	// The stored block, as (lower cell, upper cell) of the whole grid, both included.
 	bp::tuple storedBlock(const FluidModel& m)
 	{
@@ -154,7 +112,7 @@ namespace {
 	// for one of three (pressure).
 	np::ndarray fluidVelocityArray(const FluidModel& m, const FluidField& whole, const std::vector<Py_intptr_t>& shape)
 	{
-		return fluidVelocityComponents(m.flowModel) == 3 ? toNumpy(whole.fluidVelocityVector, shape) : toNumpy(whole.fluidVelocity, shape);
+		return fluidVelocityComponents(m.flowModel()) == 3 ? toNumpy(whole.fluidVelocityVector, shape) : toNumpy(whole.fluidVelocity, shape);
 	}
 	// The fields written to VTK, from a single expansion of the block.
 	bp::dict outputFields(const FluidModel& m)
@@ -176,29 +134,7 @@ namespace {
 		else
 			m.pressureGradientGravity = toVector3(g);
 	}
-	void setBuoyancyPerVolume(FluidModel& m, const bp::object& v) { m.drag.buoyancyPerVolume = toVector3(v); }
-	void setSymmetryAxis(FluidModel& m, const bp::object& v)
-	{
-		if (v.is_none())
-			m.drag.symmetryAxis.reset();
-		else
-			m.drag.symmetryAxis = toVector3(v);
-	}
-	void setFlow(FluidModel& m, double resistanceRatio, double threshold, double lambdaMax, double inflow)
-	{
-		m.flow.resistanceRatio = resistanceRatio;
-		m.flow.volumeFractionThreshold = threshold;
-		m.flow.volumeFractionMax = lambdaMax;
-		m.flow.inflowVelocity = inflow;
-	}
-	void setGridRequest(FluidModel& m, const bp::object& lower, const bp::object& upper, int axis, double cellSizeRelative, long maxCells)
-	{
-		m.gridRequest.lower = toVector3(lower);
-		m.gridRequest.upper = toVector3(upper);
-		m.gridRequest.axis = axis;
-		m.gridRequest.cellSizeRelative = cellSizeRelative;
-		m.gridRequest.maxCells = maxCells;
-	}
+	void setBuoyancyPerVolume(FluidModel& m, const bp::object& v) { m.setBuoyancyPerVolume(toVector3(v)); }
 	void setMembers(FluidModel& m, const np::ndarray& ids, const np::ndarray& radius, const np::ndarray& mass)
 	{
 		const std::size_t n = ids.shape(0);
@@ -207,12 +143,12 @@ namespace {
 		const double* w = checkedData<double>(mass, n, 0, "mass");
 		m.setMembers(std::vector<int>(id, id + n), std::vector<double>(r, r + n), std::vector<double>(w, w + n));
 	}
-	void setDragGravity(FluidModel& m, const bp::object& g) { m.drag.gravity = toVector3(g); }
-	bool implicitDrag(const FluidModel& m) { return m.drag.implicit; }
-	void setDragIntegration(FluidModel& m, const std::string& mode) { m.drag.implicit = dragIntegrations.parse(mode); }
-	bp::dict buildGrid(FluidModel& m)
+	void setDragGravity(FluidModel& m, const bp::object& g) { m.setDragGravity(toVector3(g)); }
+	bool implicitDrag(const FluidModel& m) { return m.dragSettings().implicit; }
+	void applySettings(FluidModel& m, const bp::dict& values) { m.apply(settingsFrom(values)); }
+	bp::dict buildGrid(FluidModel& m, double groupDiameter)
 	{
-		const GridSizing s = m.buildGrid();
+		const GridSizing s = m.buildGrid(groupDiameter);
 		bp::dict d;
 		d["requestedSize"] = s.requestedSize;
 		d["raisedToDiameter"] = s.raisedToDiameter;
@@ -236,27 +172,17 @@ namespace {
 		const auto shape = fieldShape(m);
 		return fluidVelocityArray(m, m.expandedField(), shape);
 	}
-	// Set at every configuration, whatever the model: a model other than the pressure model reads none.
-	void setPressureSolver(FluidModel& m, const std::string& name)
-	{
-		const PressureLinearSolver method = pressureSolvers.parse(name);
-		if (auto* pressure = std::get_if<PressureFlow>(&m.flowModel)) pressure->solver.method = method;
-	}
-	// Per cell of the lowest level, in levelCell order; None: the whole lower face (and no mask for a
-	// model that reads none).
+	// Per cell of the lowest level, in levelCell order; None: the whole lower face.
 	void setInflowMask(FluidModel& m, const bp::object& mask)
 	{
-		auto* pressure = std::get_if<PressureFlow>(&m.flowModel);
 		if (mask.is_none()) {
-			if (pressure) pressure->inflowMask.clear();
+			m.setInflowMask({});
 			return;
 		}
-		if (!pressure)
-			throw std::invalid_argument("inflowMask: only flowModel='pressure' reads it (the model is '" + flowModelName(m.flowModel) + "')");
 		const np::ndarray a = bp::extract<np::ndarray>(mask);
 		const std::size_t n = a.shape(0);
 		const double* v = checkedData<double>(a, n, 0, "inflowMask");
-		pressure->inflowMask.assign(v, v + n);
+		m.setInflowMask(std::vector<double>(v, v + n));
 	}
 	bp::dict solveReport(const FluidModel& m)
 	{
@@ -352,26 +278,18 @@ void registerModel()
 	bp::def("vocabularies", &vocabularies, "{setting: [words]}: the words each setting the core names by words takes, in order.");
 	bp::def("zastawnyShapes", &zastawnyShapeList, "{name: (a0, ..., a8)}: the published Zastawny coefficient sets.");
 	bp::class_<FluidModel, boost::noncopyable>("FluidModel", "Core of the simplified fluid model (no YADE inside).")
-	        .add_property("dragLaw", &getDragLaw, &setDragLaw)
-	        .def("setCd", &setCd)
-	        .def("setZastawnyCoefficients", &setZastawnyCoefficients)
-	        .def("setFluid", &setFluid, (bp::arg("density"), bp::arg("viscosity"), bp::arg("attenuate")))
-	        .def("setVoidfractionCorrection", &setVoidfractionCorrection)
-	        .def("setFieldInterpolation", &setFieldInterpolation)
-	        .def("setSmoothing", &setSmoothing)
-	        .def("setVoidFractionRefinement", &setVoidFractionRefinement)
-	        .def("setBinning", &setBinning)
+	        .def("apply", &applySettings, (bp::arg("values")),
+	             "Takes the settings whole from {keyword: value} (the engine's values, with the region's lower, upper, the axis and "
+	             "maxCells), checked whole: nothing changes when a value is refused.")
 	        .def("setRegionOffset", &setRegionOffset)
 	        .def("setPeriodicity", &setPeriodicity, (bp::arg("axes"), bp::arg("period")),
 	             "The scene's periodic cell, taken at the next buildGrid: axes, 3 bools; period, its 3 lengths [m] (> 0 where periodic).")
 	        .def("periodicAxes", &periodicAxes, "The built grid's periodic axes, 3 bools: where the region spans the periodic cell.")
 	        .def("outsideRegion", &FluidModel::outsideRegion,
 	             "Group particles present and finite but outside the region at the last locate (after the finer test of a non-box region).")
-	        .def("setReferenceDiameter", &setReferenceDiameter)
 	        .def("setSourceMesh", &setSourceMesh)
 	        .def("clearSourceMesh", &clearSourceMesh)
-	        .def("setMeshRole", &setMeshRole)
-	        .def("setVolumeCorrection", &setVolumeCorrection)
+	        .def("setRegionFraction", &setRegionFraction)
 	        .def("meshReport", &meshReport)
 	        .def("meshFraction", &meshFraction)
 	        .def("meshVelocity", &meshVelocity)
@@ -380,15 +298,12 @@ void registerModel()
 	        .def("effectiveVolume", &effectiveVolume)
 	        .def("pressureGradient", &pressureGradient)
 	        .def("setBuoyancyPerVolume", &setBuoyancyPerVolume)
-	        .def("setSymmetryAxis", &setSymmetryAxis)
-	        .def("setFlow", &setFlow, (bp::arg("resistanceRatio"), bp::arg("threshold"), bp::arg("volumeFractionMax"), bp::arg("inflowVelocity")))
-	        .def("setGridRequest", &setGridRequest, (bp::arg("lower"), bp::arg("upper"), bp::arg("axis"), bp::arg("cellSizeRelative"), bp::arg("maxCells")))
 	        .def("setMembers", &setMembers, (bp::arg("ids"), bp::arg("radius"), bp::arg("mass")))
-	        .def("buildGrid", &buildGrid)
+	        .def("buildGrid", &buildGrid, (bp::arg("groupDiameter") = 0.0),
+	             "Sizes the grid; groupDiameter: the group's largest diameter over the ranks of a distributed run (0: this group's).")
 	        .add_property("hasGrid", &FluidModel::hasGrid)
 	        .def("setDragGravity", &setDragGravity)
 	        .def("implicitDrag", &implicitDrag)
-	        .def("setDragIntegration", &setDragIntegration)
 	        .def("forces", &forces)
 	        .def("drags", &drags)
 	        .def("storedBlock", &storedBlock)
@@ -396,12 +311,9 @@ void registerModel()
 	        .def("volumeFraction", &volumeFraction)
 	        .def("particleVelocity", &particleVelocity)
 	        .def("fluidVelocity", &fluidVelocity)
-	        .def("setFlowModel", &FluidModel::setFlowModel)
-	        .def("setPressureSolver", &setPressureSolver)
 	        .def("setInflowMask", &setInflowMask)
 	        .def("solveReport", &solveReport)
 	        .def("levelResiduals", &levelResiduals, (bp::arg("reducer") = bp::object()))
-	        .def("setGhostBins", &setGhostBins)
 	        .def("haloValues", &FluidModel::haloValues)
 	        .def("particlesOffOwnBlock", &FluidModel::particlesOffOwnBlock)
 	        .def("ownedCells", &ownedCells)

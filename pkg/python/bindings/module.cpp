@@ -20,6 +20,7 @@ BOOST_PYTHON_MODULE(_simplifiedfluid)
 	bp::register_exception_translator<std::invalid_argument>(&translateInvalidArgument);
 	bp::register_exception_translator<std::length_error>(&translateLengthError);
 	sfe::py::registerReports();
+	sfe::py::registerSettings();
 	sfe::py::registerModel();
 	sfe::py::registerBridges();
 }

@@ -1,0 +1,52 @@
+// What the user sets of the model, in one value: FluidModel::apply takes it whole and checks it
+// whole, so that a step never sees half of a change. What the scene gives (the group, the mesh, the
+// periodic cell, the region's offset and fractions, gravity, the time step, the inflow mask) is not
+// a setting: FluidModel takes each with its own call.
+#pragma once
+
+#include "drag/DragAssembly.hpp"
+#include "flow/PressureFlowSolver.hpp"
+#include "grid/CellStatistics.hpp"
+#include "grid/GridGeometry.hpp"
+#include "mesh/MeshSource.hpp"
+
+#include <string>
+
+namespace sfe {
+
+struct ModelSettings {
+	// The drag law with its own parameters (each law's `parameters`, DragLaw.hpp).
+	DragLaw law {SchillerNaumann {}};
+	DragOptions drag;
+	FlowParameters flow;
+	// The flow model by name (flowModelNames); a model named again keeps its state (FluidModel::apply).
+	std::string flowModel {"level"};
+	// flowModel='pressure': how its linear system is solved (read by no other model).
+	PressureLinearSolver pressureSolver {PressureLinearSolver::automatic};
+	BinningMethod binning {BinningMethod::centroid};
+	// Passes of FieldSmoothing over the binned sums and the drag the pressure gradient balances (>= 0).
+	int smoothing {0};
+	// The finer cells of the void fraction the laws that read it see, per axis (FineVoidFraction): 1,
+	// the cells'; 2, cells split in two. Used with voidfractionCorrection by such a law only.
+	int voidFractionRefinement {1};
+	// Region box, axis, cellSizeRelative and maxCells; its maxDiameter is not read (the group's, or
+	// referenceDiameter).
+	GridRequest grid;
+	// D when the group is empty or to override it (0: the group's largest diameter).
+	double referenceDiameter {0};
+	// Sub-samples per axis of each cell a closed source mesh cuts (>= 1).
+	int meshSamples {4};
+	MeshRole meshRole {MeshRole::automatic}; // a closed mesh: solid, or the container of the fluid
+	// V_c^eff = the part of the cell inside the region (FluidModel::setRegionFraction) and outside a
+	// closed source mesh that is not a container.
+	bool volumeCorrection {false};
+	// Layers of cells a rank keeps around its own in a distributed run; the field update asks for at
+	// least 1 + smoothing (overlap binning spreads a sphere into the next cell).
+	int ghostBins {2};
+
+	// Throws std::invalid_argument naming the keyword at fault and what it accepts (what needs the
+	// grid or the group is checked where they are: buildGrid, updateField).
+	void check() const;
+};
+
+} // namespace sfe
