@@ -36,17 +36,21 @@ endif()
 
 # Core: no YADE and no Python headers.
 add_library(sfcore STATIC
-  # step/: the step pipeline, its plan, and the field update with the forces
+  # step/: the step pipeline, its plan, the settings, the field update, the forces, and the model over them
   pkg/core/step/StepPipeline.cpp
   pkg/core/step/StepPlan.cpp
   pkg/core/step/ModelSettings.cpp
+  pkg/core/step/FieldUpdate.cpp
+  pkg/core/step/StepForces.cpp
+  pkg/core/step/WholeGridField.cpp
   pkg/core/step/FluidModel.cpp
-  # grid/: sizing, binning, interpolation and smoothing on the cells
+  # grid/: sizing, binning, interpolation, smoothing and the effective volume of the cells
   pkg/core/grid/GridGeometry.cpp
   pkg/core/grid/CellStatistics.cpp
   pkg/core/grid/SphereCellOverlap.cpp
   pkg/core/grid/FieldSmoothing.cpp
   pkg/core/grid/FineVoidFraction.cpp
+  pkg/core/grid/EffectiveVolume.cpp
   # flow/: the flow models and their solvers
   pkg/core/flow/FlowModel.cpp
   pkg/core/flow/LevelFlow.cpp
@@ -59,8 +63,9 @@ add_library(sfcore STATIC
   # drag/: the drag laws and the assembly of the forces
   pkg/core/drag/DragLaw.cpp
   pkg/core/drag/DragAssembly.cpp
-  # mesh/: the mesh source; parallel/: the halo of a distributed grid
+  # mesh/: the mesh source and its terms in the field; parallel/: the halo of a distributed grid
   pkg/core/mesh/MeshSource.cpp
+  pkg/core/mesh/MeshTerms.cpp
   pkg/core/parallel/HaloLayout.cpp)
 target_include_directories(sfcore PUBLIC pkg/core)
 target_link_libraries(sfcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE CGAL::CGAL PkgConfig::PETSC MPI::MPI_CXX)

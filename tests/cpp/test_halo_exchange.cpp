@@ -219,9 +219,10 @@ void expectDistributedMatchesSerial(const Options& o, unsigned seed, int workers
 			if (o.closedMesh && r == 0) m.sourceMesh = topBox(); // the master measures the mesh
 			m.buildGrid();
 			m.locate();
-			m.updateField(&reducer);
-			m.computeForces(&reducer);
-			residuals[r] = m.levelResiduals(&reducer);
+			const sfe::ReducerScope distributed(m, &reducer);
+			m.updateField();
+			m.computeForces();
+			residuals[r] = m.levelResiduals();
 			haloSent[r] = reducer.sent;
 		});
 	for (auto& t : threads) t.join();
@@ -350,7 +351,9 @@ TEST(HaloExchange, RefusesTooFewGhostBins)
 	load(m, column(1), {0, 1, 2});
 	m.buildGrid();
 	m.locate();
-	EXPECT_THROW(m.updateField(&reducer), std::invalid_argument);
+	m.setReducer(&reducer);
+	EXPECT_THROW(m.updateField(), std::invalid_argument);
+	m.setReducer(nullptr);
 }
 
 } // namespace

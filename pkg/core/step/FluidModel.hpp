@@ -1,48 +1,23 @@
-// The simplified fluid model on one grid: a particle group, its per-cell statistics, the level
-// flow field and the drag on each particle. Knows nothing of YADE or Python; a bridge fills the
-// particle state and applies the forces.
+// The simplified fluid model on one grid: a particle group, its per-cell statistics, the flow field
+// and the drag on each particle. Knows nothing of YADE or Python; a bridge fills the particle state
+// and applies the forces. A facade over its parts: the settings (ModelSettings), the scene's inputs,
+// the placing of the particles on the grid (here), the field update (FieldUpdate), the forces
+// (StepForces), the views over the whole grid (WholeGridField), and what they keep between calls
+// (FieldState).
 #pragma once
 
-#include <algorithm>
-
-#include "grid/CellStatistics.hpp"
-#include "drag/DragAssembly.hpp"
-#include "grid/FineVoidFraction.hpp"
-#include "flow/LevelFlowSolver.hpp"
-#include "mesh/MeshSource.hpp"
+#include "FieldState.hpp"
+#include "FieldUpdate.hpp"
+#include "LocateReport.hpp"
+#include "ModelSettings.hpp"
+#include "StepForces.hpp"
 #include "flow/FlowModel.hpp"
-#include "step/ModelSettings.hpp"
+#include "grid/RegionFractions.hpp"
+#include "mesh/MeshSource.hpp"
 
-#include <climits>
 #include <optional>
 
 namespace sfe {
-
-struct LocateReport {
-	std::int64_t missing {0};   // bodies gone from the scene
-	std::int64_t nonFinite {0}; // position or velocity NaN/inf: no drag, not binned
-	std::int64_t inside {0};
-	// Present and finite, but outside the region box (after restrictTo: outside the region).
-	std::int64_t outside {0};
-	// Whole-grid cell bounds of the particles in the region (hi < 0: none); they size the stored block.
-	std::array<int, 3> lo {{INT_MAX, INT_MAX, INT_MAX}}, hi {{-1, -1, -1}};
-	// A particle in the region, in the whole grid's cell ijk.
-	void include(const std::array<int, 3>& ijk)
-	{
-		++inside;
-		// Compare and store one index at a time: a vectorised load of the indices just stored one
-		// by one stalls on store forwarding (perf: most of the placement's time).
-		for (int a = 0; a < 3; ++a) {
-			if (ijk[a] < lo[a]) lo[a] = ijk[a];
-			if (ijk[a] > hi[a]) hi[a] = ijk[a];
-		}
-	}
-	void merge(const LocateReport& o)
-	{
-		missing += o.missing, nonFinite += o.nonFinite, inside += o.inside, outside += o.outside;
-		for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], o.lo[a]), hi[a] = std::max(hi[a], o.hi[a]);
-	}
-};
 
 class FluidModel {
 public:
@@ -68,7 +43,7 @@ public:
 	void setInflowMask(std::vector<double> mask);
 	// The moving mesh that drives the flow; none: the mesh step is skipped.
 	std::optional<SourceMesh> sourceMesh;
-	const MeshSourceReport& meshReport() const { return meshGeometry.report; }
+	const MeshSourceReport& meshReport() const { return state.mesh.geometry.report; }
 	// The part of each cell of the whole grid inside the region (empty: every cell wholly inside).
 	void setRegionFraction(std::vector<double> fraction);
 	// false: store the whole grid (the reference the compact block is tested against).
@@ -106,7 +81,7 @@ public:
 	// The grid's periodic axes (all false before buildGrid).
 	const std::array<bool, 3>& periodicAxes() const { return geometry.periodic; }
 	// Group particles present and finite but outside the region at the last locate (and restrictTo).
-	std::int64_t outsideRegion() const { return located.outside; }
+	std::int64_t outsideRegion() const { return state.located.outside; }
 
 	// Cell of each particle from its state (-1 outside the region box, gone, or not finite).
 	LocateReport locate();
@@ -118,40 +93,38 @@ public:
 	void finishLocate(const LocateReport& report);
 	// Drops the particles for which keep[p] == 0 (a non-box region's finer test).
 	void restrictTo(const std::vector<std::uint8_t>& keep);
+	// The distribution of the calls that follow (nullptr: serial): a distributed run sets its reducer
+	// for each step, before the field update and the forces (ReducerScope), and every collective
+	// call below reads it.
+	void setReducer(const FieldReducer* reducer) { state.reducer = reducer; }
+	const FieldReducer* reducer() const { return state.reducer; }
 	// Chooses the stored block (the cells holding particles and mesh, padded by one cell), rebuilds
-	// the per-cell statistics there and solves the levels.
-	// With a reducer (a distributed run) each rank stores only the block of its own particles padded
-	// by ghostBins, with the levels of all ranks' blocks; HaloLayout says what is exchanged.
-	// Collective then.
-	LevelReport updateField(const FieldReducer* reducer = nullptr);
+	// the per-cell statistics there and solves the flow (FieldUpdate.hpp). Collective in a
+	// distributed run.
+	LevelReport updateField();
 	// The fields over the whole grid, the cells off the block filled in as empty ones (O(grid): for
 	// output, not for the step).
 	FluidField expandedField() const;
-	// levelFluxResidual over the whole grid's levels (0 for levels off the block).
-	// Collective with a reducer (a distributed run).
-	std::vector<double> levelResiduals(const FieldReducer* reducer = nullptr) const;
-	// Per cell of the whole grid, 1 where this rank's fields are the ones to read: every cell when
-	// serial; in a distributed run the cells it owns (HaloLayout), and on rank 0 the cells that no
-	// rank's block holds too.
+	// levelFluxResidual over the whole grid's levels (0 for levels off the block). Collective in a
+	// distributed run.
+	std::vector<double> levelResiduals() const;
+	// Per cell of the whole grid, 1 where this rank's fields are the ones to read (WholeGridField.hpp).
 	std::vector<std::uint8_t> ownedCells() const;
 	// The doubles this rank sent on the halo at the last field update (0 when serial).
-	std::size_t haloValues() const { return halo ? halo->haloValues() : 0; }
+	std::size_t haloValues() const { return state.halo ? state.halo->haloValues() : 0; }
 	// In a distributed run, the particles that have left this rank's block since the last field
 	// update: until the next one they see their cells as empty, where a serial run would see the
 	// cells of the update (0 when serial).
 	std::int64_t particlesOffOwnBlock() const;
-	// The forces of a step (its time step in drag.timeStep). Implicit drag takes each particle's other
-	// acceleration from drag.gravity, particles.otherForce and the engine's own non-drag forces.
-	DragReport computeForces(const FieldReducer* reducer = nullptr);
-	const std::vector<Eigen::Vector3d>& forces() const { return lastForce; }
+	// The forces of a step (its time step set by setTimeStep). Implicit drag takes each particle's
+	// other acceleration from gravity, particles.otherForce and the engine's own non-drag forces.
+	// Collective in a distributed run (the pressure gradient).
+	DragReport computeForces();
+	const std::vector<Eigen::Vector3d>& forces() const { return state.forces.force; }
 	// The drag alone of the last step's forces: the forces less buoyancy and the pressure force.
-	const std::vector<Eigen::Vector3d>& drags() const { return dragKept ? lastDrag : lastForce; }
+	const std::vector<Eigen::Vector3d>& drags() const { return state.forces.drags(); }
 	// The last step's forces were taken back (withdrawForces): none was applied.
-	void clearForces()
-	{
-		std::fill(lastForce.begin(), lastForce.end(), Eigen::Vector3d::Zero());
-		std::fill(lastDrag.begin(), lastDrag.end(), Eigen::Vector3d::Zero());
-	}
+	void clearForces() { state.forces.clear(); }
 	// Whether each particle's force depends on its own state and the field alone (explicit drag, no
 	// pressure gradient, which sums the drag of all particles): then a bridge may compute and apply
 	// the forces part by part, with beginForces once and computeForcesOf on each part.
@@ -166,7 +139,7 @@ public:
 	int refinementInUse() const;
 	// dp/dd per level at the last computeForces (empty without buoyancy='pressureGradient'); in the
 	// pressure model the level's own balance, for output (the forces use each cell's gradient).
-	const std::vector<double>& pressureGradient() const { return lastPressureGradient; }
+	const std::vector<double>& pressureGradient() const { return state.forces.pressureGradient; }
 	// The flow model's linear solve at its last field update; nullptr for a model that solves none.
 	const PressureSolveReport* solveReport() const
 	{
@@ -174,7 +147,7 @@ public:
 	}
 	// The last field update's report: unsolvedCells and unsolvedLevels say where the fluid velocity
 	// is the mean velocity of what fills a cell rather than a solution (LevelReport).
-	const LevelReport& fieldReport() const { return lastFieldReport; }
+	const LevelReport& fieldReport() const { return state.fieldReport; }
 
 private:
 	ModelSettings applied;
@@ -195,48 +168,23 @@ private:
 	// Throws where the field lacks what the flow model's drag reads (a model chosen since the last update).
 	void checkFieldOfFlowModel() const;
 	Eigen::Vector3d offset {Eigen::Vector3d::Zero()};
-	// The mesh and grid origin of the last mesh update: an unmoved mesh is not recomputed.
-	MeshGeometry meshGeometry;
-	std::vector<Eigen::Vector3d> lastMeshVertices;
-	Eigen::Vector3d lastMeshOrigin {Eigen::Vector3d::Constant(NAN)};
-	CellBlock lastMeshBlock;
-	int lastMeshSamples {0};
-	MeshRole lastMeshRole {MeshRole::automatic};
-	std::vector<double> regionFraction, levelRegionCells; // whole grid; per level of the whole grid
-	std::uint64_t regionFractionVersion {0};              // counts the calls of setRegionFraction
-	// What the stored effective volume was built from; with a mesh it is built at every update.
-	struct EffectiveVolumeKey {
-		std::uint64_t regionFractionVersion {~std::uint64_t(0)};
-		bool corrected {false}, meshed {false};
-		double cellVolume {0};
-		bool operator==(const EffectiveVolumeKey& o) const
-		{
-			return regionFractionVersion == o.regionFractionVersion && corrected == o.corrected && meshed == o.meshed && cellVolume == o.cellVolume;
-		}
-	} effectiveVolumeKey;
-	void updateEffectiveVolume();
-	// Of the last field update: a closed mesh whose interior is solid, not a container (on any rank
-	// of a distributed run).
-	bool closedMesh {false};
-	void shareClosedMesh(const FieldReducer& reducer);
-	void shareMesh(const FieldReducer& reducer);
-	LocateReport located; // of the last locate
-	std::optional<HaloLayout> halo; // of the last field update of a distributed run
-	std::optional<HaloView> haloView(const FieldReducer* reducer) const;
-	CellBlock occupiedBlock(int padding) const;
-	void placeParticles();
-	std::int64_t blockCell(const Eigen::Vector3d& x, int& level) const;
-	std::int64_t blockCellOf(const std::array<int, 3>& ijk) const { return field.block.contains(ijk) ? field.block.index(ijk) : ParticleSet::outsideBlock; }
-	double regionFractionOf(std::int64_t wholeCell) const { return regionFraction.empty() ? 1.0 : regionFraction[wholeCell]; }
-	// lastForce: what a step adds to each particle (drag, buoyancy, pressure force). lastDrag: its drag
-	// alone, after a step that sets dragKept (it adds buoyancy or a pressure force); else the drag is lastForce
-	// (otherAccelerations also writes lastDrag, with the explicit drag, before the forces are computed).
-	std::vector<Eigen::Vector3d> lastForce, lastDrag;
-	bool dragKept {false};
-	std::vector<Eigen::Vector3d> otherAccelerations(const FieldReducer* reducer);
-	void addPressureGradient(const FieldReducer* reducer);
-	std::vector<double> lastPressureGradient;
-	LevelReport lastFieldReport;
+	RegionFractions region;
+	FieldState state;
+	// What the forces read, for this step.
+	ForceInputs forceInputs(const HaloView* halo) const;
+};
+
+// Sets a model's reducer for a scope (a step, or one collective call) and restores the one before.
+class ReducerScope {
+public:
+	ReducerScope(FluidModel& m, const FieldReducer* reducer) : model(m), previous(m.reducer()) { model.setReducer(reducer); }
+	~ReducerScope() { model.setReducer(previous); }
+	ReducerScope(const ReducerScope&) = delete;
+	ReducerScope& operator=(const ReducerScope&) = delete;
+
+private:
+	FluidModel& model;
+	const FieldReducer* previous;
 };
 
 } // namespace sfe

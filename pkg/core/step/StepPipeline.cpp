@@ -26,6 +26,7 @@ StepReport stepModel(FluidModel& model, const StateSource& source, ForceSink& si
 {
 	if (!model.hasGrid()) throw std::logic_error("stepModel: step before the grid is built");
 	StepReport r;
+	const ReducerScope distributed(model, request.reducer); // for the field update and the forces
 	model.setTimeStep(request.timeStep);
 	ParticleSet& ps = model.particles;
 	const auto n = std::int64_t(ps.size());
@@ -60,11 +61,11 @@ StepReport stepModel(FluidModel& model, const StateSource& source, ForceSink& si
 		r.located = done.located;
 		if (request.regionTest) model.restrictTo(request.regionTest->keep(ps));
 		if (request.updateField) {
-			r.field = model.updateField(request.reducer);
+			r.field = model.updateField();
 			r.fieldUpdated = true;
 		}
 		if (!model.forcesAreLocal()) {
-			r.drag = model.computeForces(request.reducer);
+			r.drag = model.computeForces();
 			handOn(0, n);
 		} else {
 			model.beginForces();

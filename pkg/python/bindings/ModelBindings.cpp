@@ -203,11 +203,12 @@ namespace {
 		return toNumpy(m.pressureGradient(), {Py_intptr_t(m.pressureGradient().size())});
 	}
 	np::ndarray ownedCells(const FluidModel& m) { return toNumpy(m.ownedCells(), fieldShape(m)); }
-	np::ndarray levelResiduals(const FluidModel& m, const bp::object& reducerObject)
+	np::ndarray levelResiduals(FluidModel& m, const bp::object& reducerObject)
 	{
 		fieldShape(m);
 		const auto reducer = reducerOf(reducerObject);
-		const auto r = m.levelResiduals(reducer ? &*reducer : nullptr);
+		const ReducerScope distributed(m, reducer ? &*reducer : nullptr);
+		const auto r = m.levelResiduals();
 		return toNumpy(r, {Py_intptr_t(r.size())});
 	}
 	bp::tuple gridShape(const FluidModel& m)
