@@ -17,7 +17,7 @@ from yade import wrapper
 
 from ._simplifiedfluid import FluidModel, NativeStepper, followsLast
 from ._simplifiedfluid import fieldDue as fieldDueAt
-from .attributes import CONFIGURE_STEPS, DIRECTIONS, LEVELS
+from .attributes import DIRECTIONS, LEVELS, configureModel
 from .bridges import NativeBridge, PythonBridge, nativeMissingSymbols
 from .distributed import mpiContext
 from .errors import SimplifiedFluidError
@@ -108,7 +108,7 @@ class Stepper:
         self.invalidate(self.settings.takePending())
 
     def configure(self):
-        """The model from the current values (CONFIGURE_STEPS); the levels from staleFrom on are redone by the step.
+        """The model's settings from the current values, taken whole (configureModel); the levels from staleFrom on are redone by the step.
         The values were checked, alone and together, when they were set; only the region can be missing."""
         v, unsaved = self.values, self.settings.unsaved
         if unsaved:
@@ -117,8 +117,7 @@ class Stepper:
                                        f"{self.engine.label or 'engine'}.{unsaved[0]} = ..., before the next step")
         if v['region'] is None:
             raise ValueError("region: required; give a box ((xmin,ymin,zmin),(xmax,ymax,zmax)) or a yade.pack predicate")
-        for configure in CONFIGURE_STEPS:
-            configure(self.model, v)
+        configureModel(self.model, v)
         if v['fluidDensity'] == 0:
             self.reporter.warnOnce('zeroDensity', 'fluidDensity is 0, so the drag is zero; set fluidDensity [kg/m^3]')
         if v['fluidViscosity'] == 0 and v['dragLaw'] != 'constCd':
@@ -300,7 +299,7 @@ class Stepper:
         bodies, facets = wrapper.Omega().bodies, scene.meshFacetIds
         absent = sorted(set(scene.meshIds) - set(facets))  # erased since the group was read
         refusal = self.native.handMesh(self.bridge.impl, facets, [bodies[i].shape for i in facets], absent,
-                                       DIRECTIONS.index(self.values['direction']), self.values['meshSamples'])
+                                       DIRECTIONS.index(self.values['direction']))
         if refusal:
             self.reporter.warnOnce('meshRead', f"SimplifiedFluidEngine: the native field updates cannot read the source mesh "
                                    f"({refusal}); each field update reads it in Python (meshRead = 'python')")

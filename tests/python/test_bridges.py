@@ -228,8 +228,8 @@ def test_engine_follows_the_scene_after_reset(O):
 
 def stepHistory(O, steady, interval, steps=6):
     """Drag and velocities after each step of a 500-sphere cloud, with the native step on or off
-    (told before each step that the settings changed, with none changed, it runs the full step on
-    the field's schedule); also how many native steps ran."""
+    (O.engines set again before each step, the same engines: the full step runs, on the field's
+    schedule); also how many native steps ran."""
     O.reset()
     ids = randomCloud(O, 500, BOX, seed=5)
     fluid = cloudEngine(fieldUpdateInterval=interval)
@@ -238,7 +238,7 @@ def stepHistory(O, steady, interval, steps=6):
     history = []
     for _ in range(steps):
         if not steady:
-            fluid.set()  # an empty change: the next step is a full one
+            O.engines = O.engines  # the same engines, set again: the next step is a full one
         O.step()
         history.append((np.array([fluid.dragForce(i) for i in ids]), np.array([O.bodies[i].state.vel for i in ids])))
     return history, fluid.stepReasons['native']

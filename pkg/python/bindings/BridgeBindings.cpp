@@ -149,7 +149,7 @@ void registerBridges()
 	             "The native steps read the gravity and dead flag of integrators (every NewtonIntegrator of O.engines, in order) and "
 	             "go to Python when O.engines or any of them differs from seen ((gravity, dead) of each); '' when watched, else why not.")
 	        .add_property("watchesGravity", &NativeStepper::watchesGravity)
-	        .def("handMesh", &NativeStepper::handMesh, (bp::arg("bridge"), bp::arg("ids"), bp::arg("shapes"), bp::arg("absent"), bp::arg("axis"), bp::arg("samples")),
+	        .def("handMesh", &NativeStepper::handMesh, (bp::arg("bridge"), bp::arg("ids"), bp::arg("shapes"), bp::arg("absent"), bp::arg("axis")),
 	             "After arm: the native field updates build the source mesh of the facets ids (shapes: their Facet shapes; absent: "
 	             "the erased ids sourceMesh names) themselves; '' when they do, else why not.")
 	        .add_property("buildsMesh", &NativeStepper::buildsMesh)

@@ -8,8 +8,7 @@ namespace sfe::py {
 
 namespace bp = boost::python;
 
-std::string NativeMesh::hand(const YadeNativeBridge& bridge, const bp::list& idList, const bp::list& shapeList, const bp::list& absentList, int meshAxis,
-                             int meshSamples)
+std::string NativeMesh::hand(const YadeNativeBridge& bridge, const bp::list& idList, const bp::list& shapeList, const bp::list& absentList, int meshAxis)
 {
 	clear();
 	const long n = bp::len(idList);
@@ -52,7 +51,6 @@ std::string NativeMesh::hand(const YadeNativeBridge& bridge, const bp::list& idL
 	shapes = std::move(objects);
 	local = std::move(vertices);
 	axis = meshAxis;
-	samples = meshSamples;
 	return "";
 }
 
@@ -88,7 +86,6 @@ bool NativeMesh::update(const YadeScene& scene, FluidModel& model) const
 		for (const auto& w : world) mesh.vertices.push_back(w);
 	}
 	model.sourceMesh = std::move(mesh);
-	model.meshSamples = samples;
 	return true;
 }
 

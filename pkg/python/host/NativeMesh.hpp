@@ -19,11 +19,11 @@ class NativeMesh {
 public:
 	// With the GIL. ids: the facets' body ids, in the mesh's order; shapes: each body's shape;
 	// absent: the ids sourceMesh names whose bodies were erased, which must stay so; axis: the
-	// direction's index; samples: meshSamples. "" when handed over, else why not (then
+	// direction's index (the model's settings give meshSamples). "" when handed over, else why not (then
 	// nothing is). Each facet's local vertices, read through the layout, must be exactly those
 	// Python reads of it.
 	std::string hand(const YadeNativeBridge& bridge, const boost::python::list& ids, const boost::python::list& shapes, const boost::python::list& absent,
-	                 int axis, int samples);
+	                 int axis);
 	// With the GIL: no mesh, and the shapes let go.
 	void clear();
 	bool active() const { return abi != nullptr; }
@@ -38,7 +38,7 @@ private:
 	std::vector<int> ids, absent;
 	std::vector<const void*> shapes;
 	std::vector<std::array<double, 9>> local; // each facet's vertices when handed over
-	int axis {0}, samples {1};
+	int axis {0};
 };
 
 } // namespace sfe::py

@@ -68,10 +68,10 @@ std::string NativeStepper::watchGravity(bp::object bridgeObj, bp::list integrato
 	return refusal;
 }
 
-std::string NativeStepper::handMesh(bp::object bridgeObj, bp::list ids, bp::list shapes, bp::list absent, int axis, int samples)
+std::string NativeStepper::handMesh(bp::object bridgeObj, bp::list ids, bp::list shapes, bp::list absent, int axis)
 {
 	const YadeNativeBridge& b = bp::extract<const YadeNativeBridge&>(bridgeObj);
-	std::string refusal = mesh.hand(b, ids, shapes, absent, axis, samples);
+	std::string refusal = mesh.hand(b, ids, shapes, absent, axis);
 	meshBridge = refusal.empty() ? bridgeObj : bp::object();
 	return refusal;
 }

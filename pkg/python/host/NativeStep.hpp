@@ -54,10 +54,9 @@ public:
 	bool watchesGravity() const { return gravity.active(); }
 	// From the full step, after arm: the native field updates build the source mesh of the facets
 	// ids (their shapes: shapes; absent: the erased ids sourceMesh names) themselves (NativeMesh),
-	// along axis with meshSamples samples. "" when they do, else why not: then the field updates
+	// along axis. "" when they do, else why not: then the field updates
 	// with the mesh go to Python.
-	std::string handMesh(boost::python::object bridge, boost::python::list ids, boost::python::list shapes, boost::python::list absent, int axis,
-	                     int samples);
+	std::string handMesh(boost::python::object bridge, boost::python::list ids, boost::python::list shapes, boost::python::list absent, int axis);
 	bool buildsMesh() const { return mesh.active(); }
 	// Why the last step that entered the full step did (a StepReason's name).
 	std::string enteredFor() const { return stepReasonNames()[std::size_t(lastEntered)]; }
