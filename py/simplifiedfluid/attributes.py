@@ -20,7 +20,7 @@ from . import _simplifiedfluid
 from .combinations import closestName
 from .region import normaliseRegion
 
-__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'configureModel', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS', 'FLOW_MODELS', 'PRESSURE_SOLVERS', 'MESH_ROLES']
+__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'configureModel', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS', 'FLOW_MODELS', 'FLOW_MODEL_TRAITS', 'PRESSURE_SOLVERS', 'MESH_ROLES']
 
 DIRECTIONS = ('x', 'y', 'z')
 BUOYANCY_MODES = ('none', 'hydrostatic', 'pressureGradient')
@@ -31,6 +31,8 @@ FIELD_INTERPOLATIONS = _WORDS['fieldInterpolation']
 BRIDGE_MODES = ('auto', 'native', 'python')
 DRAG_INTEGRATIONS = _WORDS['dragIntegration']
 FLOW_MODELS = _WORDS['flowModel']
+# What each flow model declares of itself (FlowModel.hpp): whether it solves a system, what an unbalanced level means.
+FLOW_MODEL_TRAITS = _simplifiedfluid.flowModelTraits()
 PRESSURE_SOLVERS = _WORDS['pressureSolver']
 MESH_ROLES = _WORDS['meshRole']
 # Published coefficient sets a0..a8 (doc/model.md section 6), as the core holds them.

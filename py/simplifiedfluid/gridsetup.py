@@ -2,15 +2,15 @@
 the inflow mask, and the warnings of cells that do not suit the group's diameters."""
 import numpy as np
 
-from .attributes import DIRECTIONS, LEVELS
+from .attributes import DIRECTIONS, FLOW_MODEL_TRAITS, LEVELS
 from .inflowmask import inflowMaskValues
 from .volumecorrection import regionFractions
 
-__all__ = ['buildGrid', 'PRESSURE_CELLS_WARNING']
+__all__ = ['buildGrid', 'SOLVED_CELLS_WARNING']
 
 FIELD = LEVELS.index('field')
 # Above this many cells a pressure-model grid is warned of: its solve then takes seconds per update.
-PRESSURE_CELLS_WARNING = 1_000_000
+SOLVED_CELLS_WARNING = 1_000_000
 
 
 def buildGrid(stepper, mpi=None):
@@ -38,10 +38,11 @@ def buildGrid(stepper, mpi=None):
     m.setInflowMask(None if mask is None else inflowMaskValues(mask, m.gridOrigin(), m.cellSize(), m.gridShape(),
                                                                DIRECTIONS.index(v['direction'])))
     cells = int(np.prod(m.gridShape()))
-    if v['flowModel'] == 'pressure' and cells > PRESSURE_CELLS_WARNING:
-        stepper.reporter.warnOnce('largePressureGrid', f"flowModel='pressure' on {cells} cells: every field update solves a system of "
-                       f"that size, seconds at 1e6 cells (doc/performance.md); raise cellSizeRelative or "
-                       f"fieldUpdateInterval, or use flowModel='level'")
+    if FLOW_MODEL_TRAITS[v['flowModel']]['solvesSystem'] and cells > SOLVED_CELLS_WARNING:
+        closedForm = ' or '.join(repr(name) for name, t in FLOW_MODEL_TRAITS.items() if not t['solvesSystem'])
+        stepper.reporter.warnOnce('largePressureGrid', f"flowModel={v['flowModel']!r} on {cells} cells: every field update solves a "
+                       f"system of that size, seconds at 1e6 cells (doc/performance.md); raise cellSizeRelative or "
+                       f"fieldUpdateInterval, or use flowModel={closedForm}")
     if sizing['raisedToDiameter']:
         stepper.reporter.warnOnce('cellRaised', f"cellSizeRelative={v['cellSizeRelative']} gives cells smaller than the "
                        f"largest diameter; raised to one diameter ({m.maxDiameter():g} m)")

@@ -7,6 +7,7 @@ import warnings
 import numpy as np
 
 from ._simplifiedfluid import fieldDue
+from .attributes import FLOW_MODEL_TRAITS
 from .errors import SimplifiedFluidError, SimplifiedFluidWarning
 
 __all__ = ['Reporter', 'someIds']
@@ -95,15 +96,14 @@ class Reporter:
         if report.clippedCells:
             self.warnOnce('clipped', f"{report.clippedCells} cells had a volume fraction above volumeFractionMax="
                            f"{self.stepper.values['volumeFractionMax']} and were clipped (see clippedCells)")
-        why = ("have no open cell carrying fluid and cannot conserve mass" if self.stepper.values['flowModel'] == 'level' else
-               "do not carry the inflow: cells that move with their particles or mesh do not conserve mass between them")
+        why = FLOW_MODEL_TRAITS[self.stepper.values['flowModel']]['unbalancedLevels']
         self.assertion('unbalancedLevel', report.unbalancedLevels,
                      f"{report.unbalancedLevels} levels {why} (first: level {report.firstUnbalancedLevel}, relative residual "
                      f"{report.worstRelativeResidual:.3g}){self.blockedCause(report)}")
 
     def blockedCause(self, report):
         """What fills the cells of the unbalanced levels of the level model, and the fix for it."""
-        if self.stepper.values['flowModel'] != 'level' or not report.unbalancedLevels:
+        if not FLOW_MODEL_TRAITS[self.stepper.values['flowModel']]['unbalancedMeansBlocked'] or not report.unbalancedLevels:
             return ''
         causes = []
         if report.meshFilledCells:

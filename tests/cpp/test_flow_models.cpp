@@ -47,6 +47,26 @@ TEST(FlowModelRegistry, TheLevelModelComesFirst)
 	EXPECT_TRUE(std::holds_alternative<sfe::LevelFlow>(FlowModel {}));
 }
 
+// What each model declares of itself for the host, one entry a model in registry order: the level
+// model balances each level in closed form and reads no setting of its own; the pressure model
+// solves a system and alone reads inflowMask.
+TEST(FlowModelRegistry, EachModelDeclaresWhatTheHostReadsOfIt)
+{
+	const auto traits = sfe::flowModelTraits();
+	const auto names = sfe::flowModelNames();
+	ASSERT_EQ(traits.size(), names.size());
+	for (std::size_t i = 0; i < names.size(); ++i) {
+		EXPECT_EQ(traits[i].name, names[i]);
+		EXPECT_FALSE(traits[i].unbalancedLevels.empty()) << names[i];
+	}
+	EXPECT_FALSE(traits[0].solvesSystem);
+	EXPECT_TRUE(traits[0].parameters.empty());
+	EXPECT_TRUE(traits[0].unbalancedMeansBlocked);
+	EXPECT_TRUE(traits[1].solvesSystem);
+	EXPECT_EQ(traits[1].parameters, std::vector<std::string> {"inflowMask"});
+	EXPECT_FALSE(traits[1].unbalancedMeansBlocked);
+}
+
 TEST(FlowModelRegistry, UnknownNameListsEveryValidName)
 {
 	std::string valid;

@@ -49,7 +49,7 @@ BAD_INPUT = [
     (dict(volumeFractionThreshold=0.95), 'volumeFractionThreshold: 0.95 can never be reached'),
     (dict(zastawnyCoefficients=(1, 2)), 'zastawnyCoefficients: expected one of ellipsoid5:4, ellipsoid5:2 or 9 finite numbers'),
     (dict(symmetryAxis=(0, 0, 0)), 'symmetryAxis: expected None or a non-zero vector'),
-    (dict(flowModel='3d'), "flowModel: unknown '3d'; valid: level, pressure"),
+    (dict(flowModel='3d'), f"flowModel: unknown '3d'; valid: {', '.join(sf.flowModelNames())}"),
     (dict(inflowMask=0.5), 'inflowMask: expected None or a callable'),
     (dict(inflowMask=lambda p: 1.0), "inflowMask: only flowModel='pressure' reads it, and flowModel is 'level'"),
 ]

@@ -15,6 +15,20 @@ FlowStorage flowStorage(const FlowModel& model)
 	return std::visit([](const auto& m) { return std::decay_t<decltype(m)>::storage; }, model);
 }
 
+std::vector<FlowModelTraits> flowModelTraits()
+{
+	std::vector<FlowModelTraits> traits;
+	for (const std::string& name : flowModelNames())
+		traits.push_back(std::visit(
+		        [&](const auto& m) {
+			        using Model = std::decay_t<decltype(m)>;
+			        return FlowModelTraits {name, Model::solvesSystem, {Model::parameters.begin(), Model::parameters.end()},
+			                                Model::unbalancedLevels, Model::unbalancedMeansBlocked};
+		        },
+		        makeFlowModel(name)));
+	return traits;
+}
+
 int fluidVelocityComponents(const FlowModel& model)
 {
 	return std::visit([](const auto& m) { return std::decay_t<decltype(m)>::velocityComponents; }, model);

@@ -4,6 +4,9 @@
 //   name                      its flowModel name;
 //   storage                   the cells it stores and solves (FlowStorage);
 //   velocityComponents        1: it writes fluidVelocity, along d; 3: also fluidVelocityVector;
+//   solvesSystem              whether an update solves a linear system over the cells;
+//   parameters                the settings only it reads (refused under another model);
+//   unbalancedLevels, unbalancedMeansBlocked   what a level its solve leaves unbalanced means;
 //   checkGrid(grid)           throws where it cannot run on the grid;
 //   solve(stored, flow, field, halo)   the fluid velocity of every stored cell, and its LevelReport;
 //   solveReport()             its last linear solve, nullptr when it solves none;
@@ -16,6 +19,7 @@
 #include "LevelFlow.hpp"
 #include "PressureFlow.hpp"
 
+#include <array>
 #include <string>
 #include <variant>
 #include <vector>
@@ -31,5 +35,15 @@ FlowModel makeFlowModel(const std::string& name);
 std::string flowModelName(const FlowModel& model);
 FlowStorage flowStorage(const FlowModel& model);
 int fluidVelocityComponents(const FlowModel& model);
+
+// What each model declares of itself for the host, in registry order.
+struct FlowModelTraits {
+	std::string name;
+	bool solvesSystem {false};
+	std::vector<std::string> parameters;
+	std::string unbalancedLevels;
+	bool unbalancedMeansBlocked {false};
+};
+std::vector<FlowModelTraits> flowModelTraits();
 
 } // namespace sfe

@@ -17,6 +17,11 @@ struct LevelFlow {
 	static constexpr const char* name = "level";
 	static constexpr FlowStorage storage = FlowStorage::occupiedBlock;
 	static constexpr int velocityComponents = 1; // fluidVelocity, along d
+	static constexpr bool solvesSystem = false;   // each level's balance in closed form
+	static constexpr std::array<const char*, 0> parameters {}; // settings only this model reads
+	// What an unbalanced level means here: a level that no open cell crosses (something fills it).
+	static constexpr const char* unbalancedLevels = "have no open cell carrying fluid and cannot conserve mass";
+	static constexpr bool unbalancedMeansBlocked = true;
 
 	// Any grid will do, periodic along d too.
 	void checkGrid(const GridGeometry&) const {}

@@ -17,6 +17,11 @@ struct PressureFlow {
 	static constexpr const char* name = "pressure";
 	static constexpr FlowStorage storage = FlowStorage::wholeGrid;
 	static constexpr int velocityComponents = 3; // fluidVelocityVector
+	static constexpr bool solvesSystem = true;    // one linear system over the open cells at each update
+	static constexpr std::array<const char*, 1> parameters {"inflowMask"}; // settings only this model reads
+	static constexpr const char* unbalancedLevels =
+	        "do not carry the inflow: cells that move with their particles or mesh do not conserve mass between them";
+	static constexpr bool unbalancedMeansBlocked = false;
 
 	// The part of the inflow each cell of the whole grid's lowest level takes, in levelCell order,
 	// in [0, 1] (empty: 1 everywhere).

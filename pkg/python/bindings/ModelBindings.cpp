@@ -261,6 +261,20 @@ namespace {
 		return d;
 	}
 	bp::list flowModelList() { return listOf(flowModelNames()); }
+	// {model: {solvesSystem, parameters, unbalancedLevels, unbalancedMeansBlocked}}, as each declares it.
+	bp::dict flowModelTraitsDict()
+	{
+		bp::dict d;
+		for (const FlowModelTraits& t : flowModelTraits()) {
+			bp::dict one;
+			one["solvesSystem"] = t.solvesSystem;
+			one["parameters"] = listOf(t.parameters);
+			one["unbalancedLevels"] = t.unbalancedLevels;
+			one["unbalancedMeansBlocked"] = t.unbalancedMeansBlocked;
+			d[t.name] = one;
+		}
+		return d;
+	}
 	// The laws whose coefficient reads the void fraction (voidfractionCorrection, voidFractionRefinement).
 	bp::list voidFractionLawList()
 	{
@@ -276,6 +290,7 @@ void registerModel()
 	bp::def("dragLawNames", &dragLawList, "Names of the registered drag laws.");
 	bp::def("voidFractionLawNames", &voidFractionLawList, "Names of the drag laws that read the void fraction.");
 	bp::def("flowModelNames", &flowModelList, "Names of the registered flow models.");
+	bp::def("flowModelTraits", &flowModelTraitsDict, "{model: {...}}: what each flow model declares of itself (FlowModel.hpp).");
 	bp::def("vocabularies", &vocabularies, "{setting: [words]}: the words each setting the core names by words takes, in order.");
 	bp::def("zastawnyShapes", &zastawnyShapeList, "{name: (a0, ..., a8)}: the published Zastawny coefficient sets.");
 	bp::class_<FluidModel, boost::noncopyable>("FluidModel", "Core of the simplified fluid model (no YADE inside).")
