@@ -99,8 +99,11 @@ OUTPUTS = [
            "C++; each other key counts the steps that entered its full step in Python for that reason: 'first', "
            "'unfinished' (after an error), 'waiting' (no particle yet), steps kept in Python by the scene "
            "('pythonBridge', 'notPatched', 'distributed', 'predicateRegion', 'regionMotion', 'vtkSeries'), and changes "
-           "the native step cannot follow ('settings', 'scene', 'bodyCount', 'gap', 'fieldUpdate' with a deforming cell, "
-           "or a source mesh where meshRead is 'python' or a facet changed, 'gravity' (gravity or O.engines' integrators changed, or gravity read again every 100 steps where gravityRead is 'python'), 'periodicCell' read again every 100 steps, 'recorder', 'bodiesGone'); 'report' counts native "
+           "the native step cannot follow ('settings', 'engines' (O.engines or a dead flag set from Python), 'scene', "
+           "'bodyCount', 'gap', 'fieldUpdate' with a deforming cell, or a source mesh where meshRead is 'python' or a facet "
+           "changed, 'gravity' (gravity or O.engines' integrators changed, or gravity read again every 100 steps where "
+           "gravityRead is 'python'), 'periodicCell' (the cell set from Python, or read again every 100 steps), 'recorder', "
+           "'bodiesGone'); 'report' counts native "
            "steps that then entered Python to warn, count or raise."),
     Output('groupIds', 'attribute', 'numpy (groupSize,) of int', '-', "Ids of the group's spheres, ascending, as the last "
            "full step read them."),
