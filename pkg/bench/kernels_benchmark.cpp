@@ -8,6 +8,8 @@
 #include "flow/PressureFlowSolver.hpp"
 
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
 #include <random>
 
 namespace {
@@ -109,7 +111,11 @@ void drag(benchmark::State& state, const std::string& lawName)
 	sfe::binParticles(s.grid, s.particles, 0.9, s.field);
 	sfe::solveLevels(s.grid, sfe::FlowParameters {}, s.field);
 	sfe::DragLaw law = sfe::makeDragLaw(lawName);
-	if (auto* c = std::get_if<sfe::ConstantCd>(&law)) c->Cd = 0.44;
+	for (const auto& [name, parameters] : sfe::lawParameters()) // what the law needs given (constCd's Cd)
+		if (name == lawName)
+			for (const sfe::ParameterDeclaration& p : parameters)
+				if (p.defaultValue.unset() && !p.range.optional)
+					sfe::setLawParameter(law, p.name, {{}, std::vector<double>(p.range.count, std::max(p.range.lower, 0.0) + 0.44)});
 	sfe::DragSettings settings;
 	settings.fluid = {1000, 1e-6};
 	std::vector<Eigen::Vector3d> force;
@@ -177,10 +183,9 @@ BENCHMARK_CAPTURE(pressureSolve, warmGAMG, true, sfe::PressureLinearSolver::gamg
 BENCHMARK_CAPTURE(pressureSolve, coldGAMG, false, sfe::PressureLinearSolver::gamg)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(pressureSolve, warmBoomerAMG, true, sfe::PressureLinearSolver::boomerAMG)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(pressureSolve, coldBoomerAMG, false, sfe::PressureLinearSolver::boomerAMG)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(drag, constCd, std::string("constCd"))->Arg(100000);
-BENCHMARK_CAPTURE(drag, SchillerNaumann, std::string("SchillerNaumann"))->Arg(100000);
-BENCHMARK_CAPTURE(drag, DiFelice, std::string("DiFelice"))->Arg(100000);
-BENCHMARK_CAPTURE(drag, Zastawny, std::string("Zastawny"))->Arg(100000);
-BENCHMARK_CAPTURE(drag, BVK, std::string("BVK"))->Arg(100000);
-BENCHMARK_CAPTURE(drag, Gidaspow, std::string("Gidaspow"))->Arg(100000);
+// One drag benchmark for each registered law.
+const bool dragBenchmarksRegistered = [] {
+	for (const std::string& law : sfe::dragLawNames()) benchmark::RegisterBenchmark(("drag/" + law).c_str(), drag, law)->Arg(100000);
+	return true;
+}();
 BENCHMARK_MAIN();

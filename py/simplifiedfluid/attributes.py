@@ -3,7 +3,8 @@ change makes stale.
 
 This table is the single source of the engine's defaults (doc/model.md section 9), of the errors for
 bad values and of the attribute docs that ``help(SimplifiedFluidEngine)`` shows. The drag laws' own
-attributes take their defaults and checks from the laws' declarations in the core (lawParameters()).
+attributes take their defaults, checks and help from the laws' declarations in the core (lawParameters()),
+and dragLaw's help names each law with its description (dragLawDescriptions()).
 The model's settings are built from the current values whole and applied at once (configureModel).
 
 What is stale is one ordered level (LEVELS): settings < group < grid < field. A change at one level
@@ -237,15 +238,13 @@ def _lawParameterCheck(default, accepted):
     return check
 
 
-# {parameter: (default, check)} of every drag law's own parameters, as the laws declare them.
-_LAW_PARAMETERS = {name: (default, _lawParameterCheck(default, accepted))
-                   for parameters in _simplifiedfluid.lawParameters().values() for name, default, accepted in parameters}
-
-
-def _law(name, doc):
-    """The attribute of a drag law's parameter: its default and check from the law's declaration."""
-    default, check = _LAW_PARAMETERS[name]
-    return Attribute(name, default, doc, check)
+# The attributes of the drag laws' own parameters, in the registry's order: each one's default, check
+# and help text as its law declares it.
+_LAW_ATTRIBUTES = [Attribute(name, default, f'{text} Input.', _lawParameterCheck(default, accepted))
+                   for parameters in _simplifiedfluid.lawParameters().values() for name, default, accepted, text in parameters]
+# The dragLaw row's help: each law's name and what it is for.
+_DRAG_LAW_HELP = 'Drag law [-]: ' + '; '.join(f"'{name}', {description}" for name, description in
+                                              _simplifiedfluid.dragLawDescriptions().items()) + '. Input.'
 
 
 def configureModel(model, v):
@@ -256,10 +255,8 @@ def configureModel(model, v):
 
 
 ATTRIBUTES: list[Attribute] = [
-    Attribute('dragLaw', 'SchillerNaumann',
-              "Drag law [-]: 'SchillerNaumann', 'DiFelice', 'Zastawny', 'constCd', or the dense-suspension laws "
-              "'BVK' (Beetstra, van der Hoef and Kuipers) and 'Gidaspow' (Ergun below eps = 0.8, Wen-Yu above). Input.", _dragLaw),
-    _law('Cd', "Drag coefficient for 'constCd' [-]; required by that law. Input."),
+    Attribute('dragLaw', 'SchillerNaumann', _DRAG_LAW_HELP, _dragLaw),
+    *_LAW_ATTRIBUTES,
     Attribute('fluidDensity', 0.0, "Fluid density rho_f [kg/m^3]. 0 gives zero drag (warned once). Input.", _number(0)),
     Attribute('fluidViscosity', 0.0, "Kinematic fluid viscosity nu = mu / rho_f [m^2/s] (water: 1e-6; HydroForceEngine's viscoDyn is "
               "the dynamic viscosity mu). 0 gives the law's inviscid limit (warned once). Input.", _number(0)),
@@ -302,7 +299,7 @@ ATTRIBUTES: list[Attribute] = [
               "spread over the cells its sphere overlaps (volume conserved to round-off, slower). Input.",
               _choice(VOLUME_FRACTION_METHODS)),
     Attribute('voidfractionCorrection', True, "Interpolate the void fraction trilinearly at the particle (the laws that read it: "
-              "DiFelice, BVK, Gidaspow). Input.",
+              f"{', '.join(_simplifiedfluid.voidFractionLawNames())}). Input.",
               _boolean),
     Attribute('fieldInterpolation', 'cell', "What a particle sees of the fluid velocity and of the pressure gradient "
               "[-]: 'cell', the values of the cell holding its centre (the reference's); 'trilinear', interpolated between the "
@@ -339,9 +336,6 @@ ATTRIBUTES: list[Attribute] = [
     Attribute('dragIntegration', 'explicit', "'explicit': F = beta w, stable for O.dt below about 2 tau_p (warned once when "
               "O.dt > tau_p = m/beta); 'implicit': the exact exponential response over the step, stable for any O.dt, "
               "with the particle's other acceleration taken from its last step. Input.", _choice(DRAG_INTEGRATIONS)),
-    _law('zastawnyCoefficients', "Zastawny a0..a8: 'ellipsoid5:4', 'ellipsoid5:2' or 9 numbers [-]. Input."),
-    _law('symmetryAxis', "Zastawny: the particle's symmetry axis in its own frame, rotated by its orientation; "
-         "None gives phi = 0 (spheres). Input."),
     Attribute('vtkPeriod', 0, "Write the fields every vtkPeriod steps to vtkPrefix<iter>.vti and vtkPrefix.pvd; 0: never. Input.",
               _integer(0)),
     Attribute('vtkPrefix', 'simplifiedFluid', "Path prefix of the VTK files written every vtkPeriod steps. Input.", _string),

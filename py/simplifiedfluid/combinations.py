@@ -13,7 +13,7 @@ from . import _simplifiedfluid
 __all__ = ['LAW_PARAMETERS', 'MODEL_PARAMETERS', 'resolveChange', 'closestName']
 
 # The attributes only one drag law reads: the parameters each law declares (lawParameters()).
-LAW_PARAMETERS = {name: law for law, parameters in _simplifiedfluid.lawParameters().items() for name, _, _ in parameters}
+LAW_PARAMETERS = {name: law for law, parameters in _simplifiedfluid.lawParameters().items() for name, _, _, _ in parameters}
 # The attributes only one flow model reads.
 # The settings only one flow model reads, as each model declares them.
 MODEL_PARAMETERS = {p: model for model, t in _simplifiedfluid.flowModelTraits().items() for p in t['parameters']}

@@ -8,6 +8,7 @@ Every keyword maps onto one engine attribute (COMMAND_KEYWORDS, doc/command-refe
 import math
 from typing import Any, Optional
 
+from . import _simplifiedfluid
 from .combinations import closestName
 from .attributes import ATTRIBUTES, isPythonName
 
@@ -21,18 +22,19 @@ class SimplifiedFluidCommandError(ValueError):
     """A malformed command; the message names the word, its position and what was expected."""
 
 
-# style -> (dragLaw, obligatory words); every obligatory word takes a number, and they follow the
+# The reference code's styles, by the law each names. A law it does not have is a style of the law's
+# own name: this project's extension.
+REFERENCE_STYLES = {'SchillerNaumann': 'Schiller_Naumann', 'DiFelice': 'DiFelice', 'Zastawny': 'Zastawny', 'constCd': 'const_Cd'}
+# Each law's parameters that have no default and must be given: obligatory words of its style, each a number.
+_REQUIRED = {law: tuple(name for name, default, accepted, _ in parameters if default is None and not accepted['optional'])
+             for law, parameters in _simplifiedfluid.lawParameters().items()}
+# style -> (dragLaw, obligatory words), for every registered law; the obligatory words follow the
 # style in any order.
-STYLES = {
-    'Schiller_Naumann': ('SchillerNaumann', ('fluid_viscosity', 'fluid_density')),
-    'DiFelice': ('DiFelice', ('fluid_viscosity', 'fluid_density')),
-    'Zastawny': ('Zastawny', ('fluid_viscosity', 'fluid_density')),
-    'const_Cd': ('constCd', ('Cd', 'fluid_viscosity', 'fluid_density')),
-    'BVK': ('BVK', ('fluid_viscosity', 'fluid_density')),  # this project's extension
-    'Gidaspow': ('Gidaspow', ('fluid_viscosity', 'fluid_density')),  # this project's extension
-}
-EXTENSION_STYLES = ('BVK', 'Gidaspow')  # styles the reference code does not have
-STYLE_ATTRIBUTES = {'fluid_viscosity': 'fluidViscosity', 'fluid_density': 'fluidDensity', 'Cd': 'Cd'}
+STYLES = {REFERENCE_STYLES.get(law, law): (law, _REQUIRED[law] + ('fluid_viscosity', 'fluid_density'))
+          for law in _simplifiedfluid.dragLawNames()}
+EXTENSION_STYLES = tuple(style for style, (law, _) in STYLES.items() if law not in REFERENCE_STYLES)
+STYLE_ATTRIBUTES = {'fluid_viscosity': 'fluidViscosity', 'fluid_density': 'fluidDensity',
+                    **{word: word for words in _REQUIRED.values() for word in words}}
 
 # keyword -> (engine attribute, kind of value). Kinds: 'number', 'integer', 'direction', 'yesno',
 # 'label', 'group', 'region', 'mesh', 'buoyancy'.

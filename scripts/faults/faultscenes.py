@@ -26,7 +26,7 @@ from yade.minieigenHP import Matrix3
 
 import simplifiedfluid as sf
 
-LAWS = ('SchillerNaumann', 'DiFelice', 'Zastawny', 'constCd', 'BVK', 'Gidaspow')
+LAWS = tuple(sf.dragLawNames())
 BUOYANCY = ('none', 'hydrostatic', 'pressureGradient')
 STEPS = 12
 # What a step may raise, as the start of YADE's RuntimeError message or of the error itself.
@@ -54,8 +54,10 @@ def _settings(rng, box):
              volumeFractionMethod=rng.choice(['centroid', 'overlap']), bridge=rng.choice(['auto', 'auto', 'python']),
              direction=rng.choice('xyz'), fieldUpdateInterval=rng.choice([1, 1, 2, 5]), verbosity=rng.choice([0, 1, 2]),
              cellSizeRelative=rng.choice([1.0, 2.0, 5.0]), inflowVelocity=rng.choice([0.0, 0.0, 0.01]))
-    if law == 'constCd':
-        s['Cd'] = rng.choice([0.44, 1.0])
+    for name, default, accepted, _ in sf.lawParameters()[law]:  # what the law needs given (constCd's Cd)
+        if default is None and not accepted['optional']:
+            numbers = [max(accepted['lower'], 0.0) + rng.choice([0.44, 1.0]) for _ in range(accepted['count'])]
+            s[name] = numbers[0] if accepted['count'] == 1 else numbers
     if law == 'Zastawny' and rng.random() < 0.5:
         s['symmetryAxis'] = (0, 0, 1)
     if rng.random() < 0.2:

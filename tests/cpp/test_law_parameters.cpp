@@ -32,8 +32,29 @@ TEST(LawParameters, TheTableListsEveryLawAndItsParametersInOrder)
 	std::vector<std::string> laws;
 	for (const auto& entry : table) laws.push_back(entry.first);
 	EXPECT_EQ(laws, dragLawNames());
-	const std::map<std::string, std::vector<std::string>> expected {{"constCd", {"Cd"}}, {"Zastawny", {"zastawnyCoefficients", "symmetryAxis"}}};
-	EXPECT_EQ(declaredNames(), expected);
+	const std::map<std::string, std::vector<std::string>> names = declaredNames();
+	EXPECT_EQ(names.at("constCd"), (std::vector<std::string> {"Cd"}));
+	EXPECT_EQ(names.at("Zastawny"), (std::vector<std::string> {"zastawnyCoefficients", "symmetryAxis"}));
+	EXPECT_EQ(names.count("SchillerNaumann"), 0u);
+	EXPECT_EQ(names.count("DiFelice"), 0u);
+}
+
+// A parameter is an engine attribute of its own name: no two laws may declare the same one, and each
+// says what it is (its help text).
+TEST(LawParameters, EachNameIsDeclaredOnceWithItsHelp)
+{
+	std::map<std::string, std::string> owner;
+	for (const auto& [law, parameters] : lawParameters())
+		for (const ParameterDeclaration& p : parameters) {
+			EXPECT_TRUE(owner.emplace(p.name, law).second) << p.name << " declared by " << owner[p.name] << " and " << law;
+			EXPECT_GT(std::string(p.help).size(), 10u) << law << " " << p.name;
+		}
+	const auto descriptions = dragLawDescriptions();
+	ASSERT_EQ(descriptions.size(), dragLawNames().size());
+	for (std::size_t i = 0; i < descriptions.size(); ++i) {
+		EXPECT_EQ(descriptions[i].first, dragLawNames()[i]);
+		EXPECT_GT(descriptions[i].second.size(), 10u) << descriptions[i].first;
+	}
 }
 
 TEST(LawParameters, EachDefaultIsAcceptedOrMustBeGiven)

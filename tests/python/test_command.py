@@ -7,7 +7,7 @@ import pytest
 from yade import geom, pack, utils, wrapper
 
 import simplifiedfluid as sf
-from simplifiedfluid.command import COMMAND_KEYWORDS, parseCommand
+from simplifiedfluid.command import COMMAND_KEYWORDS, EXTENSION_STYLES, STYLES, parseCommand
 
 from scenes import randomCloud, standardEngines
 
@@ -67,9 +67,20 @@ def test_every_keyword_round_trips(keyword):
     assert COMMAND_KEYWORDS[keyword][0] == attribute
 
 
+def test_the_styles_are_the_reference_codes_and_one_for_each_other_law():
+    reference = {'Schiller_Naumann': 'SchillerNaumann', 'DiFelice': 'DiFelice', 'Zastawny': 'Zastawny', 'const_Cd': 'constCd'}
+    assert {style: law for style, (law, _) in STYLES.items() if style in reference} == reference
+    assert STYLES['const_Cd'][1] == ('Cd', 'fluid_viscosity', 'fluid_density')
+    assert STYLES['DiFelice'][1] == ('fluid_viscosity', 'fluid_density')
+    assert sorted(law for law, _ in STYLES.values()) == sorted(sf.dragLawNames())
+    assert EXTENSION_STYLES == tuple(style for style in STYLES if style not in reference)
+    assert {'BVK', 'Gidaspow'} <= set(EXTENSION_STYLES)
+
+
+# The reference code's four styles, and each law it does not have as a style of the law's own name.
 @pytest.mark.parametrize('style, law', [('Schiller_Naumann', 'SchillerNaumann'), ('DiFelice', 'DiFelice'),
-                                        ('Zastawny', 'Zastawny'), ('const_Cd Cd 0.47', 'constCd'), ('BVK', 'BVK'),
-                                        ('Gidaspow', 'Gidaspow')])
+                                        ('Zastawny', 'Zastawny'), ('const_Cd Cd 0.47', 'constCd')]
+                         + [(law, law) for law in sf.dragLawNames() if law not in ('SchillerNaumann', 'DiFelice', 'Zastawny', 'constCd')])
 def test_styles(style, law):
     e = build(f'{style} fluid_viscosity 1e-6 fluid_density 998 region water')
     assert (e.dragLaw, e.fluidViscosity, e.fluidDensity) == (law, 1e-6, 998)
@@ -121,10 +132,10 @@ MALFORMED = [
     ('DiFelice fluid_viscosity 1 region water', "word 4 'region': expected the obligatory word 'fluid_density'"),
     ('const_Cd fluid_viscosity 1 fluid_density 1 region water', "word 6 'region': expected the obligatory word 'Cd' of style const_Cd"),
     ('SchillerNaumann fluid_viscosity 1 fluid_density 1 region water',
-     "word 1 'SchillerNaumann': expected a style (Schiller_Naumann, DiFelice, Zastawny, const_Cd, BVK, Gidaspow) or a command keyword "
+     f"word 1 'SchillerNaumann': expected a style ({', '.join(STYLES)}) or a command keyword "
      "(id, particle_group); 'SchillerNaumann' is the attribute's spelling, the command's is Schiller_Naumann"),
     ('id a constCd Cd 1 fluid_viscosity 1 fluid_density 1 region water',
-     "word 3 'constCd': expected a style (Schiller_Naumann, DiFelice, Zastawny, const_Cd, BVK, Gidaspow); 'constCd' is the attribute's "
+     f"word 3 'constCd': expected a style ({', '.join(STYLES)}); 'constCd' is the attribute's "
      "spelling, the command's is const_Cd"),
     ('DiFelice fluid_viscosity 1 fluid_density 1 region water buoyancy pressureGradient',
      "word 9 'pressureGradient': expected none, hydrostatic or pressure_gradient after 'buoyancy'; 'pressureGradient' is the "

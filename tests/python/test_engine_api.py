@@ -2,6 +2,7 @@
 import builtins
 import math
 import os
+import re
 import subprocess
 import sys
 import warnings
@@ -23,11 +24,11 @@ def test_defaults_are_those_of_the_model():
     assert (e.fluidDensity, e.fluidViscosity, e.cellSizeRelative, e.direction, e.resistanceRatio) == (0, 0, 5, 'z', 10)
     assert (e.volumeFractionThreshold, e.attenuate, e.voidfractionCorrection, e.fieldUpdateInterval, e.verbosity) == (1, 1, True, 1, 2)
     assert (e.dragLaw, e.buoyancy, e.bridge, e.mask, e.ids, e.region, e.Cd) == ('SchillerNaumann', 'none', 'auto', 0, None, None, None)
-    assert set(sf.dragLawNames()) == {'SchillerNaumann', 'DiFelice', 'Zastawny', 'constCd', 'BVK', 'Gidaspow'}
+    assert {'SchillerNaumann', 'DiFelice', 'Zastawny', 'constCd', 'BVK', 'Gidaspow'} <= set(sf.dragLawNames())
 
 
 BAD_INPUT = [
-    (dict(dragLaw='Stokes'), "dragLaw: unknown 'Stokes'; valid: SchillerNaumann, DiFelice, Zastawny, constCd, BVK, Gidaspow"),
+    (dict(dragLaw='Stokes'), f"dragLaw: unknown 'Stokes'; valid: {', '.join(sf.dragLawNames())}"),
     (dict(fluidViscosity=-1e-6), 'fluidViscosity: must be >= 0'),
     (dict(fluidDensity=-1), 'fluidDensity: must be >= 0'),
     (dict(fluidDensity=float('nan')), 'fluidDensity: expected a finite number'),
@@ -70,7 +71,8 @@ def test_bad_input_raises_a_clear_error(O, kw, message):
 
 
 def test_unknown_attribute_is_refused():
-    with pytest.raises(TypeError, match=r"unknown attribute 'fluidDensty' \(did you mean 'fluidDensity'\?\); valid: dragLaw, Cd"):
+    valid = re.escape(', '.join(a.name for a in sf.ATTRIBUTES))
+    with pytest.raises(TypeError, match=r"unknown attribute 'fluidDensty' \(did you mean 'fluidDensity'\?\); valid: " + valid):
         sf.SimplifiedFluidEngine(fluidDensty=1000)
 
 

@@ -13,13 +13,14 @@ from simplifiedfluid.settings import ATTRIBUTE, DEFAULTS
 from simplifiedfluid.stepper import FluidModel
 
 EXPORT = sf.lawParameters()
-DECLARED = [(law, name, default, accepted) for law, parameters in EXPORT.items() for name, default, accepted in parameters]
+DECLARED = [(law, name, default, accepted) for law, parameters in EXPORT.items() for name, default, accepted, _ in parameters]
 
 
 def test_the_export_names_every_law_and_the_parameters_of_constCd_and_Zastawny():
     assert list(EXPORT) == sf.dragLawNames()
-    assert [(law, name, default) for law, name, default, _ in DECLARED] == \
+    assert [(law, name, default) for law, name, default, _ in DECLARED if law in ('Zastawny', 'constCd')] == \
         [('Zastawny', 'zastawnyCoefficients', 'ellipsoid5:4'), ('Zastawny', 'symmetryAxis', None), ('constCd', 'Cd', None)]
+    assert EXPORT['SchillerNaumann'] == [] and EXPORT['DiFelice'] == []
     assert EXPORT['constCd'][0][2] == {'count': 1, 'lower': 0.0, 'lowerInclusive': False, 'nonZero': False, 'words': [],
                                        'optional': False, 'numbersName': ''}
 
@@ -30,6 +31,18 @@ def test_the_python_table_is_the_export():
     assert ATTRIBUTE['Cd'].accepts == 'a number > 0, or None'
     assert ATTRIBUTE['zastawnyCoefficients'].accepts == "'ellipsoid5:4', 'ellipsoid5:2', or 9 numbers a0..a8"
     assert ATTRIBUTE['symmetryAxis'].accepts == 'None, or a non-zero vector (x, y, z)'
+    assert {name: ATTRIBUTE[name].doc for _, name, _, _ in DECLARED} == \
+        {name: f'{text} Input.' for parameters in EXPORT.values() for name, _, _, text in parameters}
+    assert ATTRIBUTE['Cd'].doc == "Drag coefficient for 'constCd' [-]; required by that law. Input."
+
+
+def test_dragLaw_help_names_each_law_with_its_description():
+    descriptions = sf.dragLawDescriptions()
+    assert list(descriptions) == sf.dragLawNames()
+    assert ATTRIBUTE['dragLaw'].doc == 'Drag law [-]: ' + '; '.join(f"'{law}', {text}" for law, text in descriptions.items()) + '. Input.'
+    assert "'Gidaspow', dense suspensions: Ergun below eps = 0.8, Wen-Yu above" in ATTRIBUTE['dragLaw'].doc
+    assert ATTRIBUTE['voidfractionCorrection'].doc.startswith(
+        f"Interpolate the void fraction trilinearly at the particle (the laws that read it: {', '.join(sf.voidFractionLawNames())})")
 
 
 def _outside(accepted):

@@ -24,6 +24,7 @@ namespace sfe {
 
 struct BVK {
 	static constexpr const char* name = "BVK";
+	static constexpr const char* description = "dense suspensions: Beetstra, van der Hoef and Kuipers"; // dragLaw's help
 	static constexpr bool usesVoidFraction = true;
 	static constexpr bool usesOrientation = false;
 	static constexpr bool batched = false; // one particle at a time (DragAssembly)

@@ -16,6 +16,7 @@ namespace sfe {
 
 struct DiFelice {
 	static constexpr const char* name = "DiFelice";
+	static constexpr const char* description = "Dallavalle's single sphere with Di Felice's void-fraction exponent"; // dragLaw's help
 	static constexpr bool usesVoidFraction = true;
 	static constexpr bool usesOrientation = false;
 	static constexpr bool batched = false; // one particle at a time (DragAssembly)

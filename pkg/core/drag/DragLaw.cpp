@@ -23,6 +23,11 @@ namespace {
 		return out;
 	}
 
+	template <std::size_t... I> std::vector<std::pair<std::string, std::string>> descriptionsOf(std::index_sequence<I...>)
+	{
+		return {{std::variant_alternative_t<I, DragLaw>::name, std::variant_alternative_t<I, DragLaw>::description}...};
+	}
+
 	template <std::size_t... I> LawParameterTable tableOf(std::index_sequence<I...>)
 	{
 		return {{std::variant_alternative_t<I, DragLaw>::name, declarationsOf<std::variant_alternative_t<I, DragLaw>>()}...};
@@ -45,6 +50,11 @@ namespace {
 }
 
 std::vector<std::string> dragLawNames() { return alternativeNames<DragLaw>(); }
+
+std::vector<std::pair<std::string, std::string>> dragLawDescriptions()
+{
+	return descriptionsOf(std::make_index_sequence<std::variant_size_v<DragLaw>> {});
+}
 
 DragLaw makeDragLaw(const std::string& name) { return alternativeNamed<DragLaw>(name, "dragLaw"); }
 

@@ -1,6 +1,8 @@
-// The set of drag laws. Adding a law means adding its header and one entry to DragLaw below; the
-// registry of names (and the "valid: ..." list in errors) and of the laws' parameters (each law's
-// static `parameters`, LawParameter.hpp) is built from this variant.
+// The set of drag laws. Adding a law means adding its header (name, description, parameters), one
+// entry to DragLaw below and its table in tests/cpp/test_drag_laws.cpp. The registry of names (and
+// the "valid: ..." list in errors), of descriptions and of the laws' parameters (each law's static
+// `parameters`, LawParameter.hpp) is built from this variant; the host's attribute rows, help(),
+// the reference command's styles and the benchmarks are built from the registry.
 #pragma once
 
 #include "BVK.hpp"
@@ -21,6 +23,8 @@ using DragLaw = std::variant<SchillerNaumann, DiFelice, Zastawny, ConstantCd, BV
 
 // Names of the laws, in registry order.
 std::vector<std::string> dragLawNames();
+// Each law's name with what it is for, in a few words (its `description`), in registry order.
+std::vector<std::pair<std::string, std::string>> dragLawDescriptions();
 // Default-constructed law by name; throws std::invalid_argument "dragLaw: unknown 'X'; valid: ...".
 DragLaw makeDragLaw(const std::string& name);
 std::string dragLawName(const DragLaw& law);

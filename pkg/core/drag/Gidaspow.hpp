@@ -24,6 +24,7 @@ namespace sfe {
 
 struct Gidaspow {
 	static constexpr const char* name = "Gidaspow";
+	static constexpr const char* description = "dense suspensions: Ergun below eps = 0.8, Wen-Yu above"; // dragLaw's help
 	static constexpr bool usesVoidFraction = true;
 	static constexpr bool usesOrientation = false;
 	static constexpr bool batched = false; // one particle at a time (DragAssembly)

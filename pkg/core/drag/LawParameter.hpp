@@ -1,5 +1,5 @@
 // A parameter of a drag law, as the law declares it beside its fields: the keyword, its default,
-// what it accepts, and how a given value reaches the law and is read back. The registry exports
+// what it accepts, its help text, and how a given value reaches the law and is read back. The registry exports
 // the declarations (DragLaw.hpp: lawParameters), so that the bindings set them by keyword and
 // Python builds its defaults and checks from the same declaration.
 #pragma once
@@ -84,11 +84,13 @@ inline ParameterRange positiveNumbers(std::size_t count)
 	return range;
 }
 
-// What the registry exports of a parameter: no law type in it.
+// What the registry exports of a parameter: no law type in it. help is the attribute's text in
+// help() and doc/attributes.md.
 struct ParameterDeclaration {
 	const char* name;
 	ParameterValue defaultValue;
 	ParameterRange range;
+	const char* help;
 };
 
 // A law's parameter: its declaration, and where a checked value goes in the law (set) and how the

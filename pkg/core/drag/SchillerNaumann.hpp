@@ -14,6 +14,7 @@ namespace sfe {
 
 struct SchillerNaumann {
 	static constexpr const char* name = "SchillerNaumann";
+	static constexpr const char* description = "a single sphere, by Schiller and Naumann"; // dragLaw's help
 	static constexpr bool usesVoidFraction = false;
 	static constexpr bool usesOrientation = false;
 	static constexpr double newtonCd = 0.44;

@@ -21,6 +21,7 @@ namespace sfe {
 
 struct Zastawny {
 	static constexpr const char* name = "Zastawny";
+	static constexpr const char* description = "non-spherical particles, by the coefficients a0..a8"; // dragLaw's help
 	static constexpr bool usesVoidFraction = false;
 	static constexpr bool usesOrientation = true;
 	static constexpr bool batched = false; // one particle at a time (DragAssembly)
@@ -68,7 +69,8 @@ inline constexpr Vocabulary<Zastawny::Coefficients, 2> zastawnyShapes {
         "zastawnyCoefficients", {{{"ellipsoid5:4", Zastawny::ellipsoid5to4}, {"ellipsoid5:2", Zastawny::ellipsoid5to2}}}};
 
 inline const LawParameters<Zastawny, 2> Zastawny::parameters {{
-        {{"zastawnyCoefficients", {"ellipsoid5:4", {}}, {9, -INFINITY, true, false, zastawnyShapes.names(), false, "a0..a8"}},
+        {{"zastawnyCoefficients", {"ellipsoid5:4", {}}, {9, -INFINITY, true, false, zastawnyShapes.names(), false, "a0..a8"},
+          "Zastawny a0..a8: 'ellipsoid5:4', 'ellipsoid5:2' or 9 numbers [-]."},
          [](Zastawny& law, const ParameterValue& v) {
 	         if (!v.word.empty())
 		         law.a = zastawnyShapes.parse(v.word);
@@ -76,7 +78,8 @@ inline const LawParameters<Zastawny, 2> Zastawny::parameters {{
 		         std::copy(v.numbers.begin(), v.numbers.end(), law.a.begin());
          },
          [](const Zastawny& law) { return ParameterValue {{}, {law.a.begin(), law.a.end()}}; }},
-        {{"symmetryAxis", {}, {3, -INFINITY, true, true, {}, true, "(x, y, z)"}},
+        {{"symmetryAxis", {}, {3, -INFINITY, true, true, {}, true, "(x, y, z)"},
+          "Zastawny: the particle's symmetry axis in its own frame, rotated by its orientation; None gives phi = 0 (spheres)."},
          [](Zastawny& law, const ParameterValue& v) {
 	         law.symmetryAxis = v.unset() ? std::nullopt : std::optional<Eigen::Vector3d>(Eigen::Vector3d(v.numbers[0], v.numbers[1], v.numbers[2]));
          },

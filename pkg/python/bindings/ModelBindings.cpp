@@ -239,6 +239,13 @@ namespace {
 		return l;
 	}
 	bp::list dragLawList() { return listOf(dragLawNames()); }
+	// {law: what it is for}, in registry order.
+	bp::dict dragLawDescriptionDict()
+	{
+		bp::dict d;
+		for (const auto& [name, description] : dragLawDescriptions()) d[name] = description;
+		return d;
+	}
 	// {setting: [its words, in order]} for every setting the core names by words.
 	bp::dict vocabularies()
 	{
@@ -288,6 +295,7 @@ namespace {
 void registerModel()
 {
 	bp::def("dragLawNames", &dragLawList, "Names of the registered drag laws.");
+	bp::def("dragLawDescriptions", &dragLawDescriptionDict, "{dragLaw: what it is for}: each registered law's description.");
 	bp::def("voidFractionLawNames", &voidFractionLawList, "Names of the drag laws that read the void fraction.");
 	bp::def("flowModelNames", &flowModelList, "Names of the registered flow models.");
 	bp::def("flowModelTraits", &flowModelTraitsDict, "{model: {...}}: what each flow model declares of itself (FlowModel.hpp).");

@@ -68,13 +68,13 @@ namespace {
 		d["numbersName"] = std::string(r.numbersName);
 		return d;
 	}
-	// {law: [(name, default, range), ...]} in registry order of the laws, each law's in its order.
+	// {law: [(name, default, range, help), ...]} in registry order of the laws, each law's in its order.
 	bp::dict lawParameterTable()
 	{
 		bp::dict d;
 		for (const auto& [law, parameters] : lawParameters()) {
 			bp::list l;
-			for (const ParameterDeclaration& p : parameters) l.append(bp::make_tuple(std::string(p.name), pythonValue(p.defaultValue), rangeDict(p.range)));
+			for (const ParameterDeclaration& p : parameters) l.append(bp::make_tuple(std::string(p.name), pythonValue(p.defaultValue), rangeDict(p.range), std::string(p.help)));
 			d[law] = l;
 		}
 		return d;
@@ -119,8 +119,8 @@ ModelSettings settingsFrom(const bp::dict& values)
 void registerSettings()
 {
 	bp::def("lawParameters", &lawParameterTable,
-	        "{dragLaw: [(name, default, range), ...]}: the parameters each drag law declares, with what each accepts (range: count, "
-	        "lower, lowerInclusive, nonZero, words, optional, numbersName).");
+	        "{dragLaw: [(name, default, range, help), ...]}: the parameters each drag law declares, with what each accepts (range: "
+	        "count, lower, lowerInclusive, nonZero, words, optional, numbersName) and its help text.");
 }
 
 } // namespace sfe::py
