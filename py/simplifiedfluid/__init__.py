@@ -5,7 +5,7 @@
 """
 import yade  # noqa: F401  (YADE's converters must be registered before the extension module loads)
 
-from ._simplifiedfluid import dragLawDescriptions, dragLawNames, flowModelNames, lawParameters, stepReasonNames, voidFractionLawNames
+from ._simplifiedfluid import dragLawDescriptions, dragLawNames, flowModelNames, flowModelTraits, lawParameters, stepReasonNames, voidFractionLawNames
 from .attributes import ATTRIBUTES, ZASTAWNY_SHAPES
 from .engine import SimplifiedFluidEngine, SimplifiedFluidError, SimplifiedFluidWarning, engineOf
 from .bridges import nativeMissingSymbols
@@ -15,5 +15,5 @@ from .hosting import followSceneChanges, hostLoadedEngines
 followSceneChanges()
 hostLoadedEngines()
 
-__all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning', 'engineOf', 'dragLawNames', 'dragLawDescriptions', 'flowModelNames', 'lawParameters', 'stepReasonNames', 'voidFractionLawNames', 'ATTRIBUTES',
+__all__ = ['SimplifiedFluidEngine', 'SimplifiedFluidError', 'SimplifiedFluidWarning', 'engineOf', 'dragLawNames', 'dragLawDescriptions', 'flowModelNames', 'flowModelTraits', 'lawParameters', 'stepReasonNames', 'voidFractionLawNames', 'ATTRIBUTES',
            'ZASTAWNY_SHAPES', 'nativeMissingSymbols', 'enable_simplified_fluid_model', 'SimplifiedFluidCommandError']

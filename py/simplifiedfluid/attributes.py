@@ -319,9 +319,8 @@ ATTRIBUTES: list[Attribute] = [
               "reloaded scene). Input.", _integer(1)),
     Attribute('inflowVelocity', 0.0, "Superficial inflow velocity U along direction [m/s]; 0 for a closed vessel. Input.",
               _number()),
-    Attribute('flowModel', 'level', "How the flow field is found: 'level', one dimension, each level's flux shared by its "
-              "open cells (the reference model); 'pressure', three dimensions, one potential solve on the whole grid, "
-              "so that the fluid goes around obstacles and jets spread (under yade.mpy every rank solves the whole grid). Input.", _choice(FLOW_MODELS)),
+    Attribute('flowModel', 'level', 'How the flow field is found: ' + '; '.join(f"'{name}', {t['description']}" for name, t in
+                                                                          FLOW_MODEL_TRAITS.items()) + '. Input.', _choice(FLOW_MODELS)),
     Attribute('pressureSolver', 'auto', "flowModel='pressure': how its linear system is solved, all to the same tolerance "
               "[-]: 'IC', Eigen's conjugate gradient with an incomplete Cholesky factor, whose iterations grow with the grid; "
               "'GAMG', PETSc's with smoothed-aggregation multigrid, and 'BoomerAMG', with hypre's, whose iterations hardly "

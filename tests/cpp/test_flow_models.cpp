@@ -58,6 +58,7 @@ TEST(FlowModelRegistry, EachModelDeclaresWhatTheHostReadsOfIt)
 	for (std::size_t i = 0; i < names.size(); ++i) {
 		EXPECT_EQ(traits[i].name, names[i]);
 		EXPECT_FALSE(traits[i].unbalancedLevels.empty()) << names[i];
+		EXPECT_GT(traits[i].description.size(), 10u) << names[i];
 	}
 	EXPECT_FALSE(traits[0].solvesSystem);
 	EXPECT_TRUE(traits[0].parameters.empty());

@@ -1,6 +1,7 @@
 """The drag laws' own attributes are what the laws declare in the core (lawParameters()): the same
 names, owners and defaults, checks that keep to the declared ranges, and a model that refuses, by
-keyword, what the declaration refuses."""
+keyword, what the declaration refuses; and the help of dragLaw and flowModel built from what each law
+and each model declares of itself."""
 import math
 
 import pytest
@@ -34,6 +35,14 @@ def test_the_python_table_is_the_export():
     assert {name: ATTRIBUTE[name].doc for _, name, _, _ in DECLARED} == \
         {name: f'{text} Input.' for parameters in EXPORT.values() for name, _, _, text in parameters}
     assert ATTRIBUTE['Cd'].doc == "Drag coefficient for 'constCd' [-]; required by that law. Input."
+
+
+def test_flowModel_help_names_each_model_with_its_description():
+    traits = sf.flowModelTraits()
+    assert list(traits) == sf.flowModelNames()
+    assert ATTRIBUTE['flowModel'].doc == 'How the flow field is found: ' + '; '.join(
+        f"'{name}', {t['description']}" for name, t in traits.items()) + '. Input.'
+    assert "'level', one dimension, each level's flux shared by its open cells (the reference model)" in ATTRIBUTE['flowModel'].doc
 
 
 def test_dragLaw_help_names_each_law_with_its_description():

@@ -22,7 +22,7 @@ std::vector<FlowModelTraits> flowModelTraits()
 		traits.push_back(std::visit(
 		        [&](const auto& m) {
 			        using Model = std::decay_t<decltype(m)>;
-			        return FlowModelTraits {name, Model::solvesSystem, {Model::parameters.begin(), Model::parameters.end()},
+			        return FlowModelTraits {name, Model::description, Model::solvesSystem, {Model::parameters.begin(), Model::parameters.end()},
 			                                Model::unbalancedLevels, Model::unbalancedMeansBlocked};
 		        },
 		        makeFlowModel(name)));

@@ -2,6 +2,7 @@
 // FlowModel below; the registry of names (and the "valid: ..." list in errors) is built from this
 // variant, and FluidModel and the drag reach a model only through what each one declares:
 //   name                      its flowModel name;
+//   description               what it is, in a few words (flowModel's help);
 //   storage                   the cells it stores and solves (FlowStorage);
 //   velocityComponents        1: it writes fluidVelocity, along d; 3: also fluidVelocityVector;
 //   solvesSystem              whether an update solves a linear system over the cells;
@@ -39,6 +40,7 @@ int fluidVelocityComponents(const FlowModel& model);
 // What each model declares of itself for the host, in registry order.
 struct FlowModelTraits {
 	std::string name;
+	std::string description;
 	bool solvesSystem {false};
 	std::vector<std::string> parameters;
 	std::string unbalancedLevels;

@@ -15,6 +15,7 @@ struct PressureSolveReport;
 
 struct LevelFlow {
 	static constexpr const char* name = "level";
+	static constexpr const char* description = "one dimension, each level's flux shared by its open cells (the reference model)"; // flowModel's help
 	static constexpr FlowStorage storage = FlowStorage::occupiedBlock;
 	static constexpr int velocityComponents = 1; // fluidVelocity, along d
 	static constexpr bool solvesSystem = false;   // each level's balance in closed form

@@ -15,6 +15,8 @@ namespace sfe {
 
 struct PressureFlow {
 	static constexpr const char* name = "pressure";
+	static constexpr const char* description = "three dimensions, one potential solve on the whole grid, so that the fluid goes around "
+	                                           "obstacles and jets spread (under yade.mpy every rank solves the whole grid)"; // flowModel's help
 	static constexpr FlowStorage storage = FlowStorage::wholeGrid;
 	static constexpr int velocityComponents = 3; // fluidVelocityVector
 	static constexpr bool solvesSystem = true;    // one linear system over the open cells at each update

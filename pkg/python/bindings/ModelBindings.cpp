@@ -268,12 +268,13 @@ namespace {
 		return d;
 	}
 	bp::list flowModelList() { return listOf(flowModelNames()); }
-	// {model: {solvesSystem, parameters, unbalancedLevels, unbalancedMeansBlocked}}, as each declares it.
+	// {model: {description, solvesSystem, parameters, unbalancedLevels, unbalancedMeansBlocked}}, as each declares it.
 	bp::dict flowModelTraitsDict()
 	{
 		bp::dict d;
 		for (const FlowModelTraits& t : flowModelTraits()) {
 			bp::dict one;
+			one["description"] = t.description;
 			one["solvesSystem"] = t.solvesSystem;
 			one["parameters"] = listOf(t.parameters);
 			one["unbalancedLevels"] = t.unbalancedLevels;
