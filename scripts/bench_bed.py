@@ -2,8 +2,9 @@
 # this one run. The bed is a hexagonal packing of touching spheres, so every contact is active.
 # Run with:  yade -n -j2 -x scripts/bench_bed.py [N] [--table doc/perf/bench_bed.md]      (default N = 50000)
 # "added (wall)" is the smallest over the repeats of a whole step against the bare step of the same
-# repeat; "engine/bare" is the engine's own Engine.execTime over the bare step, the steadier of the
-# two on a noisy machine. YADE's own HydroForceEngine, on every sphere with the fluid at rest, shows
+# repeat, and "below noise" where it is within the bare step's own spread over the repeats;
+# "engine/bare" is the engine's own Engine.execTime over the bare step, the steadier of the two on a
+# noisy machine, and a difference of two own times within their spreads is said to be below noise. YADE's own HydroForceEngine, on every sphere with the fluid at rest, shows
 # what native YADE code adds to the same step. The pressure model (flowModel='pressure') runs beside
 # the level model, at every step and at fieldUpdateInterval=10.
 import sys
@@ -16,7 +17,7 @@ from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, InsertionSor
 
 from simplifiedfluid import SimplifiedFluidEngine
 from simplifiedfluid.progress import Progress
-from simplifiedfluid.benchmarking import Table, floorEngine, hydroEngine, tableOption, writeFragment
+from simplifiedfluid.benchmarking import Table, aboveNoise, floorEngine, hydroEngine, spreadOf, tableOption, writeFragment
 
 n = int(float(sys.argv[1])) if len(sys.argv) > 1 and sys.argv[1][0].isdigit() else 50000
 tablePath = tableOption(sys.argv)
@@ -73,26 +74,40 @@ configs = [('SchillerNaumann, field every step', lambda: fluid()),
            ('bridge floor: state read + zero force', floor),
            ("YADE's HydroForceEngine (C++), fluid at rest", lambda: hydroEngine(len(O.bodies), region))]
 REPEATS = 5  # interleaved; the minimum of each is kept
-bare, wall, added, own = float('inf'), {}, {}, {}
+bares, wall, added, owns = [], {}, {}, {}
 progress = Progress('bench_bed', REPEATS)
 for repeat in range(REPEATS):
     bareNow = measure([])[0]
-    bare = min(bare, bareNow)
+    bares.append(bareNow)
     for name, make in configs:
         w, e = measure([make()])
         a = w / bareNow - 1  # against the bare step of the same repeat: minima of different repeats can fall minutes apart
-        wall[name], added[name], own[name] = min(wall.get(name, w), w), min(added.get(name, a), a), min(own.get(name, e), e)
+        wall[name], added[name] = min(wall.get(name, w), w), min(added.get(name, a), a)
+        owns.setdefault(name, []).append(e)
     progress.done(f'repeat {repeat + 1}, {len(configs) + 1} configurations')
-table = Table(f'Settled bed of {len(O.bodies)} spheres: bare step {bare * 1e3:.2f} ms ({bare / len(O.bodies) * 1e9:.0f} ns per particle)',
+bare, bareSpread = min(bares), spreadOf(bares) / min(bares)
+own = {name: min(times) for name, times in owns.items()}
+table = Table(f'Settled bed of {len(O.bodies)} spheres: bare step {bare * 1e3:.2f} ms ({bare / len(O.bodies) * 1e9:.0f} ns per particle), '
+              f'its spread over the repeats {bareSpread * 100:.1f}% ("below noise": an added time within it)',
               ('engine', 'step [ms]', 'added (wall)', 'engine/bare'))
 for name, _ in configs:
-    table.add(name, f'{wall[name] * 1e3:.2f}', f'{added[name] * 100:.1f}%', f'{own[name] / bare * 100:.1f}%')
+    table.add(name, f'{wall[name] * 1e3:.2f}', f'{added[name] * 100:.1f}%' if aboveNoise(added[name], bareSpread) else 'below noise',
+              f'{own[name] / bare * 100:.1f}%')
 print(table.text())
-floorShare = own['bridge floor: state read + zero force'] / bare * 100
-note = (f"With fieldUpdateInterval=10 the engine's own time above the floor is "
-        f"{own['SchillerNaumann, fieldUpdateInterval=10'] / bare * 100 - floorShare:.1f}% of the bare step (floor {floorShare:.1f}%).")
-pressureAbove = (own["flowModel='pressure', fieldUpdateInterval=10"] - own['SchillerNaumann, fieldUpdateInterval=10']) / bare * 100
-pressureNote = f"At fieldUpdateInterval=10 the pressure model's own time is {pressureAbove:.1f}% of the bare step above the level model's."
+
+
+def ownAbove(name, reference):
+    """name's own time above reference's, in % of the bare step, or 'below noise' within their spreads."""
+    difference, spread = (own[name] - own[reference]) / bare, max(spreadOf(owns[name]), spreadOf(owns[reference])) / bare
+    return (f'{difference * 100:.1f}% of the bare step' if aboveNoise(difference, spread) else
+            f"below noise (the own times' spread is {spread * 100:.1f}% of the bare step)")
+
+
+FLOOR, INTERVAL10 = 'bridge floor: state read + zero force', 'SchillerNaumann, fieldUpdateInterval=10'
+PRESSURE10 = "flowModel='pressure', fieldUpdateInterval=10"
+note = (f"With fieldUpdateInterval=10 the engine's own time above the floor is {ownAbove(INTERVAL10, FLOOR)}; "
+        f"the floor is {own[FLOOR] / bare * 100:.1f}%.")
+pressureNote = f"At fieldUpdateInterval=10 the pressure model's own time above the level model's is {ownAbove(PRESSURE10, INTERVAL10)}."
 print(note)
 print(pressureNote)
 if tablePath:

@@ -42,7 +42,8 @@ from yade.wrapper import ForceEngine, ForceResetter, NewtonIntegrator
 from simplifiedfluid import SimplifiedFluidEngine
 from simplifiedfluid.progress import Progress
 from simplifiedfluid.benchmarking import (Table, demEngines, floorEngine, heapInUse, hydroEngine, looseCloud, looseCloudBox,
-                                          readStateThroughFunction, setWholeGrid, tableOption, visitEveryCell, writeFragment)
+                                          readStateThroughFunction, setWholeGrid, spreadOf, aboveNoise, tableOption, visitEveryCell,
+                                          writeFragment)
 
 TALL = 20
 # From a million spheres the step has no collider and no contacts: the collider's first sweep along
@@ -223,8 +224,8 @@ own = {key: (v if v < inf else nan) for key, v in own.items()}
 fmt = lambda v, digits=1: f'{v:.{digits}f}' if v == v and abs(v) < inf else '-'  # '-': not measured
 # The bare step's own spread over its repeats (largest less smallest): an added wall time within it
 # cannot be told from the noise, and is said so rather than printed as a figure.
-noise = {key: (max(ws) - min(ws) if len(ws) > 1 else inf) for key, ws in bareWalls.items()}
-audible = lambda v, n, drive: v == v and v > noise[n, drive]  # a negative one is noise too: nothing makes the step faster
+noise = {key: spreadOf(ws) for key, ws in bareWalls.items()}
+audible = lambda v, n, drive: aboveNoise(v, noise[n, drive])
 fmtAdded = lambda v, n, drive: fmt(v) if v != v or audible(v, n, drive) else 'below noise'
 wallTable = Table('Wall time added to a step [us] (the minimum over interleaved repeats less the bare step\'s minimum; "below noise": '
                   'within the bare step\'s spread over its repeats, in the column "bare spread")',

@@ -15,7 +15,7 @@ from .hosting import stepperOf
 
 __all__ = ['looseCloud', 'looseCloudBox', 'heapInUse', 'demEngines', 'hydroEngine', 'floorEngine', 'setWholeGrid', 'visitEveryCell', 'storedBlock',
            'haloValues', 'mpiReducer', 'readStateThroughFunction', 'shiftStateLayout', 'StepTimer', 'Table', 'writeFragment',
-           'tableOption']
+           'tableOption', 'spreadOf', 'aboveNoise']
 
 CLOUD_RADIUS, CLOUD_SOLID_FRACTION = 0.001, 0.05
 
@@ -192,3 +192,16 @@ def writeFragment(path, command, tables, notes=()):
 def tableOption(argv):
     """The path after --table in argv, or None."""
     return argv[argv.index('--table') + 1] if '--table' in argv else None
+
+
+def spreadOf(values):
+    """The spread of repeated measurements of one thing, largest less smallest: a difference within it
+    cannot be told from the noise (inf with fewer than two)."""
+    values = list(values)
+    return max(values) - min(values) if len(values) > 1 else float('inf')
+
+
+def aboveNoise(value, spread):
+    """Whether a measured difference stands out of the noise. A negative one never does: nothing an
+    engine does makes the step faster."""
+    return value == value and value > spread
