@@ -41,7 +41,7 @@ from yade.wrapper import ForceEngine, ForceResetter, NewtonIntegrator
 
 from simplifiedfluid import SimplifiedFluidEngine
 from simplifiedfluid.progress import Progress
-from simplifiedfluid.benchmarking import (Table, demEngines, floorEngine, heapInUse, hydroEngine, looseCloud, looseCloudBox,
+from simplifiedfluid.benchmarking import (CLOUD_RADIUS, Table, demEngines, floorEngine, heapInUse, hydroEngine, looseCloud, looseCloudBox,
                                           readStateThroughFunction, setWholeGrid, spreadOf, aboveNoise, tableOption, visitEveryCell,
                                           writeFragment)
 
@@ -149,6 +149,9 @@ def runsFor(n):
         return [e]
 
     both, step = ('step', 'run'), ('step',)
+    # YADE's periodic collider refuses a sphere whose bounding box spans half the cell: in a cell
+    # narrower than about four diameters (N = 10) the periodic scenes are not measured ('-').
+    periodic = step if region[1][0] > 8 * CLOUD_RADIUS else ()
     oneForce = lambda: ForceEngine(ids=[0], force=(0, 0, 0))  # a scene whose forces YADE sums anyway, as contacts make it
     return {'hydro': (lambda: [hydroEngine(n, region)], both), 'forceEngine': (lambda: [ForceEngine(ids=list(range(n)), force=(0, 0, 0))], both),
             'oneForce': (lambda: [oneForce()], both), 'oneForceNative': (lambda: [oneForce(), fluid()], both),
@@ -159,8 +162,8 @@ def runsFor(n):
             'floor': (floor, step), 'floorFunction': (lambda: floor(False), step),
             'nativeFunction': (lambda: [stepped(fluid(), False)], step), 'tall': (lambda: [fluid(box=tallBox)], step), 'whole': (wholeGrid, step),
             'tenth': (lambda: [fluid(box=tenthBox)], step),
-            'periodic': (lambda: [fluid()], step), 'pressurePeriodic': (lambda: [fluid(flowModel='pressure')], step),
-            'cell': (lambda: [fluid(box='cell')], step), 'stretching': (lambda: [fluid(box='cell')], step),
+            'periodic': (lambda: [fluid()], periodic), 'pressurePeriodic': (lambda: [fluid(flowModel='pressure')], periodic),
+            'cell': (lambda: [fluid(box='cell')], periodic), 'stretching': (lambda: [fluid(box='cell')], periodic),
             'trilinear': (lambda: [fluid(fieldInterpolation='trilinear')], step), 'hat': (lambda: [fluid(volumeFractionMethod='hat')], step),
             'smoothing': (lambda: [fluid(smoothing=1)], step), 'diFelice2': (lambda: [fluid(dragLaw='DiFelice', cellSizeRelative=2)], step),
             'diFelice2Continuous': (lambda: [fluid(dragLaw='DiFelice', cellSizeRelative=2, fieldInterpolation='trilinear',
