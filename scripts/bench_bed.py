@@ -1,6 +1,7 @@
 # The engine's cost on a bed at rest with stock contact laws, next to the bare DEM step, all in
 # this one run. The bed is a hexagonal packing of touching spheres, so every contact is active.
-# Run with:  yade -n -j2 -x scripts/bench_bed.py [N] [--table doc/perf/bench_bed.md]      (default N = 50000)
+# Run with:  yade -n -j2 -x scripts/bench_bed.py [N] [--table doc/perf/bench_bed.md]      (default N = 50000;
+#            the packing fills the box of N spheres at a solid fraction of 0.74, so it holds about 1.6 to 1.8 N)
 # "added (wall)" is the smallest over the repeats of a whole step against the bare step of the same
 # repeat, and "below noise" where it is within the bare step's own spread over the repeats;
 # "engine/bare" is the engine's own Engine.execTime over the bare step, the steadier of the two on a
@@ -9,13 +10,14 @@
 # the level model, at every step and at fieldUpdateInterval=10.
 import sys
 import time
+import warnings
 
 from yade import O, pack
 from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, InsertionSortCollider, InteractionLoop,
                           Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom_FrictPhys_CundallStrack,
                           NewtonIntegrator)
 
-from simplifiedfluid import SimplifiedFluidEngine
+from simplifiedfluid import SimplifiedFluidEngine, SimplifiedFluidWarning
 from simplifiedfluid.progress import Progress
 from simplifiedfluid.benchmarking import Table, aboveNoise, floorEngine, hydroEngine, spreadOf, tableOption, writeFragment
 
@@ -59,7 +61,9 @@ def floor():
     O.loadTmp('bed')
     engine = fluid()
     O.engines = [ForceResetter(), engine]
-    O.step()
+    with warnings.catch_warnings():  # no integrator on purpose: the engine only sets up the floor's group and layout
+        warnings.simplefilter('ignore', SimplifiedFluidWarning)
+        O.step()
     runner, kept = floorEngine(engine)
     floors[:] = [engine, kept]
     return runner
@@ -74,6 +78,7 @@ configs = [('SchillerNaumann, field every step', lambda: fluid()),
            ('bridge floor: state read + zero force', floor),
            ("YADE's HydroForceEngine (C++), fluid at rest", lambda: hydroEngine(len(O.bodies), region))]
 REPEATS = 5  # interleaved; the minimum of each is kept
+BUSY_SPREAD = 0.6  # beyond this machine's own drift (up to 1.6 times, doc/performance.md): something else was running
 bares, wall, added, owns = [], {}, {}, {}
 progress = Progress('bench_bed', REPEATS)
 for repeat in range(REPEATS):
@@ -108,7 +113,10 @@ PRESSURE10 = "flowModel='pressure', fieldUpdateInterval=10"
 note = (f"With fieldUpdateInterval=10 the engine's own time above the floor is {ownAbove(INTERVAL10, FLOOR)}; "
         f"the floor is {own[FLOOR] / bare * 100:.1f}%.")
 pressureNote = f"At fieldUpdateInterval=10 the pressure model's own time above the level model's is {ownAbove(PRESSURE10, INTERVAL10)}."
-print(note)
-print(pressureNote)
+notes = [note, pressureNote]
+if bareSpread > BUSY_SPREAD:
+    notes.append(f"The bare step varied by {bareSpread * 100:.0f}% over the repeats, more than {BUSY_SPREAD * 100:.0f}%: the machine was busy, "
+                 "so the wall figures say little. The own times (engine/bare) are steadier; run again on a quiet machine.")
+print('\n'.join(notes))
 if tablePath:
-    writeFragment(tablePath, 'yade -n -j2 -x scripts/bench_bed.py' + (f' {n}' if n != 50000 else ''), [table], [note, pressureNote])
+    writeFragment(tablePath, 'yade -n -j2 -x scripts/bench_bed.py' + (f' {n}' if n != 50000 else ''), [table], notes)

@@ -56,12 +56,12 @@ class Attribute:
         self.name: str = name
         self.default: Any = default
         self.doc: str = doc
-        self.check = check
+        self.check: Callable[[str, Any], Any] = check
         self.level: str = level
 
     @property
     def unit(self):
-        """The unit the doc gives in brackets, '-' for none."""
+        """The unit the doc gives in (its first) brackets, '-' for none: a doc writes ranges and filters otherwise."""
         start, end = self.doc.find('['), self.doc.find(']')
         return self.doc[start + 1:end] if 0 <= start < end else '-'
 
@@ -296,7 +296,8 @@ ATTRIBUTES: list[Attribute] = [
     Attribute('volumeSamples', 4, "Sub-samples per axis of each cell the region's surface cuts, for volumeCorrection [-]. Input.",
               _integer(1), level='grid'),
     Attribute('volumeFractionMethod', 'centroid', "'centroid': a particle counts in the cell of its centre; 'overlap': "
-              "spread over the cells its sphere overlaps (volume conserved to round-off, slower). Input.",
+              "spread over the cells its sphere overlaps (volume conserved to round-off, slower); 'hat': spread over the 8 cells "
+              "around its centre with trilinear weights (cloud-in-cell, continuous as it moves) [-]. Input.",
               _choice(VOLUME_FRACTION_METHODS)),
     Attribute('voidfractionCorrection', True, "Interpolate the void fraction trilinearly at the particle (the laws that read it: "
               f"{', '.join(_simplifiedfluid.voidFractionLawNames())}). Input.",
@@ -305,7 +306,7 @@ ATTRIBUTES: list[Attribute] = [
               "[-]: 'cell', the values of the cell holding its centre (the reference's); 'trilinear', interpolated between the "
               "cell centres around it, continuous as it crosses a face (the drag the pressure gradient balances is spread with "
               "the same weights). Input.", _choice(FIELD_INTERPOLATIONS)),
-    Attribute('smoothing', 0, "Passes of the filter [1/4, 1/2, 1/4] along each axis over the binned particle volume and "
+    Attribute('smoothing', 0, "Passes of the filter (1/4, 1/2, 1/4) along each axis over the binned particle volume and "
               "momentum (and the drag the pressure gradient balances) [-]: each pass spreads a cell's content over about one "
               "cell and removes the pattern that alternates from cell to cell; the totals are conserved to round-off. 0: none. "
               "Input.", _integer(0)),
@@ -327,7 +328,7 @@ ATTRIBUTES: list[Attribute] = [
               "grow; 'auto', IC below 2 000 unknowns (where multigrid's setup costs more than it saves) and GAMG from there. PETSc starts "
               "at the first solve that uses it. Input.", _choice(PRESSURE_SOLVERS)),
     Attribute('inflowMask', None, "flowModel='pressure': the part of inflowVelocity that enters at each point of the region's "
-              "lower face, a callable f((x, y, z)) in [0, 1] evaluated at the face's cell centres when the grid is "
+              "lower face, a callable f((x, y, z)) from 0 to 1 evaluated at the face's cell centres when the grid is "
               "built (a jet: 1 inside the nozzle, 0 elsewhere); None: the whole face [-]. Input.", _inflowMask, level='grid'),
     Attribute('buoyancy', 'none', "'none'; 'hydrostatic' (-rho_f V_p g, g from NewtonIntegrator); or 'pressureGradient' "
               "(-V_p dp/dd from each level's momentum balance, needed for hindered settling and fluidisation). Input.",

@@ -16,6 +16,7 @@ __all__ = ['enable_simplified_fluid_model', 'SimplifiedFluidCommandError', 'COMM
 
 COMMAND_NAME = 'enable_simplified_fluid_model'
 DEFAULT_VOLUME_FRACTION_MAX = next(a.default for a in ATTRIBUTES if a.name == 'volumeFractionMax')
+_CHECKS = {a.name: a.check for a in ATTRIBUTES}
 
 
 class SimplifiedFluidCommandError(ValueError):
@@ -198,9 +199,16 @@ def parseCommand(command, regions=None, meshes=None, groups=None):
             missing = [w for w in obligatory if w not in given]
             what = (f"the obligatory word '{missing[0]}'" if len(missing) == 1 else
                     f"the obligatory words {', '.join(repr(w) for w in missing)} (in any order)")
-            words.fail(at, word, f"{what} of style {style}")
+            others = [name for name, (_, needed) in STYLES.items() if word in needed]
+            words.fail(at, word, f"{what} of style {style}" + (f"; only {', '.join(others)} takes '{word}'" if others else ''))
         given[words.take('')] = at
-        attributes[STYLE_ATTRIBUTES[word]] = _value(words, word, 'number', regions, meshes, groups)
+        attribute, valueAt = STYLE_ATTRIBUTES[word], words.position
+        value = _value(words, word, 'number', regions, meshes, groups)
+        try:  # the attribute's own range, refused here with the word's place
+            _CHECKS[attribute](attribute, value)
+        except ValueError as error:
+            words.fail(valueAt, words.words[valueAt], f"a value that {attribute} accepts after '{word}' ({error})")
+        attributes[attribute] = value
     while words.peek() is not None:
         at = words.position
         name = words.take('')
@@ -291,7 +299,9 @@ def referenceTable():
               'The command spells the laws as the reference code does (`Schiller_Naumann`, `const_Cd`), the attribute',
               '`dragLaw` without the underscore (`SchillerNaumann`, `constCd`). Each place refuses the other\'s',
               'spelling and names its own; the same holds for `buoyancy pressure_gradient` and `buoyancy=\'pressureGradient\'`.', '',
-              '## Keywords', '', '| keyword | attribute | type | default | what it does |', '|---|---|---|---|---|']
+              '## Keywords', '', '`id` and `particle_group` come before the style; every other keyword after the style\'s obligatory words,',
+              'in any order.', '',
+              '| keyword | attribute | type | default | what it does |', '|---|---|---|---|---|']
     for keyword, (attribute, kind) in COMMAND_KEYWORDS.items():
         if attribute == 'label':  # YADE's own engine attribute
             default, doc = "''", "The engine's YADE label: with it the engine is reachable as a global of that name."

@@ -128,7 +128,12 @@ MALFORMED = [
     ('DiFelice fluid_density 1 region water', "word 4 'region': expected the obligatory word 'fluid_viscosity' of style DiFelice"),
     ('DiFelice fluid_density 1 fluid_density 2 fluid_viscosity 1 region water',
      "word 4 'fluid_density': expected each obligatory word once ('fluid_density' is already word 2)"),
-    ('DiFelice Cd 0.4 fluid_viscosity 1 fluid_density 1 region water', "word 2 'Cd': expected the obligatory words"),
+    ('DiFelice Cd 0.4 fluid_viscosity 1 fluid_density 1 region water', "word 2 'Cd': expected the obligatory words 'fluid_viscosity', "
+     "'fluid_density' (in any order) of style DiFelice; only const_Cd takes 'Cd'"),
+    ('const_Cd Cd -1 fluid_viscosity 1 fluid_density 1 region water',
+     "word 3 '-1': expected a value that Cd accepts after 'Cd' (Cd: must be > 0"),
+    ('DiFelice fluid_viscosity 1 fluid_density -3 region water',
+     "word 5 '-3': expected a value that fluidDensity accepts after 'fluid_density' (fluidDensity: must be >= 0"),
     ('DiFelice fluid_viscosity 1 region water', "word 4 'region': expected the obligatory word 'fluid_density'"),
     ('const_Cd fluid_viscosity 1 fluid_density 1 region water', "word 6 'region': expected the obligatory word 'Cd' of style const_Cd"),
     ('SchillerNaumann fluid_viscosity 1 fluid_density 1 region water',

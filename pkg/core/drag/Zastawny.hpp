@@ -70,7 +70,9 @@ inline constexpr Vocabulary<Zastawny::Coefficients, 2> zastawnyShapes {
 
 inline const LawParameters<Zastawny, 2> Zastawny::parameters {{
         {{"zastawnyCoefficients", {"ellipsoid5:4", {}}, {9, -INFINITY, true, false, zastawnyShapes.names(), false, "a0..a8"},
-          "Zastawny a0..a8: 'ellipsoid5:4', 'ellipsoid5:2' or 9 numbers [-]."},
+          "Zastawny a0..a8 in C_d = C_d0 + (C_d90 - C_d0) sin^a0 phi, C_d0 = a1/Re^a2 + a3/Re^a4, C_d90 = a5/Re^a6 + a7/Re^a8 "
+          "(valid for 0.1 <= Re <= 300): the published sets 'ellipsoid5:4' and 'ellipsoid5:2' (ellipsoids of aspect ratio 5:4 and "
+          "5:2, simplifiedfluid.ZASTAWNY_SHAPES) or 9 numbers [-]."},
          [](Zastawny& law, const ParameterValue& v) {
 	         if (!v.word.empty())
 		         law.a = zastawnyShapes.parse(v.word);
@@ -79,7 +81,8 @@ inline const LawParameters<Zastawny, 2> Zastawny::parameters {{
          },
          [](const Zastawny& law) { return ParameterValue {{}, {law.a.begin(), law.a.end()}}; }},
         {{"symmetryAxis", {}, {3, -INFINITY, true, true, {}, true, "(x, y, z)"},
-          "Zastawny: the particle's symmetry axis in its own frame, rotated by its orientation; None gives phi = 0 (spheres)."},
+          "Zastawny: the particle's symmetry axis in its own frame, rotated by its orientation; phi is the angle between it and "
+          "the slip. None: phi = 0 for every particle, the axis along the slip (C_d0, not a sphere's drag)."},
          [](Zastawny& law, const ParameterValue& v) {
 	         law.symmetryAxis = v.unset() ? std::nullopt : std::optional<Eigen::Vector3d>(Eigen::Vector3d(v.numbers[0], v.numbers[1], v.numbers[2]));
          },
