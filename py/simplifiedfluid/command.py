@@ -215,11 +215,21 @@ def parseCommand(command, regions=None, meshes=None, groups=None):
         if name in _BEFORE_STYLE or name in STYLES or name not in COMMAND_KEYWORDS:
             valid = ', '.join(k for k in COMMAND_KEYWORDS if k not in _BEFORE_STYLE)
             place = ' (it goes before the style)' if name in _BEFORE_STYLE else ''
-            words.fail(at, name, f"a field keyword{place}: {valid}")
+            words.fail(at, name, f"a field keyword{place}: {valid}" + _attributeHint(name))
         keyword(name)
     if 'region' not in attributes:
         words.fail(len(words.words), None, "the mandatory keyword 'region' and a region-ID")
     return attributes
+
+
+def _attributeHint(word):
+    """For a word the command does not have but the engine has as an attribute (symmetry_axis, or
+    symmetryAxis): where to set it."""
+    head, *rest = word.split('_')
+    name = head + ''.join(part[:1].upper() + part[1:] for part in rest)
+    if name not in _CHECKS or any(attribute == name for attribute, _ in COMMAND_KEYWORDS.values()):
+        return ''
+    return f"; the reference command has no word for {name}: set it on the engine the command returns (engine.{name} = ...)"
 
 
 def enable_simplified_fluid_model(command: str, regions: Optional[dict] = None, meshes: Optional[dict] = None,

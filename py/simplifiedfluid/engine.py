@@ -265,8 +265,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
     def plotData(self, prefix: str = '') -> Dict[str, float]:
         """Scalars for yade.plot, e.g. plot.addData(t=O.time, **fluid.plotData()): meanFluidVelocity [m/s],
         pressureDrop [Pa] (the pressure less hydrostatic, across the region; only with
-        buoyancy='pressureGradient'), maxLevelResidual [-], groupSize, clippedCells, unsolvedCells and
-        unsolvedLevels. No value is NaN. prefix goes before each key (for two engines in one plot).
+        buoyancy='pressureGradient'), maxLevelResidual [-], groupSize, clippedCells, unsolvedCells,
+        unsolvedLevels and outsideRegion. No value is NaN. prefix goes before each key (for two engines in one plot).
         Under yade.mpy call it on every rank. Output."""
         O = wrapper.Omega()
         gravity = next((tuple(e.gravity) for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), (0.0, 0.0, 0.0))

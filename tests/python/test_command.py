@@ -130,6 +130,10 @@ MALFORMED = [
      "word 4 'fluid_density': expected each obligatory word once ('fluid_density' is already word 2)"),
     ('DiFelice Cd 0.4 fluid_viscosity 1 fluid_density 1 region water', "word 2 'Cd': expected the obligatory words 'fluid_viscosity', "
      "'fluid_density' (in any order) of style DiFelice; only const_Cd takes 'Cd'"),
+    ('Zastawny fluid_viscosity 1 fluid_density 1 region water symmetry_axis 0 0 1',
+     "word 8 'symmetry_axis': expected a field keyword: region, cell_size_relative, direction"),
+    ('Zastawny fluid_viscosity 1 fluid_density 1 region water symmetry_axis 0 0 1',
+     "; the reference command has no word for symmetryAxis: set it on the engine the command returns (engine.symmetryAxis = ...)"),
     ('const_Cd Cd -1 fluid_viscosity 1 fluid_density 1 region water',
      "word 3 '-1': expected a value that Cd accepts after 'Cd' (Cd: must be > 0"),
     ('DiFelice fluid_viscosity 1 fluid_density -3 region water',
