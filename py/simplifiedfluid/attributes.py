@@ -18,10 +18,10 @@ from numbers import Integral, Real
 from typing import Any, Callable
 
 from . import _simplifiedfluid
-from .combinations import closestName
+from .combinations import VOID_FRACTION_LAWS, closestName
 from .region import normaliseRegion
 
-__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'configureModel', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS', 'FLOW_MODELS', 'FLOW_MODEL_TRAITS', 'PRESSURE_SOLVERS', 'MESH_ROLES']
+__all__ = ['Attribute', 'ATTRIBUTES', 'referenceTable', 'isPythonName', 'LEVELS', 'LEVEL_OF', 'configureModel', 'MAX_CELLS', 'DIRECTIONS', 'BUOYANCY_MODES', 'BRIDGE_MODES', 'DRAG_INTEGRATIONS', 'ZASTAWNY_SHAPES', 'VOLUME_FRACTION_METHODS', 'FLOW_MODELS', 'DRAG_LAWS', 'FLOW_MODEL_TRAITS', 'PRESSURE_SOLVERS', 'MESH_ROLES']
 
 DIRECTIONS = ('x', 'y', 'z')
 BUOYANCY_MODES = ('none', 'hydrostatic', 'pressureGradient')
@@ -32,6 +32,7 @@ FIELD_INTERPOLATIONS = _WORDS['fieldInterpolation']
 BRIDGE_MODES = ('auto', 'native', 'python')
 DRAG_INTEGRATIONS = _WORDS['dragIntegration']
 FLOW_MODELS = _WORDS['flowModel']
+DRAG_LAWS = _WORDS['dragLaw']
 # What each flow model declares of itself (FlowModel.hpp): whether it solves a system, what an unbalanced level means.
 FLOW_MODEL_TRAITS = _simplifiedfluid.flowModelTraits()
 PRESSURE_SOLVERS = _WORDS['pressureSolver']
@@ -149,11 +150,6 @@ def _string(name, v):
     return v
 
 
-@_accepting(_words(_simplifiedfluid.dragLawNames()))
-def _dragLaw(name, v):
-    return _choice(tuple(_simplifiedfluid.dragLawNames()))(name, v)
-
-
 @_accepting('None, or a list of distinct non-negative body ids')
 def _ids(name, v):
     if v is None:
@@ -255,7 +251,7 @@ def configureModel(model, v):
 
 
 ATTRIBUTES: list[Attribute] = [
-    Attribute('dragLaw', 'SchillerNaumann', _DRAG_LAW_HELP, _dragLaw),
+    Attribute('dragLaw', 'SchillerNaumann', _DRAG_LAW_HELP, _choice(DRAG_LAWS)),
     *_LAW_ATTRIBUTES,
     Attribute('fluidDensity', 0.0, "Fluid density rho_f [kg/m^3]. 0 gives zero drag (warned once). Input.", _number(0)),
     Attribute('fluidViscosity', 0.0, "Kinematic fluid viscosity nu = mu / rho_f [m^2/s] (water: 1e-6; HydroForceEngine's viscoDyn is "
@@ -300,7 +296,7 @@ ATTRIBUTES: list[Attribute] = [
               "around its centre with trilinear weights (cloud-in-cell, continuous as it moves) [-]. Input.",
               _choice(VOLUME_FRACTION_METHODS)),
     Attribute('voidfractionCorrection', True, "Interpolate the void fraction trilinearly at the particle (the laws that read it: "
-              f"{', '.join(_simplifiedfluid.voidFractionLawNames())}). Input.",
+              f"{', '.join(VOID_FRACTION_LAWS)}). Input.",
               _boolean),
     Attribute('fieldInterpolation', 'cell', "What a particle sees of the fluid velocity and of the pressure gradient "
               "[-]: 'cell', the values of the cell holding its centre (the reference's); 'trilinear', interpolated between the "

@@ -10,13 +10,14 @@ import difflib
 
 from . import _simplifiedfluid
 
-__all__ = ['LAW_PARAMETERS', 'MODEL_PARAMETERS', 'resolveChange', 'closestName']
+__all__ = ['LAW_PARAMETERS', 'MODEL_PARAMETERS', 'VOID_FRACTION_LAWS', 'resolveChange', 'closestName']
 
 # The attributes only one drag law reads: the parameters each law declares (lawParameters()).
 LAW_PARAMETERS = {name: law for law, parameters in _simplifiedfluid.lawParameters().items() for name, _, _, _ in parameters}
-# The attributes only one flow model reads.
 # The settings only one flow model reads, as each model declares them.
 MODEL_PARAMETERS = {p: model for model, t in _simplifiedfluid.flowModelTraits().items() for p in t['parameters']}
+# The laws whose coefficient reads the void fraction.
+VOID_FRACTION_LAWS = tuple(_simplifiedfluid.voidFractionLawNames())
 # Set together: one call that gives several values at once.
 _TOGETHER = "give both in one call, e.g. engine.set({})"
 
@@ -66,7 +67,7 @@ def resolveChange(current, changes, defaults):
                              f"which then can never be reached; raise it, or {together}")
         raise ValueError(f"volumeFractionThreshold: {threshold} can never be reached because volume fractions are clipped "
                          f"to volumeFractionMax={clip}; lower it, use 1 (never), or {together}")
-    readers = _simplifiedfluid.voidFractionLawNames()
+    readers = VOID_FRACTION_LAWS
     if values['voidFractionRefinement'] != 1 and values['dragLaw'] not in readers:
         raise ValueError(f"voidFractionRefinement: only the laws that read the void fraction ({', '.join(readers)}) use it, "
                          f"and dragLaw is {values['dragLaw']!r}; set voidFractionRefinement=1, or "
