@@ -58,6 +58,7 @@ add_library(sfcore STATIC
   pkg/core/flow/PressureFlow.cpp
   pkg/core/flow/PressureFlowSolver.cpp
   pkg/core/flow/PetscSystemSolver.cpp
+  pkg/core/flow/CellHierarchy.cpp
   pkg/core/flow/PressureFieldUpdate.cpp
   pkg/core/flow/PressureGradient.cpp
   # drag/: the drag laws and the assembly of the forces

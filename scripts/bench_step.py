@@ -30,7 +30,7 @@
 # table: two dilute clouds of about 13 and 50 cells a sphere, the engine against HydroForceEngine
 # there and against itself visiting every cell ("every cell"); and volumeFractionMethod='overlap'
 # against 'centroid' at cellSizeRelative 5, 3 and 2. The pressure table: flowModel='pressure' with
-# the field every step at cellSizeRelative 5, 3 and 2, pressureSolver 'auto' and 'IC', against the
+# the field every step at cellSizeRelative 5, 3 and 2, pressureSolver 'auto', 'GAMG' and 'IC', against the
 # level model's "centroid" at the same cells.
 import sys
 import time
@@ -171,7 +171,7 @@ def runsFor(n):
             **{f'{method}{csr}': ((lambda m=method, c=csr: [fluid(volumeFractionMethod=m, cellSizeRelative=c)]), step)
                for method in ('centroid', 'overlap') for csr in (5, 3, 2)},
             **{f'pressure{solver}{csr}': ((lambda s=solver, c=csr: [fluid(flowModel='pressure', pressureSolver=s, cellSizeRelative=c)]), step)
-               for solver in ('auto', 'IC') for csr in (5, 3, 2)},
+               for solver in ('auto', 'GAMG', 'IC') for csr in (5, 3, 2)},
             **{key: value for scene in DILUTE for key, value in diluteRuns(n, scene, fluid).items()}}
 
 
@@ -281,14 +281,16 @@ for n in sizes:
                 fmt(o(scene) / o(scene + 'Every'), 2)]
     row += [fmt(o(f'overlap{csr}') / o(f'centroid{csr}'), 2) for csr in (5, 3, 2)]
     costTable.add(*row)
-pressureTable = Table('Own time per particle-step [ns] of the pressure model, field every step, against the level model at the same cells',
-                      ('N', 'csr', 'cells', 'level', 'pressure (auto)', 'auto/level', 'pressure (IC)', 'IC/level', 'auto/IC'))
+pressureTable = Table('Own time per particle-step [ns] of the pressure model, field every step, against the level model at the same cells '
+                      '(auto: IC below 2 000 unknowns, GMG from there)',
+                      ('N', 'csr', 'cells', 'level', 'pressure (auto)', 'auto/level', 'pressure (GAMG)', 'GAMG/level', 'pressure (IC)', 'IC/level',
+                       'auto/GAMG', 'auto/IC'))
 for n in sizes:
     o = lambda k: own[n, k]
     for csr in (5, 3, 2):
-        a, ic, level = o(f'pressureauto{csr}'), o(f'pressureIC{csr}'), o(f'centroid{csr}')
-        pressureTable.add(str(n), str(csr), fmt(pressureCells.get((csr, n), nan), 0), fmt(level, 0), fmt(a, 0), fmt(a / level, 2), fmt(ic, 0),
-                          fmt(ic / level, 2), fmt(a / ic, 2))
+        a, gamg, ic, level = o(f'pressureauto{csr}'), o(f'pressureGAMG{csr}'), o(f'pressureIC{csr}'), o(f'centroid{csr}')
+        pressureTable.add(str(n), str(csr), fmt(pressureCells.get((csr, n), nan), 0), fmt(level, 0), fmt(a, 0), fmt(a / level, 2), fmt(gamg, 0),
+                          fmt(gamg / level, 2), fmt(ic, 0), fmt(ic / level, 2), fmt(a / gamg, 2), fmt(a / ic, 2))
 memoryTable = Table('Own time per particle-step [ns] and the heap an engine takes in its first 12 steps [bytes a sphere] (less the bare step\'s)',
                     ('N', 'HydroForce', 'SFE native', 'native/Hydro', 'HydroForce heap', 'SFE heap'))
 for n in sizes:
@@ -314,7 +316,7 @@ if table:
     # With --only, the tables that hold a measured configuration (the first two are the full run's).
     keysOf = {id(ownTable): [], id(wallTable): [], id(memoryTable): ['native', 'hydro'],
               id(costTable): [k for k in runs[sizes[0]] if k.startswith(('dilute', 'centroid', 'overlap'))],
-              id(pressureTable): [k for k in runs[sizes[0]] if k.startswith('pressureauto') or k.startswith('pressureIC')],
+              id(pressureTable): [k for k in runs[sizes[0]] if k.startswith(('pressureauto', 'pressureGAMG', 'pressureIC'))],
               id(fieldsTable): ['trilinear', 'hat', 'smoothing', 'diFelice2', 'diFelice2Continuous']}
     tables = [t for t in (ownTable, wallTable, memoryTable, fieldsTable, costTable, pressureTable)
               if not only or any(k in only.split(',') for k in keysOf[id(t)])]

@@ -181,6 +181,8 @@ BENCHMARK_CAPTURE(pressureSolve, warmIC, true, sfe::PressureLinearSolver::incomp
 BENCHMARK_CAPTURE(pressureSolve, coldIC, false, sfe::PressureLinearSolver::incompleteCholesky)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(pressureSolve, warmGAMG, true, sfe::PressureLinearSolver::gamg)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(pressureSolve, coldGAMG, false, sfe::PressureLinearSolver::gamg)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pressureSolve, warmGMG, true, sfe::PressureLinearSolver::geometric)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pressureSolve, coldGMG, false, sfe::PressureLinearSolver::geometric)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(pressureSolve, warmBoomerAMG, true, sfe::PressureLinearSolver::boomerAMG)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(pressureSolve, coldBoomerAMG, false, sfe::PressureLinearSolver::boomerAMG)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 // One drag benchmark for each registered law.

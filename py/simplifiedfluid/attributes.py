@@ -320,9 +320,9 @@ ATTRIBUTES: list[Attribute] = [
                                                                           FLOW_MODEL_TRAITS.items()) + '. Input.', _choice(FLOW_MODELS)),
     Attribute('pressureSolver', 'auto', "flowModel='pressure': how its linear system is solved, all to the same tolerance "
               "[-]: 'IC', Eigen's conjugate gradient with an incomplete Cholesky factor, whose iterations grow with the grid; "
-              "'GAMG', PETSc's with smoothed-aggregation multigrid, and 'BoomerAMG', with hypre's, whose iterations hardly "
-              "grow; 'auto', IC below 2 000 unknowns (where multigrid's setup costs more than it saves) and GAMG from there. PETSc starts "
-              "at the first solve that uses it. Input.", _choice(PRESSURE_SOLVERS)),
+              "'GAMG', PETSc's with smoothed-aggregation multigrid, 'BoomerAMG', with hypre's, and 'GMG', with PETSc's "
+              "geometric multigrid on the grid's cells halved, whose iterations hardly grow; 'auto', IC below 2 000 unknowns "
+              "(where multigrid's setup costs more than it saves) and GMG from there. PETSc starts at the first solve that uses it. Input.", _choice(PRESSURE_SOLVERS)),
     Attribute('inflowMask', None, "flowModel='pressure': the part of inflowVelocity that enters at each point of the region's "
               "lower face, a callable f((x, y, z)) from 0 to 1 evaluated at the face's cell centres when the grid is "
               "built (a jet: 1 inside the nozzle, 0 elsewhere); None: the whole face [-]. Input.", _inflowMask, level='grid'),

@@ -62,7 +62,7 @@ OUTPUTS = [
     Output('solveReport', 'attribute', "dict: iterations, relativeResidual, converged, unknowns, isolatedCells, solver", '-',
            "flowModel='pressure': the linear solve of the last field update; unknowns are the open cells connected to "
            "the outlet, isolatedCells the open cells cut off from it (they move with their particles), solver the "
-           "pressureSolver that solved it ('IC', 'GAMG' or 'BoomerAMG'). Zeros, and solver None, in the level model."),
+           "pressureSolver that solved it ('IC', 'GAMG', 'BoomerAMG' or 'GMG'). Zeros, and solver None, in the level model."),
     Output('clippedCells', 'attribute', 'int', '-', "Cells clipped to volumeFractionMax at the last field update."),
     Output('unsolvedCells', 'attribute', 'int', '-', "Cells whose fluid velocity no balance gave at the last field update "
            "(a level with no open cell; in the pressure model also cut off from the outlet or holding no fluid): they "

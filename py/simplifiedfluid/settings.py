@@ -5,6 +5,7 @@ import threading
 
 from .attributes import ATTRIBUTES, LEVEL_OF, LEVELS, isPythonName
 from .combinations import closestName, resolveChange
+from .outputs import OUTPUTS
 
 __all__ = ['Settings', 'NAMES', 'ATTRIBUTE', 'DEFAULTS', 'YADE_KEYWORDS', 'YADE_SETTABLE', 'RUNNER_KNOBS', 'unknownName',
            'checkLabel', 'checkKeywords']
@@ -22,8 +23,15 @@ RUNNER_KNOBS = ('command', 'iterPeriod', 'virtPeriod', 'realPeriod', 'nDo', 'nDo
 FRESH = len(LEVELS)
 
 
+_OUTPUT_KIND = {o.name: o.kind for o in OUTPUTS}
+
+
 def unknownName(name):
-    """The error text for a name that is neither an attribute nor YADE's own."""
+    """The error text for a name that is neither an attribute nor YADE's own (set, or read and missing)."""
+    if _OUTPUT_KIND.get(name) == 'attribute':
+        return f"{name}: an output, which the engine writes: it can be read (engine.{name}), not set"
+    if _OUTPUT_KIND.get(name) == 'method':
+        return f"{name}: a method of the engine, to call (engine.{name}(...)), not to set"
     if name in RUNNER_KNOBS:
         return (f"{name}: a PyRunner's {name} does not apply to SimplifiedFluidEngine, which runs at every step with a "
                 "command of its own; the field is rebuilt every fieldUpdateInterval steps")

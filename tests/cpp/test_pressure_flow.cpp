@@ -146,9 +146,12 @@ TEST(PressureFlow, AKeptFactorAndAWarmStartGiveTheFreshSolvesField)
 	// move, and a few cells close and open again (the unknowns change, so the factor is rebuilt). A
 	// solver that keeps its factor and starts from its last solutions gives, at every update, the
 	// field of a fresh solver, to the tolerance; so does a copy of it.
-	// With each linear solver, against a fresh incomplete Cholesky solve.
-	const GridGeometry g = makeTestGrid({{8, 5, 10}}, Vector3d(0.02, 0.03, 0.025), 2);
-	for (const auto method : {sfe::PressureLinearSolver::incompleteCholesky, sfe::PressureLinearSolver::gamg, sfe::PressureLinearSolver::boomerAMG}) {
+	// With each linear solver, against a fresh incomplete Cholesky solve; the geometric multigrid on
+	// a grid above its coarsest, so that it keeps a hierarchy of two grids.
+	for (const auto method : {sfe::PressureLinearSolver::incompleteCholesky, sfe::PressureLinearSolver::gamg, sfe::PressureLinearSolver::boomerAMG,
+	                          sfe::PressureLinearSolver::geometric}) {
+		const bool geometric = method == sfe::PressureLinearSolver::geometric;
+		const GridGeometry g = makeTestGrid(geometric ? std::array<int, 3> {{16, 10, 16}} : std::array<int, 3> {{8, 5, 10}}, Vector3d(0.02, 0.03, 0.025), 2);
 		std::mt19937 rng(5);
 		std::uniform_real_distribution<double> lambda(0.0, 0.5), v(-0.3, 0.3);
 		PressureCells cells = emptyCells(g);
@@ -187,7 +190,7 @@ TEST(PressureFlow, AKeptFactorAndAWarmStartGiveTheFreshSolvesField)
 }
 
 // Multigrid's iterations hardly grow with the grid, the incomplete Cholesky factor's do; the
-// automatic choice takes the factor on a small grid and multigrid on a large one.
+// automatic choice takes the factor on a small grid and geometric multigrid on a large one.
 TEST(PressureFlow, MultigridIterationsHardlyGrowWithTheGrid)
 {
 	const auto iterations = [](int side, sfe::PressureLinearSolver method, sfe::PressureLinearSolver* used = nullptr) {
@@ -207,6 +210,10 @@ TEST(PressureFlow, MultigridIterationsHardlyGrowWithTheGrid)
 	const int gamgSmall = iterations(12, sfe::PressureLinearSolver::gamg), gamgLarge = iterations(48, sfe::PressureLinearSolver::gamg);
 	const int icSmall = iterations(12, sfe::PressureLinearSolver::incompleteCholesky),
 	          icLarge = iterations(48, sfe::PressureLinearSolver::incompleteCholesky);
+	// 12^3 is below the geometric hierarchy's coarsest grid (solved directly): 16^3 has two levels.
+	const int gmgSmall = iterations(16, sfe::PressureLinearSolver::geometric), gmgLarge = iterations(48, sfe::PressureLinearSolver::geometric);
+	EXPECT_LE(gmgLarge, 2 * gmgSmall) << gmgSmall << " -> " << gmgLarge;
+	EXPECT_LT(gmgLarge, icLarge);
 	EXPECT_LE(gamgLarge, 2 * gamgSmall) << gamgSmall << " -> " << gamgLarge;
 	EXPECT_GT(icLarge, 2 * icSmall) << icSmall << " -> " << icLarge;
 	EXPECT_LT(gamgLarge, icLarge);
@@ -214,7 +221,56 @@ TEST(PressureFlow, MultigridIterationsHardlyGrowWithTheGrid)
 	iterations(12, sfe::PressureLinearSolver::automatic, &small);
 	iterations(16, sfe::PressureLinearSolver::automatic, &large); // 4 096 unknowns
 	EXPECT_EQ(small, sfe::PressureLinearSolver::incompleteCholesky);
-	EXPECT_EQ(large, sfe::PressureLinearSolver::gamg);
+	EXPECT_EQ(large, sfe::PressureLinearSolver::geometric);
+}
+
+// The geometric multigrid's hierarchy parts a closed plug and wraps the periodic sides: its solve,
+// over two grids at least, gives the incomplete Cholesky factor's field.
+TEST(PressureFlow, GeometricMultigridGivesTheFactorsFieldWithAPlugAndPeriodicSides)
+{
+	GridGeometry g = makeTestGrid({{14, 12, 20}}, Vector3d(0.02, 0.025, 0.02), 2);
+	g.periodic = {{true, true, false}};
+	std::mt19937 rng(3);
+	std::uniform_real_distribution<double> lambda(0.0, 0.5), v(-0.02, 0.02);
+	PressureCells cells = emptyCells(g);
+	for (std::int64_t c = 0; c < g.cellCount(); ++c) setCell(cells, c, lambda(rng), Vector3d(v(rng), v(rng), v(rng)), 10);
+	for (int i = 3; i < 9; ++i) // a closed plug across part of levels 8 to 10
+		for (int j = 0; j < 12; ++j)
+			for (int k = 8; k < 11; ++k) cells.closed[std::size_t(g.index(i, j, k))] = 1;
+	std::vector<Vector3d> u, reference;
+	PressureFlowSolver gmg, ic;
+	gmg.method = sfe::PressureLinearSolver::geometric;
+	ic.method = sfe::PressureLinearSolver::incompleteCholesky;
+	const auto report = gmg.solve(g, 0.01, cells, u);
+	ic.solve(g, 0.01, cells, reference);
+	ASSERT_TRUE(report.converged);
+	EXPECT_EQ(report.method, sfe::PressureLinearSolver::geometric);
+	EXPECT_EQ(report.unknowns, g.cellCount() - 6 * 12 * 3);
+	EXPECT_LE(report.iterations, 20);
+	double scale = 0, worst = 0;
+	for (std::int64_t c = 0; c < g.cellCount(); ++c) scale = std::max(scale, reference[c].norm());
+	for (std::int64_t c = 0; c < g.cellCount(); ++c) worst = std::max(worst, (u[c] - reference[c]).norm());
+	EXPECT_LT(worst, 1e-8 * scale);
+}
+
+// With nothing to solve (every cell closed) the report still names the solver asked for.
+TEST(PressureFlow, AReportWithoutUnknownsNamesTheSolverAskedFor)
+{
+	const GridGeometry g = makeTestGrid({{4, 4, 4}}, Vector3d::Constant(0.02), 2);
+	PressureCells cells = emptyCells(g);
+	for (std::int64_t c = 0; c < g.cellCount(); ++c) {
+		setCell(cells, c, 0.7, Vector3d(0, 0, -0.01), 10);
+		cells.closed[c] = 1;
+	}
+	for (const auto method : {sfe::PressureLinearSolver::geometric, sfe::PressureLinearSolver::gamg, sfe::PressureLinearSolver::incompleteCholesky}) {
+		PressureFlowSolver solver;
+		solver.method = method;
+		std::vector<Vector3d> u;
+		const auto report = solver.solve(g, 0.01, cells, u);
+		EXPECT_EQ(report.unknowns, 0);
+		EXPECT_EQ(report.iterations, 0);
+		EXPECT_EQ(report.method, method);
+	}
 }
 
 // ---- closed cells and a partial inflow ----------------------------------------------------------

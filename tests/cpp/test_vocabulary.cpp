@@ -29,7 +29,7 @@ TEST(Vocabulary, EachWordParsesToItsValueAndBack)
 {
 	expectRoundTrip(binningMethods, 3);
 	expectRoundTrip(fieldInterpolations, 2);
-	expectRoundTrip(pressureSolvers, 4);
+	expectRoundTrip(pressureSolvers, 5);
 	expectRoundTrip(meshRoles, 3);
 	expectRoundTrip(dragIntegrations, 2);
 	EXPECT_EQ(zastawnyShapes.parse("ellipsoid5:2"), Zastawny::ellipsoid5to2);
@@ -42,7 +42,7 @@ TEST(Vocabulary, AnUnknownWordIsRefusedWithEveryWordInOrder)
 		pressureSolvers.parse("ILU");
 		FAIL();
 	} catch (const std::invalid_argument& e) {
-		EXPECT_STREQ(e.what(), "pressureSolver: unknown 'ILU'; valid: auto, IC, GAMG, BoomerAMG");
+		EXPECT_STREQ(e.what(), "pressureSolver: unknown 'ILU'; valid: auto, IC, GAMG, BoomerAMG, GMG");
 	}
 	EXPECT_EQ(fieldInterpolations.names(), (std::vector<std::string> {"trilinear", "cell"}));
 	EXPECT_THROW(binningMethods.parse("Centroid"), std::invalid_argument); // words are exact

@@ -119,14 +119,35 @@ def test_the_pressure_models_inflow_mask_and_grid_are_checked_at_the_grid(O):
         cloudEngine(**big).checkScene()
 
 
+def test_petsc_options_cannot_change_the_geometric_levels():
+    """PETSC_OPTIONS may change PETSc's options, not GMG's levels, which the grid gives: PCMG would coarsen
+    a grid it does not have and stop the process. The step is refused, naming the option, and the
+    scene goes on with another solver."""
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'yade_scripts', 'geometric_levels_option.py')
+    run = subprocess.run(['yade', '-n', '-x', script], capture_output=True, text=True, timeout=300,
+                         env=dict(os.environ, PETSC_OPTIONS='-sfe_pressure_pc_mg_levels 2', PYTHONPATH=os.environ['SFE_PYTHONPATH']))
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    assert ("RESULT refused ValueError: pressureSolver='GMG': PETSC_OPTIONS cannot set its levels "
+            "(-sfe_pressure_pc_mg_levels 2): the grid gives 3") in run.stdout, run.stdout[-2000:]
+    assert 'RESULT then IC True' in run.stdout
+
+
+def test_an_output_is_read_not_set(O):
+    fluid = cloudEngine()
+    with pytest.raises(AttributeError, match=r"^solveReport: an output, which the engine writes: it can be read \(engine.solveReport\), not set$"):
+        fluid.solveReport = {}
+    with pytest.raises(AttributeError, match=r"^fluidForce: a method of the engine, to call \(engine.fluidForce\(...\)\), not to set$"):
+        fluid.set(fluidForce=1)
+
+
 def test_the_pressure_solvers_give_the_same_forces(O):
-    """The three linear solvers reach one tolerance: the same forces to 1e-8 of the largest; the report names
+    """The four linear solvers reach one tolerance: the same forces to 1e-8 of the largest; the report names
     the one used ('auto' takes IC on a small grid), and none in the level model; a misspelled name is
     refused when set."""
     ids = randomCloud(O, 300, BOX)
     O.saveTmp('cloud')
     forces = {}
-    for solver in ('IC', 'GAMG', 'BoomerAMG', 'auto'):
+    for solver in ('IC', 'GAMG', 'BoomerAMG', 'GMG', 'auto'):
         O.loadTmp('cloud')
         fluid = cloudEngine(flowModel='pressure', inflowVelocity=0.02, pressureSolver=solver)
         O.engines = standardEngines(fluid, integrate=False)
@@ -136,9 +157,9 @@ def test_the_pressure_solvers_give_the_same_forces(O):
         forces[solver] = forcesOf(O, ids)
     scale = np.abs(forces['IC']).max()
     assert scale > 0
-    for solver in ('GAMG', 'BoomerAMG', 'auto'):
+    for solver in ('GAMG', 'BoomerAMG', 'GMG', 'auto'):
         assert np.abs(forces[solver] - forces['IC']).max() < 1e-8 * scale, solver
-    with pytest.raises(ValueError, match=r"pressureSolver: unknown 'amg' \(did you mean 'GAMG'\?\); valid: auto, IC, GAMG, BoomerAMG"):
+    with pytest.raises(ValueError, match=r"pressureSolver: unknown 'amg' \(did you mean 'GAMG'\?\); valid: auto, IC, GAMG, BoomerAMG, GMG"):
         fluid.pressureSolver = 'amg'
     O.loadTmp('cloud')  # the level model solves no system: its report is zeros and no solver
     level = cloudEngine(pressureSolver='GAMG')

@@ -1,4 +1,5 @@
 #include "PetscSystemSolver.hpp"
+#include "CellHierarchy.hpp"
 #include "ReusedPreconditioner.hpp"
 
 #include <petscksp.h>
@@ -34,6 +35,8 @@ struct PetscSystemSolver::State {
 	KSP ksp {nullptr};
 	std::vector<PetscInt> rowStart, columns; // K's pattern (the whole symmetric matrix, CSR)
 	PetscPreconditioner preconditioner {PetscPreconditioner::gamg};
+	std::vector<std::array<int, 3>> placesOfRows; // the geometric hierarchy's unknowns (empty: none built)
+	PetscInt geometricLevels {0};
 	int iterationsAfterBuild {0};
 	bool rebuildNext {true};
 
@@ -45,6 +48,7 @@ struct PetscSystemSolver::State {
 		if (x) VecDestroy(&x);
 		rowStart.clear();
 		columns.clear();
+		placesOfRows.clear();
 	}
 	~State() { release(); }
 };
@@ -52,9 +56,81 @@ struct PetscSystemSolver::State {
 PetscSystemSolver::PetscSystemSolver() : state(std::make_unique<State>()) { }
 PetscSystemSolver::~PetscSystemSolver() = default;
 
+namespace {
+	// The largest grid of the geometric hierarchy solved directly: the LU factor of a Galerkin
+	// operator (27 neighbours a cell) of a few hundred unknowns costs less than another level, while
+	// one of 1 331 made a cold solve of 1e4 cells three times slower.
+	constexpr std::int64_t coarsestGeometricUnknowns = 300;
+
+	Mat petscMatrix(const Eigen::SparseMatrix<double, Eigen::RowMajor, int>& m)
+	{
+		std::vector<PetscInt> rowStart(m.outerIndexPtr(), m.outerIndexPtr() + m.rows() + 1), columns(m.innerIndexPtr(), m.innerIndexPtr() + m.nonZeros());
+		Mat M = nullptr;
+		check(MatCreate(PETSC_COMM_SELF, &M), "MatCreate");
+		check(MatSetSizes(M, PetscInt(m.rows()), PetscInt(m.cols()), PetscInt(m.rows()), PetscInt(m.cols())), "MatSetSizes");
+		check(MatSetType(M, MATSEQAIJ), "MatSetType");
+		check(MatSeqAIJSetPreallocationCSR(M, rowStart.data(), columns.data(), m.valuePtr()), "MatSeqAIJSetPreallocationCSR");
+		return M;
+	}
+
+	// PETSC_OPTIONS may change the smoothers and the cycle, not the levels: PCMG would then coarsen a
+	// grid it does not have (PETSc's DMCoarsen on no DM stops the process).
+	void checkLevelsKept(PC pc, PetscInt built)
+	{
+		PCType type = nullptr;
+		check(PCGetType(pc, &type), "PCGetType");
+		if (std::string(type) != PCMG) return; // another preconditioner chosen by -sfe_pressure_pc_type
+		PetscInt levels = 0;
+		check(PCMGGetLevels(pc, &levels), "PCMGGetLevels");
+		if (levels != built)
+			throw std::invalid_argument("pressureSolver='GMG': PETSC_OPTIONS cannot set its levels (-sfe_pressure_pc_mg_levels " + std::to_string(levels)
+			                            + "): the grid gives " + std::to_string(built));
+	}
+
+	// PCMG on the hierarchy of `places`: Galerkin coarse operators, V-cycles with one symmetric
+	// Gauss-Seidel sweep (Richardson on SOR's symmetric sweep) before and after each correction,
+	// PETSc's direct solve (LU) on the coarsest grid. PETSC_OPTIONS can change the smoothers and the
+	// cycle after (KSPSetFromOptions), not the levels (checkLevelsKept).
+	PetscInt setGeometricMultigrid(PC pc, const UnknownCells& places)
+	{
+		const CellHierarchy h = buildCellHierarchy(places.shape, places.periodic, places.cells, coarsestGeometricUnknowns);
+		const PetscInt levels = PetscInt(h.prolongation.size()) + 1;
+		check(PCSetType(pc, PCMG), "PCSetType");
+		check(PCMGSetLevels(pc, levels, nullptr), "PCMGSetLevels");
+		check(PCMGSetType(pc, PC_MG_MULTIPLICATIVE), "PCMGSetType");
+		check(PCMGSetCycleType(pc, PC_MG_CYCLE_V), "PCMGSetCycleType");
+		check(PCMGSetGalerkin(pc, PC_MG_GALERKIN_BOTH), "PCMGSetGalerkin");
+		// The coarsest grid (the only one when the system is that small) is solved directly.
+		KSP coarse = nullptr;
+		PC direct = nullptr;
+		check(PCMGGetCoarseSolve(pc, &coarse), "PCMGGetCoarseSolve");
+		check(KSPSetType(coarse, KSPPREONLY), "KSPSetType");
+		check(KSPGetPC(coarse, &direct), "KSPGetPC");
+		check(PCSetType(direct, PCLU), "PCSetType");
+		// PETSc's level 0 is the coarsest; the hierarchy's level 0 is the finest.
+		for (PetscInt l = 1; l < levels; ++l) {
+			Mat P = petscMatrix(h.prolongation[std::size_t(levels - 1 - l)]);
+			check(PCMGSetInterpolation(pc, l, P), "PCMGSetInterpolation");
+			check(MatDestroy(&P), "MatDestroy"); // PCMG holds its own reference
+			KSP smoother = nullptr;
+			PC sweep = nullptr;
+			check(PCMGGetSmoother(pc, l, &smoother), "PCMGGetSmoother");
+			check(KSPSetType(smoother, KSPRICHARDSON), "KSPSetType");
+			check(KSPSetTolerances(smoother, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT, 1), "KSPSetTolerances");
+			check(KSPSetNormType(smoother, KSP_NORM_NONE), "KSPSetNormType");
+			check(KSPGetPC(smoother, &sweep), "KSPGetPC");
+			check(PCSetType(sweep, PCSOR), "PCSetType");
+			check(PCSORSetSymmetric(sweep, SOR_LOCAL_SYMMETRIC_SWEEP), "PCSORSetSymmetric");
+		}
+		return levels;
+	}
+}
+
 PetscSolveReport PetscSystemSolver::solve(const Eigen::SparseMatrix<double>& lowerK, const Eigen::VectorXd& bIn, Eigen::VectorXd& xInOut,
-                                          double tolerance, PetscPreconditioner preconditioner)
+                                          double tolerance, PetscPreconditioner preconditioner, const UnknownCells* places)
 {
+	if (preconditioner == PetscPreconditioner::geometric && (!places || places->cells.size() != std::size_t(lowerK.rows())))
+		throw std::invalid_argument("PetscSystemSolver: the geometric preconditioner needs the cell of every unknown");
 	startPetsc();
 	State& s = *state;
 	Eigen::SparseMatrix<double, Eigen::RowMajor, PetscInt> full = lowerK.selfadjointView<Eigen::Lower>();
@@ -62,8 +138,10 @@ PetscSolveReport PetscSystemSolver::solve(const Eigen::SparseMatrix<double>& low
 	const PetscInt n = PetscInt(full.rows()), nonZeros = PetscInt(full.nonZeros());
 	const PetscInt* outer = full.outerIndexPtr();
 	const PetscInt* inner = full.innerIndexPtr();
+	// The geometric hierarchy is that of the unknowns' cells: other cells make another pattern.
 	const bool samePattern = s.K && PetscInt(s.rowStart.size()) == n + 1 && std::equal(outer, outer + n + 1, s.rowStart.begin())
-	                         && PetscInt(s.columns.size()) == nonZeros && std::equal(inner, inner + nonZeros, s.columns.begin());
+	                         && PetscInt(s.columns.size()) == nonZeros && std::equal(inner, inner + nonZeros, s.columns.begin())
+	                         && (preconditioner != PetscPreconditioner::geometric || s.placesOfRows == places->cells);
 	PetscSolveReport report;
 	if (samePattern) {
 		PetscScalar* values = nullptr;
@@ -96,9 +174,13 @@ PetscSolveReport PetscSystemSolver::solve(const Eigen::SparseMatrix<double>& low
 		if (preconditioner == PetscPreconditioner::hypre) {
 			check(PCSetType(pc, PCHYPRE), "PCSetType");
 			check(PCHYPRESetType(pc, "boomeramg"), "PCHYPRESetType");
+		} else if (preconditioner == PetscPreconditioner::geometric) {
+			s.geometricLevels = setGeometricMultigrid(pc, *places);
+			s.placesOfRows = places->cells;
 		} else
 			check(PCSetType(pc, PCGAMG), "PCSetType");
 		check(KSPSetFromOptions(s.ksp), "KSPSetFromOptions");
+		if (preconditioner == PetscPreconditioner::geometric) checkLevelsKept(pc, s.geometricLevels);
 		s.preconditioner = preconditioner;
 		s.rebuildNext = true;
 	}

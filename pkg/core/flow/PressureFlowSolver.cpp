@@ -145,6 +145,7 @@ struct PressureFlowSolver::KeptSolve {
 	std::vector<Eigen::Triplet<double>> entries;
 	Eigen::SparseMatrix<double> K; // the solver refers to it between compute() and solve
 	PetscSystemSolver petsc;
+	UnknownCells places;
 };
 
 PressureFlowSolver::PressureFlowSolver() : kept(std::make_unique<KeptSolve>()) { }
@@ -187,12 +188,22 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 	Eigen::VectorXd b = Eigen::VectorXd::Zero(unknowns);
 	// The last two solutions on this solve's unknowns (columns), for the warm start.
 	Eigen::MatrixXd last(unknowns, phiBefore.empty() ? 1 : 2);
+	const PressureLinearSolver chosen = method != PressureLinearSolver::automatic ? method
+	                                    : unknowns < multigridFromUnknowns        ? PressureLinearSolver::incompleteCholesky
+	                                                                              : PressureLinearSolver::geometric;
+	// The geometric multigrid's hierarchy is built from where the unknowns sit.
+	const bool geometric = chosen == PressureLinearSolver::geometric;
+	UnknownCells& places = kept->places;
+	places.shape = grid.shape;
+	places.periodic = grid.periodic;
+	places.cells.resize(geometric ? std::size_t(unknowns) : 0);
 	for (std::int64_t c = 0; c < n; ++c) {
 		if (!solved[c]) continue;
 		const std::int64_t row = unknown[c];
 		last(row, 0) = phi[c];
 		if (last.cols() > 1) last(row, 1) = phiBefore[c];
 		const auto ijk = indicesOfCell(grid, c);
+		if (geometric) places.cells[std::size_t(row)] = ijk;
 		double diagonal = 0.0;
 		for (int a = 0; a < 3; ++a) {
 			const double area = grid.cellVolume() / grid.cellSize[a];
@@ -207,6 +218,7 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 		entries.emplace_back(row, row, diagonal);
 	}
 	PressureSolveReport report;
+	report.method = chosen; // also when there is nothing to solve
 	report.unknowns = unknowns;
 	report.isolatedCells = isolated;
 	if (unknowns > 0) {
@@ -220,9 +232,6 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 		const Eigen::MatrixXd Klast = K.selfadjointView<Eigen::Lower>() * last;
 		const Eigen::VectorXd weights = (last.transpose() * Klast).completeOrthogonalDecomposition().solve(last.transpose() * b);
 		Eigen::VectorXd x = last * weights;
-		report.method = method != PressureLinearSolver::automatic ? method
-		                : unknowns < multigridFromUnknowns        ? PressureLinearSolver::incompleteCholesky
-		                                                          : PressureLinearSolver::gamg;
 		if (!(b.norm() > 0.0))
 			x.setZero();
 		else if (report.method == PressureLinearSolver::incompleteCholesky) {
@@ -240,8 +249,10 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 			else if (preconditionerHasAged(report.iterations, kept->iterationsAfterRebuild))
 				cg.preconditioner().rebuildNext(); // the factor has aged: rebuilt at the next solve
 		} else {
-			const auto preconditioner = report.method == PressureLinearSolver::boomerAMG ? PetscPreconditioner::hypre : PetscPreconditioner::gamg;
-			report.iterations = kept->petsc.solve(K, b, x, tolerance, preconditioner).iterations;
+			const auto preconditioner = report.method == PressureLinearSolver::boomerAMG ? PetscPreconditioner::hypre
+			                            : geometric                                      ? PetscPreconditioner::geometric
+			                                                                             : PetscPreconditioner::gamg;
+			report.iterations = kept->petsc.solve(K, b, x, tolerance, preconditioner, &places).iterations;
 		}
 		report.relativeResidual = b.norm() > 0.0 ? (b - K.selfadjointView<Eigen::Lower>() * x).norm() / b.norm() : 0.0;
 		report.converged = report.relativeResidual <= 10 * tolerance;

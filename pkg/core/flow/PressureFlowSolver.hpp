@@ -41,17 +41,19 @@ struct PressureCells {
 };
 
 // How the linear system is solved: Eigen's conjugate gradient with an incomplete Cholesky factor
-// (no library beyond Eigen; its iterations grow with the grid), or PETSc's with algebraic
-// multigrid, PETSc's smoothed aggregation or hypre's BoomerAMG (PetscSystemSolver), whose
-// iterations hardly grow. All reach the same tolerance, so the fields agree to it. automatic: the
-// factor below multigridFromUnknowns unknowns, where multigrid's setup costs more than it saves,
-// and smoothed aggregation from there (in the engine, whose field changes from step to step, its
-// solves took a fifth to a tenth of the factor's iterations and less time from 2 000 unknowns).
-enum class PressureLinearSolver { automatic, incompleteCholesky, gamg, boomerAMG };
-inline constexpr Vocabulary<PressureLinearSolver, 4> pressureSolvers {
+// (no library beyond Eigen; its iterations grow with the grid), or PETSc's with multigrid
+// (PetscSystemSolver), algebraic (PETSc's smoothed aggregation or hypre's BoomerAMG) or geometric
+// (PETSc's PCMG on the grid's cells halved), whose iterations hardly grow. All reach the same
+// tolerance, so the fields agree to it. automatic: the factor below multigridFromUnknowns
+// unknowns, where multigrid's setup costs more than it saves, and geometric multigrid from there
+// (in the engine, whose field changes from step to step, its solves took a sixth to a twentieth of
+// the factor's iterations and less time from 2 000 unknowns, and less time than smoothed
+// aggregation's, whose hierarchy costs more to build and more to apply).
+enum class PressureLinearSolver { automatic, incompleteCholesky, gamg, boomerAMG, geometric };
+inline constexpr Vocabulary<PressureLinearSolver, 5> pressureSolvers {
         "pressureSolver",
         {{{"auto", PressureLinearSolver::automatic}, {"IC", PressureLinearSolver::incompleteCholesky}, {"GAMG", PressureLinearSolver::gamg},
-          {"BoomerAMG", PressureLinearSolver::boomerAMG}}}};
+          {"BoomerAMG", PressureLinearSolver::boomerAMG}, {"GMG", PressureLinearSolver::geometric}}}};
 constexpr std::int64_t multigridFromUnknowns = 2000;
 
 struct PressureSolveReport {
