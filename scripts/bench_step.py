@@ -295,10 +295,12 @@ memoryTable = Table('Own time per particle-step [ns] and the heap an engine take
                     ('N', 'HydroForce', 'SFE native', 'native/Hydro', 'HydroForce heap', 'SFE heap'))
 for n in sizes:
     o = lambda k: own[n, k]
-    # below a byte a sphere, the difference is the heap's noise: 0
+    # below a byte a sphere, the difference is the heap's noise: 0; below the bare step's own (an
+    # engine that took less than nothing), the heap's noise too, said so
     heapOf = lambda k: (lambda b: 0.0 if abs(b) < 1 else b)((heap[n, k] - heap[n, 'bare']) / n) if (n, k) in heap and (n, 'bare') in heap else nan
-    memoryTable.add(str(n), fmt(o('hydro'), 0), fmt(o('native'), 0), fmt(o('native') / o('hydro'), 2), fmt(heapOf('hydro'), 0),
-                    fmt(heapOf('native'), 0))
+    fmtHeap = lambda b: 'below noise' if b < 0 else fmt(b, 0)
+    memoryTable.add(str(n), fmt(o('hydro'), 0), fmt(o('native'), 0), fmt(o('native') / o('hydro'), 2), fmtHeap(heapOf('hydro')),
+                    fmtHeap(heapOf('native')))
 print(wallTable.text())
 print(ownTable.text())
 print(memoryTable.text())
