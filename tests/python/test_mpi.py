@@ -35,14 +35,15 @@ def relativeDifference(a, b):
     ('owners', 1, 'implicit', 'none', 'level', 'auto'), ('decomposition', 1, 'explicit', 'none', 'level', 'auto'),
     ('migration', 5, 'explicit', 'none', 'level', 'auto'), ('owners', 1, 'explicit', 'plate', 'level', 'auto'),
     ('owners', 1, 'explicit', 'closed', 'level', 'auto'), ('owners', 1, 'explicit', 'none', 'pressure', 'auto'),
-    ('migration', 5, 'implicit', 'plate', 'pressure', 'auto'), ('owners', 1, 'explicit', 'none', 'pressure', 'GAMG')])
+    ('migration', 5, 'implicit', 'plate', 'pressure', 'auto'), ('owners', 1, 'explicit', 'none', 'pressure', 'GAMG'),
+    ('owners', 1, 'explicit', 'none', 'pressure', 'GMG')])
 def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, integration, mesh, flowModel, solver):
     """owners: set by the script; decomposition: mpy.DOMAIN_DECOMPOSITION; migration: bodies cross
     between the workers and mpy reallocates them (REALLOCATE_FREQUENCY = 1); mesh: a rising plate of
     facets on the master drives the flow (sourceMesh), or a rising closed box whose interior leaves
     the effective volumes (volumeCorrection), which the master shares on the halo. In the pressure
     model every rank stores the whole grid, exchanges its sums with the others and solves it; rank 0
-    owns every cell; with pressureSolver='GAMG' PETSc starts on each rank beside mpy's MPI and solves there."""
+    owns every cell; with pressureSolver='GAMG' or 'GMG' PETSc starts on each rank beside mpy's MPI and solves there."""
     pressure = flowModel == 'pressure'
     serial, ranks = runColumn(tmp_path, 3, interval, mode, integration, mesh=mesh, flowModel=flowModel, solver=solver)
     assert all(len(serial) == len(r) >= 45 and [s['iter'] for s in serial] == [m['iter'] for m in r] for r in ranks)
