@@ -1,15 +1,11 @@
 #include "CellHierarchy.hpp"
+#include "grid/GridGeometry.hpp"
 
 #include <utility>
 
 namespace sfe {
 
 namespace {
-	std::int64_t indexOf(const std::array<int, 3>& shape, const std::array<int, 3>& ijk)
-	{
-		return (std::int64_t(ijk[0]) * shape[1] + ijk[1]) * shape[2] + ijk[2];
-	}
-
 	// Along one axis, the coarse cells a fine cell i takes its value from, with their weights: its
 	// parent, and the parent's neighbour on its side unless a wall or a single coarse cell is there.
 	struct AxisWeights {
@@ -40,22 +36,22 @@ CellHierarchy buildCellHierarchy(const std::array<int, 3>& shape, const std::arr
 	std::vector<std::array<int, 3>> fine = cells;
 	h.unknowns.push_back(std::int64_t(fine.size()));
 	while (std::int64_t(fine.size()) > coarsest) {
-		std::array<int, 3> coarseShape;
+		GridGeometry coarseGrid; // its shape alone: the cells' order
+		std::array<int, 3>& coarseShape = coarseGrid.shape;
 		for (int a = 0; a < 3; ++a) coarseShape[a] = fineShape[a] > 1 ? (fineShape[a] + 1) / 2 : 1;
 		if (coarseShape == fineShape) break;
+		// Each fine unknown's weights along the axes; the first cell of each is its parent.
+		std::vector<std::array<AxisWeights, 3>> weights(fine.size());
+		for (std::size_t r = 0; r < fine.size(); ++r)
+			for (int a = 0; a < 3; ++a) weights[r][a] = axisWeights(fine[r][a], fineShape[a], coarseShape[a], periodic[a]);
 		// The coarse unknowns: the parents of the fine ones, numbered in the coarse grid's cell order.
-		std::vector<int> number(std::size_t(coarseShape[0]) * coarseShape[1] * coarseShape[2], -1);
-		const auto parentOf = [&](const std::array<int, 3>& ijk) {
-			std::array<int, 3> p;
-			for (int a = 0; a < 3; ++a) p[a] = fineShape[a] > 1 ? ijk[a] / 2 : ijk[a];
-			return p;
-		};
-		for (const auto& ijk : fine) number[std::size_t(indexOf(coarseShape, parentOf(ijk)))] = 0;
+		std::vector<int> number(std::size_t(coarseGrid.cellCount()), -1);
+		for (const auto& w : weights) number[std::size_t(coarseGrid.index(w[0].cell[0], w[1].cell[0], w[2].cell[0]))] = 0;
 		std::vector<std::array<int, 3>> coarse;
 		for (int i = 0; i < coarseShape[0]; ++i)
 			for (int j = 0; j < coarseShape[1]; ++j)
 				for (int k = 0; k < coarseShape[2]; ++k) {
-					int& n = number[std::size_t(indexOf(coarseShape, {{i, j, k}}))];
+					int& n = number[std::size_t(coarseGrid.index(i, j, k))];
 					if (n < 0) continue;
 					n = int(coarse.size());
 					coarse.push_back({{i, j, k}});
@@ -66,15 +62,14 @@ CellHierarchy buildCellHierarchy(const std::array<int, 3>& shape, const std::arr
 		columns.reserve(8 * fine.size());
 		values.reserve(8 * fine.size());
 		for (std::size_t r = 0; r < fine.size(); ++r) {
-			AxisWeights w[3];
-			for (int a = 0; a < 3; ++a) w[a] = axisWeights(fine[r][a], fineShape[a], coarseShape[a], periodic[a]);
+			const auto& w = weights[r];
 			std::pair<int, double> row[8];
 			int count = 0;
 			double total = 0;
 			for (int x = 0; x < w[0].count; ++x)
 				for (int y = 0; y < w[1].count; ++y)
 					for (int z = 0; z < w[2].count; ++z) {
-						const int n = number[std::size_t(indexOf(coarseShape, {{w[0].cell[x], w[1].cell[y], w[2].cell[z]}}))];
+						const int n = number[std::size_t(coarseGrid.index(w[0].cell[x], w[1].cell[y], w[2].cell[z]))];
 						if (n < 0) continue;
 						const double weight = w[0].weight[x] * w[1].weight[y] * w[2].weight[z];
 						row[count++] = {n, weight};
@@ -88,11 +83,8 @@ CellHierarchy buildCellHierarchy(const std::array<int, 3>& shape, const std::arr
 			}
 			rowStart[r + 1] = int(columns.size());
 		}
-		Eigen::SparseMatrix<double, Eigen::RowMajor, int> P(Eigen::Index(fine.size()), Eigen::Index(coarse.size()));
-		P = Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, int>>(Eigen::Index(fine.size()), Eigen::Index(coarse.size()),
-		                                                                       Eigen::Index(columns.size()), rowStart.data(), columns.data(),
-		                                                                       values.data());
-		h.prolongation.push_back(std::move(P));
+		h.prolongation.emplace_back(Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, int>>(
+		        Eigen::Index(fine.size()), Eigen::Index(coarse.size()), Eigen::Index(columns.size()), rowStart.data(), columns.data(), values.data()));
 		h.unknowns.push_back(std::int64_t(coarse.size()));
 		fine = std::move(coarse);
 		fineShape = coarseShape;
