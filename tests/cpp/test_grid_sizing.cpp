@@ -46,6 +46,19 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 
 // ---- sizing rules -------------------------------------------------------------------------------
 
+// 0.036 / 0.003 is 11.999999999999998 in double: the length is still 12 cells of 3 mm, as a user
+// who wrote it in decimal expects, and 0.0359 is 11.
+TEST(GridSizing, ALengthThatIsAWholeNumberOfCellsInDecimalIsNotOneCellShort)
+{
+	ASSERT_LT(0.036 / 0.003, 12.0);
+	const auto s = sfe::sizeGrid(request(Vector3(0, 0, 0), Vector3(0.036, 0.3, 0.7), 0.001, 3));
+	EXPECT_EQ(s.geometry.shape[0], 12);
+	EXPECT_EQ(s.geometry.shape[1], 100);
+	EXPECT_EQ(s.geometry.shape[2], 233);
+	EXPECT_NEAR(s.geometry.cellSize[0], 0.003, 1e-15);
+	EXPECT_EQ(sfe::sizeGrid(request(Vector3(0, 0, 0), Vector3(0.0359, 1, 1), 0.001, 3)).geometry.shape[0], 11);
+}
+
 // L = 1, D = 0.03, csr = 5: h0 = 0.15, 1/0.15 = 6.67 rounds down to n = 6, so h = 1/6 >= h0.
 TEST(GridSizing, RoundsCountDownSoCellsAreNeverSmallerThanAsked)
 {

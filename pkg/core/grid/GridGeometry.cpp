@@ -73,8 +73,12 @@ GridSizing sizeGrid(const GridRequest& request)
 	g.origin = request.lower;
 	// Counted in double first: a huge box must not overflow int before the limit check.
 	double count[3], cells = 1.0;
+	// A length that is a whole number of h0 in decimal (0.036 m of 0.003 m) may divide to just below
+	// it (11.999999999999998): a quotient within 1e-9 of the integer above counts as that integer, so
+	// the cells are then smaller than h0 by round-off only.
 	for (int a = 0; a < 3; ++a) {
-		count[a] = std::max(1.0, std::floor(length[a] / h0));
+		const double quotient = length[a] / h0;
+		count[a] = std::max(1.0, std::floor(quotient * (1 + 1e-9)));
 		cells *= count[a];
 	}
 	const bool axisTooLong = *std::max_element(count, count + 3) > double(std::numeric_limits<int>::max());
