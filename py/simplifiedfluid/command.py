@@ -284,6 +284,11 @@ BEYOND_THE_PAGE = [
      'command keyword; without it a group with no particle yet waits, and the grid is sized at the first step with particles'),
     ('flowModel, inflowMask', "the pressure model, a three-dimensional field from one potential solve (this project's "
      'extension), and the part of the floor a jet enters through; the command keeps the level model'),
+    ('pressureSolver', "how the pressure model's system is solved: Eigen's IC, or PETSc's multigrid (GAMG, BoomerAMG, GMG)"),
+    ('meshRole', "whether a closed sourceMesh's interior is a solid or a container holding the fluid"),
+    ('fieldInterpolation, voidFractionRefinement, smoothing', 'fields continuous at the particle, for expanded beds: the '
+     'fluid velocity interpolated, a finer void fraction, the binned fields smoothed'),
+    ('dragIntegration', "'implicit': the drag's exact response over the step, stable for any O.dt"),
     ('meshSamples, volumeSamples', 'sampling of meshes and regions'),
     ('followRecorder', "the fields join a VTKRecorder's output and a .pvd of both (the reference code: the fields in the "
      "simulation's .pvd); with no recorder and no vtkPeriod nothing is written"),

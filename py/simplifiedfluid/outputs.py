@@ -59,10 +59,12 @@ OUTPUTS = [
            "nothing), closed (of the mesh itself), container (a closed mesh holding the fluid, see meshRole), outsideGrid "
            "(the mesh meets no cell), volume [m^3], area [m^2], sampledCells, and the triangles left out (lists of "
            "their indices): nonFiniteTriangles (a NaN or infinite vertex or velocity), degenerateTriangles."),
-    Output('solveReport', 'attribute', "dict: iterations, relativeResidual, converged, unknowns, isolatedCells, solver", '-',
+    Output('solveReport', 'attribute', "dict: iterations, relativeResidual, converged, unknowns, isolatedCells, solver, preconditioner", '-',
            "flowModel='pressure': the linear solve of the last field update; unknowns are the open cells connected to "
            "the outlet, isolatedCells the open cells cut off from it (they move with their particles), solver the "
-           "pressureSolver that solved it ('IC', 'GAMG', 'BoomerAMG' or 'GMG'). Zeros, and solver None, in the level model."),
+           "pressureSolver that solved it ('IC', 'GAMG', 'BoomerAMG' or 'GMG'), preconditioner what that solve used: "
+           "'IC', or PETSc's name ('gamg', 'hypre', 'mg'), which -sfe_pressure_pc_type in PETSC_OPTIONS may change. "
+           "Zeros, and solver and preconditioner None, in the level model (preconditioner also when there was nothing to solve)."),
     Output('clippedCells', 'attribute', 'int', '-', "Cells clipped to volumeFractionMax at the last field update."),
     Output('unsolvedCells', 'attribute', 'int', '-', "Cells whose fluid velocity no balance gave at the last field update "
            "(a level with no open cell; in the pressure model also cut off from the outlet or holding no fluid): they "

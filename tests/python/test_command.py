@@ -223,6 +223,19 @@ def test_the_reference_table_in_doc_is_up_to_date():
         assert f.read() == referenceTable(), 'run scripts/make_references.py'
 
 
+def test_every_engine_input_is_a_command_keyword_or_listed_beyond_the_reference():
+    """doc/command-reference.md tells a user of the command what the engine adds: every input
+    attribute is reached by a keyword, by a style's words (the law and its values), or has a row of
+    the table beyond the reference code."""
+    from simplifiedfluid.attributes import ATTRIBUTES
+    from simplifiedfluid.command import BEYOND_THE_PAGE, COMMAND_KEYWORDS
+    byKeyword = {attribute for attribute, _ in COMMAND_KEYWORDS.values()}
+    byStyle = {'dragLaw', 'Cd', 'fluidDensity', 'fluidViscosity', 'ids'}
+    listed = {name.strip() for row, _ in BEYOND_THE_PAGE for name in row.split(' (')[0].split(',')}
+    assert listed - {a.name for a in ATTRIBUTES} == {'writeVTK'}  # a method; every other row names an attribute
+    assert [a.name for a in ATTRIBUTES if a.name not in byKeyword | byStyle | listed] == []
+
+
 @pytest.mark.parametrize('commandId', ['my-fluid', '1st', 'for', 'a.b'])
 def test_an_id_that_cannot_be_a_label_is_refused_at_the_command(O, commandId):
     """The ID becomes the engine's YADE label, which YADE maps to a Python name: any other ID is a

@@ -119,16 +119,23 @@ def test_the_pressure_models_inflow_mask_and_grid_are_checked_at_the_grid(O):
         cloudEngine(**big).checkScene()
 
 
-def test_petsc_options_cannot_change_the_geometric_levels():
-    """PETSC_OPTIONS may change PETSc's options, not GMG's levels, which the grid gives: PCMG would coarsen
-    a grid it does not have and stop the process. The step is refused, naming the option, and the
+@pytest.mark.parametrize('options, result', [
+    ('-sfe_pressure_pc_mg_levels 2', "RESULT refused RuntimeError: ValueError: pressureSolver='GMG': PETSC_OPTIONS cannot set its "
+     "levels (-sfe_pressure_pc_mg_levels 2): the grid gives 3"),
+    ('-sfe_pressure_pc_type nonsense', "RESULT refused RuntimeError: RuntimeError: pressureSolver: PETSc's KSPSetFromOptions failed "
+     "(PETSc error 86: Unable to find requested PC type nonsense; check PETSC_OPTIONS, whose options here take the prefix -sfe_pressure_)"),
+    ('-sfe_pressure_pc_type gamg', 'RESULT ran GMG gamg'),
+    ('', 'RESULT ran GMG mg')])
+def test_petsc_options_reach_the_solve_but_not_the_geometric_levels(options, result):
+    """PETSC_OPTIONS may change PETSc's options, and solveReport names the preconditioner they chose;
+    not GMG's levels, which the grid gives: PCMG would coarsen a grid it does not have and stop the
+    process. A refused or unknown option stops the step with PETSc's words and the prefix, and the
     scene goes on with another solver."""
-    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'yade_scripts', 'geometric_levels_option.py')
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'yade_scripts', 'petsc_options.py')
     run = subprocess.run(['yade', '-n', '-x', script], capture_output=True, text=True, timeout=300,
-                         env=dict(os.environ, PETSC_OPTIONS='-sfe_pressure_pc_mg_levels 2', PYTHONPATH=os.environ['SFE_PYTHONPATH']))
+                         env=dict(os.environ, PETSC_OPTIONS=options, PYTHONPATH=os.environ['SFE_PYTHONPATH']))
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
-    assert ("RESULT refused ValueError: pressureSolver='GMG': PETSC_OPTIONS cannot set its levels "
-            "(-sfe_pressure_pc_mg_levels 2): the grid gives 3") in run.stdout, run.stdout[-2000:]
+    assert result in run.stdout.splitlines(), run.stdout[-2000:]
     assert 'RESULT then IC True' in run.stdout
 
 
@@ -154,6 +161,7 @@ def test_the_pressure_solvers_give_the_same_forces(O):
         O.step()
         assert fluid.solveReport['converged']
         assert fluid.solveReport['solver'] == ('IC' if solver == 'auto' else solver)
+        assert fluid.solveReport['preconditioner'] == {'GAMG': 'gamg', 'BoomerAMG': 'hypre', 'GMG': 'mg'}.get(solver, 'IC')
         forces[solver] = forcesOf(O, ids)
     scale = np.abs(forces['IC']).max()
     assert scale > 0
@@ -165,7 +173,7 @@ def test_the_pressure_solvers_give_the_same_forces(O):
     level = cloudEngine(pressureSolver='GAMG')
     O.engines = standardEngines(level, integrate=False)
     O.step()
-    assert level.solveReport['solver'] is None and level.solveReport['iterations'] == 0
+    assert level.solveReport['solver'] is None and level.solveReport['preconditioner'] is None and level.solveReport['iterations'] == 0
 
 
 def test_label_and_help(O):

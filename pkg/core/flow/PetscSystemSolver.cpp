@@ -12,9 +12,24 @@
 namespace sfe {
 
 namespace {
+	// PETSc's own words for the error being returned (its first report, where it arose), for check().
+	thread_local std::string petscMessage;
+
+	PetscErrorCode keepMessage(MPI_Comm, int, const char*, const char*, PetscErrorCode code, PetscErrorType type, const char* message, void*)
+	{
+		if (type == PETSC_ERROR_INITIAL) petscMessage = message ? message : "";
+		return code;
+	}
+
 	void check(PetscErrorCode code, const char* what)
 	{
-		if (code) throw std::runtime_error(std::string("pressureSolver: PETSc's ") + what + " failed (PETSc error " + std::to_string(int(code)) + ")");
+		if (!code) return;
+		std::string text = std::string("pressureSolver: PETSc's ") + what + " failed (PETSc error " + std::to_string(int(code));
+		if (!petscMessage.empty()) text += ": " + petscMessage;
+		petscMessage.clear();
+		// The options are the user's: PETSC_OPTIONS, read with the prefix.
+		if (std::string(what) == "KSPSetFromOptions") text += "; check PETSC_OPTIONS, whose options here take the prefix -sfe_pressure_";
+		throw std::runtime_error(text + ")");
 	}
 
 	void startPetsc()
@@ -24,8 +39,9 @@ namespace {
 		if (started) return;
 		check(PetscOptionsSetValue(nullptr, "-no_signal_handler", nullptr), "PetscOptionsSetValue");
 		check(PetscInitializeNoArguments(), "PetscInitialize");
-		// Errors come back as codes, which check() turns into exceptions, not as PETSc's own reports.
-		check(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr), "PetscPushErrorHandler");
+		// Errors come back as codes, which check() turns into exceptions with PETSc's message, not as
+		// PETSc's own reports on the terminal.
+		check(PetscPushErrorHandler(keepMessage, nullptr), "PetscPushErrorHandler");
 	}
 }
 
@@ -205,6 +221,11 @@ PetscSolveReport PetscSystemSolver::solve(const Eigen::SparseMatrix<double>& low
 	check(VecRestoreArrayRead(s.x, &solution), "VecRestoreArrayRead");
 	report.iterations = int(iterations);
 	report.converged = reason > 0;
+	PC pc = nullptr;
+	PCType type = nullptr;
+	check(KSPGetPC(s.ksp, &pc), "KSPGetPC");
+	check(PCGetType(pc, &type), "PCGetType");
+	report.preconditioner = type ? type : "";
 	report.rebuilt = s.rebuildNext;
 	// The kept preconditioner has aged once the iterations grew by a quarter: rebuilt at the next solve.
 	if (s.rebuildNext)

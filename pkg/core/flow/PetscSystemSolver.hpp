@@ -23,6 +23,7 @@
 #include <Eigen/SparseCore>
 #include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace sfe {
@@ -41,6 +42,7 @@ struct PetscSolveReport {
 	int iterations {0};
 	bool converged {false};
 	bool rebuilt {false}; // the preconditioner was built for this solve
+	std::string preconditioner; // PETSc's name of the one used ('mg', 'gamg', 'hypre'; PETSC_OPTIONS may change it)
 };
 
 class PetscSystemSolver {

@@ -244,6 +244,7 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 			if (cg.info() != Eigen::Success) throw std::runtime_error("PressureFlowSolver: the preconditioner could not be built");
 			x = cg.solveWithGuess(b, x);
 			report.iterations = int(cg.iterations());
+			report.preconditioner = "IC";
 			if (cg.preconditioner().rebuiltLast())
 				kept->iterationsAfterRebuild = report.iterations;
 			else if (preconditionerHasAged(report.iterations, kept->iterationsAfterRebuild))
@@ -252,7 +253,9 @@ PressureSolveReport PressureFlowSolver::solve(const GridGeometry& grid, double U
 			const auto preconditioner = report.method == PressureLinearSolver::boomerAMG ? PetscPreconditioner::hypre
 			                            : geometric                                      ? PetscPreconditioner::geometric
 			                                                                             : PetscPreconditioner::gamg;
-			report.iterations = kept->petsc.solve(K, b, x, tolerance, preconditioner, &places).iterations;
+			const PetscSolveReport petsc = kept->petsc.solve(K, b, x, tolerance, preconditioner, &places);
+			report.iterations = petsc.iterations;
+			report.preconditioner = petsc.preconditioner;
 		}
 		report.relativeResidual = b.norm() > 0.0 ? (b - K.selfadjointView<Eigen::Lower>() * x).norm() / b.norm() : 0.0;
 		report.converged = report.relativeResidual <= 10 * tolerance;

@@ -26,6 +26,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace sfe {
@@ -63,6 +64,7 @@ struct PressureSolveReport {
 	std::int64_t unknowns {0};      // open cells connected to the upper face
 	std::int64_t isolatedCells {0}; // open cells cut off from it, moving with their particles
 	PressureLinearSolver method {PressureLinearSolver::incompleteCholesky}; // the one that solved it
+	std::string preconditioner; // 'IC', or PETSc's name of the one it used ('mg', 'gamg', 'hypre'); empty: no solve
 };
 
 // The outward flux of the mixture through each face of each cell, per unit area [m/s]: six per

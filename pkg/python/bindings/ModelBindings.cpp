@@ -195,6 +195,7 @@ namespace {
 		d["unknowns"] = r.unknowns;
 		d["isolatedCells"] = r.isolatedCells;
 		d["solver"] = solved ? bp::object(pressureSolvers.nameOf(r.method)) : bp::object();
+		d["preconditioner"] = solved && !r.preconditioner.empty() ? bp::object(r.preconditioner) : bp::object();
 		return d;
 	}
 	np::ndarray effectiveVolume(const FluidModel& m) { return wholeField(m, &FluidField::effectiveVolume); }

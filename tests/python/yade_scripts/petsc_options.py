@@ -1,5 +1,5 @@
-# Run by test_engine_api with PETSC_OPTIONS='-sfe_pressure_pc_mg_levels 2' (PETSc reads it once per
-# process): the pressure model with pressureSolver='GMG' on a grid whose hierarchy has 3 levels.
+# Run by test_engine_api with PETSC_OPTIONS set (PETSc reads it once per process): the pressure model
+# with pressureSolver='GMG' on a grid whose hierarchy has 3 levels, then with 'IC'.
 import random
 
 from yade import O, utils
@@ -16,9 +16,9 @@ O.engines = [ForceResetter(), fluid, NewtonIntegrator(gravity=(0, 0, -9.81))]
 O.dt = 1e-5
 try:
     O.run(2, True)
-    print('RESULT ran', fluid.solveReport['solver'])
+    print('RESULT ran', fluid.solveReport['solver'], fluid.solveReport['preconditioner'])
 except Exception as refusal:
-    print('RESULT refused', refusal)
+    print('RESULT refused', type(refusal).__name__ + ':', refusal)
 fluid.pressureSolver = 'IC'
 O.run(2, True)
 print('RESULT then', fluid.solveReport['solver'], fluid.solveReport['converged'])
