@@ -48,6 +48,7 @@ add_library(sfcore STATIC
   pkg/core/grid/GridGeometry.cpp
   pkg/core/grid/CellStatistics.cpp
   pkg/core/grid/SphereCellOverlap.cpp
+  pkg/core/grid/OverlapShares.cpp
   pkg/core/grid/FieldSmoothing.cpp
   pkg/core/grid/FineVoidFraction.cpp
   pkg/core/grid/EffectiveVolume.cpp

@@ -2,6 +2,7 @@
 // Built by the normal build (target sfcore_benchmarks), run by hand:
 //   ./build/sfcore_benchmarks --benchmark_counters_tabular=true
 #include "grid/CellStatistics.hpp"
+#include "grid/OverlapShares.hpp"
 #include "drag/DragAssembly.hpp"
 #include "step/FluidModel.hpp"
 #include "flow/LevelFlowSolver.hpp"
@@ -48,6 +49,15 @@ void binning(benchmark::State& state, sfe::BinningMethod method)
 {
 	Scene s = makeScene(state.range(0), double(state.range(1)));
 	for (auto _ : state) sfe::binParticles(s.grid, s.particles, 0.9, s.field, method);
+	state.counters["ns/particle"] = benchmark::Counter(double(state.iterations() * state.range(0)), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// The part of overlap binning measured on the threads: each particle's cells and shares. Args as binning's.
+void overlapShares(benchmark::State& state)
+{
+	Scene s = makeScene(state.range(0), double(state.range(1)));
+	sfe::OverlapShares shares;
+	for (auto _ : state) sfe::measureOverlapShares(s.grid, s.particles, shares);
 	state.counters["ns/particle"] = benchmark::Counter(double(state.iterations() * state.range(0)), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
@@ -176,6 +186,7 @@ BENCHMARK(locate)->Arg(100000);
 BENCHMARK(betweenUpdates)->Arg(10000)->Arg(100000);
 BENCHMARK_CAPTURE(binning, centroid, sfe::BinningMethod::centroid)->Args({10000, 5})->Args({100000, 5})->Args({30000, 3})->Args({30000, 2});
 BENCHMARK_CAPTURE(binning, overlap, sfe::BinningMethod::overlap)->Args({10000, 5})->Args({30000, 5})->Args({30000, 3})->Args({30000, 2});
+BENCHMARK(overlapShares)->Args({30000, 5})->Args({30000, 3})->Args({30000, 2});
 BENCHMARK(levelSolve)->Arg(10000)->Arg(100000);
 BENCHMARK_CAPTURE(pressureSolve, warmIC, true, sfe::PressureLinearSolver::incompleteCholesky)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(pressureSolve, coldIC, false, sfe::PressureLinearSolver::incompleteCholesky)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);

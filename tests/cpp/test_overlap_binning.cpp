@@ -73,16 +73,23 @@ TEST(OverlapBinning, SameSumsOnAnyThreadCount)
 	const auto grid = smallCells(0.05, 20);
 	const auto ps = randomParticles(20000, 0.005, 0.03, 1.0, 11);
 	const int threads = omp_get_max_threads();
+	auto moving = ps;
+	std::mt19937 rng(12);
+	std::uniform_real_distribution<double> v(-1, 1);
+	for (auto& u : moving.velocity) u = Eigen::Vector3d(v(rng), v(rng), v(rng));
 	std::vector<double> volumes[2];
+	std::vector<Eigen::Vector3d> velocities[2];
 	for (int run = 0; run < 2; ++run) {
 		omp_set_num_threads(run ? 1 : std::max(2, threads));
 		sfe::FluidField field;
 		field.resize(grid);
-		sfe::binParticles(grid, ps, 0.999999, field, sfe::BinningMethod::overlap);
+		sfe::binParticles(grid, moving, 0.999999, field, sfe::BinningMethod::overlap);
 		volumes[run] = field.particleVolume;
+		velocities[run] = field.particleVelocity;
 	}
 	omp_set_num_threads(threads);
 	EXPECT_EQ(volumes[0], volumes[1]);
+	EXPECT_EQ(velocities[0], velocities[1]);
 	double sum = 0;
 	for (double v : volumes[0]) sum += v;
 	EXPECT_NEAR(sum / sumVolumes(ps), 1.0, 1e-12);

@@ -2,68 +2,12 @@
 #include "FieldInterpolation.hpp"
 #include "FieldSmoothing.hpp"
 #include "parallel/ParallelLoops.hpp"
-#include "SphereCellOverlap.hpp"
+#include "OverlapShares.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace sfe {
-
-namespace {
-	// Cells overlapped by the sphere of particle p, with their share of its volume (summing to 1).
-	// Along a periodic axis of the grid the sphere's cells run past the ends, measured at their
-	// unwrapped place next to the sphere and stored in the cell one period away: a sphere across the
-	// boundary is spread over both sides, and its shares still sum to 1. Beyond the ends of a
-	// bounded axis the sphere's pieces are dropped and the shares of the others normalised.
-	void overlapShares(const GridGeometry& grid, const ParticleSet& particles, std::size_t p, std::vector<std::int64_t>& cells,
-	                   std::vector<double>& shares)
-	{
-		thread_local std::vector<double> cuts[3], volumes;
-		cells.clear();
-		shares.clear();
-		const Eigen::Vector3d& x = particles.position[p];
-		const double r = particles.radius[p];
-		int lo[3], hi[3];
-		bool inOneCell = true;
-		for (int a = 0; a < 3; ++a) {
-			lo[a] = int(std::floor((x[a] - r - grid.origin[a]) / grid.cellSize[a]));
-			hi[a] = int(std::floor((x[a] + r - grid.origin[a]) / grid.cellSize[a]));
-			if (grid.periodic[a]) { // r <= h / 2 reaches at most the next cell; one period at most in any case
-				lo[a] = std::max(lo[a], -grid.shape[a]);
-				hi[a] = std::min(hi[a], 2 * grid.shape[a] - 1);
-			}
-			inOneCell = inOneCell && (lo[a] == hi[a] || (!grid.periodic[a] && (hi[a] <= 0 || lo[a] >= grid.shape[a] - 1)));
-			cuts[a].clear();
-			for (int i = lo[a] + 1; i <= hi[a]; ++i) cuts[a].push_back(grid.origin[a] + i * grid.cellSize[a]);
-		}
-		const auto cellAt = [&](int i, int j, int k) { return grid.index(grid.wrapIndex(0, i), grid.wrapIndex(1, j), grid.wrapIndex(2, k)); };
-		const auto inGrid = [&](int a, int i) { return grid.periodic[a] || (i >= 0 && i < grid.shape[a]); };
-		if (inOneCell) { // the whole sphere in one cell (or beyond the grid's end next to it): no cuts
-			const auto cell = [&](int a) { return grid.periodic[a] ? lo[a] : std::clamp(lo[a], 0, grid.shape[a] - 1); };
-			cells.assign(1, cellAt(cell(0), cell(1), cell(2)));
-			shares.assign(1, 1.0);
-			return;
-		}
-		sphereCutVolumes(x, r, cuts, volumes);
-		double total = 0;
-		std::size_t n = 0;
-		for (int i = lo[0]; i <= hi[0]; ++i)
-			for (int j = lo[1]; j <= hi[1]; ++j)
-				for (int k = lo[2]; k <= hi[2]; ++k, ++n) {
-					const double v = volumes[n];
-					if (!(v > 0) || !inGrid(0, i) || !inGrid(1, j) || !inGrid(2, k)) continue;
-					cells.push_back(cellAt(i, j, k));
-					shares.push_back(v);
-					total += v;
-				}
-		if (total > 0) {
-			for (double& s : shares) s /= total;
-		} else { // the sphere's share inside the grid is below round-off: keep it whole
-			cells.assign(1, particles.cell[p]);
-			shares.assign(1, 1.0);
-		}
-	}
-}
 
 void binParticles(const GridGeometry& grid, const ParticleSet& particles, double lambdaMax, FluidField& field, BinningMethod method,
                   const HaloView* halo, int smoothing)
@@ -118,16 +62,25 @@ void binParticles(const GridGeometry& grid, const ParticleSet& particles, double
 			              [&](const std::array<int, 3>& ijk, double w) { deposit(grid.index(ijk), w * V, particles.velocity[p]); });
 		}
 	} else {
-		// Serial: on this machine's two threads a parallel measurement of the shares, summed after
-		// in particle order, was slower than this single pass.
-		std::vector<std::int64_t> cells;
-		std::vector<double> shares;
-		for (std::size_t p = 0; p < particles.size(); ++p) {
-			if (particles.cell[p] < 0) continue;
-			const double V = ParticleSet::volumeOf(particles.radius[p]);
-			overlapShares(grid, particles, p, cells, shares);
-			for (std::size_t n = 0; n < cells.size(); ++n) deposit(cells[n], shares[n] * V, particles.velocity[p]);
-		}
+		// The shares are measured on the threads, then added in particle order.
+		thread_local OverlapShares kept;
+		OverlapShares& shares = kept;
+		measureOverlapShares(grid, particles, shares);
+		// On raw arrays: the sums written could otherwise alias the vectors, whose data would be read
+		// again at every slot.
+		const std::int64_t *start = shares.start.data(), *cell = shares.cell.data();
+		const double* volume = shares.volume.data();
+		const Eigen::Vector3d* velocity = particles.velocity.data();
+		double* volumeSum = field.particleVolume.data();
+		Eigen::Vector3d* momentumOf = momentumSum.data();
+		for (std::size_t p = 0; p < particles.size(); ++p)
+			for (std::int64_t n = start[p]; n < start[p + 1]; ++n) {
+				const std::int64_t c = cell[n];
+				if (c < 0) continue;
+				if (!everyCell) occupied.add(c);
+				volumeSum[c] += volume[n];
+				momentumOf[c] += volume[n] * velocity[p];
+			}
 	}
 	const auto finish = [&](std::int64_t c) {
 		const double V = field.particleVolume[c];

@@ -1,7 +1,7 @@
 // Particle statistics per cell (doc/model.md section 2). Centroid binning: a particle counts with
 // weight 1 in the cell that holds its centre. Overlap binning: it is spread over the cells its
-// sphere overlaps, in proportion to the overlap volume (SphereCellOverlap), normalised so that the
-// whole particle volume is binned. Hat binning: it is spread over the 8 cells whose centres surround
+// sphere overlaps, in proportion to the overlap volume (OverlapShares, measured on the threads),
+// normalised so that the whole particle volume is binned. Hat binning: it is spread over the 8 cells whose centres surround
 // its centre, with the trilinear weights (FieldInterpolation.hpp), a kernel about one cell wide that
 // moves its share from cell to cell continuously as it moves. Only particles whose centre is in the
 // region count.

@@ -112,49 +112,68 @@ double sphereBoxOverlap(const Eigen::Vector3d& c, double r, const Eigen::Vector3
 	return std::max(0.0, volume * r * r * r);
 }
 
-namespace {
-	// sphereCutVolumes where no axis has more than one cut (every sphere in cells at least as wide as
-	// itself): the same sums on fixed arrays. Along an axis cut at t the piece above is beyond(t),
-	// the piece below the rest of the ball, (2, 0) less it; an uncut axis has (2).
-	void sphereOneCutVolumes(const Eigen::Vector3d& centre, double radius, const std::vector<double> (&cuts)[3], std::vector<double>& volumes)
-	{
-		int m[3];
-		double argument[3][2] = {{0, 0}, {0, 0}, {0, 0}}, coefficient[3][2][2] = {};
-		for (int a = 0; a < 3; ++a) {
-			m[a] = int(cuts[a].size()) + 1;
-			if (m[a] == 1) {
-				coefficient[a][0][0] = 2;
-				continue;
-			}
-			const double t = (cuts[a][0] - centre[a]) / radius;
-			argument[a][1] = std::abs(t);
-			const Pair upper = beyond(t);
-			coefficient[a][0][0] = 2 - upper.atZero, coefficient[a][0][1] = -upper.atT;
-			coefficient[a][1][0] = upper.atZero, coefficient[a][1][1] = upper.atT;
+// Along an axis cut at t the piece above is beyond(t), the piece below the rest of the ball,
+// (2, 0) less it; an uncut axis has (2).
+void sphereOneCutVolumes(const Eigen::Vector3d& centre, double radius, const bool (&cut)[3], const double (&at)[3], double* volumes)
+{
+	int m[3];
+	double argument[3][2] = {{0, 0}, {0, 0}, {0, 0}}, coefficient[3][2][2] = {};
+	for (int a = 0; a < 3; ++a) {
+		m[a] = int(cut[a]) + 1;
+		if (m[a] == 1) {
+			coefficient[a][0][0] = 2;
+			continue;
 		}
-		double orthant[2][2][2];
-		for (int u = 0; u < m[0]; ++u)
-			for (int v = 0; v < m[1]; ++v)
-				for (int w = 0; w < m[2]; ++w)
-					orthant[u][v][w] = u + v + w == 0 ? pi / 6 : orthantOfNonNegative(argument[0][u], argument[1][v], argument[2][w]);
-		const double scale = radius * radius * radius;
-		volumes.resize(std::size_t(m[0] * m[1] * m[2]));
-		std::size_t n = 0;
-		for (int i = 0; i < m[0]; ++i)
-			for (int j = 0; j < m[1]; ++j)
-				for (int k = 0; k < m[2]; ++k) {
-					double V = 0;
-					for (int u = 0; u < m[0]; ++u)
-						for (int v = 0; v < m[1]; ++v)
-							for (int w = 0; w < m[2]; ++w) V += coefficient[0][i][u] * coefficient[1][j][v] * coefficient[2][k][w] * orthant[u][v][w];
-					volumes[n++] = std::max(0.0, V * scale);
-				}
+		const double t = (at[a] - centre[a]) / radius;
+		argument[a][1] = std::abs(t);
+		const Pair upper = beyond(t);
+		coefficient[a][0][0] = 2 - upper.atZero, coefficient[a][0][1] = -upper.atT;
+		coefficient[a][1][0] = upper.atZero, coefficient[a][1][1] = upper.atT;
+	}
+	double orthant[2][2][2];
+	for (int u = 0; u < m[0]; ++u)
+		for (int v = 0; v < m[1]; ++v)
+			for (int w = 0; w < m[2]; ++w)
+				orthant[u][v][w] = u + v + w == 0 ? pi / 6 : orthantOfNonNegative(argument[0][u], argument[1][v], argument[2][w]);
+	// The coefficients contracted one axis at a time: z, then y, then x.
+	double alongZ[2][2][2], alongY[2][2][2];
+	for (int u = 0; u < m[0]; ++u)
+		for (int v = 0; v < m[1]; ++v)
+			for (int k = 0; k < m[2]; ++k) {
+				alongZ[u][v][k] = 0;
+				for (int w = 0; w < m[2]; ++w) alongZ[u][v][k] += coefficient[2][k][w] * orthant[u][v][w];
+			}
+	for (int u = 0; u < m[0]; ++u)
+		for (int j = 0; j < m[1]; ++j)
+			for (int k = 0; k < m[2]; ++k) {
+				alongY[u][j][k] = 0;
+				for (int v = 0; v < m[1]; ++v) alongY[u][j][k] += coefficient[1][j][v] * alongZ[u][v][k];
+			}
+	const double scale = radius * radius * radius;
+	std::size_t n = 0;
+	for (int i = 0; i < m[0]; ++i)
+		for (int j = 0; j < m[1]; ++j)
+			for (int k = 0; k < m[2]; ++k) {
+				double V = 0;
+				for (int u = 0; u < m[0]; ++u) V += coefficient[0][i][u] * alongY[u][j][k];
+				volumes[n++] = std::max(0.0, V * scale);
+			}
+}
+
+namespace {
+	// sphereOneCutVolumes for the cuts as sphereCutVolumes takes them.
+	void oneCutVolumesOf(const Eigen::Vector3d& centre, double radius, const std::vector<double> (&cuts)[3], std::vector<double>& volumes)
+	{
+		const bool cut[3] = {!cuts[0].empty(), !cuts[1].empty(), !cuts[2].empty()};
+		const double at[3] = {cut[0] ? cuts[0][0] : 0.0, cut[1] ? cuts[1][0] : 0.0, cut[2] ? cuts[2][0] : 0.0};
+		volumes.resize(std::size_t(1) << (int(cut[0]) + int(cut[1]) + int(cut[2])));
+		sphereOneCutVolumes(centre, radius, cut, at, volumes.data());
 	}
 }
 
 void sphereCutVolumes(const Eigen::Vector3d& centre, double radius, const std::vector<double> (&cuts)[3], std::vector<double>& volumes)
 {
-	if (cuts[0].size() <= 1 && cuts[1].size() <= 1 && cuts[2].size() <= 1) return sphereOneCutVolumes(centre, radius, cuts, volumes);
+	if (cuts[0].size() <= 1 && cuts[1].size() <= 1 && cuts[2].size() <= 1) return oneCutVolumesOf(centre, radius, cuts, volumes);
 	thread_local AxisPieces axis[3];
 	thread_local std::vector<double> orthants, partial, partial2;
 	for (int a = 0; a < 3; ++a) axis[a].build(centre[a], radius, cuts[a]);

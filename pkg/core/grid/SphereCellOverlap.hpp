@@ -23,4 +23,8 @@ double sphereBoxOverlap(const Eigen::Vector3d& centre, double radius, const Eige
 // pieces; their volumes are written to volumes in C order (the z piece fastest).
 void sphereCutVolumes(const Eigen::Vector3d& centre, double radius, const std::vector<double> (&cuts)[3], std::vector<double>& volumes);
 
+// sphereCutVolumes where no axis has more than one cut (every sphere in cells at least as wide as
+// itself), on fixed arrays: axis a is cut at at[a] where cut[a]; the 2^(cuts) volumes in C order.
+void sphereOneCutVolumes(const Eigen::Vector3d& centre, double radius, const bool (&cut)[3], const double (&at)[3], double* volumes);
+
 } // namespace sfe
