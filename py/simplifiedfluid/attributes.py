@@ -310,7 +310,7 @@ ATTRIBUTES: list[Attribute] = [
               "binned on the cells split in two along each axis, where a particle sees the others' part of it (its own at the "
               "cells' scale) and the interstitial velocity of its cell's fluid flux through it, so that a layer thinner than a "
               "cell is seen as dense as it is (the flow solve keeps the cells). Use 2 with cells of about two diameters "
-              "(fieldInterpolation='trilinear' too); serial runs only. Input.", _integer(1, allowed=(1, 2))),
+              "(fieldInterpolation='trilinear' too). Input.", _integer(1, allowed=(1, 2))),
     Attribute('fieldUpdateInterval', 1, "Steps between two updates of the fluid field [-]: the field is rebuilt at the "
               "iterations that are multiples of it, and at once when there is none (first step, new group or settings, "
               "reloaded scene). Input.", _integer(1)),

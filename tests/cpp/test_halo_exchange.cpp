@@ -104,6 +104,7 @@ struct Options {
 	int ghostBins {2};
 	bool closedMesh {false}; // a closed box on rank 0 across both slabs, volumeCorrection on every rank
 	double lift {0};         // raises the column: the lowest levels lie in no rank's block, the master's one cell too
+	bool continuous {false}; // fieldInterpolation trilinear and the finer void fraction, exchanged on its own halo
 };
 
 // The closed box [lo, hi] as a triangle soup, outward normals, moving up at 0.05 m/s.
@@ -157,6 +158,10 @@ void configure(FluidModel& m, const Options& o)
 		s.binning = o.binning;
 		s.drag.fluid = {1000, 1e-6};
 		s.drag.implicit = o.implicit;
+		if (o.continuous) {
+			s.drag.interpolation = sfe::FieldInterpolation::trilinear;
+			s.voidFractionRefinement = 2;
+		}
 	});
 	m.setTimeStep(1e-3);
 	m.setDragGravity(Vector3d(0, 0, -9.81));
@@ -228,7 +233,7 @@ void expectDistributedMatchesSerial(const Options& o, unsigned seed, int workers
 	for (auto& t : threads) t.join();
 
 	const std::string what = std::string(o.law) + (o.binning == sfe::BinningMethod::overlap ? " overlap" : "") + (o.implicit ? " implicit" : "")
-	                         + (o.closedMesh ? " closed mesh" : "") + (o.lift > 0 ? " lifted" : "") + " ghostBins " + std::to_string(o.ghostBins) + " workers "
+	                         + (o.closedMesh ? " closed mesh" : "") + (o.lift > 0 ? " lifted" : "") + (o.continuous ? " continuous" : "") + " ghostBins " + std::to_string(o.ghostBins) + " workers "
 	                         + std::to_string(workers);
 	if (o.closedMesh) { // the interior leaves cells that hold spheres, including some the workers do not own
 		ASSERT_TRUE(serial.meshReport().closed) << what;
@@ -282,7 +287,7 @@ void expectDistributedMatchesSerial(const Options& o, unsigned seed, int workers
 	for (int r = 1; r < size; ++r) {
 		EXPECT_GT(haloSent[r], 0u) << what;
 		EXPECT_EQ(haloSent[r], models[r].haloValues()) << what;
-		if (workers == 2 && o.ghostBins == 2 && !o.closedMesh) {
+		if (workers == 2 && o.ghostBins == 2 && !o.closedMesh && !o.continuous) {
 			const int levels = stored.hi[2] - stored.lo[2] + 1, rows = stored.hi[1] - stored.lo[1] + 1;
 			EXPECT_LE(haloSent[r], std::size_t(4 * 4 * rows * levels)) << what;
 			EXPECT_GT(haloSent[r], std::size_t(4 * 4 * rows * levels) / 2) << what;
@@ -335,6 +340,13 @@ TEST(HaloExchange, DistributedFieldUpdateMatchesSerial)
 	Options lifted;
 	lifted.lift = 0.3;
 	cases.push_back(lifted);
+	Options continuous; // DiFelice reads the finer void fraction
+	continuous.continuous = true;
+	cases.push_back(continuous);
+	Options continuousOverlap = continuous;
+	continuousOverlap.binning = sfe::BinningMethod::overlap;
+	continuousOverlap.ghostBins = 1;
+	cases.push_back(continuousOverlap);
 	for (const Options& o : cases)
 		for (int workers : {2, 3})
 			for (unsigned seed : {1u, 2u}) expectDistributedMatchesSerial(o, seed, workers);

@@ -12,10 +12,10 @@ SCRIPT = os.path.join(HERE, 'mpi', 'settling_column.py')
 
 
 def runColumn(tmp_path, np_, interval=1, mode='owners', integration='explicit', steps=50, mesh='none', presteps=0, flowModel='level',
-              solver='auto'):
+              solver='auto', fields='cell'):
     env = dict(os.environ, SFE_MPI_OUT=str(tmp_path), SFE_MPI_NP=str(np_), SFE_MPI_STEPS=str(steps), SFE_MPI_INTERVAL=str(interval),
                SFE_MPI_MODE=mode, SFE_MPI_INTEGRATION=integration, SFE_MPI_MESH=mesh, SFE_MPI_PRESTEPS=str(presteps), SFE_MPI_FLOW=flowModel,
-               SFE_MPI_SOLVER=solver,
+               SFE_MPI_SOLVER=solver, SFE_MPI_FIELDS=fields,
                PYTHONPATH=os.environ['SFE_PYTHONPATH'],
                # OpenMPI as root, and more ranks than the 2 cores of CI
                OMPI_ALLOW_RUN_AS_ROOT='1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1', OMPI_MCA_rmaps_base_oversubscribe='1')
@@ -30,22 +30,29 @@ def relativeDifference(a, b):
     return np.abs(a - b).max() / max(np.abs(b).max(), 1e-300)
 
 
-@pytest.mark.parametrize('mode, interval, integration, mesh, flowModel, solver', [
-    ('owners', 1, 'explicit', 'none', 'level', 'auto'), ('owners', 5, 'explicit', 'none', 'level', 'auto'),
-    ('owners', 1, 'implicit', 'none', 'level', 'auto'), ('decomposition', 1, 'explicit', 'none', 'level', 'auto'),
-    ('migration', 5, 'explicit', 'none', 'level', 'auto'), ('owners', 1, 'explicit', 'plate', 'level', 'auto'),
-    ('owners', 1, 'explicit', 'closed', 'level', 'auto'), ('owners', 1, 'explicit', 'none', 'pressure', 'auto'),
-    ('migration', 5, 'implicit', 'plate', 'pressure', 'auto'), ('owners', 1, 'explicit', 'none', 'pressure', 'GAMG'),
-    ('owners', 1, 'explicit', 'none', 'pressure', 'GMG')])
-def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, integration, mesh, flowModel, solver):
+@pytest.mark.parametrize('mode, interval, integration, mesh, flowModel, solver, fields', [
+    ('owners', 1, 'explicit', 'none', 'level', 'auto', 'cell'), ('owners', 5, 'explicit', 'none', 'level', 'auto', 'cell'),
+    ('owners', 1, 'implicit', 'none', 'level', 'auto', 'cell'), ('decomposition', 1, 'explicit', 'none', 'level', 'auto', 'cell'),
+    ('migration', 5, 'explicit', 'none', 'level', 'auto', 'cell'), ('owners', 1, 'explicit', 'plate', 'level', 'auto', 'cell'),
+    ('owners', 1, 'explicit', 'closed', 'level', 'auto', 'cell'), ('owners', 1, 'explicit', 'none', 'pressure', 'auto', 'cell'),
+    ('migration', 5, 'implicit', 'plate', 'pressure', 'auto', 'cell'), ('owners', 1, 'explicit', 'none', 'pressure', 'GAMG', 'cell'),
+    ('owners', 1, 'explicit', 'none', 'pressure', 'GMG', 'cell'), ('owners', 1, 'explicit', 'none', 'level', 'auto', 'continuous'),
+    ('migration', 5, 'explicit', 'none', 'level', 'auto', 'continuous'), ('owners', 1, 'explicit', 'none', 'pressure', 'auto', 'continuous')])
+def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, integration, mesh, flowModel, solver, fields):
     """owners: set by the script; decomposition: mpy.DOMAIN_DECOMPOSITION; migration: bodies cross
     between the workers and mpy reallocates them (REALLOCATE_FREQUENCY = 1); mesh: a rising plate of
     facets on the master drives the flow (sourceMesh), or a rising closed box whose interior leaves
     the effective volumes (volumeCorrection), which the master shares on the halo. In the pressure
     model every rank stores the whole grid, exchanges its sums with the others and solves it; rank 0
-    owns every cell; with pressureSolver='GAMG' or 'GMG' PETSc starts on each rank beside mpy's MPI and solves there."""
-    pressure = flowModel == 'pressure'
-    serial, ranks = runColumn(tmp_path, 3, interval, mode, integration, mesh=mesh, flowModel=flowModel, solver=solver)
+    owns every cell; with pressureSolver='GAMG' or 'GMG' PETSc starts on each rank beside mpy's MPI and solves there.
+    fields='continuous': the fluid velocity interpolated and the finer void fraction, whose sums the
+    ranks complete on the finer cells of their blocks' overlaps."""
+    pressure, continuous = flowModel == 'pressure', fields == 'continuous'
+    serial, ranks = runColumn(tmp_path, 3, interval, mode, integration, mesh=mesh, flowModel=flowModel, solver=solver, fields=fields)
+    # The ranks add the finer cells' sums on their overlaps in another order than the serial run
+    # (forces 1e-16 apart at first); once spheres migrate, the contacts amplify that round-off
+    # (measured: 1e-16 up to step 31, then 1e-11 in the forces and 5e-10 in the pressure gradient).
+    tolerance = 1e-8 if continuous and mode == 'migration' else 1e-10
     assert all(len(serial) == len(r) >= 45 and [s['iter'] for s in serial] == [m['iter'] for m in r] for r in ranks)
     assert all(m['hosted'] for r in ranks for m in r), 'on every rank O.engines holds the engine from the first step on'
     for k, s in enumerate(serial):
@@ -56,15 +63,15 @@ def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, i
         for name in ('volumeFraction', 'fluidVelocity', 'particleVelocity', 'meshFraction', 'effectiveVolume'):
             fields = np.array([r[k][name] for r in ranks])
             merged = np.choose(owned.argmax(axis=0).reshape(owned.shape[1:2] + (1,) * (fields.ndim - 2)), fields)
-            assert relativeDifference(merged, s[name]) < 1e-10, (name, s['iter'])
+            assert relativeDifference(merged, s[name]) < tolerance, (name, s['iter'])
         for r in ranks:  # every level balances mass in the MPI run, summed over the ranks (so the same on each)
             # (to round-off in the level model; to the solve's 1e-10 of its right-hand side in the pressure model)
             assert np.abs(r[k]['levelResiduals']).max() < (1e-8 if pressure else 1e-10)
             # profile() and plotData() sum over the ranks: every rank has the serial run's
             for name, values in s['profile'].items():
-                assert relativeDifference(r[k]['profile'][name], values) < 1e-10, (name, s['iter'])
+                assert relativeDifference(r[k]['profile'][name], values) < tolerance, (name, s['iter'])
             for name in ('meanFluidVelocity', 'pressureDrop'):
-                assert r[k]['plotData'][name] == pytest.approx(s['plotData'][name], rel=1e-10), (name, s['iter'])
+                assert r[k]['plotData'][name] == pytest.approx(s['plotData'][name], rel=tolerance), (name, s['iter'])
         if pressure:  # every rank stores the whole grid, and sends its sums to each of the two others
             for r in range(3):
                 sent, storedValues = ranks[r][k]['halo']
@@ -77,8 +84,9 @@ def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, i
             assert storedValues < serial[k]['halo'][1] or (mode == 'migration' and storedValues == serial[k]['halo'][1]), \
                 (r, storedValues, serial[k]['halo'][1])
             # The workers' blocks overlap: they exchange that halo, less than their stored cells when
-            # the other worker is their only neighbour (with a mesh the master's block is one more).
-            assert 0 < sent and (mesh != 'none' or sent < storedValues), (r, sent, storedValues)
+            # the other worker is their only neighbour (with a mesh the master's block is one more;
+            # the finer void fraction adds 8 doubles to each overlap cell's 4).
+            assert 0 < sent and (mesh != 'none' or sent < storedValues * (3 if continuous else 1)), (r, sent, storedValues)
         # The master holds no particle: no halo, unless it measures a mesh, whose block it then shares.
         assert (ranks[0][k]['halo'][0] > 0) == (mesh != 'none')
     assert np.abs(np.asarray(serial[0]['volumeFraction'])).max() > 0.01
@@ -102,8 +110,8 @@ def test_three_ranks_give_the_serial_fields_and_drag(tmp_path, mode, interval, i
         distributed = {body: f for steps in ranks for body, f in steps[k]['forces'].items()}
         ids = sorted(reference)
         F, Fs = np.array([distributed[i] for i in ids]), np.array([reference[i] for i in ids])
-        assert relativeDifference(F, Fs) < 1e-10, k
-        assert abs(F[:, 2].sum() - Fs[:, 2].sum()) < 1e-10 * np.abs(Fs[:, 2]).sum()  # no drag counted twice
+        assert relativeDifference(F, Fs) < tolerance, k
+        assert abs(F[:, 2].sum() - Fs[:, 2].sum()) < tolerance * np.abs(Fs[:, 2]).sum()  # no drag counted twice
     moved = sum(ownerAt[0][body] != ownerAt[-1][body] for body in ownerAt[0])
     assert moved > 20 if mode == 'migration' else moved == 0  # in the migration run bodies did change ranks
 

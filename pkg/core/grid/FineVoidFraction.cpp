@@ -6,17 +6,14 @@
 
 namespace sfe {
 
-void binFineVolumeFraction(const GridGeometry& stored, int refinement, const ParticleSet& particles, double lambdaMax, FluidField& field)
+void binFineVolumeFraction(const GridGeometry& stored, int refinement, const ParticleSet& particles, double lambdaMax, FluidField& field,
+                           const HaloLayout* fineHalo, const FieldReducer* reducer)
 {
 	if (refinement <= 1) {
 		field.fineVolumeFraction.clear();
 		return;
 	}
-	GridGeometry fine = stored;
-	for (int a = 0; a < 3; ++a) {
-		fine.shape[a] = stored.shape[a] * refinement;
-		fine.cellSize[a] = stored.cellSize[a] / refinement;
-	}
+	const GridGeometry fine = refinedGrid(stored, refinement);
 	field.fineGrid = fine;
 	std::vector<double>& lambda = field.fineVolumeFraction;
 	lambda.assign(std::size_t(fine.cellCount()), 0.0);
@@ -26,6 +23,7 @@ void binFineVolumeFraction(const GridGeometry& stored, int refinement, const Par
 		forEachCorner(fine, centreStencil(fine, particles.position[p]),
 		              [&](const std::array<int, 3>& ijk, double w) { lambda[fine.index(ijk)] += w * V; });
 	}
+	if (fineHalo) fineHalo->completeCellSums(*reducer, lambda);
 	smoothCells(fine, 1, lambda);
 	const double fineVolume = fine.cellVolume();
 	for (int i = 0; i < fine.shape[0]; ++i)

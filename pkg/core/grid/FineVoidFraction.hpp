@@ -19,6 +19,7 @@
 
 #include "FieldInterpolation.hpp"
 #include "flow/FluidField.hpp"
+#include "parallel/HaloLayout.hpp"
 #include "step/ParticleSet.hpp"
 
 #include <algorithm>
@@ -29,7 +30,10 @@ namespace sfe {
 // cell is set; refinement 1 clears them. The finer cell's volume open to particles is its cell's
 // fraction of it (region and mesh), as for lambda_c. The stored block must reach at least one cell
 // beyond the particles' cells (the filter's reach is one finer cell).
-void binFineVolumeFraction(const GridGeometry& stored, int refinement, const ParticleSet& particles, double lambdaMax, FluidField& field);
+// In a distributed run, fineHalo (the finer cells of the ranks' blocks) completes the sums on the
+// overlaps of the blocks before the filter, as the cells' own are (HaloLayout).
+void binFineVolumeFraction(const GridGeometry& stored, int refinement, const ParticleSet& particles, double lambdaMax, FluidField& field,
+                           const HaloLayout* fineHalo = nullptr, const FieldReducer* reducer = nullptr);
 
 // eps at x of a particle of volume V, on a field with a finer void fraction; cellVolume is V_c.
 inline double fineVoidFractionAt(const FluidField& field, const Eigen::Vector3d& x, double V, double cellVolume)

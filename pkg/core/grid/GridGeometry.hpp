@@ -103,6 +103,25 @@ struct CellBlock {
 	bool operator==(const CellBlock& o) const { return lo == o.lo && hi == o.hi; }
 };
 
+// The grid with each cell split r times along every axis (the same box, origin and periodic axes).
+inline GridGeometry refinedGrid(const GridGeometry& g, int r)
+{
+	GridGeometry fine = g;
+	for (int a = 0; a < 3; ++a) {
+		fine.shape[a] = g.shape[a] * r;
+		fine.cellSize[a] = g.cellSize[a] / r;
+	}
+	return fine;
+}
+
+// The finer cells of block b of whole, on refinedGrid(whole, r): its grid is refinedGrid(b.grid, r).
+inline CellBlock refinedBlock(const CellBlock& b, const GridGeometry& whole, int r)
+{
+	std::array<int, 3> lo, hi;
+	for (int a = 0; a < 3; ++a) lo[a] = b.lo[a] * r, hi[a] = (b.hi[a] + 1) * r - 1;
+	return CellBlock(refinedGrid(whole, r), lo, hi);
+}
+
 struct GridRequest {
 	Vector3 lower, upper;
 	double maxDiameter {0};      // D, the largest particle diameter in the group

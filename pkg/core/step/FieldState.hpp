@@ -20,6 +20,7 @@ struct FieldState {
 	EffectiveVolumeKey effectiveVolume;  // what the stored effective volume was built from
 	bool closedMesh {false};             // the last field update's mesh is closed and solid, on any rank
 	std::optional<HaloLayout> halo;      // of the last field update of a distributed run
+	std::optional<HaloLayout> fineHalo;  // the same on the finer cells of the void fraction (voidFractionRefinement > 1)
 	LevelReport fieldReport;             // of the last field update
 	StepForces forces;                   // of the last step
 	// The distribution of the calls in progress (nullptr: serial). Set for a step, before its field

@@ -72,10 +72,17 @@ LevelReport updateField(const FieldUpdateInputs& in, FlowModel& flowModel, Parti
 			throw std::invalid_argument("ghostBins: must be at least 1 + smoothing (" + std::to_string(1 + settings.smoothing)
 			                            + "): overlap and hat binning reach the next cell, and each smoothing pass one more");
 		const bool holdsParticles = wholeGrid || state.located.hi[0] >= 0 || in.sourceMesh || !in.compactStorage;
-		state.halo.emplace(geometry, holdsParticles, wholeGrid ? CellBlock(geometry) : occupiedBlock(in, state.located, settings.ghostBins),
-		                   in.sourceMesh.has_value(), *reducer);
-	} else
+		const CellBlock own = wholeGrid ? CellBlock(geometry) : occupiedBlock(in, state.located, settings.ghostBins);
+		state.halo.emplace(geometry, holdsParticles, own, in.sourceMesh.has_value(), *reducer);
+		// The finer void fraction is exchanged on the finer cells of the same blocks.
+		if (in.refinement > 1)
+			state.fineHalo.emplace(refinedGrid(geometry, in.refinement), holdsParticles, refinedBlock(own, geometry, in.refinement), false, *reducer);
+		else
+			state.fineHalo.reset();
+	} else {
 		state.halo.reset();
+		state.fineHalo.reset();
+	}
 	const std::optional<HaloView> view = state.haloView();
 	const std::optional<HaloLayout>& halo = state.halo;
 	// One cell of padding: overlap and hat binning spread a particle into the neighbours; and one
@@ -98,9 +105,8 @@ LevelReport updateField(const FieldUpdateInputs& in, FlowModel& flowModel, Parti
 	updateEffectiveVolume(field, geometry, in.region, settings.volumeCorrection, state.closedMesh, state.effectiveVolume);
 	field.occupied.enabled = in.skipEmptyCells;
 	binParticles(stored, particles, settings.flow.volumeFractionMax, field, settings.binning, view ? &*view : nullptr, settings.smoothing);
-	if (reducer && in.refinement > 1)
-		throw std::invalid_argument("voidFractionRefinement: a distributed run (yade.mpy) takes 1 only; the finer void fraction is not exchanged between ranks");
-	binFineVolumeFraction(stored, in.refinement, particles, settings.flow.volumeFractionMax, field);
+	binFineVolumeFraction(stored, in.refinement, particles, settings.flow.volumeFractionMax, field, state.fineHalo ? &*state.fineHalo : nullptr,
+	                      reducer);
 	LevelReport report = std::visit([&](auto& model) { return model.solve(stored, settings.flow, field, view ? &*view : nullptr); }, flowModel);
 	if (report.firstUnbalancedLevel >= 0) report.firstUnbalancedLevel += field.firstLevel;
 	report.clippedCells = field.clippedCells;

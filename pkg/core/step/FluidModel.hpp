@@ -111,7 +111,10 @@ public:
 	// Per cell of the whole grid, 1 where this rank's fields are the ones to read (WholeGridField.hpp).
 	std::vector<std::uint8_t> ownedCells() const;
 	// The doubles this rank sent on the halo at the last field update (0 when serial).
-	std::size_t haloValues() const { return state.halo ? state.halo->haloValues() : 0; }
+	std::size_t haloValues() const
+	{
+		return (state.halo ? state.halo->haloValues() : 0) + (state.fineHalo ? state.fineHalo->haloValues() : 0);
+	}
 	// In a distributed run, the particles that have left this rank's block since the last field
 	// update: until the next one they see their cells as empty, where a serial run would see the
 	// cells of the update (0 when serial).

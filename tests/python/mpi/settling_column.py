@@ -28,6 +28,8 @@ MODE = os.environ.get('SFE_MPI_MODE', 'owners')
 MESH = os.environ.get('SFE_MPI_MESH', 'none')
 FLOW = os.environ.get('SFE_MPI_FLOW', 'level')  # the engine's flowModel
 SOLVER = os.environ.get('SFE_MPI_SOLVER', 'auto')  # its pressureSolver
+# 'continuous': fieldInterpolation='trilinear' and voidFractionRefinement=2 (the finer void fraction exchanged on its halo)
+FIELDS = os.environ.get('SFE_MPI_FIELDS', 'cell')
 SIDEWAYS = 4.0 if MODE == 'migration' else 0.001  # x speed [m/s]
 records = []
 
@@ -82,6 +84,8 @@ def build():
                                      fieldUpdateInterval=INTERVAL, dragIntegration=INTEGRATION, sourceMesh=4 if facets else None,
                                      volumeCorrection=MESH == 'closed', flowModel=FLOW, pressureSolver=SOLVER,
                                      label='fluid')
+    if FIELDS == 'continuous':
+        fluid.set(fieldInterpolation='trilinear', voidFractionRefinement=2)
     O.engines = [wrapper.ForceResetter(),
                  wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb(), wrapper.Bo1_Wall_Aabb(), wrapper.Bo1_Facet_Aabb()],
                                                label='collider'),
