@@ -142,7 +142,7 @@ TEST(FieldInterpolation, TheFluidVelocityIsTheCellsAtTheCentresAndContinuousAcro
 	EXPECT_NEAR(sfe::interpolateFluidVelocity(g, block, centre(1, 1, 1.5)), 0.5 * (0.2 + 2.3), 1e-15);
 }
 
-TEST(FineVoidFraction, ALoneParticleSeesTheCellsValueAndALatticeItsOwnPacking)
+TEST(FineVoidFraction, ALoneParticleSeesTheCellsValueAndALatticeSevenEighthsOfItsPacking)
 {
 	sfe::FluidModel m;
 	const double d = 0.01;
@@ -164,8 +164,9 @@ TEST(FineVoidFraction, ALoneParticleSeesTheCellsValueAndALatticeItsOwnPacking)
 		ASSERT_TRUE(m.field.hasFineVoidFraction());
 		EXPECT_NEAR(sfe::fineVoidFractionAt(m.field, x, V, cell), 1 - V / cell, 1e-14) << x.transpose();
 	}
-	// a simple cubic lattice of spacing d fills every finer cell alike: each bead sees pi / 6, less its
-	// own part plus its part at the cells' scale
+	// a simple cubic lattice of spacing d fills every finer cell alike: each bead reads pi / 6, less
+	// its own part (2 V / V_c at a finer cell's centre: the filter runs across the flow only) plus
+	// its part at the cells' scale (V / V_c), so 7/8 of the packing
 	std::vector<int> ids;
 	std::vector<double> radius;
 	for (int i = 0; i < 8 * 8 * 16; ++i) ids.push_back(i), radius.push_back(d / 2);
@@ -178,5 +179,6 @@ TEST(FineVoidFraction, ALoneParticleSeesTheCellsValueAndALatticeItsOwnPacking)
 	m.updateField();
 	const double packing = M_PI / 6;
 	// away from the walls, where the filter keeps what would leave
-	for (int q : {8 * 16 * 3 + 16 * 4 + 7, 8 * 16 * 4 + 16 * 3 + 9}) EXPECT_NEAR(sfe::fineVoidFractionAt(m.field, m.particles.position[q], V, cell), 1 - packing, 1e-12);
+	for (int q : {8 * 16 * 3 + 16 * 4 + 7, 8 * 16 * 4 + 16 * 3 + 9})
+		EXPECT_NEAR(sfe::fineVoidFractionAt(m.field, m.particles.position[q], V, cell), 1 - packing * 7 / 8, 1e-12);
 }

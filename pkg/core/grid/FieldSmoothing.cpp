@@ -15,14 +15,14 @@ namespace {
 		}
 	}
 
-	template <class T> void smooth(const GridGeometry& grid, int passes, std::vector<T>& values)
+	template <class T> void smooth(const GridGeometry& grid, int passes, std::vector<T>& values, bool alongD = true)
 	{
 		const std::int64_t strides[3] = {std::int64_t(grid.shape[1]) * grid.shape[2], grid.shape[2], 1};
 		std::vector<T> line;
 		for (int pass = 0; pass < passes; ++pass)
 			for (int a = 0; a < 3; ++a) {
 				const int n = grid.shape[a];
-				if (n < 2) continue;
+				if (n < 2 || (a == grid.axis && !alongD)) continue;
 				const int b = (a + 1) % 3, c = (a + 2) % 3; // the other two axes span the lines' starts
 				for (int i = 0; i < grid.shape[b]; ++i)
 					for (int j = 0; j < grid.shape[c]; ++j)
@@ -33,6 +33,7 @@ namespace {
 
 void smoothCells(const GridGeometry& grid, int passes, std::vector<double>& values) { smooth(grid, passes, values); }
 void smoothCells(const GridGeometry& grid, int passes, std::vector<Eigen::Vector3d>& values) { smooth(grid, passes, values); }
+void smoothCellsAcross(const GridGeometry& grid, int passes, std::vector<double>& values) { smooth(grid, passes, values, false); }
 
 void smoothLevels(const GridGeometry& grid, int passes, std::vector<double>& values)
 {

@@ -18,6 +18,8 @@ namespace sfe {
 // values: one per cell of grid, C order (double or Eigen::Vector3d).
 void smoothCells(const GridGeometry& grid, int passes, std::vector<double>& values);
 void smoothCells(const GridGeometry& grid, int passes, std::vector<Eigen::Vector3d>& values);
+// The same along the two axes across the grid's flow direction d only.
+void smoothCellsAcross(const GridGeometry& grid, int passes, std::vector<double>& values);
 // values: one per level of grid, along its axis d.
 void smoothLevels(const GridGeometry& grid, int passes, std::vector<double>& values);
 

@@ -24,7 +24,7 @@ void binFineVolumeFraction(const GridGeometry& stored, int refinement, const Par
 		              [&](const std::array<int, 3>& ijk, double w) { lambda[fine.index(ijk)] += w * V; });
 	}
 	if (fineHalo) fineHalo->completeCellSums(*reducer, lambda);
-	smoothCells(fine, 1, lambda);
+	smoothCellsAcross(fine, 1, lambda);
 	const double fineVolume = fine.cellVolume();
 	for (int i = 0; i < fine.shape[0]; ++i)
 		for (int j = 0; j < fine.shape[1]; ++j)

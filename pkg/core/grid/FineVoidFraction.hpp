@@ -5,16 +5,20 @@
 // u = (eps_c u_c, interpolated) / eps_fine, so that the fluid carried across a cell is the cell's
 // while a layer thinner than a cell is seen as dense as it is.
 // - Each particle's volume is spread with the hat kernel of the finer cells and one pass of the
-//   filter [1/4, 1/2, 1/4] per axis (FieldSmoothing), a kernel about two finer cells wide, so that
-//   it reaches the neighbours a diameter away; the particle reads it back with the hat kernel.
+//   filter [1/4, 1/2, 1/4] along each axis across the flow (FieldSmoothing), so that it reaches the
+//   neighbours beside it a diameter away; the particle reads it back with the hat kernel.
+// - Along the flow direction d the hat kernel alone: a filter along d would spread a bed's free
+//   surface, where a bead on top would see the empty fluid above it inside its kernel, take too
+//   little drag and sink, so that the top of an expanded bed packs into a dense layer.
 // - A particle's own volume is in what it reads: alone in finer cells of its own size it would see
 //   eps of 0.5 to 0.9 by where it sits. So it sees the others' part at the finer scale and its own
-//   at the cells': the value read, less its own part in it (V_p / V_f times, per axis,
-//   ((1 - t)^2 + t^2 + (1 - t) t) / 2, the product of the reading and spreading weights), plus
-//   V_p / V_c. A lone particle then sees V_p / V_c wherever it sits; with r = 2, V_p / V_c is also
-//   its own part at a finer cell's centre, so that a lattice of one particle per finer cell sees its
-//   packing. (With r > 2 it would see less: r is 1 or 2.) At a face of the grid that is not periodic the filter keeps what
-//   would leave, and the own part there is that of the open grid (within a quarter of it).
+//   at the cells': the value read, less its own part in it (V_p / V_f times the product over the
+//   axes of the reading and spreading weights: ((1 - t)^2 + t^2 + (1 - t) t) / 2 across the flow,
+//   (1 - t)^2 + t^2 along it), plus V_p / V_c. A lone particle then sees V_p / V_c wherever it
+//   sits; a simple cubic lattice of one particle per finer cell, at their centres, sees 7/8 of its
+//   packing (its own part there is 2 V_p / V_c with r = 2). (With r > 2 a lone particle would see
+//   less than V_p / V_c: r is 1 or 2.) At a face of the grid that is not periodic the filter keeps
+//   what would leave, and the own part there is that of the open grid (within a quarter of it).
 #pragma once
 
 #include "FieldInterpolation.hpp"
@@ -44,7 +48,7 @@ inline double fineVoidFractionAt(const FluidField& field, const Eigen::Vector3d&
 	double own = V / fine.cellVolume();
 	for (int a = 0; a < 3; ++a) {
 		const double lo = 1 - st.t[a], hi = st.t[a];
-		if (fine.shape[a] > 1) own *= 0.5 * (lo * lo + hi * hi + lo * hi);
+		if (fine.shape[a] > 1) own *= a == fine.axis ? lo * lo + hi * hi : 0.5 * (lo * lo + hi * hi + lo * hi);
 	}
 	// own >= V / (8 V_f) >= V / V_c for a refinement of 2 or more: the result stays below lambda.
 	return 1.0 - std::max(0.0, lambda - own + V / cellVolume);
