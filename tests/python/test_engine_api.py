@@ -119,24 +119,26 @@ def test_the_pressure_models_inflow_mask_and_grid_are_checked_at_the_grid(O):
         cloudEngine(**big).checkScene()
 
 
-@pytest.mark.parametrize('options, result', [
+@pytest.mark.parametrize('options, result, gamg', [
     ('-sfe_pressure_pc_mg_levels 2', "RESULT refused RuntimeError: ValueError: pressureSolver='GMG': PETSC_OPTIONS cannot set its "
-     "levels (-sfe_pressure_pc_mg_levels 2): the grid gives 3"),
+     "levels (-sfe_pressure_pc_mg_levels 2): the grid gives 3", 'RESULT gamg GAMG gamg'),
     ('-sfe_pressure_pc_type nonsense', "RESULT refused RuntimeError: RuntimeError: pressureSolver: PETSc's KSPSetFromOptions failed "
-     "(PETSc error 86: Unable to find requested PC type nonsense; check PETSC_OPTIONS, whose options here take the prefix -sfe_pressure_)"),
-    ('-sfe_pressure_pc_type gamg', 'RESULT ran GMG gamg'),
-    ('', 'RESULT ran GMG mg')])
-def test_petsc_options_reach_the_solve_but_not_the_geometric_levels(options, result):
+     "(PETSc error 86: Unable to find requested PC type nonsense; check PETSC_OPTIONS, whose options here take the prefix -sfe_pressure_)",
+     'RESULT gamg refused RuntimeError'),
+    ('-sfe_pressure_pc_type gamg', 'RESULT ran GMG gamg', 'RESULT gamg GAMG gamg'),
+    ('', 'RESULT ran GMG mg', 'RESULT gamg GAMG gamg')])
+def test_petsc_options_reach_the_solve_but_not_the_geometric_levels(options, result, gamg):
     """PETSC_OPTIONS may change PETSc's options, and solveReport names the preconditioner they chose;
     not GMG's levels, which the grid gives: PCMG would coarsen a grid it does not have and stop the
     process. A refused or unknown option stops the step with PETSc's words and the prefix, and the
-    scene goes on with another solver."""
+    scene goes on with another solver; GAMG then starts on a KSP of its own, not the one the failure left."""
     script = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'yade_scripts', 'petsc_options.py')
     run = subprocess.run(['yade', '-n', '-x', script], capture_output=True, text=True, timeout=300,
                          env=dict(os.environ, PETSC_OPTIONS=options, PYTHONPATH=os.environ['SFE_PYTHONPATH']))
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
     assert result in run.stdout.splitlines(), run.stdout[-2000:]
     assert 'RESULT then IC True' in run.stdout
+    assert gamg in run.stdout.splitlines(), run.stdout[-2000:]
 
 
 def test_an_output_is_read_not_set(O):

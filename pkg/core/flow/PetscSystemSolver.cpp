@@ -149,6 +149,22 @@ PetscSolveReport PetscSystemSolver::solve(const Eigen::SparseMatrix<double>& low
 		throw std::invalid_argument("PetscSystemSolver: the geometric preconditioner needs the cell of every unknown");
 	startPetsc();
 	State& s = *state;
+	try {
+		return solveWith(s, lowerK, bIn, xInOut, tolerance, preconditioner, places);
+	} catch (...) {
+		// A refused option or a failed call may leave the KSP half set up (a PCMG without its levels,
+		// which PETSc would later coarsen on no grid): the next solve starts from nothing.
+		s.release();
+		throw;
+	}
+}
+
+PetscSolveReport PetscSystemSolver::solveWith(State& s, const Eigen::SparseMatrix<double>& lowerK, const Eigen::VectorXd& bIn,
+                                              Eigen::VectorXd& xInOut, double tolerance, PetscPreconditioner preconditioner,
+                                              const UnknownCells* places)
+{
+	// Another preconditioner gets a KSP of its own: PETSc's PC keeps options of the type it had.
+	if (s.ksp && preconditioner != s.preconditioner) s.release();
 	Eigen::SparseMatrix<double, Eigen::RowMajor, PetscInt> full = lowerK.selfadjointView<Eigen::Lower>();
 	full.makeCompressed();
 	const PetscInt n = PetscInt(full.rows()), nonZeros = PetscInt(full.nonZeros());

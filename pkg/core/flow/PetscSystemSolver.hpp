@@ -61,6 +61,8 @@ public:
 private:
 	struct State;
 	std::unique_ptr<State> state;
+	static PetscSolveReport solveWith(State& s, const Eigen::SparseMatrix<double>& lowerK, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+	                                  double tolerance, PetscPreconditioner preconditioner, const UnknownCells* places);
 };
 
 } // namespace sfe

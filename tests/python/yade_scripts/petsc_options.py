@@ -22,3 +22,11 @@ except Exception as refusal:
 fluid.pressureSolver = 'IC'
 O.run(2, True)
 print('RESULT then', fluid.solveReport['solver'], fluid.solveReport['converged'])
+# Then GAMG, on the KSP a refused or failed setup left: it starts from nothing (a PCMG left without its
+# levels would stop the process, or solve in GAMG's name).
+fluid.pressureSolver = 'GAMG'
+try:
+    O.run(2, True)
+    print('RESULT gamg', fluid.solveReport['solver'], fluid.solveReport['preconditioner'])
+except Exception as refusal:
+    print('RESULT gamg refused', type(refusal).__name__)
