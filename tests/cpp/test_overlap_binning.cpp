@@ -2,6 +2,8 @@
 // spheres larger than a cell, and a single cell's share matches the exact lens/cap geometry.
 #include "grid/CellStatistics.hpp"
 #include "grid/SphereCellOverlap.hpp"
+#include "step/FluidModel.hpp"
+#include "ChangeSettings.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -256,4 +258,40 @@ TEST(SphereCellOverlap, CellSharesOfAGridSumToTheSphere)
 				sum += sfe::sphereBoxOverlap(c, r, lo, lo + Eigen::Vector3d::Constant(h));
 			}
 	EXPECT_NEAR(sum / (4.0 / 3.0 * M_PI * r * r * r), 1.0, 1e-13);
+}
+
+// In the engine's step the stored block is the cells of the particles padded: with cells smaller
+// than the spheres (referenceDiameter below their diameter) the padding reaches as far as the
+// largest radius, so that a sphere alone, or at the edge of a cloud, keeps its whole volume.
+TEST(OverlapBinning, TheStoredBlockHoldsTheWholeOfSpheresLargerThanACell)
+{
+	for (const double ratio : {2.5, 5.0}) { // diameter / cell
+		sfe::FluidModel m;
+		changeSettings(m, [&](sfe::ModelSettings& s) {
+			s.grid.lower = Eigen::Vector3d::Zero();
+			s.grid.upper = Eigen::Vector3d(0.2, 0.2, 0.2);
+			s.grid.cellSizeRelative = 1;
+			s.referenceDiameter = 0.02 / ratio; // cells of d / ratio
+			s.binning = sfe::BinningMethod::overlap;
+		});
+		m.setMembers({0, 1}, {0.01, 0.002});
+		m.buildGrid();
+		m.particles.position[0] = Eigen::Vector3d(0.0913, 0.1041, 0.0987);
+		m.particles.position[1] = Eigen::Vector3d(0.1302, 0.1017, 0.1094); // a small one beside it
+		m.locate();
+		m.updateField();
+		// Every stored cell holds the exact overlap of the spheres with it, and the block holds them whole.
+		const sfe::GridGeometry& g = m.grid();
+		const double V = sfe::ParticleSet::volumeOf(0.01) + sfe::ParticleSet::volumeOf(0.002);
+		double binned = 0, worst = 0;
+		m.field.block.forEachCell([&](const std::array<int, 3>& ijk, std::int64_t c) {
+			const Eigen::Vector3d lo = g.origin + Eigen::Vector3d(ijk[0], ijk[1], ijk[2]).cwiseProduct(g.cellSize), hi = lo + g.cellSize;
+			double exact = 0;
+			for (int p = 0; p < 2; ++p) exact += sfe::sphereBoxOverlap(m.particles.position[p], m.particles.radius[p], lo, hi);
+			worst = std::max(worst, std::abs(m.field.particleVolume[c] - exact));
+			binned += m.field.particleVolume[c];
+		});
+		EXPECT_NEAR(binned / V, 1.0, 1e-12) << "d/h " << ratio;
+		EXPECT_LT(worst / V, 1e-12) << "d/h " << ratio;
+	}
 }

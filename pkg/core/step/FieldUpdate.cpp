@@ -2,6 +2,8 @@
 #include "grid/FineVoidFraction.hpp"
 #include "parallel/ParallelLoops.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace sfe {
@@ -88,7 +90,15 @@ LevelReport updateField(const FieldUpdateInputs& in, FlowModel& flowModel, Parti
 	// One cell of padding: overlap and hat binning spread a particle into the neighbours; and one
 	// more a smoothing pass (FieldSmoothing). A model that stores the whole grid stores every cell:
 	// its fluid goes around the particles, through empty cells.
-	const CellBlock block = wholeGrid ? CellBlock(geometry) : halo ? halo->storedBlock() : occupiedBlock(in, state.located, 1 + settings.smoothing);
+	// Overlap binning reaches as far as a sphere's radius: more than the next cell where the cells
+	// are smaller than the spheres (referenceDiameter below the largest diameter).
+	int reach = 1;
+	if (settings.binning == BinningMethod::overlap && !wholeGrid && !halo) {
+		double r = 0;
+		for (double x : particles.radius) r = std::max(r, x);
+		for (int a = 0; a < 3; ++a) reach = std::max(reach, int(std::ceil(r / geometry.cellSize[a])));
+	}
+	const CellBlock block = wholeGrid ? CellBlock(geometry) : halo ? halo->storedBlock() : occupiedBlock(in, state.located, reach + settings.smoothing);
 	const int firstLevel = halo ? halo->firstLevel() : block.firstLevel(), levels = halo ? halo->levelCount() : block.grid.levelCount();
 	if (!(block == field.block) || firstLevel != field.firstLevel || levels != field.levelCount()) {
 		field.resize(block, firstLevel, levels);
