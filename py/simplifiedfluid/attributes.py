@@ -305,7 +305,7 @@ ATTRIBUTES: list[Attribute] = [
     Attribute('smoothing', 0, "Passes of the filter (1/4, 1/2, 1/4) along each axis over the binned particle volume and "
               "momentum (and the drag the pressure gradient balances) [-]: each pass spreads a cell's content over about one "
               "cell and removes the pattern that alternates from cell to cell; the totals are conserved to round-off. 0: none. "
-              "Input.", _integer(0)),
+              "Serial runs only (refused at yade.mpy's first step). Input.", _integer(0)),
     Attribute('voidFractionRefinement', 1, "The void fraction the laws that read it see [-]: 1, the cells' own; 2, also "
               "binned on the cells split in two along each axis, where a particle sees the others' part of it (its own at the "
               "cells' scale) and the interstitial velocity of its cell's fluid flux through it, so that a layer thinner than a "

@@ -369,3 +369,25 @@ TEST(HaloExchange, RefusesTooFewGhostBins)
 }
 
 } // namespace
+
+// Smoothing passes would need the neighbours' sums beyond each rank's block: refused, naming it.
+TEST(HaloExchange, RefusesSmoothing)
+{
+	Options o;
+	SharedMemoryRanks ranks(1);
+	ThreadReducer reducer(ranks, 0);
+	FluidModel m;
+	configure(m, o);
+	changeSettings(m, [](sfe::ModelSettings& s) { s.smoothing = 1; });
+	load(m, column(1), {0, 1, 2});
+	m.buildGrid();
+	m.locate();
+	m.setReducer(&reducer);
+	try {
+		m.updateField();
+		ADD_FAILURE() << "no refusal";
+	} catch (const std::invalid_argument& e) {
+		EXPECT_EQ(std::string(e.what()).rfind("smoothing: a distributed run (yade.mpy) takes 0 only", 0), 0u) << e.what();
+	}
+	m.setReducer(nullptr);
+}

@@ -70,9 +70,15 @@ LevelReport updateField(const FieldUpdateInputs& in, FlowModel& flowModel, Parti
 		// completes its cell sums with all the others on it, and solves it: the first distributed
 		// form, whose messages grow with the grid and the square of the ranks (doc/model.md section 11).
 		if (in.sourceMesh && reducer->rank() != 0) throw std::invalid_argument("sourceMesh: in a distributed run only rank 0 measures the mesh");
-		if (settings.ghostBins < 1 + settings.smoothing)
-			throw std::invalid_argument("ghostBins: must be at least 1 + smoothing (" + std::to_string(1 + settings.smoothing)
-			                            + "): overlap and hat binning reach the next cell, and each smoothing pass one more");
+		// The passes would need the neighbours' sums beyond each rank's block, along d too: the drag
+		// came out up to 5% off the serial run's. Refused on every rank alike, before any collective.
+		if (settings.smoothing > 0)
+			throw std::invalid_argument("smoothing: a distributed run (yade.mpy) takes 0 only; the passes are not completed across the "
+			                            "ranks' blocks (use voidFractionRefinement=2 with fieldInterpolation='trilinear' for fields "
+			                            "continuous at the particle)");
+		if (settings.ghostBins < 1)
+			throw std::invalid_argument("ghostBins: must be at least 1 in a distributed run: a rank's block must hold the next cell, "
+			                            "which the interpolation, and overlap and hat binning, reach");
 		const bool holdsParticles = wholeGrid || state.located.hi[0] >= 0 || in.sourceMesh || !in.compactStorage;
 		const CellBlock own = wholeGrid ? CellBlock(geometry) : occupiedBlock(in, state.located, settings.ghostBins);
 		state.halo.emplace(geometry, holdsParticles, own, in.sourceMesh.has_value(), *reducer);
