@@ -182,3 +182,28 @@ TEST(FineVoidFraction, ALoneParticleSeesTheCellsValueAndALatticeSevenEighthsOfIt
 	for (int q : {8 * 16 * 3 + 16 * 4 + 7, 8 * 16 * 4 + 16 * 3 + 9})
 		EXPECT_NEAR(sfe::fineVoidFractionAt(m.field, m.particles.position[q], V, cell), 1 - packing * 7 / 8, 1e-12);
 }
+
+// Spheres larger than the finer cells, piled up: what a particle sees is clipped at
+// volumeFractionMax as lambda is, never an eps of 0 or below (the interstitial velocity divides by it).
+TEST(FineVoidFraction, WhatAParticleSeesIsClippedAsLambdaIs)
+{
+	sfe::FluidModel m;
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.grid.lower = Eigen::Vector3d::Zero();
+		s.grid.upper = Eigen::Vector3d(0.04, 0.04, 0.04);
+		s.grid.cellSizeRelative = 1;
+		s.referenceDiameter = 0.004; // cells of 4 mm, finer cells of 2 mm, spheres of 16 mm
+		s.law = sfe::DiFelice {};
+		s.voidFractionRefinement = 2;
+	});
+	m.setMembers({0, 1, 2}, {0.008, 0.008, 0.008});
+	m.buildGrid();
+	for (int p = 0; p < 3; ++p) m.particles.position[p] = Eigen::Vector3d(0.019 + 0.001 * p, 0.021, 0.02);
+	m.locate();
+	m.updateField();
+	const double V = sfe::ParticleSet::volumeOf(0.008);
+	for (int p = 0; p < 3; ++p) {
+		const double eps = sfe::fineVoidFractionAt(m.field, m.particles.position[p], V, m.grid().cellVolume());
+		EXPECT_NEAR(eps, 1 - 0.9, 1e-12) << p; // volumeFractionMax 0.9
+	}
+}

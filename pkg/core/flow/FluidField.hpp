@@ -38,6 +38,7 @@ struct FluidField {
 	// what the drag law sees at the particle; empty: lambda_c.
 	GridGeometry fineGrid;
 	std::vector<double> fineVolumeFraction;
+	double fineVolumeFractionMax {1}; // its clip (volumeFractionMax), which what a particle sees of it keeps too
 	// Mesh source term (sigma_c, W_c); empty means no source mesh, and the solver skips it.
 	std::vector<double> meshFraction, meshVelocity;
 	// volumeCorrection: the part of each cell inside the region (empty: 1), and whether the closed

@@ -200,7 +200,7 @@ PetscSolveReport PetscSystemSolver::solveWith(State& s, const Eigen::SparseMatri
 		check(KSPSetInitialGuessNonzero(s.ksp, PETSC_TRUE), "KSPSetInitialGuessNonzero");
 		s.rebuildNext = true;
 	}
-	if (preconditioner != s.preconditioner || !samePattern) {
+	if (!samePattern) { // a new KSP (another preconditioner releases the last: samePattern is then false)
 		PC pc = nullptr;
 		check(KSPGetPC(s.ksp, &pc), "KSPGetPC");
 		if (preconditioner == PetscPreconditioner::hypre) {

@@ -63,8 +63,7 @@ void binParticles(const GridGeometry& grid, const ParticleSet& particles, double
 		}
 	} else {
 		// The shares are measured on the threads, then added in particle order.
-		thread_local OverlapShares kept;
-		OverlapShares& shares = kept;
+		thread_local OverlapShares shares; // kept between updates; read on this thread only
 		measureOverlapShares(grid, particles, shares);
 		// On raw arrays: the sums written could otherwise alias the vectors, whose data would be read
 		// again at every slot.

@@ -15,6 +15,7 @@ void binFineVolumeFraction(const GridGeometry& stored, int refinement, const Par
 	}
 	const GridGeometry fine = refinedGrid(stored, refinement);
 	field.fineGrid = fine;
+	field.fineVolumeFractionMax = lambdaMax;
 	std::vector<double>& lambda = field.fineVolumeFraction;
 	lambda.assign(std::size_t(fine.cellCount()), 0.0);
 	for (std::size_t p = 0; p < particles.size(); ++p) { // serial: the sums do not depend on the thread count

@@ -50,8 +50,9 @@ inline double fineVoidFractionAt(const FluidField& field, const Eigen::Vector3d&
 		const double lo = 1 - st.t[a], hi = st.t[a];
 		if (fine.shape[a] > 1) own *= a == fine.axis ? lo * lo + hi * hi : 0.5 * (lo * lo + hi * hi + lo * hi);
 	}
-	// own >= V / (8 V_f) >= V / V_c for a refinement of 2 or more: the result stays below lambda.
-	return 1.0 - std::max(0.0, lambda - own + V / cellVolume);
+	// The own part can fall below V / V_c (at t = 1/2 across the flow): what the particle sees is
+	// clipped as lambda is, so that eps stays positive where the spheres outgrow the finer cells.
+	return 1.0 - std::clamp(lambda - own + V / cellVolume, 0.0, field.fineVolumeFractionMax);
 }
 
 } // namespace sfe

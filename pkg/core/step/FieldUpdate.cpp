@@ -100,9 +100,8 @@ LevelReport updateField(const FieldUpdateInputs& in, FlowModel& flowModel, Parti
 	// are smaller than the spheres (referenceDiameter below the largest diameter).
 	int reach = 1;
 	if (settings.binning == BinningMethod::overlap && !wholeGrid && !halo) {
-		double r = 0;
-		for (double x : particles.radius) r = std::max(r, x);
-		for (int a = 0; a < 3; ++a) reach = std::max(reach, int(std::ceil(r / geometry.cellSize[a])));
+		const double radius = particles.maxDiameter() / 2;
+		for (int a = 0; a < 3; ++a) reach = std::max(reach, int(std::ceil(radius / geometry.cellSize[a])));
 	}
 	const CellBlock block = wholeGrid ? CellBlock(geometry) : halo ? halo->storedBlock() : occupiedBlock(in, state.located, reach + settings.smoothing);
 	const int firstLevel = halo ? halo->firstLevel() : block.firstLevel(), levels = halo ? halo->levelCount() : block.grid.levelCount();
