@@ -7,7 +7,8 @@
 # "engine/bare" is the engine's own Engine.execTime over the bare step, the steadier of the two on a
 # noisy machine, and a difference of two own times within their spreads is said to be below noise. YADE's own HydroForceEngine, on every sphere with the fluid at rest, shows
 # what native YADE code adds to the same step. The pressure model (flowModel='pressure') runs beside
-# the level model, at every step and at fieldUpdateInterval=10.
+# the level model, at every step and at fieldUpdateInterval=10. "DiFelice (eps interpolation)" reads
+# the void fraction interpolated between the cells (fieldInterpolation='cell', voidFractionRefinement=1).
 import sys
 import time
 import warnings
@@ -74,7 +75,7 @@ configs = [('SchillerNaumann, field every step', lambda: fluid()),
            ("flowModel='pressure', every step", lambda: fluid(flowModel='pressure')),
            ("flowModel='pressure', fieldUpdateInterval=10", lambda: fluid(flowModel='pressure', fieldUpdateInterval=10)),
            ('constCd (no Re), every step', lambda: fluid(dragLaw='constCd', Cd=0.44)),
-           ('DiFelice (eps interpolation), every step', lambda: fluid(dragLaw='DiFelice')),
+           ('DiFelice (eps interpolation), every step', lambda: fluid(dragLaw='DiFelice', fieldInterpolation='cell', voidFractionRefinement=1)),
            ('bridge floor: state read + zero force', floor),
            ("YADE's HydroForceEngine (C++), fluid at rest", lambda: hydroEngine(len(O.bodies), region))]
 REPEATS = 5  # interleaved; the minimum of each is kept

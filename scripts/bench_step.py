@@ -26,7 +26,8 @@
 # the grid rebuilt to it). The fields table: "trilinear" fieldInterpolation='trilinear', "hat
 # binning" volumeFractionMethod='hat' and "smoothing 1" one smoothing pass, against "native";
 # "continuous" DiFelice at cellSizeRelative 2 with fieldInterpolation='trilinear' and
-# voidFractionRefinement=2, against "DiFelice csr 2", the same with the cells' values. The cost
+# voidFractionRefinement=2 (what 'auto' chooses for DiFelice), against "DiFelice csr 2", the same
+# with the cells' values (fieldInterpolation='cell', voidFractionRefinement=1). The cost
 # table: two dilute clouds of about 13 and 50 cells a sphere, the engine against HydroForceEngine
 # there and against itself visiting every cell ("every cell"); and volumeFractionMethod='overlap'
 # against 'centroid' at cellSizeRelative 5, 3 and 2. The pressure table: flowModel='pressure' with
@@ -165,7 +166,8 @@ def runsFor(n):
             'periodic': (lambda: [fluid()], periodic), 'pressurePeriodic': (lambda: [fluid(flowModel='pressure')], periodic),
             'cell': (lambda: [fluid(box='cell')], periodic), 'stretching': (lambda: [fluid(box='cell')], periodic),
             'trilinear': (lambda: [fluid(fieldInterpolation='trilinear')], step), 'hat': (lambda: [fluid(volumeFractionMethod='hat')], step),
-            'smoothing': (lambda: [fluid(smoothing=1)], step), 'diFelice2': (lambda: [fluid(dragLaw='DiFelice', cellSizeRelative=2)], step),
+            'smoothing': (lambda: [fluid(smoothing=1)], step), 'diFelice2': (lambda: [fluid(dragLaw='DiFelice', cellSizeRelative=2, fieldInterpolation='cell',
+                                                                                      voidFractionRefinement=1)], step),
             'diFelice2Continuous': (lambda: [fluid(dragLaw='DiFelice', cellSizeRelative=2, fieldInterpolation='trilinear',
                                                    voidFractionRefinement=2)], step),
             **{f'{method}{csr}': ((lambda m=method, c=csr: [fluid(volumeFractionMethod=m, cellSizeRelative=c)]), step)

@@ -136,6 +136,19 @@ def _integer(low, allowed=None):
     return check
 
 
+def _autoOr(check):
+    """'auto', or what `check` accepts."""
+    @_accepting(f"'auto' or {check.accepts}")
+    def autoOr(name, v):
+        if isinstance(v, str) and v == 'auto':
+            return v
+        try:
+            return check(name, v)
+        except ValueError:
+            raise ValueError(f"{name}: accepted values are {autoOr.accepts}, got {v!r}") from None
+    return autoOr
+
+
 @_accepting('True or False')
 def _boolean(name, v):
     if not isinstance(v, (bool, Integral)) or v not in (0, 1):
@@ -234,6 +247,13 @@ def _lawParameterCheck(default, accepted):
     return check
 
 
+# What 'auto' chooses of fieldInterpolation and voidFractionRefinement (ModelSettings::resolved).
+_AUTOMATIC_FIELDS = (f"the fields continuous at the particle ('trilinear' and 2) for the laws that read the void fraction "
+                     f"({', '.join(VOID_FRACTION_LAWS)}) with voidfractionCorrection, so that an expanded bed does not gather "
+                     "into layers one cell apart; the cells' own ('cell' and 1, the reference's) for the other laws; "
+                     "fieldsInUse says which")
+
+
 # The attributes of the drag laws' own parameters, in the registry's order: each one's default, check
 # and help text as its law declares it.
 _LAW_ATTRIBUTES = [Attribute(name, default, f'{text} Input.', _lawParameterCheck(default, accepted))
@@ -298,19 +318,19 @@ ATTRIBUTES: list[Attribute] = [
     Attribute('voidfractionCorrection', True, "Interpolate the void fraction trilinearly at the particle (the laws that read it: "
               f"{', '.join(VOID_FRACTION_LAWS)}). Input.",
               _boolean),
-    Attribute('fieldInterpolation', 'cell', "What a particle sees of the fluid velocity and of the pressure gradient "
+    Attribute('fieldInterpolation', 'auto', "What a particle sees of the fluid velocity and of the pressure gradient "
               "[-]: 'cell', the values of the cell holding its centre (the reference's); 'trilinear', interpolated between the "
               "cell centres around it, continuous as it crosses a face (the drag the pressure gradient balances is spread with "
-              "the same weights). Input.", _choice(FIELD_INTERPOLATIONS)),
+              f"the same weights); 'auto', {_AUTOMATIC_FIELDS}. Input.", _choice(FIELD_INTERPOLATIONS)),
     Attribute('smoothing', 0, "Passes of the filter (1/4, 1/2, 1/4) along each axis over the binned particle volume and "
               "momentum (and the drag the pressure gradient balances) [-]: each pass spreads a cell's content over about one "
               "cell and removes the pattern that alternates from cell to cell; the totals are conserved to round-off. 0: none. "
               "Serial runs only (refused at yade.mpy's first step). Input.", _integer(0)),
-    Attribute('voidFractionRefinement', 1, "The void fraction the laws that read it see [-]: 1, the cells' own; 2, also "
+    Attribute('voidFractionRefinement', 'auto', "The void fraction the laws that read it see [-]: 1, the cells' own; 2, also "
               "binned on the cells split in two along each axis, where a particle sees the others' part of it (its own at the "
               "cells' scale) and the interstitial velocity of its cell's fluid flux through it, so that a layer thinner than a "
-              "cell is seen as dense as it is (the flow solve keeps the cells). Use 2 with cells of about two diameters "
-              "(fieldInterpolation='trilinear' too). Input.", _integer(1, allowed=(1, 2))),
+              "cell is seen as dense as it is (the flow solve keeps the cells), for cells of about two diameters "
+              f"(fieldInterpolation='trilinear' too); 'auto', {_AUTOMATIC_FIELDS}. Input.", _autoOr(_integer(1, allowed=(1, 2)))),
     Attribute('fieldUpdateInterval', 1, "Steps between two updates of the fluid field [-]: the field is rebuilt at the "
               "iterations that are multiples of it, and at once when there is none (first step, new group or settings, "
               "reloaded scene). Input.", _integer(1)),

@@ -68,11 +68,11 @@ def resolveChange(current, changes, defaults):
         raise ValueError(f"volumeFractionThreshold: {threshold} can never be reached because volume fractions are clipped "
                          f"to volumeFractionMax={clip}; lower it, use 1 (never), or {together}")
     readers = VOID_FRACTION_LAWS
-    if values['voidFractionRefinement'] != 1 and values['dragLaw'] not in readers:
+    if values['voidFractionRefinement'] == 2 and values['dragLaw'] not in readers:
         raise ValueError(f"voidFractionRefinement: only the laws that read the void fraction ({', '.join(readers)}) use it, "
                          f"and dragLaw is {values['dragLaw']!r}; set voidFractionRefinement=1, or "
                          + _TOGETHER.format("dragLaw='DiFelice', voidFractionRefinement=2"))
-    if values['voidFractionRefinement'] != 1 and not values['voidfractionCorrection']:
+    if values['voidFractionRefinement'] == 2 and not values['voidfractionCorrection']:
         raise ValueError(f"voidFractionRefinement: {values['voidFractionRefinement']} refines the interpolated void fraction, "
                          "and voidfractionCorrection=False asks for the cell's own; set voidFractionRefinement=1, or "
                          + _TOGETHER.format("voidfractionCorrection=True, voidFractionRefinement=2"))

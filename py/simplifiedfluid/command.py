@@ -232,6 +232,11 @@ def _attributeHint(word):
     return f"; the reference command has no word for {name}: set it on the engine the command returns (engine.{name} = ...)"
 
 
+# The fields the reference code's particles see, which the command keeps for every law: the engine's
+# 'auto' would make a bed's fields continuous (ModelSettings::resolved).
+REFERENCE_FIELDS = {'fieldInterpolation': 'cell', 'voidFractionRefinement': 1}
+
+
 def enable_simplified_fluid_model(command: str, regions: Optional[dict] = None, meshes: Optional[dict] = None,
                                   groups: Optional[dict] = None, insert: bool = False) -> Any:
     """Builds a SimplifiedFluidEngine from a command line of the reference DEM code.
@@ -248,7 +253,7 @@ def enable_simplified_fluid_model(command: str, regions: Optional[dict] = None, 
 
     from .engine import SimplifiedFluidEngine, SimplifiedFluidError
 
-    attributes = parseCommand(command, regions, meshes, groups)
+    attributes: dict[str, Any] = {**REFERENCE_FIELDS, **parseCommand(command, regions, meshes, groups)}
     threshold = attributes.get('volumeFractionThreshold', 1.0)
     if DEFAULT_VOLUME_FRACTION_MAX < threshold < 1:
         attributes['volumeFractionMax'] = threshold  # the clip must let the threshold be reached
@@ -287,7 +292,8 @@ BEYOND_THE_PAGE = [
     ('pressureSolver', "how the pressure model's system is solved: Eigen's IC, or PETSc's multigrid (GAMG, BoomerAMG, GMG)"),
     ('meshRole', "whether a closed sourceMesh's interior is a solid or a container holding the fluid"),
     ('fieldInterpolation, voidFractionRefinement, smoothing', 'fields continuous at the particle, for expanded beds: the '
-     'fluid velocity interpolated, a finer void fraction, the binned fields smoothed'),
+     "fluid velocity interpolated, a finer void fraction, the binned fields smoothed; the engine's 'auto' chooses the first "
+     "two for the laws that read the void fraction, and the command keeps the reference's ('cell' and 1)"),
     ('dragIntegration', "'implicit': the drag's exact response over the step, stable for any O.dt"),
     ('meshSamples, volumeSamples', 'sampling of meshes and regions'),
     ('followRecorder', "the fields join a VTKRecorder's output and a .pvd of both (the reference code: the fields in the "

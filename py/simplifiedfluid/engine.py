@@ -17,7 +17,7 @@ import numpy as np
 from yade import wrapper
 from yade.minieigenHP import Vector3
 
-from . import hosting
+from . import _simplifiedfluid, hosting
 from .attributes import ATTRIBUTES
 from .distributed import mpiContext
 from .documentation import engineHelp
@@ -194,6 +194,8 @@ class SimplifiedFluidEngine(wrapper.PyRunner):
 
     assertionCounts = property(lambda self: dict(self._stepper.reporter.assertions))
     groupIds = property(lambda self: self._stepper.scene.sortedIds.copy())
+
+    fieldsInUse = property(lambda self: _simplifiedfluid.fieldsInUse(self._settings.currentValues()))
 
     @property
     def stepReasons(self) -> Dict[str, int]:

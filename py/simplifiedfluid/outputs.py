@@ -65,6 +65,9 @@ OUTPUTS = [
            "pressureSolver that solved it ('IC', 'GAMG', 'BoomerAMG' or 'GMG'), preconditioner what that solve used: "
            "'IC', or PETSc's name ('gamg', 'hypre', 'mg'), which -sfe_pressure_pc_type in PETSC_OPTIONS may change. "
            "Zeros, and solver and preconditioner None, in the level model (preconditioner also when there was nothing to solve)."),
+    Output('fieldsInUse', 'attribute', 'dict: fieldInterpolation, voidFractionRefinement', '-', "What a particle sees of "
+           "the fields with the current settings, 'auto' resolved: 'trilinear' and 2 for a law that reads the void fraction "
+           "with voidfractionCorrection, 'cell' and 1 for the others; a value set explicitly is kept (doc/model.md section 5)."),
     Output('clippedCells', 'attribute', 'int', '-', "Cells clipped to volumeFractionMax at the last field update."),
     Output('unsolvedCells', 'attribute', 'int', '-', "Cells whose fluid velocity no balance gave at the last field update "
            "(a level with no open cell; in the pressure model also cut off from the outlet or holding no fluid): they "

@@ -96,8 +96,10 @@ def hindered():
             for k in range(4 * SITES):
                 centre = tuple((n + rng.random()) * spacing for n in (i, j, k))
                 O.bodies.append(utils.sphere(centre, d / 2, material=mat))
+    # The cells' own values (not DiFelice's default, the finer void fraction): the error is the time
+    # step's and the cells' against the balance of the homogeneous suspension.
     O.engines = engines(fluidEngine(((0, 0, 0), (width, width, 4 * width)), dragLaw='DiFelice', buoyancy='pressureGradient',
-                                    cellSizeRelative=table.cellSizeRelative))
+                                    cellSizeRelative=table.cellSizeRelative, fieldInterpolation='cell', voidFractionRefinement=1))
     single = analytic.terminalSlip('DiFelice', d, RHO_P, RHO_F, NU, G)
     O.dt = table.dtFraction * relaxationTime(single)
     steps, stages = round(40 / table.dtFraction), 10  # long enough to time; the top sinks about 1.2 diameters

@@ -30,7 +30,10 @@ eps = 1 - fluid.volumeFraction.mean()
 if abs(eps - (1 - np.pi / 6)) > 1e-12:
     raise CheckError(f"voidage {eps}, expected 1 - pi/6 (each cell holds whole lattice spheres)")
 gradient = -np.asarray(fluid.pressureGradient)  # -dp/dz of each level [Pa/m]
-if np.ptp(gradient) > 1e-12 * gradient.mean():
+# DiFelice sees the finer void fraction by default (fieldsInUse): next to the region's lower and
+# upper faces its own-part rule is the open grid's (doc/model.md section 5), and those two levels'
+# gradient is 0.34% below the others'.
+if np.ptp(gradient[1:-1]) > 1e-12 * gradient.mean() or np.ptp(gradient) > 0.005 * gradient.mean():
     raise CheckError(f"the pressure gradient differs between the levels of a uniform bed: {gradient}")
 mu = rhoF * nu
 ergun = 150 * mu * (1 - eps) ** 2 * U / (eps ** 3 * d ** 2) + 1.75 * rhoF * (1 - eps) * U ** 2 / (eps ** 3 * d)

@@ -9,7 +9,10 @@
 # 25 d apart along a column (see the placement below), mixed through the middle 100 d of the box
 # with 25 d of clear water above and below. They do not touch (no contact law and no collider: spheres may overlap).
 # Implicit DiFelice drag with 'pressureGradient' buoyancy; inflowVelocity 0, so the water the beads
-# displace flows back up through each level.
+# displace flows back up through each level. The beads see the cells' own values
+# (fieldInterpolation='cell', voidFractionRefinement=1), the homogeneous mixture of the reference
+# below: with DiFelice's default, the finer void fraction, a bead sees the others where they are,
+# and on the small beads' lattice beside large beads that departs from the mixture's mean.
 # Reference: the drag law's own balance in a homogeneous mixture. Each species' drag carries
 # eps (rho_p - rho_f) g V (the mixture's pressure gradient carries the rest) at the slip s_i; in a
 # closed vessel the return flow gives the settling speed v_i = s_i - sum_j phi_j s_j.
@@ -99,7 +102,8 @@ def run(choice, settings, progress, scene):
         state.pos, state.vel = Vector3(state.pos[0], state.pos[1], z), Vector3.Zero
     fluid = SimplifiedFluidEngine(region=((0, 0, 0), (width, width, height)), dragLaw='DiFelice', fluidDensity=rhoF,
                                   fluidViscosity=nu, buoyancy='pressureGradient', dragIntegration='implicit',
-                                  fieldUpdateInterval=interval, inflowVelocity=0.0, label='water', **settings)
+                                  fieldUpdateInterval=interval, inflowVelocity=0.0, label='water',
+                                  fieldInterpolation='cell', voidFractionRefinement=1, **settings)
     O.engines = [ForceResetter(), fluid, NewtonIntegrator(gravity=(0, 0, -g), damping=0)]
     O.dt = dt
     middle = lambda ids: [i for i in ids if abs(start[i] - (below + suspension / 2)) < suspension / 4]

@@ -6,7 +6,7 @@
 # frictionless side walls, with a frictional contact law; then water flows in from below, and the
 # inflow is raised stage by stage. Each stage reports its average over its second half.
 # Run with:  yade -n -x scripts/examples/fluidised_bed.py [--particles 800] [--steps 4000] [--ratios 1 4] [--periodic]
-#                [--settle-steps N] [--width 8] [--law DiFelice] [--terminal-ratios 0.2 0.3] [--umf] [--shift 0] [--continuous] [--resistance-ratio 10]
+#                [--settle-steps N] [--width 8] [--law DiFelice] [--terminal-ratios 0.2 0.3] [--umf] [--shift 0] [--cell-fields] [--resistance-ratio 10]
 #   --ratios: the inflow velocities of the stages, in multiples of Wen and Yu's U_mf.
 #   --terminal-ratios: the stages' inflow velocities in multiples of the single bead's terminal
 #     velocity U_t instead (an expanded bed, whose homogeneity and voidage are then measured).
@@ -16,9 +16,10 @@
 #     below it, extrapolated (a U + b U^2) to the buoyant weight; compared with Ergun's equation at
 #     the voidage of the settled packing's interior.
 #   --shift: the grid moved down by this part of a cell (the slab profile must not follow it).
-#   --continuous: fieldInterpolation='trilinear' and voidFractionRefinement=2 (doc/model.md section
-#     5): what each bead sees is continuous as it moves. With the defaults, each bead sees its cell's
-#     own values, and an expanded bed forms slabs a cell apart, locked to the grid.
+#   --cell-fields: fieldInterpolation='cell' and voidFractionRefinement=1, the reference's: each
+#     bead sees its cell's own values, and an expanded bed forms slabs a cell apart, locked to the
+#     grid. By default ('auto', for DiFelice) what each bead sees is continuous as it moves
+#     (fieldInterpolation='trilinear', voidFractionRefinement=2: doc/model.md section 5).
 # Prints per stage "RESULT stage <U> <bed height> <pressure drop> <buoyant weight per area>",
 # "RESULT voidage <bed voidage> <the law's uniform-bed voidage at U>" and "RESULT slabs <min> <max>
 # <mean>": the time-mean solid fraction in slabs a quarter of a cell thick through the bed's interior
@@ -53,8 +54,8 @@ parser.add_argument('--law', default='DiFelice', help='dragLaw')
 parser.add_argument('--umf', action='store_true', help='measure U_mf from the fixed bed and compare it with Ergun')
 parser.add_argument('--shift', type=float, default=0.0, help='grid shift downwards, in cells')
 parser.add_argument('--resistance-ratio', type=float, default=10.0, help='resistanceRatio')
-parser.add_argument('--continuous', action='store_true',
-                    help="fieldInterpolation='trilinear' and voidFractionRefinement=2: fields continuous at each bead")
+parser.add_argument('--cell-fields', action='store_true',
+                    help="fieldInterpolation='cell' and voidFractionRefinement=1: each bead sees its cell's values (the reference's)")
 args = parser.parse_args(sys.argv[1:])
 
 d, rhoP, rhoF, nu, g = 1e-3, 2500.0, 1000.0, 1e-6, 9.81  # [m], [kg/m^3], [kg/m^3], [m^2/s], [m/s^2]
@@ -90,8 +91,9 @@ bottom = -args.shift * cellSize
 fluid = SimplifiedFluidEngine(region=((0, 0, bottom), (width, width, height)), dragLaw=args.law, fluidDensity=rhoF,
                               fluidViscosity=nu, buoyancy='pressureGradient', cellSizeRelative=2, mask=1, label='water',
                               resistanceRatio=args.resistance_ratio)
-if args.continuous:
-    fluid.set(fieldInterpolation='trilinear', voidFractionRefinement=2)
+if args.cell_fields:
+    fluid.set(fieldInterpolation='cell', voidFractionRefinement=1)
+print('fields seen by the beads:', fluid.fieldsInUse)
 newton = NewtonIntegrator(gravity=(0, 0, -g), damping=0.3)
 O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb()]),
              InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()],

@@ -207,3 +207,37 @@ TEST(FineVoidFraction, WhatAParticleSeesIsClippedAsLambdaIs)
 		EXPECT_NEAR(eps, 1 - 0.9, 1e-12) << p; // volumeFractionMax 0.9
 	}
 }
+
+// 'auto' fields: continuous (trilinear, 2) for a law that reads the void fraction at the particle,
+// the cells' own (cell, 1) for the others and without voidfractionCorrection; a value given is kept.
+TEST(AutomaticFields, ContinuousForTheLawsOfBedsAndTheCellsOtherwise)
+{
+	using sfe::FieldInterpolation;
+	const auto resolvedWith = [](sfe::DragLaw law, bool correction, FieldInterpolation interpolation, int refinement) {
+		sfe::ModelSettings s;
+		s.law = law;
+		s.drag.voidfractionCorrection = correction;
+		s.drag.interpolation = interpolation;
+		s.voidFractionRefinement = refinement;
+		s.check();
+		const sfe::ModelSettings r = s.resolved();
+		return std::make_pair(r.drag.interpolation, r.voidFractionRefinement);
+	};
+	const int automatic = sfe::ModelSettings::automaticRefinement;
+	for (const sfe::DragLaw& law : {sfe::DragLaw {sfe::DiFelice {}}, sfe::DragLaw {sfe::BVK {}}, sfe::DragLaw {sfe::Gidaspow {}}})
+		EXPECT_EQ(resolvedWith(law, true, FieldInterpolation::automatic, automatic), std::make_pair(FieldInterpolation::trilinear, 2));
+	EXPECT_EQ(resolvedWith(sfe::DiFelice {}, false, FieldInterpolation::automatic, automatic), std::make_pair(FieldInterpolation::cell, 1));
+	EXPECT_EQ(resolvedWith(sfe::SchillerNaumann {}, true, FieldInterpolation::automatic, automatic), std::make_pair(FieldInterpolation::cell, 1));
+	EXPECT_EQ(resolvedWith(sfe::DiFelice {}, true, FieldInterpolation::cell, automatic), std::make_pair(FieldInterpolation::cell, 2));
+	EXPECT_EQ(resolvedWith(sfe::DiFelice {}, true, FieldInterpolation::automatic, 1), std::make_pair(FieldInterpolation::trilinear, 1));
+	EXPECT_EQ(resolvedWith(sfe::SchillerNaumann {}, true, FieldInterpolation::trilinear, automatic), std::make_pair(FieldInterpolation::trilinear, 1));
+	// what a model applies is resolved: the drag never reads automatic
+	sfe::FluidModel m;
+	changeSettings(m, [&](sfe::ModelSettings& s) {
+		s.law = sfe::DiFelice {};
+		s.drag.interpolation = FieldInterpolation::automatic;
+		s.voidFractionRefinement = automatic;
+	});
+	EXPECT_EQ(m.settings().drag.interpolation, FieldInterpolation::trilinear);
+	EXPECT_EQ(m.refinementInUse(), 2);
+}

@@ -28,7 +28,7 @@ template <class V> void expectRoundTrip(const V& vocabulary, std::size_t values)
 TEST(Vocabulary, EachWordParsesToItsValueAndBack)
 {
 	expectRoundTrip(binningMethods, 3);
-	expectRoundTrip(fieldInterpolations, 2);
+	expectRoundTrip(fieldInterpolations, 3);
 	expectRoundTrip(pressureSolvers, 5);
 	expectRoundTrip(meshRoles, 3);
 	expectRoundTrip(dragIntegrations, 2);
@@ -44,6 +44,6 @@ TEST(Vocabulary, AnUnknownWordIsRefusedWithEveryWordInOrder)
 	} catch (const std::invalid_argument& e) {
 		EXPECT_STREQ(e.what(), "pressureSolver: unknown 'ILU'; valid: auto, IC, GAMG, BoomerAMG, GMG");
 	}
-	EXPECT_EQ(fieldInterpolations.names(), (std::vector<std::string> {"trilinear", "cell"}));
+	EXPECT_EQ(fieldInterpolations.names(), (std::vector<std::string> {"auto", "trilinear", "cell"}));
 	EXPECT_THROW(binningMethods.parse("Centroid"), std::invalid_argument); // words are exact
 }

@@ -139,7 +139,7 @@ def expectedForce(fluid, O, i, law='SchillerNaumann'):
     b = O.bodies[i]
     cell = cellOf(fluid, O, i)
     w = -np.array(b.state.vel)
-    w[2] += fluid.fluidVelocity[cell] if fluid.fieldInterpolation == 'cell' else trilinear(fluid, fluid.fluidVelocity, b.state.pos)
+    w[2] += fluid.fluidVelocity[cell] if fluid.fieldsInUse['fieldInterpolation'] == 'cell' else trilinear(fluid, fluid.fluidVelocity, b.state.pos)
     speed = np.linalg.norm(w)
     d = 2 * b.shape.radius
     eps = 1 - min(fluid.volumeFraction[cell], fluid.volumeFractionMax)

@@ -7,7 +7,7 @@ import pytest
 from yade import geom, pack, utils, wrapper
 
 import simplifiedfluid as sf
-from simplifiedfluid.command import COMMAND_KEYWORDS, EXTENSION_STYLES, STYLES, parseCommand
+from simplifiedfluid.command import COMMAND_KEYWORDS, EXTENSION_STYLES, REFERENCE_FIELDS, STYLES, parseCommand
 
 from scenes import randomCloud, standardEngines
 
@@ -193,6 +193,9 @@ def test_insert_puts_the_engine_just_before_newton(O):
 
 
 def test_a_command_and_keyword_arguments_give_identical_drag(O):
+    """The command keeps the reference's fields, the cells' own values: the engine given the same
+    keywords and those fields gives the same drag to the last bit."""
+    assert REFERENCE_FIELDS == {'fieldInterpolation': 'cell', 'voidFractionRefinement': 1}
     forces = []
     for how in ('command', 'keywords'):
         O.reset()
@@ -204,7 +207,8 @@ def test_a_command_and_keyword_arguments_give_identical_drag(O):
         else:
             O.engines = standardEngines(sf.SimplifiedFluidEngine(label='water', dragLaw='DiFelice', fluidViscosity=1e-6,
                                                                  fluidDensity=1000, region=WATER, cellSizeRelative=2,
-                                                                 resistanceRatio=5, fieldUpdateInterval=2))
+                                                                 resistanceRatio=5, fieldUpdateInterval=2,
+                                                                 **REFERENCE_FIELDS))
         O.dt = 1e-4
         history = []
         for _ in range(100):
@@ -380,7 +384,7 @@ def test_the_checks_at_the_command_leave_the_first_step_as_it_was(O):
         ids = randomCloud(O, 200, ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39)), seed=6, speed=0.05)
         O.engines = standardEngines(wrapper.PyRunner(command='pass'))
         fluid = build('DiFelice fluid_viscosity 1e-6 fluid_density 1000 region water', insert=True) if checked else \
-            sf.SimplifiedFluidEngine(dragLaw='DiFelice', fluidViscosity=1e-6, fluidDensity=1000, region=WATER)
+            sf.SimplifiedFluidEngine(dragLaw='DiFelice', fluidViscosity=1e-6, fluidDensity=1000, region=WATER, **REFERENCE_FIELDS)
         if not checked:
             O.engines = standardEngines(fluid)
         assert np.array_equal(O.forces.f(ids[0]), (0, 0, 0))

@@ -98,13 +98,13 @@ BED_2400 = ('--particles', 2400, '--width', 10, '--settle-steps', 10000)
 
 
 def test_an_expanded_bed_stays_homogeneous_and_follows_the_law():
-    """Fields continuous at the bead (--continuous: fieldInterpolation='trilinear',
+    """At the default fields, continuous at the bead for DiFelice ('auto': fieldInterpolation='trilinear',
     voidFractionRefinement=2): 2 400 beads of 1 mm in water in a box 10 d wide, DiFelice drag, cells
     of 2 d, fed at 0.2 and 0.3 U_t for 4 s each. Measured: slabs a quarter of a cell thick from -7% to
-    +17% and from -12% to +26% of the interior's mean solid fraction (the default cell values:
-    -81% to +41% at 0.2 U_t), the densest just above the floor's cell; the voidage +0.7% and +1.2%
-    from the law's uniform balance. The bounds leave a margin for another CPU's bed."""
-    r = runExample('fluidised_bed.py', *BED_2400, '--continuous', '--terminal-ratios', 0.2, 0.3, '--steps', 100000, timeout=1500)
+    +17% and from -12% to +26% of the interior's mean solid fraction (the cells' own values,
+    --cell-fields: -81% to +41% at 0.2 U_t), the densest just above the floor's cell; the voidage
+    +0.7% and +1.2% from the law's uniform balance. The bounds leave a margin for another CPU's bed."""
+    r = runExample('fluidised_bed.py', *BED_2400, '--terminal-ratios', 0.2, 0.3, '--steps', 100000, timeout=1500)
     for (least, most, mean), (bed, law) in zip(r['slabs'], r['voidage']):
         assert -0.32 < least < 0 < most < 0.32, (least, most, mean)
         assert bed == pytest.approx(law, rel=0.03)
@@ -113,7 +113,7 @@ def test_an_expanded_bed_stays_homogeneous_and_follows_the_law():
 def test_the_slab_profile_does_not_follow_the_grid():
     """The same bed at 0.3 U_t with the grid moved down by half a cell: the same band (measured -7%
     to +28%)."""
-    r = runExample('fluidised_bed.py', *BED_2400, '--continuous', '--terminal-ratios', 0.3, '--steps', 100000, '--shift', 0.5, timeout=1500)
+    r = runExample('fluidised_bed.py', *BED_2400, '--terminal-ratios', 0.3, '--steps', 100000, '--shift', 0.5, timeout=1500)
     (least, most, mean), = r['slabs']
     assert -0.32 < least < 0 < most < 0.32, (least, most, mean)
 
@@ -152,8 +152,8 @@ def test_a_jet_fluidises_the_bed_above_it_first():
     r = runExample('jet_bed.py')
     (settledJet, settledWalls), (jet, walls) = r['height']
     assert abs(settledJet - settledWalls) < 0.05 * settledWalls  # a level bed before the water flows
-    assert jet > 1.15 * settledJet  # measured: +33%
-    assert abs(walls - settledWalls) < 0.03 * settledWalls  # measured: +1.7%
+    assert jet > 1.15 * settledJet  # measured: +36%
+    assert abs(walls - settledWalls) < 0.03 * settledWalls  # measured: +1.4%
     mm = [f'{h * 1e3:.3f}' for h in (settledJet, jet, settledWalls, walls)]
     assertQuoted(guideSection('A jet through a bed (the pressure model)'), f'from {mm[0]} to {mm[1]} mm over the jet',
                  f'from {mm[2]} to {mm[3]} mm')

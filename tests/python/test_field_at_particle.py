@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import simplifiedfluid as sf
-from scenes import cloudEngine, randomCloud, standardEngines
+from scenes import cloudEngine, forcesOf, randomCloud, standardEngines
 
 BOX = ((0.01, 0.01, 0.01), (0.19, 0.19, 0.39))
 
@@ -51,7 +51,8 @@ def test_with_hat_weights_the_fluid_force_is_the_pressure_drop_times_the_area(O,
 
 
 @pytest.mark.parametrize('name,value,words', [('fieldInterpolation', 'linear', "did you mean 'trilinear'"),
-                                              ('voidFractionRefinement', 3, 'accepted values are 1, 2'),
+                                              ('voidFractionRefinement', 3, "accepted values are 'auto' or one of 1, 2, got 3"),
+                                              ('voidFractionRefinement', 'fine', "accepted values are 'auto' or one of 1, 2"),
                                               ('smoothing', -1, '>= 0'),
                                               ('volumeFractionMethod', 'hut', "did you mean 'hat'")])
 def test_bad_values_are_refused_when_set(name, value, words):
@@ -73,3 +74,30 @@ def test_a_finer_void_fraction_needs_the_interpolated_one():
     with pytest.raises(ValueError, match='voidFractionRefinement: 2 refines the interpolated void fraction'):
         sf.SimplifiedFluidEngine(dragLaw='DiFelice', voidfractionCorrection=False, voidFractionRefinement=2)
     sf.SimplifiedFluidEngine(dragLaw='DiFelice', voidfractionCorrection=False, voidFractionRefinement=2 - 1)
+
+
+def test_auto_fields_are_continuous_for_the_laws_of_beds_and_the_cells_own_otherwise(O):
+    """'auto' (the default of fieldInterpolation and voidFractionRefinement): ('trilinear', 2) for a
+    law that reads the void fraction with voidfractionCorrection, ('cell', 1) otherwise and in the
+    reference command; a value set is kept. The step uses what fieldsInUse says: a DiFelice cloud
+    at 'auto' gets the forces of the explicit settings, bitwise, and not those of the cells'."""
+    continuous, cells = {'fieldInterpolation': 'trilinear', 'voidFractionRefinement': 2}, {'fieldInterpolation': 'cell', 'voidFractionRefinement': 1}
+    assert sf.SimplifiedFluidEngine().fieldsInUse == cells  # SchillerNaumann
+    fluid = sf.SimplifiedFluidEngine(dragLaw='DiFelice')
+    assert (fluid.fieldInterpolation, fluid.voidFractionRefinement, fluid.fieldsInUse) == ('auto', 'auto', continuous)
+    fluid.voidfractionCorrection = False
+    assert fluid.fieldsInUse == cells
+    assert sf.SimplifiedFluidEngine(dragLaw='BVK', fieldInterpolation='cell').fieldsInUse == {**continuous, 'fieldInterpolation': 'cell'}
+    assert sf.SimplifiedFluidEngine(dragLaw='Zastawny', fieldInterpolation='trilinear').fieldsInUse == {**cells, 'fieldInterpolation': 'trilinear'}
+    command = sf.enable_simplified_fluid_model('id water DiFelice fluid_viscosity 1e-6 fluid_density 1000 region box',
+                                               regions={'box': ((0, 0, 0), (0.2, 0.2, 0.4))})
+    assert command.fieldsInUse == cells
+    ids = randomCloud(O, 300, BOX, seed=7)
+    forces = {}
+    for name, settings in (('auto', {}), ('continuous', continuous), ('cells', cells)):
+        fluid = cloudEngine(dragLaw='DiFelice', inflowVelocity=0.02, **settings)
+        O.engines = standardEngines(fluid, integrate=False)
+        O.step()
+        forces[name] = forcesOf(O, ids)
+    assert np.array_equal(forces['auto'], forces['continuous'])
+    assert np.abs(forces['auto'] - forces['cells']).max() > 1e-3 * np.abs(forces['cells']).max()

@@ -1,6 +1,9 @@
 """Hindered settling of a homogeneous suspension: DiFelice with the pressure gradient settles at the
 velocity of its own force balance (1%) and of Richardson-Zaki with Rowe's exponent (10%), in both
-flow models (the pressure model with each cell's gradient)."""
+flow models (the pressure model with each cell's gradient). The lattice is the homogeneous
+suspension of the balance with the cells' own values ('cell', 1); with the default fields
+(continuous at the particle for DiFelice) what a sphere sees depends on its place in the finer
+cells (doc/model.md section 5), and the lattice settles at the balance on average."""
 import math
 
 import numpy as np
@@ -15,9 +18,14 @@ from scenes import standardEngines
 RHO_P, RHO_F, NU, G = 2500.0, 1000.0, 1e-6, 9.81
 
 
-def suspensionVelocity(O, d, phi, cellsPerAxis=(2, 2, 9), sitesPerCell=4, buoyancy='pressureGradient', flowModel='level'):
+CELL_FIELDS = dict(fieldInterpolation='cell', voidFractionRefinement=1)
+
+
+def suspensionVelocity(O, d, phi, cellsPerAxis=(2, 2, 9), sitesPerCell=4, buoyancy='pressureGradient', flowModel='level',
+                       fields=CELL_FIELDS, spread=1e-3):
     """Mean settling velocity of spheres on a cubic lattice at solid fraction phi (no contacts),
-    measured in the middle levels, which the top (thinning as the lattice sinks) has not yet reached."""
+    measured in the middle levels, which the top (thinning as the lattice sinks) has not yet reached;
+    their velocities within `spread` of the mean, relative."""
     spacing = d * (math.pi / (6 * phi)) ** (1 / 3)
     h = sitesPerCell * spacing
     upper = tuple(n * h for n in cellsPerAxis)
@@ -29,7 +37,7 @@ def suspensionVelocity(O, d, phi, cellsPerAxis=(2, 2, 9), sitesPerCell=4, buoyan
                 O.bodies.append(utils.sphere(((i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing), d / 2, material=mat))
     fluid = sf.SimplifiedFluidEngine(region=((0, 0, 0), upper), dragLaw='DiFelice', fluidDensity=RHO_F, fluidViscosity=NU,
                                      cellSizeRelative=h / d * (1 - 1e-9), buoyancy=buoyancy,  # rounds to h exactly
-                                     flowModel=flowModel)
+                                     flowModel=flowModel, **fields)
     O.engines = standardEngines(fluid, gravity=(0, 0, -G))
     vSingle = analytic.terminalSlip('DiFelice', d, RHO_P, RHO_F, NU, G, True)
     relaxation = vSingle / G
@@ -39,7 +47,7 @@ def suspensionVelocity(O, d, phi, cellsPerAxis=(2, 2, 9), sitesPerCell=4, buoyan
     assert np.ptp(bulk) < 1e-12 and bulk.mean() == pytest.approx(phi, rel=1e-9)
     levels = [int(b.state.pos[2] // fluid.cellSize[2]) for b in O.bodies]
     v = np.array([b.state.vel[2] for b, k in zip(O.bodies, levels) if 3 <= k < cellsPerAxis[2] - 3])
-    assert len(v) > 0 and np.ptp(v) < 1e-3 * abs(v.mean())  # the bulk is still homogeneous to 0.1%
+    assert len(v) > 0 and np.ptp(v) < spread * abs(v.mean()), np.ptp(v) / abs(v.mean())  # the bulk is still homogeneous
     return -v.mean(), vSingle
 
 
@@ -50,6 +58,16 @@ def test_hindered_settling_follows_richardson_zaki(O, d, phi, flowModel):
     v, vSingle = suspensionVelocity(O, d, phi, flowModel=flowModel)
     assert v == pytest.approx(analytic.hinderedSettlingVelocity('DiFelice', d, phi, RHO_P, RHO_F, NU, G), rel=1e-2)
     assert v == pytest.approx(analytic.richardsonZakiRowe(vSingle, d, phi, NU), rel=0.10)
+
+
+@pytest.mark.parametrize('phi', [0.1, 0.3])
+def test_with_the_default_fields_the_lattice_settles_at_the_balance_on_average(O, phi):
+    """'auto' fields (trilinear, refinement 2): a sphere sees the others' volume at the finer scale,
+    which on the lattice depends on its place in the finer cells and beside the walls (measured: the
+    velocities 0.3% and 1.4% apart, the mean 0.06% and 0.14% below the balance at 0.1 and 0.3)."""
+    d = 1e-4
+    v, _ = suspensionVelocity(O, d, phi, fields={}, spread=0.02)
+    assert v == pytest.approx(analytic.hinderedSettlingVelocity('DiFelice', d, phi, RHO_P, RHO_F, NU, G), rel=5e-3)
 
 
 def test_without_pressure_gradient_the_suspension_settles_too_fast(O):

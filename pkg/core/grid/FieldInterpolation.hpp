@@ -22,10 +22,12 @@ namespace sfe {
 // What a particle sees of the per-cell fields (fieldInterpolation): the values of the cell that
 // holds its centre, or the trilinear interpolation between the centres around it, which is
 // continuous as the particle crosses a face (and spreads the drag a pressure gradient balances with
-// the same weights).
-enum class FieldInterpolation { cell, trilinear };
-inline constexpr Vocabulary<FieldInterpolation, 2> fieldInterpolations {
-        "fieldInterpolation", {{{"trilinear", FieldInterpolation::trilinear}, {"cell", FieldInterpolation::cell}}}};
+// the same weights). automatic is a setting alone: FluidModel::apply makes the choice
+// (ModelSettings::resolved), so that the drag never reads it.
+enum class FieldInterpolation { automatic, cell, trilinear };
+inline constexpr Vocabulary<FieldInterpolation, 3> fieldInterpolations {
+        "fieldInterpolation",
+        {{{"auto", FieldInterpolation::automatic}, {"trilinear", FieldInterpolation::trilinear}, {"cell", FieldInterpolation::cell}}}};
 
 // The lower centre and the weight t of the upper one along one axis of the grid, at coordinate x.
 struct AxisStencil {

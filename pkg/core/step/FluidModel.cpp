@@ -68,8 +68,8 @@ void FluidModel::apply(const ModelSettings& settings)
 	if (flowModelName(activeFlow) != settings.flowModel) activeFlow = makeFlowModel(settings.flowModel);
 	// A model other than the pressure model reads no linear solver.
 	if (auto* pressure = std::get_if<PressureFlow>(&activeFlow)) pressure->solver.method = settings.pressureSolver;
-	applied = settings;
-	static_cast<DragOptions&>(drag) = settings.drag;
+	applied = settings.resolved();
+	static_cast<DragOptions&>(drag) = applied.drag;
 }
 
 void FluidModel::setInflowMask(std::vector<double> mask)
@@ -251,8 +251,7 @@ void FluidModel::computeForcesOf(std::int64_t first, std::int64_t last, DragRepo
 
 int FluidModel::refinementInUse() const
 {
-	const bool readsVoidFraction = std::visit([](const auto& l) { return std::decay_t<decltype(l)>::usesVoidFraction; }, applied.law);
-	return readsVoidFraction && drag.voidfractionCorrection ? applied.voidFractionRefinement : 1;
+	return applied.refinementInUse();
 }
 
 bool FluidModel::needsOrientation() const

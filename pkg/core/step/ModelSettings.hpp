@@ -27,7 +27,9 @@ struct ModelSettings {
 	// Passes of FieldSmoothing over the binned sums and the drag the pressure gradient balances (>= 0).
 	int smoothing {0};
 	// The finer cells of the void fraction the laws that read it see, per axis (FineVoidFraction): 1,
-	// the cells'; 2, cells split in two. Used with voidfractionCorrection by such a law only.
+	// the cells'; 2, cells split in two; automaticRefinement, chosen as resolved() says. Used with
+	// voidfractionCorrection by such a law only.
+	static constexpr int automaticRefinement = 0;
 	int voidFractionRefinement {1};
 	// Region box, axis, cellSizeRelative and maxCells; its maxDiameter is not read (the group's, or
 	// referenceDiameter).
@@ -47,6 +49,20 @@ struct ModelSettings {
 	// Throws std::invalid_argument naming the keyword at fault and what it accepts (what needs the
 	// grid or the group is checked where they are: buildGrid, updateField).
 	void check() const;
+
+	// Whether the law reads the void fraction at the particle: a law that reads the void fraction,
+	// with voidfractionCorrection. Those are the laws of beds, where fields that jump at the cells'
+	// faces gather the particles into layers one cell apart.
+	bool readsVoidFractionAtParticle() const;
+	// These settings with the automatic choices of the fields (fieldInterpolation 'auto',
+	// voidFractionRefinement automaticRefinement) made: the fields continuous at the particle
+	// (trilinear, 2; doc/model.md section 5) where readsVoidFractionAtParticle, the cells' own values
+	// (cell, 1: the reference's) for the other laws, whose drag does not follow the packing. A value
+	// given explicitly is kept.
+	ModelSettings resolved() const;
+	// The refinement a field update uses: voidFractionRefinement where readsVoidFractionAtParticle,
+	// else 1 (of resolved settings).
+	int refinementInUse() const { return readsVoidFractionAtParticle() ? voidFractionRefinement : 1; }
 };
 
 } // namespace sfe

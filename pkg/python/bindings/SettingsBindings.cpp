@@ -79,19 +79,41 @@ namespace {
 		}
 		return d;
 	}
+
+	// The settings of what a particle sees of the fields: the law and its reading of the void fraction.
+	void readFields(const bp::dict& values, ModelSettings& s)
+	{
+		s.law = makeDragLaw(read<std::string>(values, "dragLaw"));
+		s.drag.voidfractionCorrection = read<bool>(values, "voidfractionCorrection");
+		s.drag.interpolation = fieldInterpolations.parse(read<std::string>(values, "fieldInterpolation"));
+		const bp::extract<std::string> refinementWord(valueOf(values, "voidFractionRefinement"));
+		s.voidFractionRefinement = refinementWord.check() && refinementWord() == "auto" ? ModelSettings::automaticRefinement
+		                                                                                : read<int>(values, "voidFractionRefinement");
+	}
+
+	// {fieldInterpolation, voidFractionRefinement}: what a particle sees with these values, the
+	// automatic choices made (ModelSettings::resolved).
+	bp::dict fieldsInUse(const bp::dict& values)
+	{
+		ModelSettings s;
+		readFields(values, s);
+		const ModelSettings r = s.resolved();
+		bp::dict d;
+		d["fieldInterpolation"] = std::string(fieldInterpolations.nameOf(r.drag.interpolation));
+		d["voidFractionRefinement"] = r.refinementInUse();
+		return d;
+	}
 }
 
 ModelSettings settingsFrom(const bp::dict& values)
 {
 	ModelSettings s;
-	s.law = makeDragLaw(read<std::string>(values, "dragLaw"));
+	readFields(values, s);
 	for (const auto& [law, parameters] : lawParameters())
 		if (law == dragLawName(s.law))
 			for (const ParameterDeclaration& p : parameters) setLawParameter(s.law, p.name, parameterValue(valueOf(values, p.name)));
 	s.drag.fluid = {read<double>(values, "fluidDensity"), read<double>(values, "fluidViscosity")};
 	s.drag.attenuate = read<double>(values, "attenuate");
-	s.drag.voidfractionCorrection = read<bool>(values, "voidfractionCorrection");
-	s.drag.interpolation = fieldInterpolations.parse(read<std::string>(values, "fieldInterpolation"));
 	s.drag.implicit = dragIntegrations.parse(read<std::string>(values, "dragIntegration"));
 	s.flow.resistanceRatio = read<double>(values, "resistanceRatio");
 	s.flow.volumeFractionThreshold = read<double>(values, "volumeFractionThreshold");
@@ -101,7 +123,6 @@ ModelSettings settingsFrom(const bp::dict& values)
 	s.pressureSolver = pressureSolvers.parse(read<std::string>(values, "pressureSolver"));
 	s.binning = binningMethods.parse(read<std::string>(values, "volumeFractionMethod"));
 	s.smoothing = read<int>(values, "smoothing");
-	s.voidFractionRefinement = read<int>(values, "voidFractionRefinement");
 	s.grid.lower = readVector(values, "lower");
 	s.grid.upper = readVector(values, "upper");
 	s.grid.axis = read<int>(values, "axis");
@@ -118,6 +139,9 @@ ModelSettings settingsFrom(const bp::dict& values)
 
 void registerSettings()
 {
+	bp::def("fieldsInUse", &fieldsInUse, (bp::arg("values")),
+	        "{fieldInterpolation, voidFractionRefinement}: what a particle sees of the fields with the engine's values "
+	        "(dragLaw, voidfractionCorrection and both settings), 'auto' resolved.");
 	bp::def("lawParameters", &lawParameterTable,
 	        "{dragLaw: [(name, default, range, help), ...]}: the parameters each drag law declares, with what each accepts (range: "
 	        "count, lower, lowerInclusive, nonZero, words, optional, numbersName) and its help text.");

@@ -28,7 +28,8 @@ MODE = os.environ.get('SFE_MPI_MODE', 'owners')
 MESH = os.environ.get('SFE_MPI_MESH', 'none')
 FLOW = os.environ.get('SFE_MPI_FLOW', 'level')  # the engine's flowModel
 SOLVER = os.environ.get('SFE_MPI_SOLVER', 'auto')  # its pressureSolver
-# 'continuous': fieldInterpolation='trilinear' and voidFractionRefinement=2 (the finer void fraction exchanged on its halo)
+# 'cell': fieldInterpolation='cell' and voidFractionRefinement=1, the cells' own values; 'continuous':
+# 'trilinear' and 2 (the finer void fraction exchanged on its halo), what 'auto' chooses for DiFelice
 FIELDS = os.environ.get('SFE_MPI_FIELDS', 'cell')
 SIDEWAYS = 4.0 if MODE == 'migration' else 0.001  # x speed [m/s]
 records = []
@@ -86,6 +87,8 @@ def build():
                                      label='fluid')
     if FIELDS == 'continuous':
         fluid.set(fieldInterpolation='trilinear', voidFractionRefinement=2)
+    else:
+        fluid.set(fieldInterpolation='cell', voidFractionRefinement=1)
     O.engines = [wrapper.ForceResetter(),
                  wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb(), wrapper.Bo1_Wall_Aabb(), wrapper.Bo1_Facet_Aabb()],
                                                label='collider'),
