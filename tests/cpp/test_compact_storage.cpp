@@ -25,6 +25,8 @@ struct Options {
 	int axis {2};
 	double threshold {1};  // volumeFractionThreshold
 	bool pressure {false}; // flowModel pressure
+	int refinement {1};    // voidFractionRefinement (with fieldInterpolation trilinear where 2)
+	bool periodic {false}; // a periodic cell across the flow, the region spanning it
 };
 
 // Region [0,1] x [0,1] x [0,20] (axis z), particles in a 0.3-wide corner of the bottom metre.
@@ -44,6 +46,8 @@ FluidModel tallModel(bool compact, const Options& o, unsigned seed)
 		s.drag.fluid = {1000, 1e-6};
 		s.flow.inflowVelocity = 0.03;
 		s.flow.volumeFractionThreshold = o.threshold;
+		s.voidFractionRefinement = o.refinement;
+		if (o.refinement > 1) s.drag.interpolation = sfe::FieldInterpolation::trilinear;
 	});
 	if (o.pressure) changeSettings(m, [&](sfe::ModelSettings& s) { s.flowModel = "pressure"; });
 	if (o.pressureGradient) m.pressureGradientGravity = Vector3d(0, 0, -9.81);
@@ -61,6 +65,11 @@ FluidModel tallModel(bool compact, const Options& o, unsigned seed)
 	for (int p = 0; p < n; ++p) {
 		m.particles.position[p] = Vector3d(x(rng), x(rng), x(rng));
 		m.particles.velocity[p] = Vector3d(v(rng), v(rng), v(rng));
+	}
+	if (o.periodic) {
+		std::array<bool, 3> across {{true, true, true}};
+		across[o.axis] = false;
+		m.setPeriodicity(across, upper);
 	}
 	m.buildGrid();
 	if (o.regionFraction) {
@@ -236,6 +245,16 @@ TEST(EmptyCells, SkippingThemMatchesVisitingEveryCell)
 	cases.emplace_back("hat binning", hat);
 	cases.emplace_back("closed cells", closing);
 	cases.emplace_back("pressure model", pressure);
+	Options finer;
+	finer.law = "DiFelice";
+	finer.pressureGradient = true;
+	finer.refinement = 2;
+	cases.emplace_back("finer void fraction", finer);
+	finer.binning = sfe::BinningMethod::overlap;
+	finer.axis = 0;
+	cases.emplace_back("finer void fraction, overlap binning, axis 0", finer);
+	finer.periodic = true;
+	cases.emplace_back("finer void fraction, overlap binning, axis 0, periodic across", finer);
 	for (const auto& [name, o] : cases) {
 		FluidModel skipping = tallModel(false, o, 3), visiting = tallModel(false, o, 3);
 		visiting.skipEmptyCells = false;
@@ -245,6 +264,12 @@ TEST(EmptyCells, SkippingThemMatchesVisitingEveryCell)
 			step(visiting, true);
 			expectSameFields(skipping, visiting, what, !o.pressure);
 			expectSameForces(skipping, visiting, what);
+			// the finer void fraction on the particles' cells and their neighbours alone: the same to the bit
+			EXPECT_EQ(skipping.field.fineVolumeFraction, visiting.field.fineVolumeFraction) << what;
+			if (o.refinement > 1) {
+				EXPECT_FALSE(skipping.field.fineCells.all) << what;
+				EXPECT_LT(skipping.field.fineCells.written.size() * 4, std::size_t(skipping.grid().cellCount())) << what;
+			}
 			EXPECT_EQ(skipping.fieldReport().closedCells, visiting.fieldReport().closedCells) << what;
 			if (o.threshold < 1 && update == 0) EXPECT_GT(visiting.fieldReport().closedCells, 0) << what;
 			// the solve visited the particles' cells (and here every cell is partly covered), not the grid
