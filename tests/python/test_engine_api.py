@@ -126,12 +126,20 @@ def test_the_pressure_models_inflow_mask_and_grid_are_checked_at_the_grid(O):
      "(PETSc error 86: Unable to find requested PC type nonsense; check PETSC_OPTIONS, whose options here take the prefix -sfe_pressure_)",
      'RESULT gamg refused RuntimeError'),
     ('-sfe_pressure_pc_type gamg', 'RESULT ran GMG gamg', 'RESULT gamg GAMG gamg'),
+    ('-sfe_pressure_pc_tipe gamg', "RESULT refused RuntimeError: ValueError: pressureSolver: PETSC_OPTIONS holds -sfe_pressure_pc_tipe, "
+     "which the pressure solve did not read: a name misspelt, or an option of another solver or preconditioner than this one; "
+     "-sfe_pressure_ksp_view in PETSC_OPTIONS prints what the solve used", 'RESULT gamg refused RuntimeError'),
+    ('-pc_type gamg', "RESULT refused RuntimeError: ValueError: pressureSolver: PETSC_OPTIONS holds -pc_type, which the pressure solve "
+     "did not read: its options take the prefix -sfe_pressure_ (-sfe_pressure_pc_type, not -pc_type); -sfe_pressure_ksp_view in "
+     "PETSC_OPTIONS prints what the solve used", 'RESULT gamg refused RuntimeError'),
     ('', 'RESULT ran GMG mg', 'RESULT gamg GAMG gamg')])
 def test_petsc_options_reach_the_solve_but_not_the_geometric_levels(options, result, gamg):
     """PETSC_OPTIONS may change PETSc's options, and solveReport names the preconditioner they chose;
     not GMG's levels, which the grid gives: PCMG would coarsen a grid it does not have and stop the
-    process. A refused or unknown option stops the step with PETSc's words and the prefix, and the
-    scene goes on with another solver; GAMG then starts on a KSP of its own, not the one the failure left."""
+    process. A refused or unknown option stops the step with PETSc's words and the prefix, and so does
+    an option for the solve that it did not read (misspelt, or without the prefix), which PETSc
+    ignores; the scene goes on with another solver; GAMG then starts on a KSP of its own, not the one
+    the failure left."""
     script = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'yade_scripts', 'petsc_options.py')
     run = subprocess.run(['yade', '-n', '-x', script], capture_output=True, text=True, timeout=300,
                          env=dict(os.environ, PETSC_OPTIONS=options, PYTHONPATH=os.environ['SFE_PYTHONPATH']))

@@ -32,6 +32,33 @@ namespace {
 		throw std::runtime_error(text + ")");
 	}
 
+	// The options in PETSC_OPTIONS meant for the pressure solve (its prefix, or a KSP, PC or Mat
+	// option without it) that no part of it read once its KSP was set up and had solved: a misspelt
+	// name or a missing prefix would otherwise be ignored in silence. Throws naming them.
+	void refuseUnreadOptions()
+	{
+		PetscInt count = 0;
+		char **names = nullptr, **values = nullptr;
+		check(PetscOptionsLeftGet(nullptr, &count, &names, &values), "PetscOptionsLeftGet");
+		std::string unread;
+		bool unprefixed = false;
+		for (PetscInt i = 0; i < count; ++i) {
+			std::string name = names[i] ? names[i] : "";
+			if (!name.empty() && name[0] == '-') name.erase(0, 1);
+			const bool ours = name.rfind("sfe_pressure_", 0) == 0;
+			const bool withoutPrefix = !ours && (name.rfind("ksp_", 0) == 0 || name.rfind("pc_", 0) == 0 || name.rfind("mg_", 0) == 0 || name.rfind("mat_", 0) == 0);
+			if (!ours && !withoutPrefix) continue;
+			unprefixed = unprefixed || withoutPrefix;
+			unread += (unread.empty() ? "-" : ", -") + name;
+		}
+		check(PetscOptionsLeftRestore(nullptr, &count, &names, &values), "PetscOptionsLeftRestore");
+		if (unread.empty()) return;
+		throw std::invalid_argument("pressureSolver: PETSC_OPTIONS holds " + unread + ", which the pressure solve did not read: "
+		                            + (unprefixed ? "its options take the prefix -sfe_pressure_ (-sfe_pressure_pc_type, not -pc_type)"
+		                                          : "a name misspelt, or an option of another solver or preconditioner than this one")
+		                            + "; -sfe_pressure_ksp_view in PETSC_OPTIONS prints what the solve used");
+	}
+
 	void startPetsc()
 	{
 		PetscBool started = PETSC_FALSE;
@@ -200,6 +227,7 @@ PetscSolveReport PetscSystemSolver::solveWith(State& s, const Eigen::SparseMatri
 		check(KSPSetInitialGuessNonzero(s.ksp, PETSC_TRUE), "KSPSetInitialGuessNonzero");
 		s.rebuildNext = true;
 	}
+	const bool optionsJustRead = !samePattern; // KSPSetFromOptions below, and PCSetUp at the solve
 	if (!samePattern) { // a new KSP (another preconditioner releases the last: samePattern is then false)
 		PC pc = nullptr;
 		check(KSPGetPC(s.ksp, &pc), "KSPGetPC");
@@ -227,6 +255,7 @@ PetscSolveReport PetscSystemSolver::solveWith(State& s, const Eigen::SparseMatri
 	std::copy(xInOut.data(), xInOut.data() + n, v);
 	check(VecRestoreArray(s.x, &v), "VecRestoreArray");
 	check(KSPSolve(s.ksp, s.b, s.x), "KSPSolve");
+	if (optionsJustRead) refuseUnreadOptions();
 	PetscInt iterations = 0;
 	KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
 	check(KSPGetIterationNumber(s.ksp, &iterations), "KSPGetIterationNumber");
