@@ -264,12 +264,9 @@ TEST(EmptyCells, SkippingThemMatchesVisitingEveryCell)
 			step(visiting, true);
 			expectSameFields(skipping, visiting, what, !o.pressure);
 			expectSameForces(skipping, visiting, what);
-			// the finer void fraction on the particles' cells and their neighbours alone: the same to the bit
+			// the finer void fraction to the bit
 			EXPECT_EQ(skipping.field.fineVolumeFraction, visiting.field.fineVolumeFraction) << what;
-			if (o.refinement > 1) {
-				EXPECT_FALSE(skipping.field.fineCells.all) << what;
-				EXPECT_LT(skipping.field.fineCells.written.size() * 4, std::size_t(skipping.grid().cellCount())) << what;
-			}
+			if (o.refinement > 1) EXPECT_TRUE(skipping.field.hasFineVoidFraction()) << what;
 			EXPECT_EQ(skipping.fieldReport().closedCells, visiting.fieldReport().closedCells) << what;
 			if (o.threshold < 1 && update == 0) EXPECT_GT(visiting.fieldReport().closedCells, 0) << what;
 			// the solve visited the particles' cells (and here every cell is partly covered), not the grid

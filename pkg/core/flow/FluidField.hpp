@@ -39,15 +39,6 @@ struct FluidField {
 	GridGeometry fineGrid;
 	std::vector<double> fineVolumeFraction;
 	double fineVolumeFractionMax {1}; // its clip (volumeFractionMax), which what a particle sees of it keeps too
-	// binFineVolumeFraction's own between updates: the cells whose finer cells it last wrote, each
-	// once (`all`: every cell), zero elsewhere; a mark per cell and a scratch copy of the finer
-	// cells, both zero between its calls.
-	struct FineCells {
-		bool all {true};
-		std::vector<std::int64_t> written;
-		std::vector<std::uint8_t> mark;
-		std::vector<double> scratch;
-	} fineCells;
 	// Mesh source term (sigma_c, W_c); empty means no source mesh, and the solver skips it.
 	std::vector<double> meshFraction, meshVelocity;
 	// volumeCorrection: the part of each cell inside the region (empty: 1), and whether the closed
@@ -97,7 +88,6 @@ struct FluidField {
 		fluidVelocityVector.clear();
 		closed.assign(n, 0);
 		fineVolumeFraction.clear();
-		fineCells = FineCells {};
 		clippedCells = 0;
 		occupied.reset(n);
 	}
