@@ -129,9 +129,12 @@ def test_the_pressure_models_inflow_mask_and_grid_are_checked_at_the_grid(O):
     ('-sfe_pressure_pc_tipe gamg', "RESULT refused RuntimeError: ValueError: pressureSolver: PETSC_OPTIONS holds -sfe_pressure_pc_tipe, "
      "which the pressure solve did not read: a name misspelt, or an option of another solver or preconditioner than this one; "
      "-sfe_pressure_ksp_view in PETSC_OPTIONS prints what the solve used", 'RESULT gamg refused RuntimeError'),
-    ('-pc_type gamg', "RESULT refused RuntimeError: ValueError: pressureSolver: PETSC_OPTIONS holds -pc_type, which the pressure solve "
-     "did not read: its options take the prefix -sfe_pressure_ (-sfe_pressure_pc_type, not -pc_type); -sfe_pressure_ksp_view in "
+    ('-ksp_monitor', "RESULT refused RuntimeError: ValueError: pressureSolver: PETSC_OPTIONS holds -ksp_monitor, which the pressure solve "
+     "did not read: its options take the prefix -sfe_pressure_ (-sfe_pressure_ksp_monitor, not -ksp_monitor); -sfe_pressure_ksp_view in "
      "PETSC_OPTIONS prints what the solve used", 'RESULT gamg refused RuntimeError'),
+    ('-sfe_pressure_ksp_rtol 1e-3', "RESULT refused RuntimeError: ValueError: pressureSolver: PETSC_OPTIONS cannot set -sfe_pressure_ksp_rtol: "
+     "the engine sets the solve's relative tolerance (1e-10) and its iteration limit at every solve",
+     'RESULT gamg refused RuntimeError'),
     ('', 'RESULT ran GMG mg', 'RESULT gamg GAMG gamg')])
 def test_petsc_options_reach_the_solve_but_not_the_geometric_levels(options, result, gamg):
     """PETSC_OPTIONS may change PETSc's options, and solveReport names the preconditioner they chose;

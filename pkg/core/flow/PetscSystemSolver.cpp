@@ -40,23 +40,36 @@ namespace {
 		PetscInt count = 0;
 		char **names = nullptr, **values = nullptr;
 		check(PetscOptionsLeftGet(nullptr, &count, &names, &values), "PetscOptionsLeftGet");
-		std::string unread;
-		bool unprefixed = false;
+		std::string unread, unprefixed;
 		for (PetscInt i = 0; i < count; ++i) {
 			std::string name = names[i] ? names[i] : "";
 			if (!name.empty() && name[0] == '-') name.erase(0, 1);
 			const bool ours = name.rfind("sfe_pressure_", 0) == 0;
 			const bool withoutPrefix = !ours && (name.rfind("ksp_", 0) == 0 || name.rfind("pc_", 0) == 0 || name.rfind("mg_", 0) == 0 || name.rfind("mat_", 0) == 0);
 			if (!ours && !withoutPrefix) continue;
-			unprefixed = unprefixed || withoutPrefix;
+			if (withoutPrefix && unprefixed.empty()) unprefixed = name;
 			unread += (unread.empty() ? "-" : ", -") + name;
 		}
 		check(PetscOptionsLeftRestore(nullptr, &count, &names, &values), "PetscOptionsLeftRestore");
 		if (unread.empty()) return;
 		throw std::invalid_argument("pressureSolver: PETSC_OPTIONS holds " + unread + ", which the pressure solve did not read: "
-		                            + (unprefixed ? "its options take the prefix -sfe_pressure_ (-sfe_pressure_pc_type, not -pc_type)"
-		                                          : "a name misspelt, or an option of another solver or preconditioner than this one")
+		                            + (!unprefixed.empty() ? "its options take the prefix -sfe_pressure_ (-sfe_pressure_" + unprefixed + ", not -" + unprefixed + ")"
+		                                                   : "a name misspelt, or an option of another solver or preconditioner than this one")
 		                            + "; -sfe_pressure_ksp_view in PETSC_OPTIONS prints what the solve used");
+	}
+
+	// The tolerance and the iteration limit are the engine's, set at every solve (KSPSetTolerances
+	// after KSPSetFromOptions): PETSc reads these options and then holds the engine's.
+	void refuseToleranceOptions()
+	{
+		for (const char* name : {"-ksp_rtol", "-ksp_atol", "-ksp_max_it"}) {
+			PetscBool given = PETSC_FALSE;
+			check(PetscOptionsHasName(nullptr, "sfe_pressure_", name, &given), "PetscOptionsHasName");
+			if (given)
+				throw std::invalid_argument(std::string("pressureSolver: PETSC_OPTIONS cannot set -sfe_pressure_") + (name + 1)
+				                            + ": the engine sets the solve's relative tolerance (1e-10) and its "
+				                              "iteration limit at every solve");
+		}
 	}
 
 	void startPetsc()
@@ -241,6 +254,7 @@ PetscSolveReport PetscSystemSolver::solveWith(State& s, const Eigen::SparseMatri
 			check(PCSetType(pc, PCGAMG), "PCSetType");
 		check(KSPSetFromOptions(s.ksp), "KSPSetFromOptions");
 		if (preconditioner == PetscPreconditioner::geometric) checkLevelsKept(pc, s.geometricLevels);
+		refuseToleranceOptions();
 		s.preconditioner = preconditioner;
 		s.rebuildNext = true;
 	}
