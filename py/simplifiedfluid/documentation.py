@@ -44,7 +44,8 @@ def documentPath(name):
 def engineHelp():
     """What help(SimplifiedFluidEngine) says: the engine, then its attributes and outputs, each in one line."""
     lines = [
-        f"Drag on particles from a simplified, one-dimensional fluid field ({documentPath('model.md')}).",
+        "Drag on particles from a simplified fluid field: one-dimensional per grid level (flowModel='level'), or "
+        f"three-dimensional from one potential solve (flowModel='pressure') ({documentPath('model.md')}).",
         "",
         "Put it in O.engines after ForceResetter and before NewtonIntegrator (O.engines refuses other places), e.g.",
         "    SimplifiedFluidEngine(region=((0,0,0),(1,1,1)), fluidDensity=1000, fluidViscosity=1e-6, label='fluid')",
