@@ -145,7 +145,7 @@ def _autoOr(check):
         try:
             return check(name, v)
         except ValueError:
-            raise ValueError(f"{name}: accepted values are {autoOr.accepts}, got {v!r}") from None
+            raise ValueError(f"{name}: accepted values are {autoOr.accepts}, got {v!r}{closestName(v, ('auto',))}") from None
     return autoOr
 
 
@@ -248,9 +248,10 @@ def _lawParameterCheck(default, accepted):
 
 
 # What 'auto' chooses of fieldInterpolation and voidFractionRefinement (ModelSettings::resolved).
-_AUTOMATIC_FIELDS = (f"the fields continuous at the particle ('trilinear' and 2) for the laws that read the void fraction "
-                     f"({', '.join(VOID_FRACTION_LAWS)}) with voidfractionCorrection, so that an expanded bed does not gather "
-                     "into layers one cell apart; the cells' own ('cell' and 1, the reference's) for the other laws; "
+_AUTOMATIC_FIELDS = (f"for the laws that read the void fraction ({', '.join(VOID_FRACTION_LAWS)}) with voidfractionCorrection "
+                     "the fields continuous at the particle, so that an expanded bed does not gather into layers one cell "
+                     "apart: 'trilinear', and with it 2 where the cells split in two hold the largest sphere (cellSizeRelative "
+                     "2 or more, no referenceDiameter); for the other laws the cells' own ('cell' and 1, the reference's); "
                      "fieldsInUse says which")
 
 
@@ -316,7 +317,7 @@ ATTRIBUTES: list[Attribute] = [
               "around its centre with trilinear weights (cloud-in-cell, continuous as it moves) [-]. Input.",
               _choice(VOLUME_FRACTION_METHODS)),
     Attribute('voidfractionCorrection', True, "Interpolate the void fraction trilinearly at the particle (the laws that read it: "
-              f"{', '.join(VOID_FRACTION_LAWS)}). Input.",
+              f"{', '.join(VOID_FRACTION_LAWS)}); False: the cell's own, and the 'auto' fields are the cells' own values too. Input.",
               _boolean),
     Attribute('fieldInterpolation', 'auto', "What a particle sees of the fluid velocity and of the pressure gradient "
               "[-]: 'cell', the values of the cell holding its centre (the reference's); 'trilinear', interpolated between the "
@@ -329,8 +330,8 @@ ATTRIBUTES: list[Attribute] = [
     Attribute('voidFractionRefinement', 'auto', "The void fraction the laws that read it see [-]: 1, the cells' own; 2, also "
               "binned on the cells split in two along each axis, where a particle sees the others' part of it (its own at the "
               "cells' scale) and the interstitial velocity of its cell's fluid flux through it, so that a layer thinner than a "
-              "cell is seen as dense as it is (the flow solve keeps the cells), for cells of about two diameters "
-              f"(fieldInterpolation='trilinear' too); 'auto', {_AUTOMATIC_FIELDS}. Input.", _autoOr(_integer(1, allowed=(1, 2)))),
+              "cell is seen as dense as it is (the flow solve keeps the cells), for cells of two diameters or more, with "
+              f"fieldInterpolation 'trilinear' or 'auto'; 'auto', {_AUTOMATIC_FIELDS}. Input.", _autoOr(_integer(1, allowed=(1, 2)))),
     Attribute('fieldUpdateInterval', 1, "Steps between two updates of the fluid field [-]: the field is rebuilt at the "
               "iterations that are multiples of it, and at once when there is none (first step, new group or settings, "
               "reloaded scene). Input.", _integer(1)),

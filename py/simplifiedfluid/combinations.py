@@ -70,8 +70,12 @@ def resolveChange(current, changes, defaults):
     readers = VOID_FRACTION_LAWS
     if values['voidFractionRefinement'] == 2 and values['dragLaw'] not in readers:
         raise ValueError(f"voidFractionRefinement: only the laws that read the void fraction ({', '.join(readers)}) use it, "
-                         f"and dragLaw is {values['dragLaw']!r}; set voidFractionRefinement=1, or "
-                         + _TOGETHER.format("dragLaw='DiFelice', voidFractionRefinement=2"))
+                         f"and dragLaw is {values['dragLaw']!r}; set voidFractionRefinement='auto' (which chooses by the law) or 1, "
+                         "or " + _TOGETHER.format("dragLaw='DiFelice', voidFractionRefinement=2"))
+    if values['voidFractionRefinement'] == 2 and values['fieldInterpolation'] == 'cell':
+        raise ValueError("voidFractionRefinement: 2 reads the fluid flux interpolated between the cell centres, and "
+                         "fieldInterpolation='cell' asks for the cell's own velocity; set voidFractionRefinement=1, or "
+                         + _TOGETHER.format("fieldInterpolation='trilinear', voidFractionRefinement=2"))
     if values['voidFractionRefinement'] == 2 and not values['voidfractionCorrection']:
         raise ValueError(f"voidFractionRefinement: {values['voidFractionRefinement']} refines the interpolated void fraction, "
                          "and voidfractionCorrection=False asks for the cell's own; set voidFractionRefinement=1, or "

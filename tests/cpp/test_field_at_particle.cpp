@@ -209,12 +209,17 @@ TEST(FineVoidFraction, WhatAParticleSeesIsClippedAsLambdaIs)
 }
 
 // 'auto' fields: continuous (trilinear, 2) for a law that reads the void fraction at the particle,
-// the cells' own (cell, 1) for the others and without voidfractionCorrection; a value given is kept.
+// the finer void fraction with the interpolated velocity alone and where its cells hold the largest
+// sphere; the cells' own (cell, 1) for the other laws and without voidfractionCorrection; a value
+// given is kept.
 TEST(AutomaticFields, ContinuousForTheLawsOfBedsAndTheCellsOtherwise)
 {
 	using sfe::FieldInterpolation;
-	const auto resolvedWith = [](sfe::DragLaw law, bool correction, FieldInterpolation interpolation, int refinement) {
+	const auto resolvedWith = [](sfe::DragLaw law, bool correction, FieldInterpolation interpolation, int refinement,
+	                             double cellSizeRelative = 2, double referenceDiameter = 0) {
 		sfe::ModelSettings s;
+		s.grid.cellSizeRelative = cellSizeRelative;
+		s.referenceDiameter = referenceDiameter;
 		s.law = law;
 		s.drag.voidfractionCorrection = correction;
 		s.drag.interpolation = interpolation;
@@ -228,7 +233,12 @@ TEST(AutomaticFields, ContinuousForTheLawsOfBedsAndTheCellsOtherwise)
 		EXPECT_EQ(resolvedWith(law, true, FieldInterpolation::automatic, automatic), std::make_pair(FieldInterpolation::trilinear, 2));
 	EXPECT_EQ(resolvedWith(sfe::DiFelice {}, false, FieldInterpolation::automatic, automatic), std::make_pair(FieldInterpolation::cell, 1));
 	EXPECT_EQ(resolvedWith(sfe::SchillerNaumann {}, true, FieldInterpolation::automatic, automatic), std::make_pair(FieldInterpolation::cell, 1));
-	EXPECT_EQ(resolvedWith(sfe::DiFelice {}, true, FieldInterpolation::cell, automatic), std::make_pair(FieldInterpolation::cell, 2));
+	EXPECT_EQ(resolvedWith(sfe::DiFelice {}, true, FieldInterpolation::cell, automatic), std::make_pair(FieldInterpolation::cell, 1));
+	EXPECT_EQ(resolvedWith(sfe::DiFelice {}, true, FieldInterpolation::cell, 2), std::make_pair(FieldInterpolation::cell, 2));
+	// finer cells narrower than the largest sphere, or sized by a referenceDiameter that may lie below it
+	EXPECT_EQ(resolvedWith(sfe::DiFelice {}, true, FieldInterpolation::automatic, automatic, 1.9), std::make_pair(FieldInterpolation::trilinear, 1));
+	EXPECT_EQ(resolvedWith(sfe::DiFelice {}, true, FieldInterpolation::automatic, automatic, 5, 1e-3), std::make_pair(FieldInterpolation::trilinear, 1));
+	EXPECT_EQ(resolvedWith(sfe::DiFelice {}, true, FieldInterpolation::automatic, 2, 1), std::make_pair(FieldInterpolation::trilinear, 2));
 	EXPECT_EQ(resolvedWith(sfe::DiFelice {}, true, FieldInterpolation::automatic, 1), std::make_pair(FieldInterpolation::trilinear, 1));
 	EXPECT_EQ(resolvedWith(sfe::SchillerNaumann {}, true, FieldInterpolation::trilinear, automatic), std::make_pair(FieldInterpolation::trilinear, 1));
 	// what a model applies is resolved: the drag never reads automatic

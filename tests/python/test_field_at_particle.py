@@ -52,7 +52,7 @@ def test_with_hat_weights_the_fluid_force_is_the_pressure_drop_times_the_area(O,
 
 @pytest.mark.parametrize('name,value,words', [('fieldInterpolation', 'linear', "did you mean 'trilinear'"),
                                               ('voidFractionRefinement', 3, "accepted values are 'auto' or one of 1, 2, got 3"),
-                                              ('voidFractionRefinement', 'fine', "accepted values are 'auto' or one of 1, 2"),
+                                              ('voidFractionRefinement', 'Auto', "accepted values are 'auto' or one of 1, 2, got 'Auto' \\(did you mean 'auto'\\?\\)"),
                                               ('smoothing', -1, '>= 0'),
                                               ('volumeFractionMethod', 'hut', "did you mean 'hat'")])
 def test_bad_values_are_refused_when_set(name, value, words):
@@ -78,16 +78,22 @@ def test_a_finer_void_fraction_needs_the_interpolated_one():
 
 def test_auto_fields_are_continuous_for_the_laws_of_beds_and_the_cells_own_otherwise(O):
     """'auto' (the default of fieldInterpolation and voidFractionRefinement): ('trilinear', 2) for a
-    law that reads the void fraction with voidfractionCorrection, ('cell', 1) otherwise and in the
-    reference command; a value set is kept. The step uses what fieldsInUse says: a DiFelice cloud
-    at 'auto' gets the forces of the explicit settings, bitwise, and not those of the cells'."""
+    law that reads the void fraction with voidfractionCorrection, the refinement with the
+    interpolated velocity and cells of 2 largest diameters or more alone; ('cell', 1) otherwise and
+    in the reference command; a value set is kept. The step uses what fieldsInUse says: a DiFelice
+    cloud at 'auto' gets the forces of the explicit settings, bitwise, and not those of the cells'."""
     continuous, cells = {'fieldInterpolation': 'trilinear', 'voidFractionRefinement': 2}, {'fieldInterpolation': 'cell', 'voidFractionRefinement': 1}
     assert sf.SimplifiedFluidEngine().fieldsInUse == cells  # SchillerNaumann
     fluid = sf.SimplifiedFluidEngine(dragLaw='DiFelice')
     assert (fluid.fieldInterpolation, fluid.voidFractionRefinement, fluid.fieldsInUse) == ('auto', 'auto', continuous)
     fluid.voidfractionCorrection = False
     assert fluid.fieldsInUse == cells
-    assert sf.SimplifiedFluidEngine(dragLaw='BVK', fieldInterpolation='cell').fieldsInUse == {**continuous, 'fieldInterpolation': 'cell'}
+    assert sf.SimplifiedFluidEngine(dragLaw='BVK', fieldInterpolation='cell').fieldsInUse == cells  # the finer field reads the interpolated flux
+    assert sf.SimplifiedFluidEngine(dragLaw='BVK', cellSizeRelative=1.5).fieldsInUse == {**continuous, 'voidFractionRefinement': 1}
+    assert sf.SimplifiedFluidEngine(dragLaw='BVK', referenceDiameter=1e-3).fieldsInUse == {**continuous, 'voidFractionRefinement': 1}
+    with pytest.raises(ValueError, match=r"voidFractionRefinement: 2 reads the fluid flux interpolated between the cell centres, and "
+                                         r"fieldInterpolation='cell' asks for the cell's own velocity"):
+        sf.SimplifiedFluidEngine(dragLaw='BVK', fieldInterpolation='cell', voidFractionRefinement=2)
     assert sf.SimplifiedFluidEngine(dragLaw='Zastawny', fieldInterpolation='trilinear').fieldsInUse == {**cells, 'fieldInterpolation': 'trilinear'}
     command = sf.enable_simplified_fluid_model('id water DiFelice fluid_viscosity 1e-6 fluid_density 1000 region box',
                                                regions={'box': ((0, 0, 0), (0.2, 0.2, 0.4))})

@@ -102,5 +102,5 @@ def test_settings_are_taken_whole_or_not_at_all():
     with pytest.raises(ValueError, match="^Cd: required; accepted: a number > 0$"):
         configureModel(model, _values(dragLaw='constCd', Cd=None, dragIntegration='explicit'))
     assert model.implicitDrag() is True  # the refused settings changed nothing
-    with pytest.raises(ValueError, match="^settings: 'voidfractionCorrection' is missing$"):
+    with pytest.raises(ValueError, match="^settings: 'cellSizeRelative' is missing$"):
         model.apply({'dragLaw': 'SchillerNaumann', 'Cd': None})

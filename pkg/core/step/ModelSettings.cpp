@@ -35,7 +35,8 @@ ModelSettings ModelSettings::resolved() const
 	ModelSettings s = *this;
 	const bool continuous = readsVoidFractionAtParticle();
 	if (s.drag.interpolation == FieldInterpolation::automatic) s.drag.interpolation = continuous ? FieldInterpolation::trilinear : FieldInterpolation::cell;
-	if (s.voidFractionRefinement == automaticRefinement) s.voidFractionRefinement = continuous ? 2 : 1;
+	if (s.voidFractionRefinement == automaticRefinement)
+		s.voidFractionRefinement = continuous && s.drag.interpolation == FieldInterpolation::trilinear && finerCellsHoldTheSpheres() ? 2 : 1;
 	return s;
 }
 

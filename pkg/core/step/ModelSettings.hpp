@@ -55,11 +55,16 @@ struct ModelSettings {
 	// faces gather the particles into layers one cell apart.
 	bool readsVoidFractionAtParticle() const;
 	// These settings with the automatic choices of the fields (fieldInterpolation 'auto',
-	// voidFractionRefinement automaticRefinement) made: the fields continuous at the particle
-	// (trilinear, 2; doc/model.md section 5) where readsVoidFractionAtParticle, the cells' own values
-	// (cell, 1: the reference's) for the other laws, whose drag does not follow the packing. A value
-	// given explicitly is kept.
+	// voidFractionRefinement automaticRefinement) made (doc/model.md section 5): where
+	// readsVoidFractionAtParticle, the fluid velocity interpolated (trilinear) and, with it, the
+	// finer void fraction (2) where its cells hold the largest sphere (finerCellsHoldTheSpheres);
+	// the cells' own values (cell, 1: the reference's) for the other laws, whose drag does not
+	// follow the packing. A value given explicitly is kept.
 	ModelSettings resolved() const;
+	// Whether cells split in two are at least the largest sphere's diameter wide: cells of
+	// cellSizeRelative 2 or more sized by the group's largest diameter (no referenceDiameter, which
+	// may lie below it). A sphere wider than its finer cells would fill them past volumeFractionMax.
+	bool finerCellsHoldTheSpheres() const { return referenceDiameter == 0 && grid.cellSizeRelative >= 2; }
 	// The refinement a field update uses: voidFractionRefinement where readsVoidFractionAtParticle,
 	// else 1 (of resolved settings).
 	int refinementInUse() const { return readsVoidFractionAtParticle() ? voidFractionRefinement : 1; }

@@ -80,9 +80,13 @@ namespace {
 		return d;
 	}
 
-	// The settings of what a particle sees of the fields: the law and its reading of the void fraction.
+	// The settings of what a particle sees of the fields: the law, its reading of the void fraction,
+	// and what sizes the cells.
 	void readFields(const bp::dict& values, ModelSettings& s)
 	{
+		s.grid.cellSizeRelative = read<double>(values, "cellSizeRelative");
+		const bp::object diameter = valueOf(values, "referenceDiameter"); // None: the group's
+		s.referenceDiameter = diameter.is_none() ? 0.0 : bp::extract<double>(diameter)();
 		s.law = makeDragLaw(read<std::string>(values, "dragLaw"));
 		s.drag.voidfractionCorrection = read<bool>(values, "voidfractionCorrection");
 		s.drag.interpolation = fieldInterpolations.parse(read<std::string>(values, "fieldInterpolation"));
@@ -126,10 +130,7 @@ ModelSettings settingsFrom(const bp::dict& values)
 	s.grid.lower = readVector(values, "lower");
 	s.grid.upper = readVector(values, "upper");
 	s.grid.axis = read<int>(values, "axis");
-	s.grid.cellSizeRelative = read<double>(values, "cellSizeRelative");
 	s.grid.maxCells = read<long>(values, "maxCells");
-	const bp::object diameter = valueOf(values, "referenceDiameter"); // None: the group's
-	s.referenceDiameter = diameter.is_none() ? 0.0 : bp::extract<double>(diameter)();
 	s.meshSamples = read<int>(values, "meshSamples");
 	s.meshRole = meshRoles.parse(read<std::string>(values, "meshRole"));
 	s.volumeCorrection = read<bool>(values, "volumeCorrection");
